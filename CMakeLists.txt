@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.18)
+project(winkrock VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(WR_WERROR "Treat warnings as errors" OFF)
+option(WR_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+add_compile_options(-Wall -Wextra -Wshadow -Wno-unused-parameter)
+if(WR_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(WR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# --- dependencies (Debian: libsundials-dev, libsuitesparse-dev, libyaml-dev)
+find_package(SUNDIALS REQUIRED CONFIG)
+find_path(KLU_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(KLU_LIBRARY klu REQUIRED)
+find_path(YAML_INCLUDE_DIR yaml.h REQUIRED)
+find_library(YAML_LIBRARY yaml REQUIRED)
+find_library(MATH_LIBRARY m REQUIRED)
+
+file(GLOB WR_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
+add_library(winkrock ${WR_LIB_SOURCES})
+target_include_directories(winkrock
+  PUBLIC ${CMAKE_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_SOURCE_DIR}/src ${KLU_INCLUDE_DIR} ${YAML_INCLUDE_DIR})
+target_link_libraries(winkrock PUBLIC
+  SUNDIALS::idas_shared SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+  SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared
+  SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
+  ${KLU_LIBRARY} ${YAML_LIBRARY} ${MATH_LIBRARY})
+
+add_executable(winkrock_cli cli/main.c)
+set_target_properties(winkrock_cli PROPERTIES OUTPUT_NAME winkrock)
+target_include_directories(winkrock_cli PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(winkrock_cli PRIVATE winkrock)
+
+enable_testing()
+file(GLOB WR_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.c)
+foreach(src ${WR_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/tests)
+  target_link_libraries(${name} PRIVATE winkrock)
+  add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300
+    ENVIRONMENT "WR_CLI=$<TARGET_FILE:winkrock_cli>;WR_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endforeach()

@@ -1,0 +1,212 @@
+/* winkrock: the Winkler rocking model.
+ *
+ * A rigid planar body (column plus attached blocks) stands on N compression-
+ * only spring-dashpots spread along its base width 2b.  Each spring also has
+ * a tangential elastic element capped by Coulomb friction mu*f_n.  The
+ * equations are a DAE F(t, y, y') = 0 solved by SUNDIALS IDA with the KLU
+ * sparse direct solver; see docs/model.md for the residual and Jacobian.
+ *
+ * Units: every length, force and mass is in the case's unit system
+ * (kip-in-s or N-m-s); angles in rad; time in s.  Each field's comment names
+ * its dimension: [L] length, [F] force, [M] mass = F s^2/L.
+ *
+ * Usage (Box2D-style definitions with defaults, checked at the door):
+ *   wr_model_def def = wr_default_model_def();
+ *   def.body = ...; def.pad.modulus = 6000; ...
+ *   wr_model *m; wr_model_create(&def, &m, &err);
+ *   wr_result r; wr_model_run(m, &r, &err);   // r keeps what was computed
+ *   wr_result_free(&r); wr_model_destroy(m);
+ */
+#ifndef WINKROCK_MODEL_H
+#define WINKROCK_MODEL_H
+
+#include <stddef.h>
+
+#include "winkrock/status.h"
+#include "winkrock/table.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define WR_MAX_BLOCKS 8
+#define WR_MAX_SENSORS 16
+#define WR_MAX_PROFILE 32
+
+/* ---- units ------------------------------------------------------------ */
+typedef enum wr_unit_system { WR_UNITS_KIP_IN_S = 0, WR_UNITS_N_M_S = 1 } wr_unit_system;
+typedef struct wr_units {
+  wr_unit_system system;
+  double g;            /* gravity [L/s^2]: 386.0886 in/s^2 or 9.80665 m/s^2 */
+  const char *length;  /* "in" or "m" */
+  const char *force;   /* "kip" or "N" */
+  const char *mass;    /* "kip*s^2/in" or "kg" */
+  const char *stress;  /* "ksi" or "Pa" */
+  const char *energy;  /* "kip*in" or "J" */
+  const char *moment;  /* "kip*in" or "N*m" */
+} wr_units;
+wr_units wr_units_get(wr_unit_system s);
+/* Parse "kip-in-s" / "N-m-s" (case-insensitive).  Returns 0 on success. */
+int wr_units_parse(const char *name, wr_unit_system *out);
+
+/* ---- body --------------------------------------------------------------- */
+/* A rectangular block attached to the column, centred at x_centre. */
+typedef struct wr_block_def {
+  double width;     /* in-plane width [L] */
+  double height;    /* [L] */
+  double depth;     /* out of plane [L] (only for the record) */
+  double mass;      /* [M] */
+  double x_centre;  /* horizontal offset of its centre from the column axis [L] */
+  double y_bottom;  /* height of its bottom face above the base [L] */
+} wr_block_def;
+
+/* Geometry of the thesis specimens: a rectangular column plus blocks. */
+typedef struct wr_geometry_def {
+  double width;     /* column in-plane width 2b [L] */
+  double height;    /* column height H [L] */
+  double depth;     /* column out-of-plane depth d [L] */
+  double mass;      /* column mass [M] */
+  int n_blocks;
+  wr_block_def blocks[WR_MAX_BLOCKS];
+} wr_geometry_def;
+
+/* The rigid body as the DAE sees it.  Body frame: origin at the centre of the
+ * base, x along the base, y up the column axis. */
+typedef struct wr_body_def {
+  double mass;        /* M [M] */
+  double inertia_cg;  /* I about the CG [M L^2] */
+  double cg_x;        /* CG offset from the column axis [L] (0 = centred) */
+  double cg_y;        /* CG height above the base [L] */
+  double half_width;  /* b, half the base width [L] */
+  double height;      /* H, top of the column [L]: drift = top displacement / H */
+  double depth;       /* out-of-plane depth of the base [L] (pad depth default) */
+  double rayleigh_alpha; /* mass-proportional damping ALPHA [1/s] (Table 4-2); 0 = off */
+} wr_body_def;
+wr_body_def wr_default_body_def(void);
+/* Mass, CG and inertia of a column with blocks (parallel-axis sums). */
+wr_status wr_body_from_geometry(const wr_geometry_def *g, wr_body_def *out, wr_error *err);
+
+/* Rigid-model view of a body: I_o about the corner (the one it rocks on for
+ * theta > 0), R, slenderness alpha, Housner's COR (Eq 2-15). */
+typedef struct wr_rigid_props {
+  double mass, I_o, R, alpha, cg_height, cor_housner, p;
+} wr_rigid_props;
+wr_rigid_props wr_body_rigid_props(const wr_body_def *b, double g);
+
+/* ---- pad (the Winkler foundation) -------------------------------------- */
+typedef enum wr_dashpot_law {
+  WR_DASHPOT_NONE = 0,
+  WR_DASHPOT_KELVIN_VOIGT = 1,  /* f = max(0, k d + c d')       while d > 0 */
+  WR_DASHPOT_HUNT_CROSSLEY = 2  /* f = max(0, k d + (c/d_st) d d') while d > 0 */
+} wr_dashpot_law;
+typedef enum wr_spacing {
+  WR_SPACING_UNIFORM = 0,
+  WR_SPACING_COSINE = 1,   /* cell edges at -b cos(pi j/N): clustered at corners */
+  WR_SPACING_POWER = 2     /* edges b*(1-(1-|t|)^p) sign(t), t uniform: stronger clustering */
+} wr_spacing;
+
+typedef struct wr_pad_def {
+  double modulus;        /* E_pad [F/L^2]; k_w = E d / t  [F/L^2 per L of base] */
+  double thickness;      /* t_pad [L] */
+  double depth;          /* d [L]; <= 0: the body's depth */
+  int n_springs;         /* N >= 2 */
+  wr_spacing spacing;
+  double spacing_power;  /* p for WR_SPACING_POWER (default 3) */
+  wr_dashpot_law law;
+  double damping_ratio;  /* zeta of the pad's vertical mode (M on k_w B); c_i = 2 zeta k_i/omega_v */
+  double tangential_ratio; /* k_t / k_n per spring (default 0.4 ~ G/E for nu = 0.25); 0 = no tangential springs */
+  double friction;       /* mu; Coulomb cap mu f_n on each tangential spring */
+  double slip_time;      /* viscoplastic relaxation time of the slip [s]; <= 0: T_v/20 */
+  double inclination;    /* beta [rad]: the foundation is tilted so that gravity leans toward -x */
+  double left_factor;    /* stiffness multiplier for s < 0 (default 1) */
+  double right_factor;   /* stiffness multiplier for s > 0 (default 1) */
+  int n_profile;         /* optional piecewise-linear factor along the base: */
+  double profile_s[WR_MAX_PROFILE];      /* positions s/b in [-1, 1], increasing */
+  double profile_factor[WR_MAX_PROFILE]; /* multipliers (> 0) */
+} wr_pad_def;
+wr_pad_def wr_default_pad_def(void);
+
+/* ---- sensors, initial state, solver ------------------------------------ */
+typedef struct wr_sensor_def {
+  char name[24];
+  double x, y;   /* body-frame position [L] */
+} wr_sensor_def;
+
+typedef struct wr_initial_def {
+  double drift;  /* initial top lateral drift (ITLD) as a fraction: theta0 = drift [rad] */
+} wr_initial_def;
+
+typedef struct wr_solver_def {
+  double rtol;          /* IDA relative tolerance (default 1e-6) */
+  double atol_angle;    /* absolute tolerance on theta [rad] (default 1e-9) */
+  double duration;      /* [s] */
+  double output_rate;   /* rows per second (default 1000) */
+  long max_steps;       /* IDA steps per output interval (default 50000) */
+  int klu_ordering;     /* 0 AMD (default), 1 COLAMD, 2 natural */
+  int suppress_alg;     /* exclude the algebraic forces from the error test (default 1) */
+  int body_weighting;   /* body states weigh as if alone in the WRMS norm (default 1) */
+  double stop_amplitude;/* stop when |theta| and |theta'| stay below this for 0.5 s; 0 = never */
+} wr_solver_def;
+wr_solver_def wr_default_solver_def(void);
+
+typedef struct wr_model_def {
+  wr_units units;
+  wr_body_def body;
+  wr_pad_def pad;
+  wr_initial_def initial;
+  wr_solver_def solver;
+  int n_sensors;
+  wr_sensor_def sensors[WR_MAX_SENSORS];
+  double cor_rigid;      /* COR for the rigid models; <= 0: Housner Eq 2-15 */
+  double mfrm_c;         /* MFRM c [F L s] (Eq 3-24) */
+  double mfrm_r;         /* MFRM recovery r' (Eq 3-25) */
+  char name[64];
+} wr_model_def;
+wr_model_def wr_default_model_def(void);
+
+/* ---- the model handle --------------------------------------------------- */
+typedef struct wr_model wr_model;
+
+wr_status wr_model_create(const wr_model_def *def, wr_model **out, wr_error *err);
+void wr_model_destroy(wr_model *m);
+
+/* Solver statistics of one run. */
+typedef struct wr_stats {
+  long steps, res_evals, jac_evals, nonlin_iters, err_test_fails, conv_fails;
+  long nnz;          /* Jacobian non-zeros */
+  long neq;          /* unknowns */
+  double wall_seconds;
+  double energy_ref; /* energy available at release above the upright rest state [F L] */
+  double max_balance_error; /* max |E(t) - E(0)| / energy_ref */
+} wr_stats;
+
+typedef struct wr_result {
+  wr_status status;  /* WR_OK, WR_OVERTURNED or the error that stopped the run */
+  wr_table series;   /* one row per output time (see docs/outputs.md) */
+  wr_stats stats;
+  double t_end;      /* last time reached */
+} wr_result;
+void wr_result_free(wr_result *r);
+
+/* Integrate from the static equilibrium at the initial drift.  On failure the
+ * rows computed so far stay in r->series and r->status/err say what stopped
+ * the run (with the time). */
+wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err);
+
+/* Static response on the springs (no dynamics): the body held at rotation
+ * theta under its weight plus an extra downward force `extra_load` [F]
+ * through the base centre.  Returns contact length [L], centre of pressure
+ * (body-frame s) [L] and the base moment about the base centre [F L]. */
+typedef struct wr_static_state {
+  double theta, yg, contact_length, cop, moment, vertical_force;
+} wr_static_state;
+wr_status wr_model_static_tilt(const wr_model *m, double theta, double extra_load,
+                               wr_static_state *out, wr_error *err);
+
+const wr_model_def *wr_model_get_def(const wr_model *m);
+long wr_model_neq(const wr_model *m);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

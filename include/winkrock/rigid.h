@@ -1,0 +1,118 @@
+/* winkrock: rigid-body rocking models of the thesis (Kalliontzis 2014).
+ *
+ *   WR_RIGID_SRM         Housner's simple rocking model, Eq 2-6 / 3-1 (sin),
+ *                        impacts by a coefficient of restitution (Eq 2-14, 2-15).
+ *   WR_RIGID_SRM_LINEAR  the same, linearised: Eq 2-9 / 3-3 (closed forms
+ *                        Eq 2-10, 2-12, 3-7 are exact for it).
+ *   WR_RIGID_MFRM        modified free rocking model, Eq 3-24 / 3-25: the
+ *                        nonlinear SRM plus continuous dissipation c*theta_dot
+ *                        while the block falls towards the base, and recovery
+ *                        -r'*c*theta_dot while it rises; impacts as SRM.
+ *
+ * All three take a base inclination beta (Eq 3-8..3-12): on the corner with
+ * sign S = sign(theta) the effective slenderness is alpha_S = alpha - S*beta.
+ * Sign convention: theta > 0 rocks on one corner (O, effective angle
+ * alpha - beta), theta < 0 on the other (O', alpha + beta).  See
+ * docs/rigid-models.md.
+ *
+ * Units are the caller's, consistently: mass [m], length [L], time [s],
+ * force [F = m*L/s^2]; the thesis uses kip, in, s (mass in kip*s^2/in,
+ * g = 386.09 in/s^2, energy in kip*in). */
+#ifndef WINKROCK_RIGID_H
+#define WINKROCK_RIGID_H
+
+#include "winkrock/status.h"
+#include "winkrock/table.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum wr_rigid_kind {
+  WR_RIGID_SRM = 0,
+  WR_RIGID_SRM_LINEAR = 1,
+  WR_RIGID_MFRM = 2
+} wr_rigid_kind;
+
+typedef struct wr_rigid_def {
+  wr_rigid_kind kind;
+  double mass;       /* M [m]; default NaN (must be set) */
+  double I_o;        /* inertia about the rocking corner [m*L^2]; >= M*R^2; default NaN */
+  double R;          /* corner to centre of gravity [L]; default NaN */
+  double alpha;      /* slenderness angle [rad], 0 < alpha < pi/2; default NaN */
+  double g;          /* gravity [L/s^2]; default 386.09 (in/s^2) */
+  double beta;       /* base inclination [rad], |beta| < alpha (Eq 3-8..3-12); default 0 */
+  double cor;        /* COR per impact, energy ratio (theta_dot2/theta_dot1)^2 (Eq 2-14),
+                        0 < cor <= 1; <= 0 selects Housner's Eq 2-15 (default -1) */
+  double theta0;     /* initial rotation [rad], released from rest, |theta0| <= pi/2;
+                        default NaN (must be set) */
+  double duration;   /* [s]; default 10 */
+  double output_dt;  /* output interval [s]; default 1e-3 */
+  double c_mfrm;     /* MFRM continuous dissipation c [F*L*s] (Eq 3-24); >= 0; default 0 */
+  double r_mfrm;     /* MFRM recovery fraction r' (Eq 3-25), 0..1; default 0 */
+  double rtol;       /* CVODE relative tolerance, 1e-14..1e-3; default 1e-10 */
+  double stop_below; /* stop at a displacement peak with |theta| < stop_below [rad];
+                        > 0 (prevents the Zeno pile-up of impacts); default 1e-6 */
+  const char *energy_unit; /* unit label of the energy columns; default "kip*in" */
+} wr_rigid_def;
+
+/* Defaults as documented above; the body properties and theta0 are NaN and
+ * must be set by the caller. */
+wr_rigid_def wr_default_rigid_def(void);
+
+/* Housner's COR, Eq 2-15: [1 - (M R^2 / I_o)(1 - cos 2 alpha)]^2.  The
+ * bracket is theta_dot2/theta_dot1 (Eq 2-13); when it is negative the
+ * squared value no longer describes rocking onto the opposite corner
+ * (wr_rigid_run rejects that case).  NaN on non-finite or non-positive input. */
+double wr_srm_cor_housner(double mass, double R, double I_o, double alpha);
+
+/* Dynamic parameter p = sqrt(M g R / I_o), Eq 2-11 [1/s]. */
+double wr_srm_p(double mass, double R, double I_o, double g);
+
+/* Quarter period (release from rest at theta0 to the first impact) of the
+ * linearised SRM, Eq 2-12 / 3-10: (1/p) acosh(1 / (1 - |theta0|/a)) with
+ * a = alpha - S(theta0)*beta.  Returns 0 for theta0 = 0, +INFINITY when
+ * |theta0| >= a (no return), NaN on invalid input. */
+double wr_srm_quarter_period_linear(double p, double alpha, double beta, double theta0);
+
+/* Exact quarter period of the nonlinear SRM, Eq 2-6 with a = alpha - S*beta,
+ * from the energy integral
+ *   T/4 = (1/p) int_0^|theta0| dtheta / sqrt(2 (cos(a - |theta0|) - cos(a - theta)))
+ * made regular by theta = |theta0| (1 - u^2), u = k sinh(w) and integrated
+ * by adaptive Gauss-Legendre to ~1e-14 relative.  Same special values as
+ * the linear form. */
+double wr_srm_quarter_period_nonlinear(double p, double alpha, double beta, double theta0);
+
+/* Eq 3-7 (Housner 1963) in its normalised form:
+ *   theta_n/alpha = 1 - sqrt(1 - cor^n (1 - (1 - theta0/alpha)^2)),
+ * exact for the linearised SRM (Eq 2-9) on a level base, where the energy
+ * at a peak is M g R (alpha |theta| - theta^2/2).  n >= 0,
+ * 0 <= cor <= 1, 0 <= theta0_over_alpha <= 1; NaN otherwise. */
+double wr_srm_amplitude_after(int n, double cor, double theta0_over_alpha);
+
+/* Integrate the model with CVODE (Adams, dense Newton, analytic Jacobian)
+ * from release until `duration`, or until a displacement peak smaller than
+ * `stop_below` (WR_OK), or until the block overturns (WR_OVERTURNED; the
+ * series so far is kept; err->time is the overturning time).
+ *
+ * `out` is initialised here (any previous rows must have been freed) and
+ * must be freed by the caller with wr_table_free, also after an error.
+ * Columns:
+ *   t [s], theta [rad], theta_dot [rad/s],
+ *   energy   [energy_unit]  K + U (Eq 3-13 + Eq 3-11/3-12; for SRM_LINEAR the
+ *                           consistent linearised U, see docs),
+ *   e_impact [energy_unit]  cumulative impact loss, sum of dK (Eq 3-15),
+ *   e_cont   [energy_unit]  cumulative net continuous dissipation (MFRM),
+ *   so energy + e_impact + e_cont = energy at release (the balance).
+ * Rows: release, every output_dt, each displacement peak (theta_dot = 0),
+ * and two rows at each impact (theta = 0, same t: before and after the
+ * velocity jump), plus the last time.
+ *
+ * Errors: WR_ERR_INPUT with err->field naming the field ("mass", ...),
+ * WR_ERR_SOLVER with err->time, WR_ERR_NOMEM. */
+wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,404 @@
+/* Case-file reader on libyaml's document API.  The schema lives in
+ * docs/case-format.md; each section's allowed keys are listed here once and
+ * any other key is an error naming it. */
+#include "winkrock/case.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <yaml.h>
+
+typedef struct parser {
+  yaml_document_t doc;
+  wr_error *err;
+  wr_case *c;
+} parser;
+
+static yaml_node_t *node(parser *p, int id) { return yaml_document_get_node(&p->doc, id); }
+
+static const char *scalar(yaml_node_t *n) {
+  return n && n->type == YAML_SCALAR_NODE ? (const char *)n->data.scalar.value : NULL;
+}
+
+static yaml_node_t *map_get(parser *p, yaml_node_t *map, const char *key) {
+  if (!map || map->type != YAML_MAPPING_NODE) return NULL;
+  for (yaml_node_pair_t *pr = map->data.mapping.pairs.start; pr < map->data.mapping.pairs.top; ++pr) {
+    const char *k = scalar(node(p, pr->key));
+    if (k && strcmp(k, key) == 0) return node(p, pr->value);
+  }
+  return NULL;
+}
+
+/* every key of `map` must be in the NULL-terminated list */
+static wr_status check_keys(parser *p, yaml_node_t *map, const char *section, const char *const *allowed) {
+  if (!map) return WR_OK;
+  if (map->type != YAML_MAPPING_NODE)
+    return wr_error_set(p->err, WR_ERR_CASE, section, NAN, "'%s' must be a mapping", section);
+  for (yaml_node_pair_t *pr = map->data.mapping.pairs.start; pr < map->data.mapping.pairs.top; ++pr) {
+    const char *k = scalar(node(p, pr->key));
+    int ok = 0;
+    for (const char *const *a = allowed; k && *a; ++a)
+      if (strcmp(k, *a) == 0) ok = 1;
+    if (!ok) {
+      char f[96];
+      snprintf(f, sizeof f, "%s%s%s", section, *section ? "." : "", k ? k : "?");
+      return wr_error_set(p->err, WR_ERR_CASE, f, NAN, "unknown key '%s' in '%s' (line %lu)",
+                          k ? k : "?", *section ? section : "top level",
+                          (unsigned long)node(p, pr->key)->start_mark.line + 1);
+    }
+  }
+  return WR_OK;
+}
+
+/* number at map[key]; *present = 0 if absent.  NaN/inf/garbage are errors. */
+static wr_status get_num(parser *p, yaml_node_t *map, const char *section, const char *key,
+                         double *out, int *present) {
+  char f[96];
+  snprintf(f, sizeof f, "%s.%s", section, key);
+  yaml_node_t *n = map_get(p, map, key);
+  if (present) *present = n != NULL;
+  if (!n) return WR_OK;
+  const char *s = scalar(n);
+  if (!s)
+    return wr_error_set(p->err, WR_ERR_CASE, f, NAN, "'%s' must be a number (line %lu)", f,
+                        (unsigned long)n->start_mark.line + 1);
+  char *end;
+  errno = 0;
+  double v = strtod(s, &end);
+  while (*end == ' ') ++end;
+  if (end == s || *end || errno == ERANGE || !isfinite(v))
+    return wr_error_set(p->err, WR_ERR_CASE, f, NAN,
+                        "'%s' must be a finite number, got '%s' (line %lu)", f, s,
+                        (unsigned long)n->start_mark.line + 1);
+  *out = v;
+  return WR_OK;
+}
+
+static wr_status get_req(parser *p, yaml_node_t *map, const char *section, const char *key,
+                         double *out) {
+  int present;
+  wr_status st = get_num(p, map, section, key, out, &present);
+  if (st != WR_OK) return st;
+  if (!present)
+    return wr_error_set(p->err, WR_ERR_CASE, section, NAN, "missing required field '%s.%s'",
+                        section, key);
+  return WR_OK;
+}
+
+static wr_status get_int(parser *p, yaml_node_t *map, const char *section, const char *key,
+                         int *out) {
+  double v;
+  int present;
+  wr_status st = get_num(p, map, section, key, &v, &present);
+  if (st != WR_OK || !present) return st;
+  if (v != floor(v) || fabs(v) > 2e9)
+    return wr_error_set(p->err, WR_ERR_CASE, key, NAN, "'%s.%s' must be a whole number, got %g",
+                        section, key, v);
+  *out = (int)v;
+  return WR_OK;
+}
+
+static wr_status get_bool(parser *p, yaml_node_t *map, const char *section, const char *key,
+                          int *out) {
+  yaml_node_t *n = map_get(p, map, key);
+  if (!n) return WR_OK;
+  const char *s = scalar(n);
+  if (s && (!strcasecmp(s, "true") || !strcasecmp(s, "yes") || !strcmp(s, "1"))) *out = 1;
+  else if (s && (!strcasecmp(s, "false") || !strcasecmp(s, "no") || !strcmp(s, "0"))) *out = 0;
+  else
+    return wr_error_set(p->err, WR_ERR_CASE, key, NAN, "'%s.%s' must be true or false", section,
+                        key);
+  return WR_OK;
+}
+
+/* mass from `mass` or `weight` (weight / g) */
+static wr_status get_mass(parser *p, yaml_node_t *map, const char *section, double g, double *out) {
+  int pm, pw;
+  double m = NAN, w = NAN;
+  wr_status st = get_num(p, map, section, "mass", &m, &pm);
+  if (st == WR_OK) st = get_num(p, map, section, "weight", &w, &pw);
+  if (st != WR_OK) return st;
+  if (pm && pw)
+    return wr_error_set(p->err, WR_ERR_CASE, section, NAN, "'%s': give mass or weight, not both",
+                        section);
+  if (!pm && !pw)
+    return wr_error_set(p->err, WR_ERR_CASE, section, NAN, "'%s': missing mass (or weight)",
+                        section);
+  *out = pm ? m : w / g;
+  return WR_OK;
+}
+
+#define TRY(x)                        \
+  do {                                \
+    wr_status s_ = (x);               \
+    if (s_ != WR_OK) return s_;       \
+  } while (0)
+
+static wr_status parse_body(parser *p, yaml_node_t *bn) {
+  wr_case *c = p->c;
+  wr_model_def *d = &c->model;
+  double g = d->units.g;
+  static const char *const keys[] = {"column", "blocks", "rigid", "rayleigh_alpha", NULL};
+  TRY(check_keys(p, bn, "body", keys));
+  TRY(get_num(p, bn, "body", "rayleigh_alpha", &d->body.rayleigh_alpha, NULL));
+  yaml_node_t *col = map_get(p, bn, "column"), *rig = map_get(p, bn, "rigid");
+  if ((col != NULL) == (rig != NULL))
+    return wr_error_set(p->err, WR_ERR_CASE, "body", NAN,
+                        "'body' needs exactly one of 'column' (geometry) or 'rigid' (M, I, CG)");
+  if (col) {
+    static const char *const ck[] = {"width", "height", "depth", "mass", "weight", NULL};
+    TRY(check_keys(p, col, "body.column", ck));
+    wr_geometry_def *ge = &c->geometry;
+    memset(ge, 0, sizeof *ge);
+    TRY(get_req(p, col, "body.column", "width", &ge->width));
+    TRY(get_req(p, col, "body.column", "height", &ge->height));
+    TRY(get_req(p, col, "body.column", "depth", &ge->depth));
+    TRY(get_mass(p, col, "body.column", g, &ge->mass));
+    yaml_node_t *bl = map_get(p, bn, "blocks");
+    if (bl) {
+      if (bl->type != YAML_SEQUENCE_NODE)
+        return wr_error_set(p->err, WR_ERR_CASE, "body.blocks", NAN, "'body.blocks' must be a list");
+      for (yaml_node_item_t *it = bl->data.sequence.items.start; it < bl->data.sequence.items.top; ++it) {
+        if (ge->n_blocks >= WR_MAX_BLOCKS)
+          return wr_error_set(p->err, WR_ERR_CASE, "body.blocks", NAN, "at most %d blocks", WR_MAX_BLOCKS);
+        yaml_node_t *b = node(p, *it);
+        char sec[32];
+        snprintf(sec, sizeof sec, "body.blocks[%d]", ge->n_blocks);
+        static const char *const bk[] = {"width", "height", "depth", "mass", "weight", "bottom", "x", NULL};
+        TRY(check_keys(p, b, sec, bk));
+        wr_block_def *k = &ge->blocks[ge->n_blocks];
+        memset(k, 0, sizeof *k);
+        TRY(get_req(p, b, sec, "width", &k->width));
+        TRY(get_req(p, b, sec, "height", &k->height));
+        TRY(get_num(p, b, sec, "depth", &k->depth, NULL));
+        TRY(get_mass(p, b, sec, g, &k->mass));
+        TRY(get_req(p, b, sec, "bottom", &k->y_bottom));
+        TRY(get_num(p, b, sec, "x", &k->x_centre, NULL));
+        ge->n_blocks++;
+      }
+    }
+    double alpha = d->body.rayleigh_alpha;
+    TRY(wr_body_from_geometry(ge, &d->body, p->err));
+    d->body.rayleigh_alpha = alpha;
+    c->has_geometry = 1;
+  } else {
+    static const char *const rk[] = {"mass", "weight", "inertia_cg", "cg_x", "cg_y", "width",
+                                     "height", "depth", NULL};
+    TRY(check_keys(p, rig, "body.rigid", rk));
+    TRY(get_mass(p, rig, "body.rigid", g, &d->body.mass));
+    TRY(get_req(p, rig, "body.rigid", "inertia_cg", &d->body.inertia_cg));
+    TRY(get_num(p, rig, "body.rigid", "cg_x", &d->body.cg_x, NULL));
+    TRY(get_req(p, rig, "body.rigid", "cg_y", &d->body.cg_y));
+    double w = NAN;
+    TRY(get_req(p, rig, "body.rigid", "width", &w));
+    d->body.half_width = w / 2;
+    TRY(get_req(p, rig, "body.rigid", "height", &d->body.height));
+    TRY(get_req(p, rig, "body.rigid", "depth", &d->body.depth));
+  }
+  return WR_OK;
+}
+
+static wr_status parse_enum(parser *p, yaml_node_t *map, const char *section, const char *key,
+                            const char *const *names, int *out) {
+  yaml_node_t *n = map_get(p, map, key);
+  if (!n) return WR_OK;
+  const char *s = scalar(n);
+  for (int i = 0; s && names[i]; ++i)
+    if (strcasecmp(s, names[i]) == 0) {
+      *out = i;
+      return WR_OK;
+    }
+  char f[96], list[200] = "";
+  snprintf(f, sizeof f, "%s.%s", section, key);
+  for (int i = 0; names[i]; ++i) {
+    strncat(list, names[i], sizeof list - strlen(list) - 3);
+    if (names[i + 1]) strncat(list, ", ", sizeof list - strlen(list) - 1);
+  }
+  return wr_error_set(p->err, WR_ERR_CASE, f, NAN, "'%s' must be one of: %s (got '%s')", f, list,
+                      s ? s : "?");
+}
+
+static wr_status parse_pad(parser *p, yaml_node_t *pn) {
+  wr_pad_def *pd = &p->c->model.pad;
+  static const char *const keys[] = {"modulus", "thickness", "depth", "springs", "spacing",
+                                     "spacing_power", "damping_law", "damping_ratio",
+                                     "tangential_ratio", "friction", "slip_time", "inclination",
+                                     "left_factor", "right_factor", "profile", NULL};
+  TRY(check_keys(p, pn, "pad", keys));
+  TRY(get_req(p, pn, "pad", "modulus", &pd->modulus));
+  TRY(get_req(p, pn, "pad", "thickness", &pd->thickness));
+  TRY(get_num(p, pn, "pad", "depth", &pd->depth, NULL));
+  TRY(get_int(p, pn, "pad", "springs", &pd->n_springs));
+  static const char *const sp[] = {"uniform", "cosine", "power", NULL};
+  int v = (int)pd->spacing;
+  TRY(parse_enum(p, pn, "pad", "spacing", sp, &v));
+  pd->spacing = (wr_spacing)v;
+  TRY(get_num(p, pn, "pad", "spacing_power", &pd->spacing_power, NULL));
+  static const char *const law[] = {"none", "kelvin-voigt", "hunt-crossley", NULL};
+  v = (int)pd->law;
+  TRY(parse_enum(p, pn, "pad", "damping_law", law, &v));
+  pd->law = (wr_dashpot_law)v;
+  TRY(get_num(p, pn, "pad", "damping_ratio", &pd->damping_ratio, NULL));
+  TRY(get_num(p, pn, "pad", "tangential_ratio", &pd->tangential_ratio, NULL));
+  TRY(get_num(p, pn, "pad", "friction", &pd->friction, NULL));
+  TRY(get_num(p, pn, "pad", "slip_time", &pd->slip_time, NULL));
+  TRY(get_num(p, pn, "pad", "inclination", &pd->inclination, NULL));
+  TRY(get_num(p, pn, "pad", "left_factor", &pd->left_factor, NULL));
+  TRY(get_num(p, pn, "pad", "right_factor", &pd->right_factor, NULL));
+  yaml_node_t *pr = map_get(p, pn, "profile");
+  if (pr) {
+    if (pr->type != YAML_SEQUENCE_NODE)
+      return wr_error_set(p->err, WR_ERR_CASE, "pad.profile", NAN,
+                          "'pad.profile' must be a list of [s/b, factor] pairs");
+    for (yaml_node_item_t *it = pr->data.sequence.items.start; it < pr->data.sequence.items.top; ++it) {
+      yaml_node_t *pair = node(p, *it);
+      if (pd->n_profile >= WR_MAX_PROFILE || pair->type != YAML_SEQUENCE_NODE ||
+          pair->data.sequence.items.top - pair->data.sequence.items.start != 2)
+        return wr_error_set(p->err, WR_ERR_CASE, "pad.profile", NAN,
+                            "'pad.profile' entries must be [s/b, factor] pairs (at most %d)",
+                            WR_MAX_PROFILE);
+      for (int j = 0; j < 2; ++j) {
+        const char *s = scalar(node(p, pair->data.sequence.items.start[j]));
+        char *end;
+        double x = s ? strtod(s, &end) : NAN;
+        if (!s || end == s || *end || !isfinite(x))
+          return wr_error_set(p->err, WR_ERR_CASE, "pad.profile", NAN,
+                              "'pad.profile' point %d: not a finite number", pd->n_profile);
+        if (j == 0) pd->profile_s[pd->n_profile] = x;
+        else pd->profile_factor[pd->n_profile] = x;
+      }
+      pd->n_profile++;
+    }
+  }
+  return WR_OK;
+}
+
+static wr_status parse_solver(parser *p, yaml_node_t *sn) {
+  wr_solver_def *s = &p->c->model.solver;
+  static const char *const keys[] = {"rtol", "atol", "duration", "output_rate", "max_steps",
+                                     "ordering", "suppress_alg", "body_weighting", NULL};
+  TRY(check_keys(p, sn, "solver", keys));
+  TRY(get_num(p, sn, "solver", "rtol", &s->rtol, NULL));
+  TRY(get_num(p, sn, "solver", "atol", &s->atol_angle, NULL));
+  TRY(get_num(p, sn, "solver", "duration", &s->duration, NULL));
+  TRY(get_num(p, sn, "solver", "output_rate", &s->output_rate, NULL));
+  int ms = (int)s->max_steps;
+  TRY(get_int(p, sn, "solver", "max_steps", &ms));
+  s->max_steps = ms;
+  static const char *const ord[] = {"amd", "colamd", "natural", NULL};
+  TRY(parse_enum(p, sn, "solver", "ordering", ord, &s->klu_ordering));
+  TRY(get_bool(p, sn, "solver", "suppress_alg", &s->suppress_alg));
+  TRY(get_bool(p, sn, "solver", "body_weighting", &s->body_weighting));
+  return WR_OK;
+}
+
+static wr_status parse_doc(parser *p) {
+  wr_case *c = p->c;
+  wr_model_def *d = &c->model;
+  yaml_node_t *root = yaml_document_get_root_node(&p->doc);
+  if (!root || root->type != YAML_MAPPING_NODE)
+    return wr_error_set(p->err, WR_ERR_CASE, "", NAN, "the case file must be a YAML mapping");
+  static const char *const keys[] = {"units", "name", "source", "body", "pad", "initial",
+                                     "solver", "sensors", "rigid", NULL};
+  TRY(check_keys(p, root, "", keys));
+  const char *u = scalar(map_get(p, root, "units"));
+  wr_unit_system us;
+  if (!u)
+    return wr_error_set(p->err, WR_ERR_CASE, "units", NAN,
+                        "missing 'units': every case must declare kip-in-s or N-m-s");
+  if (wr_units_parse(u, &us) != 0)
+    return wr_error_set(p->err, WR_ERR_CASE, "units", NAN,
+                        "unknown unit system '%s' (use kip-in-s or N-m-s)", u);
+  d->units = wr_units_get(us);
+  const char *nm = scalar(map_get(p, root, "name"));
+  if (nm) snprintf(d->name, sizeof d->name, "%s", nm);
+  const char *src = scalar(map_get(p, root, "source"));
+  if (src) snprintf(c->source, sizeof c->source, "%s", src);
+  yaml_node_t *bn = map_get(p, root, "body");
+  if (!bn) return wr_error_set(p->err, WR_ERR_CASE, "body", NAN, "missing section 'body'");
+  TRY(parse_body(p, bn));
+  yaml_node_t *pn = map_get(p, root, "pad");
+  if (!pn) return wr_error_set(p->err, WR_ERR_CASE, "pad", NAN, "missing section 'pad'");
+  TRY(parse_pad(p, pn));
+  yaml_node_t *in = map_get(p, root, "initial");
+  static const char *const ik[] = {"drift", NULL};
+  TRY(check_keys(p, in, "initial", ik));
+  if (!in) return wr_error_set(p->err, WR_ERR_CASE, "initial", NAN, "missing section 'initial'");
+  TRY(get_req(p, in, "initial", "drift", &d->initial.drift));
+  yaml_node_t *sn = map_get(p, root, "solver");
+  if (sn) TRY(parse_solver(p, sn));
+  yaml_node_t *rn = map_get(p, root, "rigid");
+  static const char *const rk[] = {"cor", "mfrm_c", "mfrm_r", NULL};
+  TRY(check_keys(p, rn, "rigid", rk));
+  TRY(get_num(p, rn, "rigid", "cor", &d->cor_rigid, NULL));
+  TRY(get_num(p, rn, "rigid", "mfrm_c", &d->mfrm_c, NULL));
+  TRY(get_num(p, rn, "rigid", "mfrm_r", &d->mfrm_r, NULL));
+  yaml_node_t *se = map_get(p, root, "sensors");
+  if (se) {
+    if (se->type != YAML_SEQUENCE_NODE)
+      return wr_error_set(p->err, WR_ERR_CASE, "sensors", NAN, "'sensors' must be a list");
+    for (yaml_node_item_t *it = se->data.sequence.items.start; it < se->data.sequence.items.top; ++it) {
+      if (d->n_sensors >= WR_MAX_SENSORS)
+        return wr_error_set(p->err, WR_ERR_CASE, "sensors", NAN, "at most %d sensors", WR_MAX_SENSORS);
+      yaml_node_t *sv = node(p, *it);
+      char sec[32];
+      snprintf(sec, sizeof sec, "sensors[%d]", d->n_sensors);
+      static const char *const sk[] = {"name", "x", "y", NULL};
+      TRY(check_keys(p, sv, sec, sk));
+      wr_sensor_def *s = &d->sensors[d->n_sensors];
+      const char *sname = scalar(map_get(p, sv, "name"));
+      if (!sname || !*sname || strlen(sname) >= sizeof s->name || strpbrk(sname, ", \"\n"))
+        return wr_error_set(p->err, WR_ERR_CASE, sec, NAN,
+                            "'%s.name' must be a short name without commas or spaces", sec);
+      snprintf(s->name, sizeof s->name, "%s", sname);
+      TRY(get_req(p, sv, sec, "x", &s->x));
+      TRY(get_req(p, sv, sec, "y", &s->y));
+      d->n_sensors++;
+    }
+  }
+  return WR_OK;
+}
+
+static wr_status parse_with(yaml_parser_t *yp, wr_case *out, wr_error *err, const char *what) {
+  parser p = {.err = err, .c = out};
+  memset(out, 0, sizeof *out);
+  out->model = wr_default_model_def();
+  if (!yaml_parser_load(yp, &p.doc))
+    return wr_error_set(err, WR_ERR_CASE, "", NAN, "%s: YAML error at line %lu: %s", what,
+                        (unsigned long)yp->problem_mark.line + 1,
+                        yp->problem ? yp->problem : "malformed");
+  wr_status st = parse_doc(&p);
+  yaml_document_delete(&p.doc);
+  return st;
+}
+
+wr_status wr_case_parse_string(const char *text, wr_case *out, wr_error *err) {
+  wr_error_clear(err);
+  yaml_parser_t yp;
+  if (!yaml_parser_initialize(&yp)) return wr_error_set(err, WR_ERR_NOMEM, "", NAN, "libyaml init failed");
+  yaml_parser_set_input_string(&yp, (const unsigned char *)text, strlen(text));
+  wr_status st = parse_with(&yp, out, err, "case");
+  yaml_parser_delete(&yp);
+  return st;
+}
+
+wr_status wr_case_load(const char *path, wr_case *out, wr_error *err) {
+  wr_error_clear(err);
+  FILE *f = fopen(path, "rb");
+  if (!f)
+    return wr_error_set(err, WR_ERR_IO, path, NAN, "cannot open case file '%s': %s", path,
+                        strerror(errno));
+  yaml_parser_t yp;
+  if (!yaml_parser_initialize(&yp)) {
+    fclose(f);
+    return wr_error_set(err, WR_ERR_NOMEM, "", NAN, "libyaml init failed");
+  }
+  yaml_parser_set_input_file(&yp, f);
+  wr_status st = parse_with(&yp, out, err, path);
+  yaml_parser_delete(&yp);
+  fclose(f);
+  return st;
+}

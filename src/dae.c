@@ -1,0 +1,97 @@
+/* Assembly of the DAE from its elements, and the CSC pattern built once from
+ * the entries the elements emit (docs/model.md). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dae.h"
+
+void wr_emit_grow(wr_emitter *e) {
+  long cap = e->cap ? 2 * e->cap : 1024;
+  long *r = realloc(e->rows, (size_t)cap * sizeof *r);
+  if (!r) {
+    e->oom = 1;
+    return;
+  }
+  e->rows = r;
+  long *c = realloc(e->cols, (size_t)cap * sizeof *c);
+  if (!c) {
+    e->oom = 1;
+    return;
+  }
+  e->cols = c;
+  e->cap = cap;
+}
+
+int wr_dae_residual(const wr_model *m, const double *y, const double *yp, double *res) {
+  for (long i = 0; i < m->neq; ++i)
+    if (!isfinite(y[i]) || !isfinite(yp[i])) return 1; /* recoverable: IDA cuts the step */
+  wr_body_residual(m, y, yp, res);
+  for (long i = WR_NBODY; i < m->neq; ++i) res[i] = 0.0;
+  wr_foundation_residual(m, y, yp, res);
+  return 0;
+}
+
+void wr_dae_jacobian(const wr_model *m, double cj, const double *y, const double *yp,
+                     wr_emitter *e) {
+  wr_body_jacobian(m, cj, y, e);
+  wr_foundation_jacobian(m, cj, y, yp, e);
+}
+
+/* sort key: column-major */
+typedef struct {
+  long col, row, k;
+} entry;
+static int cmp_entry(const void *a, const void *b) {
+  const entry *x = a, *y = b;
+  if (x->col != y->col) return x->col < y->col ? -1 : 1;
+  if (x->row != y->row) return x->row < y->row ? -1 : 1;
+  return (x->k > y->k) - (x->k < y->k);
+}
+
+wr_status wr_dae_build_pattern(wr_model *m, wr_error *err) {
+  wr_emitter e;
+  memset(&e, 0, sizeof e);
+  double *y = calloc((size_t)m->neq * 2, sizeof *y);
+  entry *ent = NULL;
+  wr_status st = WR_OK;
+  if (!y) goto oom;
+  wr_dae_jacobian(m, 1.0, y, y + m->neq, &e);
+  if (e.oom) goto oom;
+  ent = malloc((size_t)e.n * sizeof *ent);
+  m->slot = malloc((size_t)e.n * sizeof *m->slot);
+  m->colptr = calloc((size_t)m->neq + 1, sizeof *m->colptr);
+  m->rowval = malloc((size_t)e.n * sizeof *m->rowval);
+  if (!ent || !m->slot || !m->colptr || !m->rowval) goto oom;
+  for (long k = 0; k < e.n; ++k) {
+    if (e.rows[k] < 0 || e.rows[k] >= m->neq || e.cols[k] < 0 || e.cols[k] >= m->neq) {
+      st = wr_error_set(err, WR_ERR_INPUT, "", NAN, "internal: entry (%ld,%ld) outside the DAE",
+                        e.rows[k], e.cols[k]);
+      goto cleanup;
+    }
+    ent[k] = (entry){e.cols[k], e.rows[k], k};
+  }
+  qsort(ent, (size_t)e.n, sizeof *ent, cmp_entry);
+  long nnz = 0;
+  for (long k = 0; k < e.n; ++k) {
+    if (k == 0 || ent[k].col != ent[k - 1].col || ent[k].row != ent[k - 1].row) {
+      m->rowval[nnz] = ent[k].row;
+      m->colptr[ent[k].col + 1]++;
+      nnz++;
+    }
+    m->slot[ent[k].k] = nnz - 1;
+  }
+  for (long c = 0; c < m->neq; ++c) m->colptr[c + 1] += m->colptr[c];
+  m->nnz = nnz;
+  m->n_emit = e.n;
+  /* every diagonal must be present (KLU needs a structurally non-singular matrix) */
+  goto cleanup;
+oom:
+  st = wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory building the Jacobian pattern");
+cleanup:
+  free(e.rows);
+  free(e.cols);
+  free(ent);
+  free(y);
+  return st;
+}

@@ -1,0 +1,120 @@
+/* winkrock internals: the DAE state layout, the element interface and the
+ * model handle.  Every element (body.c, foundation.c, later tendon.c,
+ * modes.c) offers the same four things: residual rows, Jacobian entries
+ * (through one emitter that first records the sparsity pattern, then writes
+ * values in the same order), energy terms and dissipation powers. */
+#ifndef WR_DAE_H
+#define WR_DAE_H
+
+#include "winkrock/model.h"
+
+/* Body unknowns: CG position, rotation, and their rates. */
+enum { Y_XG = 0, Y_YG = 1, Y_TH = 2, Y_VX = 3, Y_VY = 4, Y_OM = 5, WR_NBODY = 6 };
+
+/* ---- Jacobian emitter --------------------------------------------------- */
+typedef struct wr_emitter {
+  int values;         /* 0: record (row, col); 1: accumulate values */
+  long n, cap;        /* recorded entries */
+  long *rows, *cols;  /* pattern mode */
+  const long *slot;   /* value mode: data index of the k-th emitted entry */
+  double *data;
+  long k;
+  int oom;
+} wr_emitter;
+
+void wr_emit_grow(wr_emitter *e);
+static inline void wr_emit(wr_emitter *e, long row, long col, double v) {
+  if (e->values) {
+    e->data[e->slot[e->k++]] += v;
+    return;
+  }
+  if (e->n == e->cap) wr_emit_grow(e);
+  if (e->oom) return;
+  e->rows[e->n] = row;
+  e->cols[e->n] = col;
+  e->n++;
+}
+
+/* ---- the Winkler foundation element ------------------------------------- */
+typedef struct wr_foundation {
+  int n;              /* springs */
+  double *s;          /* body-frame position along the base [L] */
+  double *w;          /* tributary width [L] */
+  double *k;          /* normal stiffness [F/L] */
+  double *c;          /* normal dashpot [F s/L] (KV), or Hunt-Crossley c/d_st [F s/L^2] */
+  double *kt;         /* tangential stiffness [F/L] */
+  wr_dashpot_law law;
+  int tangential;     /* tangential springs present (per-spring f_t and e unknowns) */
+  double mu, tau;     /* friction coefficient, slip relaxation time [s] */
+  double k_total;     /* sum of k_i [F/L] */
+  double omega_v;     /* vertical pad mode of the body [rad/s] */
+  double d_static;    /* static penetration under the weight [L] */
+  long off;           /* index of spring 0's first unknown */
+  int per;            /* unknowns per spring: 1 (f_n) or 3 (f_n, f_t, e) */
+} wr_foundation;
+
+/* Kinematics of a base point at body-frame s: vector from CG to the point. */
+typedef struct wr_basepoint { double rx, ry; } wr_basepoint;
+
+struct wr_model {
+  wr_model_def def;
+  double gx, gy;               /* gravity components in the foundation frame [L/s^2] */
+  double theta_over_pos, theta_over_neg; /* overturning thresholds [rad] */
+  wr_foundation fnd;
+  long neq;
+  /* CSC pattern built once from the elements' connectivity */
+  long nnz;
+  long *colptr, *rowval;
+  long n_emit;                 /* entries emitted per Jacobian evaluation */
+  long *slot;                  /* emitted entry k -> data index */
+  /* scratch for tolerance weights */
+  double atol_len, atol_angle, atol_vel, atol_om, atol_force;
+};
+
+/* foundation.c */
+wr_status wr_foundation_build(wr_model *m, wr_error *err);
+void wr_foundation_free(wr_foundation *f);
+void wr_foundation_residual(const wr_model *m, const double *y, const double *yp, double *res);
+void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const double *yp,
+                            wr_emitter *e);
+/* normal penetration of spring i and its rate (positive into the pad) */
+void wr_foundation_gap(const wr_model *m, int i, const double *y, double *pen, double *pen_rate,
+                       wr_basepoint *bp);
+double wr_foundation_normal_law(const wr_foundation *f, int i, double pen, double pen_rate,
+                                double *d_pen, double *d_rate);
+typedef struct wr_foundation_energy {
+  double spring_n, spring_t;   /* stored elastic energy [F L] */
+  double power_pad, power_friction; /* dissipation rates [F L/s] */
+  double fh, fv, moment_base;  /* base forces on the body and moment about the base centre */
+  double cop;                  /* centre of pressure (body-frame s) [L], NaN if no force */
+} wr_foundation_energy;
+void wr_foundation_energy_eval(const wr_model *m, const double *y, const double *yp,
+                               wr_foundation_energy *out);
+wr_basepoint wr_body_point(const wr_model *m, double sx, double sy, double theta);
+
+/* body.c */
+void wr_body_residual(const wr_model *m, const double *y, const double *yp, double *res);
+void wr_body_jacobian(const wr_model *m, double cj, const double *y, wr_emitter *e);
+double wr_body_kinetic(const wr_model *m, const double *y);
+double wr_body_gravity(const wr_model *m, const double *y);   /* -M g . r_cg */
+double wr_body_power(const wr_model *m, const double *y);     /* Rayleigh dissipation rate */
+
+/* dae.c */
+int wr_dae_residual(const wr_model *m, const double *y, const double *yp, double *res);
+void wr_dae_jacobian(const wr_model *m, double cj, const double *y, const double *yp,
+                     wr_emitter *e);
+wr_status wr_dae_build_pattern(wr_model *m, wr_error *err);
+
+/* static.c */
+typedef struct wr_static_solution {
+  double yg, xg, jack;         /* jack: horizontal force at the top (or couple) */
+  int jack_is_couple;
+} wr_static_solution;
+/* Fill y, yp (length neq) with the static state at rotation theta held by a
+ * jack at the top centre, released at t = 0 (velocities 0, yp consistent). */
+wr_status wr_static_initial(const wr_model *m, double theta, double *y, double *yp,
+                            wr_static_solution *sol, wr_error *err);
+/* Vertical equilibrium at rotation theta: yg such that sum f_n = load. */
+double wr_static_vertical(const wr_model *m, double theta, double load);
+
+#endif

@@ -1,0 +1,272 @@
+/* The Winkler foundation: N compression-only spring-dashpots along the base,
+ * each with an optional tangential spring capped by Coulomb friction.
+ *
+ * Derivation (docs/model.md has the long form).  Spring i sits at body-frame
+ * s_i on the base line (y = 0 of the body frame).  With the CG at (xc, yc) in
+ * the body frame and rotation theta, the vector from the CG to the point is
+ *   rx = (s-xc) cos th + yc sin th,   ry = (s-xc) sin th - yc cos th,
+ * so d rx/d th = -ry, d ry/d th = rx.  The point is at (xg+rx, yg+ry); the pad
+ * surface is y = 0 of the foundation frame.
+ *   penetration  d  = -(yg + ry)          d' = -(vy + om rx)
+ *   tangential velocity  X' = vx - om ry  (d X'/d th = -om rx)
+ * Unknowns per spring: f_n (algebraic), and if tangential springs are on,
+ * f_t (algebraic, force ON the body along x) and e (differential: elastic
+ * tangential deformation).
+ *   Rn = f_n - phi(d, d')      phi = 0 for d <= 0, else max(0, k d + c d')
+ *                              (Kelvin-Voigt) or max(0, k d + h d d')
+ *                              (Hunt-Crossley): never a tensile force.
+ *   Rt = f_t + kt e
+ *   Re = e' - X' + psi(e, f_n)/tau,
+ *        psi = sign(e) max(0, |e| - mu f_n/kt)   (viscoplastic Coulomb slip:
+ *        stick while kt|e| < mu f_n, relax to the cap with time tau beyond)
+ * Forces on the body rows: R3 -= f_t, R4 -= f_n, R5 -= rx f_n - ry f_t.
+ * Jacobian entries (dR/dy + cj dR/dy'), with phi_d, phi_r the partials of phi:
+ *   Rn: f_n 1; yg phi_d; th phi_d rx - phi_r om ry; vy phi_r; om phi_r rx
+ *   Rt: f_t 1; e kt
+ *   Re: e cj + psi_e/tau; vx -1; om ry; th om rx; f_n psi_fn/tau
+ *   R3: f_t -1     R4: f_n -1
+ *   R5: f_n -rx; f_t ry; th ry f_n + rx f_t
+ * Energy: stored 1/2 k d+^2 and 1/2 kt e^2; dissipation rates
+ *   pad: (f_n - k d+) d' >= 0,  friction: kt e psi/tau >= 0. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dae.h"
+
+wr_pad_def wr_default_pad_def(void) {
+  wr_pad_def p;
+  memset(&p, 0, sizeof p);
+  p.modulus = NAN;
+  p.thickness = NAN;
+  p.depth = 0;
+  p.n_springs = 64;
+  p.spacing = WR_SPACING_COSINE;
+  p.spacing_power = 3.0;
+  p.law = WR_DASHPOT_HUNT_CROSSLEY;
+  p.damping_ratio = 0.0;
+  p.tangential_ratio = 0.4;
+  p.friction = 0.6;
+  p.slip_time = 0.0;
+  p.inclination = 0.0;
+  p.left_factor = 1.0;
+  p.right_factor = 1.0;
+  return p;
+}
+
+static double stiffness_factor(const wr_pad_def *p, double s, double b) {
+  double f = s < 0 ? p->left_factor : (s > 0 ? p->right_factor : 0.5 * (p->left_factor + p->right_factor));
+  if (p->n_profile > 0) {
+    double u = s / b, pf = p->profile_factor[p->n_profile - 1];
+    if (u <= p->profile_s[0]) {
+      pf = p->profile_factor[0];
+    } else {
+      for (int j = 0; j + 1 < p->n_profile; ++j) {
+        if (u <= p->profile_s[j + 1]) {
+          double a = (u - p->profile_s[j]) / (p->profile_s[j + 1] - p->profile_s[j]);
+          pf = (1 - a) * p->profile_factor[j] + a * p->profile_factor[j + 1];
+          break;
+        }
+      }
+    }
+    f *= pf;
+  }
+  return f;
+}
+
+void wr_foundation_free(wr_foundation *f) {
+  free(f->s);
+  memset(f, 0, sizeof *f);
+}
+
+wr_status wr_foundation_build(wr_model *m, wr_error *err) {
+  const wr_pad_def *p = &m->def.pad;
+  const wr_body_def *b = &m->def.body;
+  wr_foundation *f = &m->fnd;
+  int n = p->n_springs;
+  double B = 2 * b->half_width;
+  double depth = p->depth > 0 ? p->depth : b->depth;
+  f->n = n;
+  f->s = calloc((size_t)5 * (size_t)n, sizeof(double));
+  if (!f->s) return wr_error_set(err, WR_ERR_NOMEM, "pad.springs", NAN, "out of memory");
+  f->w = f->s + n;
+  f->k = f->w + n;
+  f->c = f->k + n;
+  f->kt = f->c + n;
+  /* node positions: cell edges of the chosen spacing, corners included */
+  for (int j = 0; j < n; ++j) {
+    double t = -1.0 + 2.0 * j / (n - 1), s;
+    switch (p->spacing) {
+    case WR_SPACING_UNIFORM: s = t; break;
+    case WR_SPACING_COSINE: s = -cos(M_PI * j / (n - 1)); break;
+    case WR_SPACING_POWER: s = copysign(1.0 - pow(1.0 - fabs(t), p->spacing_power), t); break;
+    default: s = t; break;
+    }
+    if (2 * j == n - 1) s = 0.0;
+    f->s[j] = s * b->half_width;
+  }
+  f->s[0] = -b->half_width;
+  f->s[n - 1] = b->half_width;
+  /* trapezoid weights */
+  for (int j = 0; j < n; ++j) {
+    double lo = j > 0 ? f->s[j - 1] : f->s[0];
+    double hi = j + 1 < n ? f->s[j + 1] : f->s[n - 1];
+    f->w[j] = 0.5 * (hi - lo);
+  }
+  double kw = p->modulus * depth / p->thickness; /* [F/L^2]: force per length of base per penetration */
+  f->k_total = 0;
+  for (int j = 0; j < n; ++j) {
+    f->k[j] = kw * f->w[j] * stiffness_factor(p, f->s[j], b->half_width);
+    f->k_total += f->k[j];
+  }
+  (void)B;
+  double W = b->mass * (-m->gy);
+  f->omega_v = sqrt(f->k_total / b->mass);
+  f->d_static = W / f->k_total;
+  f->law = p->law;
+  for (int j = 0; j < n; ++j) {
+    double c = 2.0 * p->damping_ratio * f->k[j] / f->omega_v;
+    f->c[j] = p->law == WR_DASHPOT_HUNT_CROSSLEY ? c / f->d_static : c;
+    f->kt[j] = p->tangential_ratio * f->k[j];
+  }
+  f->tangential = p->tangential_ratio > 0 && p->friction > 0;
+  f->mu = p->friction;
+  f->tau = p->slip_time > 0 ? p->slip_time : (2 * M_PI / f->omega_v) / 20.0;
+  f->off = WR_NBODY;
+  f->per = f->tangential ? 3 : 1;
+  return WR_OK;
+}
+
+wr_basepoint wr_body_point(const wr_model *m, double sx, double sy, double theta) {
+  double px = sx - m->def.body.cg_x, py = sy - m->def.body.cg_y;
+  double c = cos(theta), s = sin(theta);
+  return (wr_basepoint){px * c - py * s, px * s + py * c};
+}
+
+void wr_foundation_gap(const wr_model *m, int i, const double *y, double *pen, double *pen_rate,
+                       wr_basepoint *bp) {
+  wr_basepoint r = wr_body_point(m, m->fnd.s[i], 0.0, y[Y_TH]);
+  *pen = -(y[Y_YG] + r.ry);
+  *pen_rate = -(y[Y_VY] + y[Y_OM] * r.rx);
+  if (bp) *bp = r;
+}
+
+double wr_foundation_normal_law(const wr_foundation *f, int i, double pen, double pen_rate,
+                                double *d_pen, double *d_rate) {
+  double k = f->k[i], c = f->c[i], val, dp, dr;
+  *d_pen = *d_rate = 0.0;
+  if (pen <= 0) return 0.0;
+  switch (f->law) {
+  case WR_DASHPOT_KELVIN_VOIGT: val = k * pen + c * pen_rate; dp = k; dr = c; break;
+  case WR_DASHPOT_HUNT_CROSSLEY:
+    val = k * pen + c * pen * pen_rate; dp = k + c * pen_rate; dr = c * pen; break;
+  case WR_DASHPOT_NONE:
+  default: val = k * pen; dp = k; dr = 0; break;
+  }
+  if (val <= 0) return 0.0;
+  *d_pen = dp;
+  *d_rate = dr;
+  return val;
+}
+
+/* slip excess psi(e, f_n) and its partials */
+static double slip_excess(const wr_foundation *f, int i, double e, double fn, double *d_e,
+                          double *d_fn) {
+  double kt = f->kt[i];
+  double lim = fn > 0 ? f->mu * fn / kt : 0.0;
+  *d_e = *d_fn = 0.0;
+  if (fabs(e) <= lim) return 0.0;
+  *d_e = 1.0;
+  if (fn > 0) *d_fn = -copysign(f->mu / kt, e);
+  return copysign(fabs(e) - lim, e);
+}
+
+void wr_foundation_residual(const wr_model *m, const double *y, const double *yp, double *res) {
+  const wr_foundation *f = &m->fnd;
+  double om = y[Y_OM];
+  for (int i = 0; i < f->n; ++i) {
+    long r = f->off + (long)f->per * i;
+    double pen, rate, dp, dr;
+    wr_basepoint bp;
+    wr_foundation_gap(m, i, y, &pen, &rate, &bp);
+    double fn = y[r];
+    res[r] = fn - wr_foundation_normal_law(f, i, pen, rate, &dp, &dr);
+    res[Y_VY] -= fn;
+    res[Y_OM] -= bp.rx * fn;
+    if (f->tangential) {
+      double ft = y[r + 1], e = y[r + 2], pe, pf;
+      res[r + 1] = ft + f->kt[i] * e;
+      res[r + 2] = yp[r + 2] - (y[Y_VX] - om * bp.ry) + slip_excess(f, i, e, fn, &pe, &pf) / f->tau;
+      res[Y_VX] -= ft;
+      res[Y_OM] += bp.ry * ft;
+    }
+  }
+}
+
+void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const double *yp,
+                            wr_emitter *e) {
+  const wr_foundation *f = &m->fnd;
+  double om = y[Y_OM];
+  for (int i = 0; i < f->n; ++i) {
+    long r = f->off + (long)f->per * i;
+    double pen, rate, pd, pr;
+    wr_basepoint bp;
+    wr_foundation_gap(m, i, y, &pen, &rate, &bp);
+    (void)wr_foundation_normal_law(f, i, pen, rate, &pd, &pr);
+    double fn = y[r];
+    wr_emit(e, r, r, 1.0);
+    wr_emit(e, r, Y_YG, pd);
+    wr_emit(e, r, Y_TH, pd * bp.rx - pr * om * bp.ry);
+    wr_emit(e, r, Y_VY, pr);
+    wr_emit(e, r, Y_OM, pr * bp.rx);
+    wr_emit(e, Y_VY, r, -1.0);
+    wr_emit(e, Y_OM, r, -bp.rx);
+    double th_entry = bp.ry * fn;
+    if (f->tangential) {
+      double ft = y[r + 1], ev = y[r + 2], pe, pf;
+      (void)slip_excess(f, i, ev, fn, &pe, &pf);
+      wr_emit(e, r + 1, r + 1, 1.0);
+      wr_emit(e, r + 1, r + 2, f->kt[i]);
+      wr_emit(e, r + 2, r + 2, cj + pe / f->tau);
+      wr_emit(e, r + 2, Y_VX, -1.0);
+      wr_emit(e, r + 2, Y_OM, bp.ry);
+      wr_emit(e, r + 2, Y_TH, om * bp.rx);
+      wr_emit(e, r + 2, r, pf / f->tau);
+      wr_emit(e, Y_VX, r + 1, -1.0);
+      wr_emit(e, Y_OM, r + 1, bp.ry);
+      th_entry += bp.rx * ft;
+    }
+    wr_emit(e, Y_OM, Y_TH, th_entry);
+  }
+}
+
+void wr_foundation_energy_eval(const wr_model *m, const double *y, const double *yp,
+                               wr_foundation_energy *out) {
+  const wr_foundation *f = &m->fnd;
+  memset(out, 0, sizeof *out);
+  double th = y[Y_TH], fs = 0;
+  /* vector from the CG to the base centre, to take moments about it */
+  wr_basepoint c0 = wr_body_point(m, 0.0, 0.0, th);
+  for (int i = 0; i < f->n; ++i) {
+    long r = f->off + (long)f->per * i;
+    double pen, rate;
+    wr_basepoint bp;
+    wr_foundation_gap(m, i, y, &pen, &rate, &bp);
+    double fn = y[r], pp = pen > 0 ? pen : 0.0;
+    out->spring_n += 0.5 * f->k[i] * pp * pp;
+    out->power_pad += (fn - f->k[i] * pp) * rate;
+    out->fv += fn;
+    fs += fn * f->s[i];
+    double ft = 0;
+    if (f->tangential) {
+      double ev = y[r + 2], pe, pf;
+      ft = y[r + 1];
+      out->spring_t += 0.5 * f->kt[i] * ev * ev;
+      out->power_friction += f->kt[i] * ev * slip_excess(f, i, ev, fn, &pe, &pf) / f->tau;
+      out->fh += ft;
+    }
+    double dx = bp.rx - c0.rx, dy = bp.ry - c0.ry;
+    out->moment_base += dx * fn - dy * ft;
+  }
+  out->cop = out->fv > 0 ? fs / out->fv : NAN;
+}

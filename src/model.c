@@ -1,0 +1,164 @@
+/* The model handle: defaults, validation at the door, create/destroy. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dae.h"
+
+wr_solver_def wr_default_solver_def(void) {
+  wr_solver_def s;
+  memset(&s, 0, sizeof s);
+  s.rtol = 1e-6;
+  s.atol_angle = 1e-9;
+  s.duration = 5.0;
+  s.output_rate = 1000.0;
+  s.max_steps = 50000;
+  s.klu_ordering = 0;
+  s.suppress_alg = 1;
+  s.body_weighting = 1;
+  s.stop_amplitude = 0.0;
+  return s;
+}
+
+wr_model_def wr_default_model_def(void) {
+  wr_model_def d;
+  memset(&d, 0, sizeof d);
+  d.units = wr_units_get(WR_UNITS_KIP_IN_S);
+  d.body = wr_default_body_def();
+  d.pad = wr_default_pad_def();
+  d.solver = wr_default_solver_def();
+  d.initial.drift = 0.0;
+  d.cor_rigid = 0.0;
+  d.mfrm_r = 0.0;
+  return d;
+}
+
+#define REQUIRE(cond, field, ...)                                             \
+  do {                                                                        \
+    if (!(cond)) return wr_error_set(err, WR_ERR_INPUT, field, NAN, __VA_ARGS__); \
+  } while (0)
+
+static wr_status validate(const wr_model_def *d, wr_error *err) {
+  const wr_body_def *b = &d->body;
+  const wr_pad_def *p = &d->pad;
+  const wr_solver_def *s = &d->solver;
+  REQUIRE(isfinite(d->units.g) && d->units.g > 0, "units", "gravity must be positive");
+  REQUIRE(isfinite(b->mass) && b->mass > 0, "body.mass", "mass must be positive, got %g", b->mass);
+  REQUIRE(isfinite(b->inertia_cg) && b->inertia_cg > 0, "body.inertia_cg",
+          "inertia about the CG must be positive, got %g", b->inertia_cg);
+  REQUIRE(isfinite(b->half_width) && b->half_width > 0, "body.width",
+          "base width must be positive, got %g", 2 * b->half_width);
+  REQUIRE(isfinite(b->cg_y) && b->cg_y > 0, "body.cg_y", "CG height must be positive, got %g",
+          b->cg_y);
+  REQUIRE(isfinite(b->cg_x) && fabs(b->cg_x) < b->half_width, "body.cg_x",
+          "CG offset %g must lie within the base half-width %g", b->cg_x, b->half_width);
+  REQUIRE(isfinite(b->height) && b->height > 0, "body.height", "height must be positive, got %g",
+          b->height);
+  REQUIRE(isfinite(b->rayleigh_alpha) && b->rayleigh_alpha >= 0, "body.rayleigh_alpha",
+          "Rayleigh ALPHA must be >= 0, got %g", b->rayleigh_alpha);
+  double depth = p->depth > 0 ? p->depth : b->depth;
+  REQUIRE(isfinite(depth) && depth > 0, "pad.depth",
+          "pad depth must be positive (give pad.depth or the column depth), got %g", depth);
+  REQUIRE(isfinite(p->modulus) && p->modulus > 0, "pad.modulus",
+          "pad modulus must be positive, got %g", p->modulus);
+  REQUIRE(isfinite(p->thickness) && p->thickness > 0, "pad.thickness",
+          "pad thickness must be positive, got %g", p->thickness);
+  REQUIRE(p->n_springs >= 2 && p->n_springs <= 1000000, "pad.springs",
+          "need 2 to 1e6 springs, got %d", p->n_springs);
+  REQUIRE(p->spacing >= WR_SPACING_UNIFORM && p->spacing <= WR_SPACING_POWER, "pad.spacing",
+          "unknown spacing");
+  REQUIRE(isfinite(p->spacing_power) && p->spacing_power >= 1, "pad.spacing_power",
+          "spacing power must be >= 1, got %g", p->spacing_power);
+  REQUIRE(p->law >= WR_DASHPOT_NONE && p->law <= WR_DASHPOT_HUNT_CROSSLEY, "pad.damping_law",
+          "unknown damping law");
+  REQUIRE(isfinite(p->damping_ratio) && p->damping_ratio >= 0, "pad.damping_ratio",
+          "damping ratio must be >= 0, got %g", p->damping_ratio);
+  REQUIRE(isfinite(p->tangential_ratio) && p->tangential_ratio >= 0, "pad.tangential_ratio",
+          "tangential stiffness ratio must be >= 0, got %g", p->tangential_ratio);
+  REQUIRE(isfinite(p->friction) && p->friction >= 0, "pad.friction",
+          "friction coefficient must be >= 0, got %g", p->friction);
+  REQUIRE(isfinite(p->slip_time) && p->slip_time >= 0, "pad.slip_time",
+          "slip time must be >= 0, got %g", p->slip_time);
+  REQUIRE(isfinite(p->inclination) && fabs(p->inclination) < 0.5, "pad.inclination",
+          "inclination must be finite and below 0.5 rad, got %g", p->inclination);
+  REQUIRE(isfinite(p->left_factor) && p->left_factor > 0, "pad.left_factor",
+          "stiffness factor must be positive, got %g", p->left_factor);
+  REQUIRE(isfinite(p->right_factor) && p->right_factor > 0, "pad.right_factor",
+          "stiffness factor must be positive, got %g", p->right_factor);
+  REQUIRE(p->n_profile >= 0 && p->n_profile <= WR_MAX_PROFILE, "pad.profile",
+          "at most %d profile points", WR_MAX_PROFILE);
+  for (int i = 0; i < p->n_profile; ++i) {
+    REQUIRE(isfinite(p->profile_s[i]) && fabs(p->profile_s[i]) <= 1 &&
+                (i == 0 || p->profile_s[i] > p->profile_s[i - 1]),
+            "pad.profile", "profile positions s/b must increase within [-1, 1] (point %d)", i);
+    REQUIRE(isfinite(p->profile_factor[i]) && p->profile_factor[i] > 0, "pad.profile",
+            "profile factors must be positive (point %d)", i);
+  }
+  REQUIRE(isfinite(d->initial.drift) && fabs(d->initial.drift) < 0.5, "initial.drift",
+          "initial drift must be finite and below 0.5, got %g", d->initial.drift);
+  REQUIRE(isfinite(s->rtol) && s->rtol > 0 && s->rtol < 1, "solver.rtol",
+          "rtol must be in (0, 1), got %g", s->rtol);
+  REQUIRE(isfinite(s->atol_angle) && s->atol_angle > 0, "solver.atol",
+          "atol must be positive, got %g", s->atol_angle);
+  REQUIRE(isfinite(s->duration) && s->duration > 0, "solver.duration",
+          "duration must be positive, got %g", s->duration);
+  REQUIRE(isfinite(s->output_rate) && s->output_rate > 0 && s->duration * s->output_rate < 5e7,
+          "solver.output_rate", "output rate must be positive and give < 5e7 rows, got %g",
+          s->output_rate);
+  REQUIRE(s->max_steps > 0, "solver.max_steps", "max_steps must be positive");
+  REQUIRE(s->klu_ordering >= 0 && s->klu_ordering <= 2, "solver.ordering",
+          "KLU ordering must be amd, colamd or natural");
+  REQUIRE(d->n_sensors >= 0 && d->n_sensors <= WR_MAX_SENSORS, "sensors", "at most %d sensors",
+          WR_MAX_SENSORS);
+  for (int i = 0; i < d->n_sensors; ++i)
+    REQUIRE(isfinite(d->sensors[i].x) && isfinite(d->sensors[i].y), "sensors",
+            "sensor %d position must be finite", i);
+  REQUIRE(isfinite(d->cor_rigid) && d->cor_rigid <= 1, "rigid.cor", "COR must be <= 1");
+  return WR_OK;
+}
+
+wr_status wr_model_create(const wr_model_def *def, wr_model **out, wr_error *err) {
+  wr_error_clear(err);
+  if (!def || !out) return wr_error_set(err, WR_ERR_INPUT, "", NAN, "null argument");
+  *out = NULL;
+  wr_status st = validate(def, err);
+  if (st != WR_OK) return st;
+  wr_model *m = calloc(1, sizeof *m);
+  if (!m) return wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
+  m->def = *def;
+  double beta = def->pad.inclination, g = def->units.g;
+  m->gx = -g * sin(beta);
+  m->gy = -g * cos(beta);
+  st = wr_foundation_build(m, err);
+  if (st != WR_OK) goto fail;
+  m->neq = WR_NBODY + (long)m->fnd.per * m->fnd.n;
+  st = wr_dae_build_pattern(m, err);
+  if (st != WR_OK) goto fail;
+  /* overturning: well past the tipping angle about either corner */
+  const wr_body_def *b = &def->body;
+  double aL = atan2(b->half_width + b->cg_x, b->cg_y), aR = atan2(b->half_width - b->cg_x, b->cg_y);
+  m->theta_over_pos = aL - beta + 0.25 * aL;
+  m->theta_over_neg = aR + beta + 0.25 * aR;
+  *out = m;
+  return WR_OK;
+fail:
+  wr_model_destroy(m);
+  return st;
+}
+
+void wr_model_destroy(wr_model *m) {
+  if (!m) return;
+  wr_foundation_free(&m->fnd);
+  free(m->colptr);
+  free(m->rowval);
+  free(m->slot);
+  free(m);
+}
+
+const wr_model_def *wr_model_get_def(const wr_model *m) { return m ? &m->def : NULL; }
+long wr_model_neq(const wr_model *m) { return m ? m->neq : 0; }
+
+void wr_result_free(wr_result *r) {
+  if (!r) return;
+  wr_table_free(&r->series);
+}

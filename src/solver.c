@@ -1,0 +1,397 @@
+/* The IDA driver, in the SUNDIALS order: create, init, tolerances, sparse
+ * matrix, KLU (AMD ordering by default), linear solver, Jacobian, roots,
+ * quadratures, solve loop, statistics, free (one cleanup path).
+ *
+ * Contact switches are handled by plain error control: the normal laws are
+ * continuous (Hunt-Crossley has no force jump at touchdown; Kelvin-Voigt's
+ * jump only reaches the algebraic forces, which are excluded from the error
+ * test by IDASetSuppressAlg).  Body states get weights that do not dilute
+ * with N (IDAWFtolerances).  Dissipated energies are IDA quadratures. */
+#include <idas/idas.h> /* IDAS = IDA plus quadratures (used for the dissipated energies) */
+#include <math.h>
+#include <nvector/nvector_serial.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+#include <time.h>
+
+#include "dae.h"
+
+enum { Q_PAD = 0, Q_FRICTION = 1, Q_BODY = 2, NQ = 3 };
+
+typedef struct run_ctx {
+  const wr_model *m;
+  char last_msg[400];
+} run_ctx;
+
+static int res_fn(realtype t, N_Vector yy, N_Vector yp, N_Vector rr, void *ud) {
+  const run_ctx *c = ud;
+  return wr_dae_residual(c->m, N_VGetArrayPointer(yy), N_VGetArrayPointer(yp),
+                         N_VGetArrayPointer(rr));
+}
+
+static int jac_fn(realtype t, realtype cj, N_Vector yy, N_Vector yp, N_Vector rr, SUNMatrix J,
+                  void *ud, N_Vector t1, N_Vector t2, N_Vector t3) {
+  const run_ctx *c = ud;
+  const wr_model *m = c->m;
+  sunindextype *cp = SUNSparseMatrix_IndexPointers(J), *ri = SUNSparseMatrix_IndexValues(J);
+  double *data = SUNSparseMatrix_Data(J);
+  for (long i = 0; i <= m->neq; ++i) cp[i] = m->colptr[i];
+  for (long k = 0; k < m->nnz; ++k) {
+    ri[k] = m->rowval[k];
+    data[k] = 0.0;
+  }
+  wr_emitter e = {.values = 1, .slot = m->slot, .data = data};
+  wr_dae_jacobian(m, cj, N_VGetArrayPointer(yy), N_VGetArrayPointer(yp), &e);
+  return 0;
+}
+
+static int ewt_fn(N_Vector yy, N_Vector ew, void *ud) {
+  const run_ctx *c = ud;
+  const wr_model *m = c->m;
+  const double *y = N_VGetArrayPointer(yy);
+  double *w = N_VGetArrayPointer(ew);
+  double rtol = m->def.solver.rtol;
+  double body_scale = m->def.solver.body_weighting ? sqrt((double)m->neq / WR_NBODY) : 1.0;
+  const double atol_body[WR_NBODY] = {m->atol_len, m->atol_len, m->atol_angle,
+                                      m->atol_vel, m->atol_vel, m->atol_om};
+  for (int i = 0; i < WR_NBODY; ++i) w[i] = body_scale / (rtol * fabs(y[i]) + atol_body[i]);
+  const wr_foundation *f = &m->fnd;
+  for (int i = 0; i < f->n; ++i) {
+    long r = f->off + (long)f->per * i;
+    w[r] = 1.0 / (rtol * fabs(y[r]) + m->atol_force);
+    if (f->tangential) {
+      w[r + 1] = 1.0 / (rtol * fabs(y[r + 1]) + m->atol_force);
+      w[r + 2] = 1.0 / (rtol * fabs(y[r + 2]) + m->atol_len);
+    }
+  }
+  return 0;
+}
+
+static int root_fn(realtype t, N_Vector yy, N_Vector yp, realtype *g, void *ud) {
+  const run_ctx *c = ud;
+  double th = N_VGetArrayPointer(yy)[Y_TH];
+  g[0] = th - c->m->theta_over_pos;
+  g[1] = th + c->m->theta_over_neg;
+  return 0;
+}
+
+static int quad_fn(realtype t, N_Vector yy, N_Vector yp, N_Vector rq, void *ud) {
+  const run_ctx *c = ud;
+  wr_foundation_energy fe;
+  const double *y = N_VGetArrayPointer(yy);
+  wr_foundation_energy_eval(c->m, y, N_VGetArrayPointer(yp), &fe);
+  double *q = N_VGetArrayPointer(rq);
+  q[Q_PAD] = fe.power_pad;
+  q[Q_FRICTION] = fe.power_friction;
+  q[Q_BODY] = wr_body_power(c->m, y);
+  return 0;
+}
+
+static void err_fn(int code, const char *module, const char *function, char *msg, void *ud) {
+  run_ctx *c = ud;
+  snprintf(c->last_msg, sizeof c->last_msg, "%s/%s: %s", module, function, msg);
+}
+
+/* ---- output columns ------------------------------------------------------ */
+enum {
+  C_T, C_TH, C_OM, C_TOP, C_DRIFT, C_BX, C_BY, C_CL, C_NA, C_NALED, C_COP, C_ROT,
+  C_FH, C_FV, C_FT, C_MB, C_EK, C_EG, C_ESN, C_EST, C_DPAD, C_DFR, C_DBODY, C_ETOT, C_BAL,
+  C_NFIXED
+};
+
+static void setup_columns(const wr_model *m, wr_table *t) {
+  const wr_units *u = &m->def.units;
+  char fl[WR_NAME_LEN];
+  snprintf(fl, sizeof fl, "%s", u->energy);
+  wr_table_init(t);
+  wr_table_add_col(t, "t", "s");
+  wr_table_add_col(t, "theta", "rad");
+  wr_table_add_col(t, "theta_dot", "rad/s");
+  wr_table_add_col(t, "top_disp", u->length);
+  wr_table_add_col(t, "top_drift", "1");
+  wr_table_add_col(t, "base_x", u->length);
+  wr_table_add_col(t, "base_y", u->length);
+  wr_table_add_col(t, "contact_length", u->length);
+  wr_table_add_col(t, "na_edge", u->length);
+  wr_table_add_col(t, "na_led", u->length);
+  wr_table_add_col(t, "cop", u->length);
+  wr_table_add_col(t, "rot_centre", u->length);
+  wr_table_add_col(t, "Fh", u->force);
+  wr_table_add_col(t, "Fv", u->force);
+  wr_table_add_col(t, "Ftot", u->force);
+  wr_table_add_col(t, "base_moment", u->moment);
+  wr_table_add_col(t, "E_kinetic", fl);
+  wr_table_add_col(t, "E_gravity", fl);
+  wr_table_add_col(t, "E_spring_n", fl);
+  wr_table_add_col(t, "E_spring_t", fl);
+  wr_table_add_col(t, "D_pad", fl);
+  wr_table_add_col(t, "D_friction", fl);
+  wr_table_add_col(t, "D_body", fl);
+  wr_table_add_col(t, "E_total", fl);
+  wr_table_add_col(t, "balance_error", fl);
+  for (int i = 0; i < m->def.n_sensors; ++i) {
+    char nm[WR_NAME_LEN];
+    snprintf(nm, sizeof nm, "%s_dx", m->def.sensors[i].name);
+    wr_table_add_col(t, nm, u->length);
+    snprintf(nm, sizeof nm, "%s_dy", m->def.sensors[i].name);
+    wr_table_add_col(t, nm, u->length);
+  }
+}
+
+/* zero crossing s of a linear function of s given its values at -b and b */
+static double line_zero(double vm, double vp, double b) {
+  if (vm == vp) return NAN;
+  return -b + 2 * b * vm / (vm - vp);
+}
+
+typedef struct rest_state {
+  double xg, yg, Eg, En; /* upright rest on the springs */
+} rest_state;
+
+static void fill_row(const wr_model *m, const rest_state *rest, double t, const double *y,
+                     const double *yp, const double *q, double E0, double *row) {
+  const wr_body_def *b = &m->def.body;
+  double th = y[Y_TH], hb = b->half_width;
+  wr_foundation_energy fe;
+  wr_foundation_energy_eval(m, y, yp, &fe);
+  /* rest position of a body point (theta = 0): (rest.xg + px, rest.yg + py) */
+  wr_basepoint top = wr_body_point(m, 0.0, b->height, th);
+  wr_basepoint c0 = wr_body_point(m, 0.0, 0.0, th);
+  double top_rest_x = rest->xg - b->cg_x;
+  double base_rest_x = rest->xg - b->cg_x, base_rest_y = rest->yg - b->cg_y;
+  row[C_T] = t;
+  row[C_TH] = th;
+  row[C_OM] = y[Y_OM];
+  row[C_TOP] = y[Y_XG] + top.rx - top_rest_x;
+  row[C_DRIFT] = row[C_TOP] / b->height;
+  row[C_BX] = y[Y_XG] + c0.rx - base_rest_x;
+  row[C_BY] = y[Y_YG] + c0.ry - base_rest_y;
+  /* penetration along the base line is linear in s (rigid base) */
+  double pm = -(y[Y_YG] + wr_body_point(m, -hb, 0.0, th).ry);
+  double pp = -(y[Y_YG] + wr_body_point(m, hb, 0.0, th).ry);
+  double s0 = line_zero(pm, pp, hb);
+  double cl;
+  if (pm > 0 && pp > 0) cl = 2 * hb;
+  else if (pm <= 0 && pp <= 0) cl = 0;
+  else cl = pm > 0 ? s0 + hb : hb - s0;
+  row[C_CL] = cl;
+  row[C_NA] = (pm > 0) != (pp > 0) ? s0 : NAN;
+  /* LED way: zero crossing of the vertical displacement from rest of the base line */
+  double dm = y[Y_YG] + wr_body_point(m, -hb, 0.0, th).ry - (rest->yg - b->cg_y);
+  double dp = y[Y_YG] + wr_body_point(m, hb, 0.0, th).ry - (rest->yg - b->cg_y);
+  double sl = line_zero(dm, dp, hb);
+  row[C_NALED] = fabs(sl) <= hb ? sl : NAN;
+  row[C_COP] = fe.cop;
+  /* rotation centre: point of the base line whose vertical velocity is zero */
+  double vm = y[Y_VY] + y[Y_OM] * wr_body_point(m, -hb, 0.0, th).rx;
+  double vp = y[Y_VY] + y[Y_OM] * wr_body_point(m, hb, 0.0, th).rx;
+  double sr = line_zero(vm, vp, hb);
+  row[C_ROT] = fabs(sr) <= 10 * hb ? sr : NAN;
+  row[C_FH] = fe.fh;
+  row[C_FV] = fe.fv;
+  row[C_FT] = hypot(fe.fh, fe.fv);
+  row[C_MB] = fe.moment_base;
+  row[C_EK] = wr_body_kinetic(m, y);
+  row[C_EG] = wr_body_gravity(m, y) - rest->Eg;
+  row[C_ESN] = fe.spring_n - rest->En;
+  row[C_EST] = fe.spring_t;
+  row[C_DPAD] = q[Q_PAD];
+  row[C_DFR] = q[Q_FRICTION];
+  row[C_DBODY] = q[Q_BODY];
+  row[C_ETOT] = row[C_EK] + row[C_EG] + row[C_ESN] + row[C_EST];
+  row[C_BAL] = row[C_ETOT] + q[Q_PAD] + q[Q_FRICTION] + q[Q_BODY] - E0;
+  for (int i = 0; i < m->def.n_sensors; ++i) {
+    const wr_sensor_def *s = &m->def.sensors[i];
+    wr_basepoint p = wr_body_point(m, s->x, s->y, th);
+    row[C_NFIXED + 2 * i] = y[Y_XG] + p.rx - (rest->xg + s->x - b->cg_x);
+    row[C_NFIXED + 2 * i + 1] = y[Y_YG] + p.ry - (rest->yg + s->y - b->cg_y);
+  }
+}
+
+static double wall_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+#define IDA_CHECK(call, what)                                                            \
+  do {                                                                                   \
+    int flag_ = (call);                                                                  \
+    if (flag_ < 0) {                                                                     \
+      st = wr_error_set(err, WR_ERR_SOLVER, "", 0.0, "%s failed: %s", what,              \
+                        IDAGetReturnFlagName(flag_));                                    \
+      goto cleanup;                                                                      \
+    }                                                                                    \
+  } while (0)
+
+wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
+  wr_error_clear(err);
+  if (!m || !r) return wr_error_set(err, WR_ERR_INPUT, "", NAN, "null argument");
+  memset(r, 0, sizeof *r);
+  setup_columns(m, &r->series);
+  const wr_solver_def *sd = &m->def.solver;
+  const wr_body_def *b = &m->def.body;
+  wr_status st = WR_OK;
+  SUNContext ctx = NULL;
+  N_Vector yy = NULL, yp = NULL, id = NULL, yq = NULL;
+  SUNMatrix A = NULL;
+  SUNLinearSolver LS = NULL;
+  void *mem = NULL;
+  double *row = NULL;
+  run_ctx rc = {.m = m};
+  double t0w = wall_now();
+  long neq = m->neq;
+
+  /* tolerances per unknown class */
+  wr_rigid_props rp = wr_body_rigid_props(b, m->def.units.g);
+  m->atol_angle = sd->atol_angle;
+  m->atol_len = fmin(sd->atol_angle * b->half_width, 1e-3 * m->fnd.d_static);
+  m->atol_om = sd->atol_angle * rp.p;
+  m->atol_vel = m->atol_om * b->half_width;
+  m->atol_force = 1e-9 * b->mass * m->def.units.g;
+
+  if (SUNContext_Create(NULL, &ctx) != 0) {
+    st = wr_error_set(err, WR_ERR_SOLVER, "", 0.0, "SUNContext_Create failed");
+    goto cleanup;
+  }
+  yy = N_VNew_Serial(neq, ctx);
+  yp = N_VNew_Serial(neq, ctx);
+  id = N_VNew_Serial(neq, ctx);
+  yq = N_VNew_Serial(NQ, ctx);
+  row = calloc((size_t)r->series.ncols, sizeof *row);
+  if (!yy || !yp || !id || !yq || !row) {
+    st = wr_error_set(err, WR_ERR_NOMEM, "", 0.0, "out of memory");
+    goto cleanup;
+  }
+  double *y = N_VGetArrayPointer(yy), *ypd = N_VGetArrayPointer(yp);
+  wr_static_solution sol;
+  st = wr_static_initial(m, m->def.initial.drift, y, ypd, &sol, err);
+  if (st != WR_OK) goto cleanup;
+
+  /* upright rest on the springs: reference for displacements and energies */
+  rest_state rest;
+  {
+    double *yr = calloc((size_t)neq, sizeof *yr);
+    if (!yr) {
+      st = wr_error_set(err, WR_ERR_NOMEM, "", 0.0, "out of memory");
+      goto cleanup;
+    }
+    yr[Y_YG] = wr_static_vertical(m, 0.0, -b->mass * m->gy);
+    yr[Y_XG] = b->cg_x;
+    wr_foundation_energy fr;
+    for (int i = 0; i < m->fnd.n; ++i) {
+      double pen, rate, dp, dr;
+      wr_foundation_gap(m, i, yr, &pen, &rate, NULL);
+      yr[m->fnd.off + (long)m->fnd.per * i] = wr_foundation_normal_law(&m->fnd, i, pen, 0, &dp, &dr);
+    }
+    wr_foundation_energy_eval(m, yr, yr, &fr);
+    rest = (rest_state){yr[Y_XG], yr[Y_YG], wr_body_gravity(m, yr), fr.spring_n};
+    free(yr);
+  }
+  double q0[NQ] = {0, 0, 0};
+  fill_row(m, &rest, 0.0, y, ypd, q0, 0.0, row);
+  double E0 = row[C_ETOT];
+  r->stats.energy_ref = E0 > 0 ? E0 : fabs(E0) + 1e-300;
+  row[C_BAL] = 0.0;
+  if (wr_table_push(&r->series, row) != WR_OK) {
+    st = wr_error_set(err, WR_ERR_NOMEM, "", 0.0, "out of memory");
+    goto cleanup;
+  }
+
+  double *idv = N_VGetArrayPointer(id);
+  for (long i = 0; i < neq; ++i) idv[i] = 1.0;
+  for (int i = 0; i < m->fnd.n; ++i) {
+    long k = m->fnd.off + (long)m->fnd.per * i;
+    idv[k] = 0.0;
+    if (m->fnd.tangential) idv[k + 1] = 0.0;
+  }
+  N_VConst(0.0, yq);
+
+  mem = IDACreate(ctx);
+  if (!mem) {
+    st = wr_error_set(err, WR_ERR_SOLVER, "", 0.0, "IDACreate failed");
+    goto cleanup;
+  }
+  IDA_CHECK(IDASetErrHandlerFn(mem, err_fn, &rc), "IDASetErrHandlerFn");
+  IDA_CHECK(IDAInit(mem, res_fn, 0.0, yy, yp), "IDAInit");
+  IDA_CHECK(IDASetUserData(mem, &rc), "IDASetUserData");
+  IDA_CHECK(IDAWFtolerances(mem, ewt_fn), "IDAWFtolerances");
+  IDA_CHECK(IDASetId(mem, id), "IDASetId");
+  IDA_CHECK(IDASetSuppressAlg(mem, sd->suppress_alg ? SUNTRUE : SUNFALSE), "IDASetSuppressAlg");
+  A = SUNSparseMatrix(neq, neq, m->nnz, CSC_MAT, ctx);
+  if (!A) {
+    st = wr_error_set(err, WR_ERR_NOMEM, "", 0.0, "SUNSparseMatrix failed");
+    goto cleanup;
+  }
+  LS = SUNLinSol_KLU(yy, A, ctx);
+  if (!LS) {
+    st = wr_error_set(err, WR_ERR_SOLVER, "", 0.0, "SUNLinSol_KLU failed");
+    goto cleanup;
+  }
+  IDA_CHECK(SUNLinSol_KLUSetOrdering(LS, sd->klu_ordering), "SUNLinSol_KLUSetOrdering");
+  IDA_CHECK(IDASetLinearSolver(mem, LS, A), "IDASetLinearSolver");
+  IDA_CHECK(IDASetJacFn(mem, jac_fn), "IDASetJacFn");
+  IDA_CHECK(IDASetMaxNumSteps(mem, sd->max_steps), "IDASetMaxNumSteps");
+  IDA_CHECK(IDARootInit(mem, 2, root_fn), "IDARootInit");
+  IDA_CHECK(IDAQuadInit(mem, quad_fn, yq), "IDAQuadInit");
+  IDA_CHECK(IDASetQuadErrCon(mem, SUNTRUE), "IDASetQuadErrCon");
+  IDA_CHECK(IDAQuadSStolerances(mem, sd->rtol, 1e-6 * r->stats.energy_ref), "IDAQuadSStolerances");
+
+  long nout = (long)ceil(sd->duration * sd->output_rate - 1e-9);
+  double tret = 0.0, maxbal = 0.0;
+  for (long k = 1; k <= nout; ++k) {
+    double tout = fmin(k / sd->output_rate, sd->duration);
+    int flag = IDASolve(mem, tout, &tret, yy, yp, IDA_NORMAL);
+    if (flag < 0) {
+      double tcur = tret;
+      IDAGetCurrentTime(mem, &tcur);
+      st = wr_error_set(err, WR_ERR_SOLVER, "", tcur, "IDA failed at t = %.6g s: %s (%s)", tcur,
+                        IDAGetReturnFlagName(flag), rc.last_msg);
+      break;
+    }
+    double qv[NQ];
+    N_Vector qn = N_VMake_Serial(NQ, qv, ctx);
+    IDAGetQuad(mem, &tret, qn);
+    N_VDestroy(qn);
+    fill_row(m, &rest, tret, y, ypd, qv, E0, row);
+    maxbal = fmax(maxbal, fabs(row[C_BAL]) / r->stats.energy_ref);
+    if (wr_table_push(&r->series, row) != WR_OK) {
+      st = wr_error_set(err, WR_ERR_NOMEM, "", tret, "out of memory at t = %g s", tret);
+      break;
+    }
+    if (flag == IDA_ROOT_RETURN) {
+      st = wr_error_set(err, WR_OVERTURNED, "", tret,
+                        "the body overturned at t = %.4f s (theta = %.4f rad, past the tipping "
+                        "angle)",
+                        tret, y[Y_TH]);
+      break;
+    }
+  }
+  r->t_end = tret;
+  r->stats.max_balance_error = maxbal;
+  IDAGetNumSteps(mem, &r->stats.steps);
+  IDAGetNumResEvals(mem, &r->stats.res_evals);
+  IDAGetNumJacEvals(mem, &r->stats.jac_evals);
+  IDAGetNumNonlinSolvIters(mem, &r->stats.nonlin_iters);
+  IDAGetNumErrTestFails(mem, &r->stats.err_test_fails);
+  IDAGetNumNonlinSolvConvFails(mem, &r->stats.conv_fails);
+
+cleanup:
+  r->stats.nnz = m->nnz;
+  r->stats.neq = neq;
+  r->stats.wall_seconds = wall_now() - t0w;
+  r->status = st;
+  if (mem) IDAFree(&mem);
+  if (LS) SUNLinSolFree(LS);
+  if (A) SUNMatDestroy(A);
+  if (yy) N_VDestroy(yy);
+  if (yp) N_VDestroy(yp);
+  if (id) N_VDestroy(id);
+  if (yq) N_VDestroy(yq);
+  free(row);
+  if (ctx) SUNContext_Free(&ctx);
+  return st;
+}

@@ -1,0 +1,187 @@
+/* Static equilibria on the springs: the initial state held at the imposed
+ * drift by a jack at the top, and the static tilt under a vertical load. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dae.h"
+
+/* yg such that sum_i k_i max(0, q_i - yg) = load, with q_i = -ry_i. */
+double wr_static_vertical(const wr_model *m, double theta, double load) {
+  const wr_foundation *f = &m->fnd;
+  double qmax = -INFINITY, qmin = INFINITY;
+  for (int i = 0; i < f->n; ++i) {
+    double q = -wr_body_point(m, f->s[i], 0.0, theta).ry;
+    qmax = fmax(qmax, q);
+    qmin = fmin(qmin, q);
+  }
+  double hi = qmax, lo = qmin - load / f->k_total;
+  for (int it = 0; it < 200 && hi - lo > 1e-15 * (fabs(hi) + fabs(lo) + 1e-300); ++it) {
+    double mid = 0.5 * (lo + hi), sum = 0;
+    for (int i = 0; i < f->n; ++i) {
+      double pen = -wr_body_point(m, f->s[i], 0.0, theta).ry - mid;
+      if (pen > 0) sum += f->k[i] * pen;
+    }
+    if (sum > load) lo = mid; else hi = mid;
+  }
+  /* exact on the active set */
+  double yg = 0.5 * (lo + hi);
+  for (int pass = 0; pass < 3; ++pass) {
+    double sk = 0, skq = 0;
+    for (int i = 0; i < f->n; ++i) {
+      double q = -wr_body_point(m, f->s[i], 0.0, theta).ry;
+      if (q - yg > 0) {
+        sk += f->k[i];
+        skq += f->k[i] * q;
+      }
+    }
+    if (sk > 0) yg = (skq - load) / sk;
+  }
+  return yg;
+}
+
+typedef struct {
+  const wr_model *m;
+  const double *fn;
+  double A, ryP;
+} shear_ctx;
+
+static double shear_force(const shear_ctx *c, int i, double e) {
+  const wr_foundation *f = &c->m->fnd;
+  if (!(c->fn[i] > 0)) return 0.0;
+  double lim = f->mu * c->fn[i], t = f->kt[i] * e;
+  return -(t > lim ? lim : (t < -lim ? -lim : t));
+}
+
+/* horizontal imbalance with the jack carrying the moment */
+static double shear_balance(const shear_ctx *c, double e, double theta, double *jack) {
+  const wr_foundation *f = &c->m->fnd;
+  double sft = 0, sryft = 0;
+  for (int i = 0; i < f->n; ++i) {
+    double ft = shear_force(c, i, e);
+    sft += ft;
+    sryft += wr_body_point(c->m, f->s[i], 0.0, theta).ry * ft;
+  }
+  *jack = (c->A - sryft) / c->ryP;
+  return sft + *jack + c->m->def.body.mass * c->m->gx;
+}
+
+wr_status wr_static_initial(const wr_model *m, double theta, double *y, double *yp,
+                            wr_static_solution *sol, wr_error *err) {
+  const wr_foundation *f = &m->fnd;
+  const wr_body_def *b = &m->def.body;
+  double W = -b->mass * m->gy;
+  memset(y, 0, (size_t)m->neq * sizeof *y);
+  memset(yp, 0, (size_t)m->neq * sizeof *yp);
+  memset(sol, 0, sizeof *sol);
+  y[Y_TH] = theta;
+  y[Y_YG] = wr_static_vertical(m, theta, W);
+  y[Y_XG] = -wr_body_point(m, 0.0, 0.0, theta).rx; /* base centre at x = 0 */
+  double *fn = malloc((size_t)f->n * sizeof *fn);
+  if (!fn) return wr_error_set(err, WR_ERR_NOMEM, "", 0.0, "out of memory");
+  double A = 0, sfn = 0;
+  for (int i = 0; i < f->n; ++i) {
+    double pen, rate, dp, dr;
+    wr_basepoint bp;
+    wr_foundation_gap(m, i, y, &pen, &rate, &bp);
+    fn[i] = wr_foundation_normal_law(f, i, pen, 0.0, &dp, &dr);
+    A += bp.rx * fn[i];
+    sfn += fn[i];
+    y[f->off + (long)f->per * i] = fn[i];
+  }
+  double sft = 0, mom = A;
+  wr_status st = WR_OK;
+  if (f->tangential) {
+    shear_ctx c = {m, fn, A, wr_body_point(m, 0.0, b->height, theta).ry};
+    double emax = 0, jack;
+    for (int i = 0; i < f->n; ++i)
+      if (fn[i] > 0) emax = fmax(emax, f->mu * fn[i] / f->kt[i]);
+    double lo = -emax * 1.000001, hi = emax * 1.000001;
+    double hlo = shear_balance(&c, lo, theta, &jack), hhi = shear_balance(&c, hi, theta, &jack);
+    if (hlo * hhi > 0) {
+      st = wr_error_set(err, WR_ERR_STATIC, "initial.drift", 0.0,
+                        "the column cannot be held at theta = %g rad: the base shear needed "
+                        "exceeds friction mu*N = %g %s (it would slide)",
+                        theta, f->mu * sfn, m->def.units.force);
+      goto cleanup;
+    }
+    for (int it = 0; it < 200; ++it) {
+      double mid = 0.5 * (lo + hi), h = shear_balance(&c, mid, theta, &jack);
+      if ((h > 0) == (hlo > 0)) lo = mid; else hi = mid;
+    }
+    double e = 0.5 * (lo + hi);
+    (void)shear_balance(&c, e, theta, &jack);
+    sol->jack = jack;
+    mom = 0;
+    for (int i = 0; i < f->n; ++i) {
+      long r = f->off + (long)f->per * i;
+      double ft = shear_force(&c, i, e);
+      y[r + 1] = ft;
+      y[r + 2] = -ft / f->kt[i];
+      sft += ft;
+      wr_basepoint bp = wr_body_point(m, f->s[i], 0.0, theta);
+      mom += bp.rx * fn[i] - bp.ry * ft;
+    }
+  } else {
+    if (fabs(b->mass * m->gx) > 1e-12 * W) {
+      st = wr_error_set(err, WR_ERR_STATIC, "pad.friction", 0.0,
+                        "an inclined foundation (beta = %g) needs friction and tangential "
+                        "springs to hold the column",
+                        m->def.pad.inclination);
+      goto cleanup;
+    }
+    sol->jack = -A;
+    sol->jack_is_couple = 1;
+  }
+  sol->yg = y[Y_YG];
+  sol->xg = y[Y_XG];
+  /* released at t = 0: the jack is gone, velocities are zero */
+  yp[Y_VX] = (b->mass * m->gx + sft) / b->mass;
+  yp[Y_VY] = (b->mass * m->gy + sfn) / b->mass;
+  yp[Y_OM] = mom / b->inertia_cg;
+cleanup:
+  free(fn);
+  return st;
+}
+
+wr_status wr_model_static_tilt(const wr_model *m, double theta, double extra_load,
+                               wr_static_state *out, wr_error *err) {
+  if (!m || !out) return wr_error_set(err, WR_ERR_INPUT, "", NAN, "null argument");
+  if (!isfinite(theta) || !isfinite(extra_load))
+    return wr_error_set(err, WR_ERR_INPUT, "theta", NAN, "theta and load must be finite");
+  const wr_foundation *f = &m->fnd;
+  double load = -m->def.body.mass * m->gy + extra_load;
+  double *y = calloc((size_t)m->neq, sizeof *y);
+  if (!y) return wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
+  y[Y_TH] = theta;
+  y[Y_YG] = wr_static_vertical(m, theta, load);
+  wr_basepoint c0 = wr_body_point(m, 0.0, 0.0, theta);
+  double sfn = 0, sfs = 0, mom = 0;
+  for (int i = 0; i < f->n; ++i) {
+    double pen, rate, dp, dr;
+    wr_basepoint bp;
+    wr_foundation_gap(m, i, y, &pen, &rate, &bp);
+    double fn = wr_foundation_normal_law(f, i, pen, 0.0, &dp, &dr);
+    sfn += fn;
+    sfs += fn * f->s[i];
+    mom += (bp.rx - c0.rx) * fn;
+  }
+  /* contact length from the base line (rigid base: penetration is linear in s) */
+  double b = m->def.body.half_width, s0, len;
+  double pm = -(y[Y_YG] + wr_body_point(m, -b, 0.0, theta).ry);
+  double pp = -(y[Y_YG] + wr_body_point(m, b, 0.0, theta).ry);
+  if (pm > 0 && pp > 0) len = 2 * b;
+  else if (pm <= 0 && pp <= 0) len = 0;
+  else {
+    s0 = -b + 2 * b * pm / (pm - pp);
+    len = pm > 0 ? s0 + b : b - s0;
+  }
+  out->theta = theta;
+  out->yg = y[Y_YG];
+  out->contact_length = len;
+  out->cop = sfn > 0 ? sfs / sfn : NAN;
+  out->moment = mom;
+  out->vertical_force = sfn;
+  free(y);
+  return WR_OK;
+}
