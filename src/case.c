@@ -225,7 +225,7 @@ static wr_status parse_pad(parser *p, yaml_node_t *pn) {
   wr_pad_def *pd = &p->c->model.pad;
   static const char *const keys[] = {"modulus", "thickness", "depth", "springs", "spacing",
                                      "spacing_power", "damping_law", "damping_ratio",
-                                     "tangential_ratio", "friction", "slip_time", "inclination",
+                                     "tangential_ratio", "tangential_damping_ratio", "friction", "slip_time", "inclination",
                                      "left_factor", "right_factor", "profile", NULL};
   TRY(check_keys(p, pn, "pad", keys));
   TRY(get_req(p, pn, "pad", "modulus", &pd->modulus));
@@ -243,6 +243,7 @@ static wr_status parse_pad(parser *p, yaml_node_t *pn) {
   pd->law = (wr_dashpot_law)v;
   TRY(get_num(p, pn, "pad", "damping_ratio", &pd->damping_ratio, NULL));
   TRY(get_num(p, pn, "pad", "tangential_ratio", &pd->tangential_ratio, NULL));
+  TRY(get_num(p, pn, "pad", "tangential_damping_ratio", &pd->tangential_damping_ratio, NULL));
   TRY(get_num(p, pn, "pad", "friction", &pd->friction, NULL));
   TRY(get_num(p, pn, "pad", "slip_time", &pd->slip_time, NULL));
   TRY(get_num(p, pn, "pad", "inclination", &pd->inclination, NULL));

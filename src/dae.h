@@ -43,6 +43,7 @@ typedef struct wr_foundation {
   double *k;          /* normal stiffness [F/L] */
   double *c;          /* normal dashpot [F s/L] (KV), or Hunt-Crossley c/d_st [F s/L^2] */
   double *kt;         /* tangential stiffness [F/L] */
+  double *ct;         /* tangential dashpot [F s/L] */
   wr_dashpot_law law;
   int tangential;     /* tangential springs present (per-spring f_t and e unknowns) */
   double mu, tau;     /* friction coefficient, slip relaxation time [s] */

@@ -15,19 +15,25 @@
  *   Rn = f_n - phi(d, d')      phi = 0 for d <= 0, else max(0, k d + c d')
  *                              (Kelvin-Voigt) or max(0, k d + h d d')
  *                              (Hunt-Crossley): never a tensile force.
- *   Rt = f_t + kt e
+ *   Rt = f_t + clamp(kt e, -mu f_n, mu f_n) + ct (f_n/f_st) e'
+ *        (the elastic force never exceeds Coulomb's bound, so a lifted spring
+ *        carries none; f_st = k d_st is the spring's static force, making the
+ *        tangential dashpot Hunt-Crossley-like: it vanishes with f_n and has no
+ *        jump at touchdown)
  *   Re = e' - X' + psi(e, f_n)/tau,
  *        psi = sign(e) max(0, |e| - mu f_n/kt)   (viscoplastic Coulomb slip:
  *        stick while kt|e| < mu f_n, relax to the cap with time tau beyond)
  * Forces on the body rows: R3 -= f_t, R4 -= f_n, R5 -= rx f_n - ry f_t.
  * Jacobian entries (dR/dy + cj dR/dy'), with phi_d, phi_r the partials of phi:
  *   Rn: f_n 1; yg phi_d; th phi_d rx - phi_r om ry; vy phi_r; om phi_r rx
- *   Rt: f_t 1; e kt
+ *   Rt: f_t 1; e (kt inside the cap, 0 on it) + cj ct f_n/f_st;
+ *       f_n (+-mu on the cap) + ct e'/f_st
  *   Re: e cj + psi_e/tau; vx -1; om ry; th om rx; f_n psi_fn/tau
  *   R3: f_t -1     R4: f_n -1
  *   R5: f_n -rx; f_t ry; th ry f_n + rx f_t
  * Energy: stored 1/2 k d+^2 and 1/2 kt e^2; dissipation rates
- *   pad: (f_n - k d+) d' >= 0,  friction: kt e psi/tau >= 0. */
+ *   pad: (f_n - k d+) d' >= 0,
+ *   tangential (dashpot + slip): -f_t X' - kt e e' = ct e'^2 + (kt e + ct e') psi/tau. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -46,6 +52,7 @@ wr_pad_def wr_default_pad_def(void) {
   p.law = WR_DASHPOT_HUNT_CROSSLEY;
   p.damping_ratio = 0.0;
   p.tangential_ratio = 0.4;
+  p.tangential_damping_ratio = -1.0;
   p.friction = 0.6;
   p.slip_time = 0.0;
   p.inclination = 0.0;
@@ -87,12 +94,13 @@ wr_status wr_foundation_build(wr_model *m, wr_error *err) {
   double B = 2 * b->half_width;
   double depth = p->depth > 0 ? p->depth : b->depth;
   f->n = n;
-  f->s = calloc((size_t)5 * (size_t)n, sizeof(double));
+  f->s = calloc((size_t)6 * (size_t)n, sizeof(double));
   if (!f->s) return wr_error_set(err, WR_ERR_NOMEM, "pad.springs", NAN, "out of memory");
   f->w = f->s + n;
   f->k = f->w + n;
   f->c = f->k + n;
   f->kt = f->c + n;
+  f->ct = f->kt + n;
   /* node positions: cell edges of the chosen spacing, corners included */
   for (int j = 0; j < n; ++j) {
     double t = -1.0 + 2.0 * j / (n - 1), s;
@@ -129,6 +137,10 @@ wr_status wr_foundation_build(wr_model *m, wr_error *err) {
     f->c[j] = p->law == WR_DASHPOT_HUNT_CROSSLEY ? c / f->d_static : c;
     f->kt[j] = p->tangential_ratio * f->k[j];
   }
+  /* tangential dashpots: ratio of the horizontal (sway) mode of the body */
+  double zt = p->tangential_damping_ratio >= 0 ? p->tangential_damping_ratio : p->damping_ratio;
+  double omega_h = sqrt(p->tangential_ratio * f->k_total / b->mass);
+  for (int j = 0; j < n; ++j) f->ct[j] = omega_h > 0 ? 2.0 * zt * f->kt[j] / omega_h : 0.0;
   f->tangential = p->tangential_ratio > 0 && p->friction > 0;
   f->mu = p->friction;
   f->tau = p->slip_time > 0 ? p->slip_time : (2 * M_PI / f->omega_v) / 20.0;
@@ -175,10 +187,27 @@ static double slip_excess(const wr_foundation *f, int i, double e, double fn, do
   double kt = f->kt[i];
   double lim = fn > 0 ? f->mu * fn / kt : 0.0;
   *d_e = *d_fn = 0.0;
+  if (lim <= 0) { /* lifted: the elastic part relaxes linearly to zero */
+    *d_e = 1.0;
+    return e;
+  }
   if (fabs(e) <= lim) return 0.0;
   *d_e = 1.0;
   if (fn > 0) *d_fn = -copysign(f->mu / kt, e);
   return copysign(fabs(e) - lim, e);
+}
+
+/* clamp(kt e, -mu fn, mu fn) + ct (fn/f_st) e' and its partials */
+static double tangential_force(const wr_foundation *f, int i, double e, double ed, double fn,
+                               double *d_e, double *d_ed, double *d_fn) {
+  double fst = f->k[i] * f->d_static, g = fn > 0 ? fn / fst : 0.0;
+  double el = f->kt[i] * e, cap = fn > 0 ? f->mu * fn : 0.0, de = f->kt[i], dfn = 0.0;
+  if (el > cap) { el = cap; de = 0.0; dfn = fn > 0 ? f->mu : 0.0; }
+  else if (el < -cap) { el = -cap; de = 0.0; dfn = fn > 0 ? -f->mu : 0.0; }
+  if (d_e) *d_e = de;
+  if (d_ed) *d_ed = f->ct[i] * g;
+  if (d_fn) *d_fn = dfn + (fn > 0 ? f->ct[i] * ed / fst : 0.0);
+  return el + f->ct[i] * g * ed;
 }
 
 void wr_foundation_residual(const wr_model *m, const double *y, const double *yp, double *res) {
@@ -195,7 +224,7 @@ void wr_foundation_residual(const wr_model *m, const double *y, const double *yp
     res[Y_OM] -= bp.rx * fn;
     if (f->tangential) {
       double ft = y[r + 1], e = y[r + 2], pe, pf;
-      res[r + 1] = ft + f->kt[i] * e;
+      res[r + 1] = ft + tangential_force(f, i, e, yp[r + 2], fn, NULL, NULL, NULL);
       res[r + 2] = yp[r + 2] - (y[Y_VX] - om * bp.ry) + slip_excess(f, i, e, fn, &pe, &pf) / f->tau;
       res[Y_VX] -= ft;
       res[Y_OM] += bp.ry * ft;
@@ -225,8 +254,11 @@ void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const
     if (f->tangential) {
       double ft = y[r + 1], ev = y[r + 2], pe, pf;
       (void)slip_excess(f, i, ev, fn, &pe, &pf);
+      double d_e, d_ed, d_fn;
+      (void)tangential_force(f, i, ev, yp[r + 2], fn, &d_e, &d_ed, &d_fn);
       wr_emit(e, r + 1, r + 1, 1.0);
-      wr_emit(e, r + 1, r + 2, f->kt[i]);
+      wr_emit(e, r + 1, r + 2, d_e + cj * d_ed);
+      wr_emit(e, r + 1, r, d_fn);
       wr_emit(e, r + 2, r + 2, cj + pe / f->tau);
       wr_emit(e, r + 2, Y_VX, -1.0);
       wr_emit(e, r + 2, Y_OM, bp.ry);
@@ -259,10 +291,11 @@ void wr_foundation_energy_eval(const wr_model *m, const double *y, const double 
     fs += fn * f->s[i];
     double ft = 0;
     if (f->tangential) {
-      double ev = y[r + 2], pe, pf;
+      double ev = y[r + 2], pe = 0, pf = 0;
       ft = y[r + 1];
       out->spring_t += 0.5 * f->kt[i] * ev * ev;
-      out->power_friction += f->kt[i] * ev * slip_excess(f, i, ev, fn, &pe, &pf) / f->tau;
+      (void)pe; (void)pf;
+      out->power_friction += -ft * (y[Y_VX] - y[Y_OM] * bp.ry) - f->kt[i] * ev * yp[r + 2];
       out->fh += ft;
     }
     double dx = bp.rx - c0.rx, dy = bp.ry - c0.ry;

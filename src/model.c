@@ -75,6 +75,8 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
           "damping ratio must be >= 0, got %g", p->damping_ratio);
   REQUIRE(isfinite(p->tangential_ratio) && p->tangential_ratio >= 0, "pad.tangential_ratio",
           "tangential stiffness ratio must be >= 0, got %g", p->tangential_ratio);
+  REQUIRE(isfinite(p->tangential_damping_ratio), "pad.tangential_damping_ratio",
+          "tangential damping ratio must be finite");
   REQUIRE(isfinite(p->friction) && p->friction >= 0, "pad.friction",
           "friction coefficient must be >= 0, got %g", p->friction);
   REQUIRE(isfinite(p->slip_time) && p->slip_time >= 0, "pad.slip_time",

@@ -115,7 +115,8 @@ typedef struct wr_pad_def {
   wr_dashpot_law law;
   double damping_ratio;  /* zeta of the pad's vertical mode (M on k_w B); c_i = 2 zeta k_i/omega_v */
   double tangential_ratio; /* k_t / k_n per spring (default 0.4 ~ G/E for nu = 0.25); 0 = no tangential springs */
-  double friction;       /* mu; Coulomb cap mu f_n on each tangential spring */
+  double tangential_damping_ratio; /* zeta of the sway mode (M on sum kt); < 0: damping_ratio */
+  double friction;       /* mu; Coulomb cap mu f_n on each tangential spring's elastic part */
   double slip_time;      /* viscoplastic relaxation time of the slip [s]; <= 0: T_v/20 */
   double inclination;    /* beta [rad]: the foundation is tilted so that gravity leans toward -x */
   double left_factor;    /* stiffness multiplier for s < 0 (default 1) */

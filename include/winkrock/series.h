@@ -68,8 +68,9 @@ typedef struct wr_series_summary {
 } wr_series_summary;
 
 /* Analyse n samples.  theta_dot may be NULL: it is then estimated by
- * central differences (one-sided at the ends; neighbours with equal time
- * are skipped).  I_o (finite, >= 0) scales dK; theta_floor (finite, >= 0)
+ * central differences (one-sided at the ends and next to a sign change of
+ * theta, so that no difference straddles an impact; neighbours with equal
+ * time are skipped).  I_o (finite, >= 0) scales dK; theta_floor (finite, >= 0)
  * is the noise amplitude below which half cycles are ignored.
  *
  * `out` is overwritten (not freed first) and must be released with

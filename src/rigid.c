@@ -1,0 +1,516 @@
+/* winkrock: rigid rocking models (SRM, linearised SRM, MFRM) on CVODE.
+ * Models and conventions: include/winkrock/rigid.h, docs/rigid-models.md. */
+#include "winkrock/rigid.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#define WR_PI 3.14159265358979323846
+
+/* State vector: y = (theta, theta_dot, e_cont). */
+enum { IY_TH = 0, IY_W = 1, IY_E = 2, NEQ = 3 };
+/* Root functions. */
+enum { IR_IMPACT = 0, IR_PEAK = 1, IR_TIP = 2, NROOT = 3 };
+
+/* Solver-side state of one run (the description stays in wr_rigid_def). */
+typedef struct rigid_sim {
+  wr_rigid_kind kind;
+  double I_o, MgR, p2;  /* p2 = MgR / I_o (Eq 2-11 squared) */
+  double alpha, beta;
+  double S;             /* +1 rocking on corner O (theta > 0), -1 on O' */
+  double a_s;           /* effective slenderness alpha - S*beta */
+  double c, bc, r;      /* MFRM c, c / I_o, r' */
+  double sqrt_cor;      /* velocity ratio at an impact */
+  double e_impact;      /* cumulative impact loss */
+  char solver_msg[256]; /* last CVODE error message (the library never prints) */
+} rigid_sim;
+
+/* ---------------------------------------------------------------- closed forms */
+
+double wr_srm_cor_housner(double mass, double R, double I_o, double alpha) {
+  if (!(isfinite(mass) && isfinite(R) && isfinite(I_o) && isfinite(alpha)) ||
+      mass <= 0.0 || R <= 0.0 || I_o <= 0.0)
+    return NAN;
+  double q = 1.0 - mass * R * R / I_o * (1.0 - cos(2.0 * alpha)); /* Eq 2-13 */
+  return q * q;                                                   /* Eq 2-15 */
+}
+
+double wr_srm_p(double mass, double R, double I_o, double g) {
+  if (!(isfinite(mass) && isfinite(R) && isfinite(I_o) && isfinite(g)) ||
+      mass <= 0.0 || R <= 0.0 || I_o <= 0.0 || g <= 0.0)
+    return NAN;
+  return sqrt(mass * g * R / I_o);
+}
+
+/* Common argument handling of the quarter-period forms: the amplitude x and
+ * the effective slenderness a on the side of theta0.  Returns 0 when the
+ * caller should return *early (0, INFINITY or NaN). */
+static int quarter_args(double p, double alpha, double beta, double theta0, double *x,
+                        double *a, double *early) {
+  if (!(isfinite(p) && isfinite(alpha) && isfinite(beta) && isfinite(theta0)) ||
+      p <= 0.0 || alpha <= 0.0 || alpha >= 0.5 * WR_PI) {
+    *early = NAN;
+    return 0;
+  }
+  double S = theta0 >= 0.0 ? 1.0 : -1.0;
+  *x = fabs(theta0);
+  *a = alpha - S * beta;
+  if (*a <= 0.0) {
+    *early = NAN;
+    return 0;
+  }
+  if (*x == 0.0) {
+    *early = 0.0;
+    return 0;
+  }
+  if (*x >= *a) {
+    *early = INFINITY;
+    return 0;
+  }
+  return 1;
+}
+
+double wr_srm_quarter_period_linear(double p, double alpha, double beta, double theta0) {
+  double x, a, early;
+  if (!quarter_args(p, alpha, beta, theta0, &x, &a, &early)) return early;
+  return acosh(1.0 / (1.0 - x / a)) / p; /* Eq 2-12, Eq 3-10 */
+}
+
+static double sinc(double z) {
+  if (fabs(z) < 1e-4) return 1.0 - z * z / 6.0 * (1.0 - z * z / 20.0);
+  return sin(z) / z;
+}
+
+/* Integrand of the regularised energy integral (see the header): with
+ * theta = x (1 - u^2) and u = k sinh(w),
+ *   dt/dw = sqrt(2x) k cosh(w) / sqrt(sin(a - x + x u^2/2) sinc(x u^2/2)) / p. */
+static double quarter_integrand(double w, double x, double a, double k) {
+  double u = k * sinh(w);
+  double h = 0.5 * x * u * u;
+  return sqrt(2.0 * x) * k * cosh(w) / sqrt(sin(a - x + h) * sinc(h));
+}
+
+/* Composite 8-point Gauss-Legendre on m panels of [0, W]. */
+static double gauss_panels(double W, int m, double x, double a, double k) {
+  static const double xg[4] = {0.1834346424956498, 0.5255324099163290,
+                               0.7966664774136267, 0.9602898564975363};
+  static const double wg[4] = {0.3626837833783620, 0.3137066458778873,
+                               0.2223810344533745, 0.1012285362903763};
+  double sum = 0.0, hw = 0.5 * W / m;
+  for (int j = 0; j < m; ++j) {
+    double mid = (j + 0.5) * (W / m);
+    for (int q = 0; q < 4; ++q)
+      sum += wg[q] * (quarter_integrand(mid - hw * xg[q], x, a, k) +
+                      quarter_integrand(mid + hw * xg[q], x, a, k));
+  }
+  return sum * hw;
+}
+
+double wr_srm_quarter_period_nonlinear(double p, double alpha, double beta, double theta0) {
+  double x, a, early;
+  if (!quarter_args(p, alpha, beta, theta0, &x, &a, &early)) return early;
+  /* k from the linearised integrand 2/sqrt(k^2 + u^2), which the
+   * substitution makes constant: the nonlinear one is then smooth and
+   * nearly constant in w even for x -> a. */
+  double k = sqrt(2.0 * (a - x) / x);
+  double W = asinh(1.0 / k);
+  double prev = gauss_panels(W, 2, x, a, k), cur = prev;
+  for (int m = 4; m <= 4096; m *= 2) {
+    cur = gauss_panels(W, m, x, a, k);
+    if (fabs(cur - prev) <= 1e-14 * fabs(cur)) break;
+    prev = cur;
+  }
+  return cur / p;
+}
+
+double wr_srm_amplitude_after(int n, double cor, double theta0_over_alpha) {
+  double x0 = theta0_over_alpha;
+  if (n < 0 || !isfinite(cor) || cor < 0.0 || cor > 1.0 || !isfinite(x0) || x0 < 0.0 ||
+      x0 > 1.0)
+    return NAN;
+  double e = 1.0 - (1.0 - x0) * (1.0 - x0); /* peak energy / (MgR alpha^2 / 2) */
+  return 1.0 - sqrt(1.0 - pow(cor, n) * e);  /* Eq 3-7, normalised */
+}
+
+/* ---------------------------------------------------------------- definition */
+
+wr_rigid_def wr_default_rigid_def(void) {
+  wr_rigid_def d;
+  memset(&d, 0, sizeof d);
+  d.kind = WR_RIGID_SRM;
+  d.mass = NAN;
+  d.I_o = NAN;
+  d.R = NAN;
+  d.alpha = NAN;
+  d.g = 386.09;
+  d.beta = 0.0;
+  d.cor = -1.0;
+  d.theta0 = NAN;
+  d.duration = 10.0;
+  d.output_dt = 1e-3;
+  d.c_mfrm = 0.0;
+  d.r_mfrm = 0.0;
+  d.rtol = 1e-10;
+  d.stop_below = 1e-6;
+  d.energy_unit = "kip*in";
+  return d;
+}
+
+#define REQUIRE(cond, field, ...)                                                 \
+  do {                                                                            \
+    if (!(cond)) return wr_error_set(err, WR_ERR_INPUT, field, NAN, __VA_ARGS__); \
+  } while (0)
+
+/* Check every field; on success *cor is the COR to apply. */
+static wr_status validate(const wr_rigid_def *d, double *cor, wr_error *err) {
+  REQUIRE(d->kind == WR_RIGID_SRM || d->kind == WR_RIGID_SRM_LINEAR ||
+              d->kind == WR_RIGID_MFRM,
+          "kind", "unknown rigid model kind %d", (int)d->kind);
+  REQUIRE(isfinite(d->mass) && d->mass > 0.0, "mass",
+          "mass must be finite and > 0 (got %g)", d->mass);
+  REQUIRE(isfinite(d->R) && d->R > 0.0, "R", "R must be finite and > 0 (got %g)", d->R);
+  REQUIRE(isfinite(d->I_o) && d->I_o > 0.0, "I_o", "I_o must be finite and > 0 (got %g)",
+          d->I_o);
+  REQUIRE(d->I_o >= d->mass * d->R * d->R * (1.0 - 1e-12), "I_o",
+          "I_o = %g is below M*R^2 = %g (parallel-axis theorem)", d->I_o,
+          d->mass * d->R * d->R);
+  REQUIRE(isfinite(d->alpha) && d->alpha > 0.0 && d->alpha < 0.5 * WR_PI, "alpha",
+          "alpha must be in (0, pi/2) rad (got %g)", d->alpha);
+  REQUIRE(isfinite(d->g) && d->g > 0.0, "g", "g must be finite and > 0 (got %g)", d->g);
+  REQUIRE(isfinite(d->beta) && fabs(d->beta) < d->alpha, "beta",
+          "|beta| must be < alpha = %g (got %g)", d->alpha, d->beta);
+  REQUIRE(isfinite(d->cor) && d->cor <= 1.0, "cor",
+          "cor must be finite and <= 1 (got %g; <= 0 selects Eq 2-15)", d->cor);
+  REQUIRE(isfinite(d->theta0) && fabs(d->theta0) <= 0.5 * WR_PI, "theta0",
+          "theta0 must be finite with |theta0| <= pi/2 (got %g)", d->theta0);
+  REQUIRE(isfinite(d->duration) && d->duration > 0.0, "duration",
+          "duration must be finite and > 0 (got %g)", d->duration);
+  REQUIRE(isfinite(d->output_dt) && d->output_dt > 0.0, "output_dt",
+          "output_dt must be finite and > 0 (got %g)", d->output_dt);
+  REQUIRE(d->duration / d->output_dt <= 1e8, "output_dt",
+          "duration / output_dt = %g rows exceeds 1e8", d->duration / d->output_dt);
+  REQUIRE(isfinite(d->c_mfrm) && d->c_mfrm >= 0.0, "c_mfrm",
+          "c_mfrm must be finite and >= 0 (got %g)", d->c_mfrm);
+  REQUIRE(isfinite(d->r_mfrm) && d->r_mfrm >= 0.0 && d->r_mfrm <= 1.0, "r_mfrm",
+          "r_mfrm must be in [0, 1] (got %g)", d->r_mfrm);
+  REQUIRE(isfinite(d->rtol) && d->rtol >= 1e-14 && d->rtol <= 1e-3, "rtol",
+          "rtol must be in [1e-14, 1e-3] (got %g)", d->rtol);
+  REQUIRE(isfinite(d->stop_below) && d->stop_below > 0.0, "stop_below",
+          "stop_below must be finite and > 0 (got %g)", d->stop_below);
+  if (d->cor > 0.0) {
+    *cor = d->cor;
+  } else {
+    double q = 1.0 - d->mass * d->R * d->R / d->I_o * (1.0 - cos(2.0 * d->alpha));
+    REQUIRE(q > 0.0, "cor",
+            "Housner's velocity ratio (Eq 2-13) is %g <= 0: the block would not rock "
+            "onto the opposite corner; give cor explicitly",
+            q);
+    *cor = q * q;
+  }
+  return WR_OK;
+}
+
+/* ---------------------------------------------------------------- equations */
+
+static void set_side(rigid_sim *s, double S) {
+  s->S = S;
+  s->a_s = s->alpha - S * s->beta;
+}
+
+/* MFRM: is the block falling towards the base (theta*theta_dot < 0)? */
+static int approaching(const rigid_sim *s, double w) { return s->S * w < 0.0; }
+
+/* Gravity: theta'' = -(MgR/I_o) S sin(a_s - S theta) (Eq 2-6, 3-8 with S beta),
+ * linearised -(MgR/I_o)(S a_s - theta) (Eq 2-9, 3-3). */
+static double gravity_acc(const rigid_sim *s, double th) {
+  if (s->kind == WR_RIGID_SRM_LINEAR) return -s->p2 * (s->S * s->a_s - th);
+  return -s->p2 * s->S * sin(s->a_s - s->S * th);
+}
+
+/* Potential energy relative to theta = 0 on the current corner: Eq 3-11 /
+ * 3-12 with the constant made continuous at theta = 0 (see docs), or its
+ * linearised form, consistent with the equation of motion. */
+static double potential(const rigid_sim *s, double th) {
+  double x = s->S * th;
+  if (s->kind == WR_RIGID_SRM_LINEAR) return s->MgR * (s->a_s * x - 0.5 * x * x);
+  return s->MgR * (cos(s->a_s - x) - cos(s->a_s));
+}
+
+static double energy(const rigid_sim *s, double th, double w) {
+  return 0.5 * s->I_o * w * w + potential(s, th);
+}
+
+static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user) {
+  (void)t;
+  const rigid_sim *s = user;
+  const sunrealtype *Y = N_VGetArrayPointer(y);
+  sunrealtype *D = N_VGetArrayPointer(ydot);
+  double th = Y[IY_TH], w = Y[IY_W];
+  double acc = gravity_acc(s, th), power = 0.0;
+  if (s->kind == WR_RIGID_MFRM) {
+    if (approaching(s, w)) { /* Eq 3-24: + c theta_dot */
+      acc -= s->bc * w;
+      power = s->c * w * w;
+    } else { /* Eq 3-25: - r' c theta_dot (recovery) */
+      acc += s->r * s->bc * w;
+      power = -s->r * s->c * w * w;
+    }
+  }
+  D[IY_TH] = w;
+  D[IY_W] = acc;
+  D[IY_E] = power;
+  return isfinite(acc) ? 0 : 1;
+}
+
+static int jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user,
+               N_Vector t1, N_Vector t2, N_Vector t3) {
+  (void)t, (void)fy, (void)t1, (void)t2, (void)t3;
+  const rigid_sim *s = user;
+  const sunrealtype *Y = N_VGetArrayPointer(y);
+  double th = Y[IY_TH], w = Y[IY_W];
+  SUNMatZero(J);
+  SM_ELEMENT_D(J, IY_TH, IY_W) = 1.0;
+  SM_ELEMENT_D(J, IY_W, IY_TH) =
+      s->kind == WR_RIGID_SRM_LINEAR ? s->p2 : s->p2 * cos(s->a_s - s->S * th);
+  if (s->kind == WR_RIGID_MFRM) {
+    if (approaching(s, w)) {
+      SM_ELEMENT_D(J, IY_W, IY_W) = -s->bc;
+      SM_ELEMENT_D(J, IY_E, IY_W) = 2.0 * s->c * w;
+    } else {
+      SM_ELEMENT_D(J, IY_W, IY_W) = s->r * s->bc;
+      SM_ELEMENT_D(J, IY_E, IY_W) = -2.0 * s->r * s->c * w;
+    }
+  }
+  return 0;
+}
+
+/* g0: impact (S theta falls through 0); g1: displacement peak (theta_dot = 0);
+ * g2: tipping (S theta reaches a_s, the effective angle alpha - S beta). */
+static int roots(sunrealtype t, N_Vector y, sunrealtype *g, void *user) {
+  (void)t;
+  const rigid_sim *s = user;
+  const sunrealtype *Y = N_VGetArrayPointer(y);
+  g[IR_IMPACT] = s->S * Y[IY_TH];
+  g[IR_PEAK] = Y[IY_W];
+  g[IR_TIP] = s->a_s - s->S * Y[IY_TH];
+  return 0;
+}
+
+static void silent_handler(int code, const char *module, const char *function, char *msg,
+                           void *user) {
+  rigid_sim *s = user;
+  if (code < 0)
+    snprintf(s->solver_msg, sizeof s->solver_msg, "%s/%s: %s", module ? module : "",
+             function ? function : "", msg ? msg : "");
+}
+
+/* ---------------------------------------------------------------- driver */
+
+static wr_status push_row(wr_table *out, const rigid_sim *s, double t, double th, double w,
+                          double e_cont, wr_error *err) {
+  double row[6] = {t, th, w, energy(s, th, w), s->e_impact, e_cont};
+  if (wr_table_push(out, row) != WR_OK)
+    return wr_error_set(err, WR_ERR_NOMEM, "", t, "out of memory at row %zu", out->nrows);
+  return WR_OK;
+}
+
+/* Absolute tolerances scaled to the current half cycle: theta by the
+ * amplitude the energy E can reach, theta_dot by sqrt(2E/I_o), e_cont by
+ * the energy at release. */
+static void scale_atol(const rigid_sim *s, double E, double E0, double rtol,
+                       double floor_amp, N_Vector atol) {
+  sunrealtype *A = N_VGetArrayPointer(atol);
+  double amp = E / (s->MgR * sin(s->a_s));
+  if (!(amp <= s->a_s)) amp = s->a_s;
+  if (amp < floor_amp) amp = floor_amp;
+  double wsc = sqrt(2.0 * E / s->I_o);
+  if (!(wsc >= sqrt(s->p2) * floor_amp)) wsc = sqrt(s->p2) * floor_amp;
+  A[IY_TH] = rtol * amp;
+  A[IY_W] = rtol * wsc;
+  A[IY_E] = rtol * (E0 > 0.0 ? E0 : 1.0);
+}
+
+/* CVODE return value check: fill err and jump to cleanup. */
+#define CV_CHECK(call, tnow)                                                     \
+  do {                                                                           \
+    int flag_ = (call);                                                          \
+    if (flag_ < 0) {                                                             \
+      st = wr_error_set(err, WR_ERR_SOLVER, "", (tnow), "%s failed (%d): %s",    \
+                        #call, flag_, sim.solver_msg);                           \
+      goto cleanup;                                                              \
+    }                                                                            \
+  } while (0)
+
+wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err) {
+  wr_status st = WR_OK;
+  SUNContext ctx = NULL;
+  N_Vector y = NULL, atol = NULL;
+  SUNMatrix A = NULL;
+  SUNLinearSolver LS = NULL;
+  void *mem = NULL;
+  rigid_sim sim;
+  double cor = 1.0;
+  memset(&sim, 0, sizeof sim);
+
+  wr_error_clear(err);
+  if (!out) return wr_error_set(err, WR_ERR_INPUT, "out", NAN, "no output table");
+  wr_table_init(out);
+  if (!def) return wr_error_set(err, WR_ERR_INPUT, "def", NAN, "no definition");
+  st = validate(def, &cor, err);
+  if (st != WR_OK) return st;
+
+  const char *eu = def->energy_unit ? def->energy_unit : "";
+  if (wr_table_add_col(out, "t", "s") < 0 || wr_table_add_col(out, "theta", "rad") < 0 ||
+      wr_table_add_col(out, "theta_dot", "rad/s") < 0 ||
+      wr_table_add_col(out, "energy", eu) < 0 || wr_table_add_col(out, "e_impact", eu) < 0 ||
+      wr_table_add_col(out, "e_cont", eu) < 0)
+    return wr_error_set(err, WR_ERR_INPUT, "out", NAN, "cannot add the output columns");
+
+  sim.kind = def->kind;
+  sim.I_o = def->I_o;
+  sim.MgR = def->mass * def->g * def->R;
+  sim.p2 = sim.MgR / def->I_o;
+  sim.alpha = def->alpha;
+  sim.beta = def->beta;
+  sim.c = def->kind == WR_RIGID_MFRM ? def->c_mfrm : 0.0;
+  sim.bc = sim.c / def->I_o;
+  sim.r = def->r_mfrm;
+  sim.sqrt_cor = sqrt(cor);
+  set_side(&sim, def->theta0 >= 0.0 ? 1.0 : -1.0);
+  /* The phase switch at theta_dot = 0 only has a kink to restart at when
+   * the MFRM terms are non-zero; with c = 0 MFRM takes the SRM path exactly. */
+  int restart_at_peaks = sim.c > 0.0;
+
+  const double th0 = def->theta0, T = def->duration, dt = def->output_dt;
+  const double E0 = energy(&sim, th0, 0.0);
+  const double floor_amp = 0.01 * def->stop_below;
+  st = push_row(out, &sim, 0.0, th0, 0.0, 0.0, err);
+  if (st != WR_OK) goto cleanup;
+  if (fabs(th0) < def->stop_below) goto cleanup; /* at rest */
+  if (sim.S * th0 >= sim.a_s) {
+    st = wr_error_set(err, WR_OVERTURNED, "theta0", 0.0,
+                      "overturned at t = 0 s: |theta0| = %g rad is not below the tipping "
+                      "angle alpha - S*beta = %g rad",
+                      fabs(th0), sim.a_s);
+    goto cleanup;
+  }
+
+  if (SUNContext_Create(NULL, &ctx) != 0) {
+    st = wr_error_set(err, WR_ERR_SOLVER, "", 0.0, "SUNContext_Create failed");
+    goto cleanup;
+  }
+  y = N_VNew_Serial(NEQ, ctx);
+  atol = N_VNew_Serial(NEQ, ctx);
+  A = SUNDenseMatrix(NEQ, NEQ, ctx);
+  if (!y || !atol || !A) {
+    st = wr_error_set(err, WR_ERR_NOMEM, "", 0.0, "cannot allocate the CVODE vectors");
+    goto cleanup;
+  }
+  sunrealtype *Y = N_VGetArrayPointer(y);
+  Y[IY_TH] = th0;
+  Y[IY_W] = 0.0;
+  Y[IY_E] = 0.0;
+  LS = SUNLinSol_Dense(y, A, ctx);
+  mem = CVodeCreate(CV_ADAMS, ctx);
+  if (!LS || !mem) {
+    st = wr_error_set(err, WR_ERR_NOMEM, "", 0.0, "cannot create CVODE");
+    goto cleanup;
+  }
+  CV_CHECK(CVodeSetErrHandlerFn(mem, silent_handler, &sim), 0.0);
+  CV_CHECK(CVodeInit(mem, rhs, 0.0, y), 0.0);
+  CV_CHECK(CVodeSetUserData(mem, &sim), 0.0);
+  scale_atol(&sim, E0, E0, def->rtol, floor_amp, atol);
+  CV_CHECK(CVodeSVtolerances(mem, def->rtol, atol), 0.0);
+  CV_CHECK(CVodeSetLinearSolver(mem, LS, A), 0.0);
+  CV_CHECK(CVodeSetJacFn(mem, jac), 0.0);
+  CV_CHECK(CVodeSetMaxNumSteps(mem, 200000), 0.0);
+  CV_CHECK(CVodeRootInit(mem, NROOT, roots), 0.0);
+  int dirs[NROOT] = {-1, 0, -1};
+  CV_CHECK(CVodeSetRootDirection(mem, dirs), 0.0);
+
+  double tnow = 0.0;
+  long k = 1;
+  double tout = dt < T ? dt : T;
+  for (;;) {
+    sunrealtype tret = tnow;
+    int flag = CVode(mem, tout, y, &tret, CV_NORMAL);
+    if (flag < 0) {
+      char *name = CVodeGetReturnFlagName(flag);
+      st = wr_error_set(err, WR_ERR_SOLVER, "", tnow, "CVODE failed after t = %.9g s: %s %s",
+                        tnow, name ? name : "", sim.solver_msg);
+      free(name);
+      goto cleanup;
+    }
+    tnow = tret;
+    if (flag != CV_ROOT_RETURN) {
+      st = push_row(out, &sim, tnow, Y[IY_TH], Y[IY_W], Y[IY_E], err);
+      if (st != WR_OK || tout >= T) goto cleanup;
+      ++k;
+      tout = (double)k * dt;
+      if (tout > T * (1.0 - 1e-12)) tout = T;
+      continue;
+    }
+
+    int found[NROOT] = {0, 0, 0};
+    CV_CHECK(CVodeGetRootInfo(mem, found), tnow);
+    if (found[IR_TIP]) {
+      st = push_row(out, &sim, tnow, Y[IY_TH], Y[IY_W], Y[IY_E], err);
+      if (st != WR_OK) goto cleanup;
+      st = wr_error_set(err, WR_OVERTURNED, "", tnow,
+                        "overturned at t = %.9g s: |theta| reached the tipping angle "
+                        "alpha - S*beta = %g rad (S = %+g)",
+                        tnow, sim.a_s, sim.S);
+      goto cleanup;
+    }
+    if (found[IR_IMPACT]) {
+      /* Eq 2-14: theta_dot2 = sqrt(COR) theta_dot1; the block continues in
+       * the same direction onto the opposite corner. */
+      double w1 = Y[IY_W], w2 = w1 * sim.sqrt_cor, ec = Y[IY_E];
+      st = push_row(out, &sim, tnow, 0.0, w1, ec, err);
+      if (st != WR_OK) goto cleanup;
+      sim.e_impact += 0.5 * sim.I_o * (w1 * w1 - w2 * w2); /* Eq 3-15 */
+      set_side(&sim, -sim.S);
+      st = push_row(out, &sim, tnow, 0.0, w2, ec, err);
+      if (st != WR_OK || w2 == 0.0) goto cleanup; /* COR 0: at rest on its base */
+      Y[IY_TH] = 0.0;
+      Y[IY_W] = w2;
+      CV_CHECK(CVodeReInit(mem, tnow, y), tnow);
+      scale_atol(&sim, energy(&sim, 0.0, w2), E0, def->rtol, floor_amp, atol);
+      CV_CHECK(CVodeSVtolerances(mem, def->rtol, atol), tnow);
+    } else if (found[IR_PEAK]) {
+      st = push_row(out, &sim, tnow, Y[IY_TH], Y[IY_W], Y[IY_E], err);
+      if (st != WR_OK || fabs(Y[IY_TH]) < def->stop_below) goto cleanup;
+      if (restart_at_peaks) { /* MFRM phase switch (Eq 3-24 -> 3-25) */
+        Y[IY_W] = 0.0;
+        CV_CHECK(CVodeReInit(mem, tnow, y), tnow);
+        scale_atol(&sim, energy(&sim, Y[IY_TH], 0.0), E0, def->rtol, floor_amp, atol);
+        CV_CHECK(CVodeSVtolerances(mem, def->rtol, atol), tnow);
+      }
+    }
+    /* Output times at (or a hair after) a root are represented by its rows;
+     * CVODE also refuses a tout too close to a restart time. */
+    while (tout <= tnow + 1e-9 * dt) {
+      if (tout >= T) goto cleanup;
+      ++k;
+      tout = (double)k * dt;
+      if (tout > T * (1.0 - 1e-12)) tout = T;
+    }
+  }
+
+cleanup:
+  if (mem) CVodeFree(&mem);
+  if (LS) SUNLinSolFree(LS);
+  if (A) SUNMatDestroy(A);
+  if (atol) N_VDestroy(atol);
+  if (y) N_VDestroy(y);
+  if (ctx) SUNContext_Free(&ctx);
+  return st;
+}

@@ -1,0 +1,25 @@
+/* Shared fixtures for the tests: the thesis System 1 specimen built from
+ * geometry (Kalliontzis 2014, section 3.5.1 and Table 3-1). */
+#ifndef WR_TEST_COMMON_H
+#define WR_TEST_COMMON_H
+#include <stdlib.h>
+#include <string.h>
+
+#include "winkrock/model.h"
+
+static wr_model_def system1_def(double drift, int n_springs) {
+  wr_model_def d = wr_default_model_def();
+  wr_geometry_def g;
+  memset(&g, 0, sizeof g);
+  double grav = d.units.g;
+  g.width = 14; g.height = 66; g.depth = 14; g.mass = 1.18 / grav;
+  g.n_blocks = 1;
+  g.blocks[0] = (wr_block_def){50, 12, 50, 2.38 / grav, 0.0, 36.5};
+  wr_error err;
+  if (wr_body_from_geometry(&g, &d.body, &err) != WR_OK) abort();
+  d.pad.modulus = 6000; d.pad.thickness = 1; d.pad.depth = 14;
+  d.pad.n_springs = n_springs;
+  d.initial.drift = drift;
+  return d;
+}
+#endif
