@@ -479,7 +479,7 @@ wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err) {
       sim.e_impact += 0.5 * sim.I_o * (w1 * w1 - w2 * w2); /* Eq 3-15 */
       set_side(&sim, -sim.S);
       st = push_row(out, &sim, tnow, 0.0, w2, ec, err);
-      if (st != WR_OK || w2 == 0.0) goto cleanup; /* COR 0: at rest on its base */
+      if (st != WR_OK || w2 == 0.0) goto cleanup; /* no rate left: at rest on its base */
       Y[IY_TH] = 0.0;
       Y[IY_W] = w2;
       CV_CHECK(CVodeReInit(mem, tnow, y), tnow);

@@ -68,13 +68,16 @@ int main(void) {
     d.pad.law = WR_DASHPOT_NONE;
     d.pad.tangential_ratio = 1e4; /* base centre held horizontally */
     d.pad.friction = 100;
+    /* damp the (stiff, separate) sway mode that the release excites, so it
+     * does not ring for the whole run; it does not couple at this order */
+    d.pad.tangential_damping_ratio = 0.5;
     double M = d.body.mass, W = M * d.units.g, B = 2 * d.body.half_width, h = d.body.cg_y;
     double th_u = 2 * W / (kw * B * B);
     d.initial.drift = 0.4 * th_u;
     d.solver.rtol = 1e-9;
     d.solver.atol_angle = 1e-13;
     d.solver.duration = 1.5;
-    d.solver.output_rate = 20000;
+    d.solver.output_rate = 5000;
     double Ic = d.body.inertia_cg + M * (h * h + d.body.cg_x * d.body.cg_x);
     double omega = sqrt((kw * B * B * B / 12 - W * h) / Ic);
     wr_table s = run(d);

@@ -79,7 +79,7 @@ double wr_srm_quarter_period_linear(double p, double alpha, double beta, double 
  * from the energy integral
  *   T/4 = (1/p) int_0^|theta0| dtheta / sqrt(2 (cos(a - |theta0|) - cos(a - theta)))
  * made regular by theta = |theta0| (1 - u^2), u = k sinh(w) and integrated
- * by adaptive Gauss-Legendre to ~1e-14 relative.  Same special values as
+ * by composite Gauss-Legendre, panels doubled to ~1e-14 relative.  Same special values as
  * the linear form. */
 double wr_srm_quarter_period_nonlinear(double p, double alpha, double beta, double theta0);
 

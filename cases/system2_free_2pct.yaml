@@ -1,0 +1,43 @@
+# Free-rocking System 2: the block at the top of the column, its top flush with the column top (bottom at 54 in;
+# Table 3-1's Xcg = 51.05 in follows from this placement).
+# Kalliontzis (2014), Chapter 3: geometry and weights section 3.5.1, properties
+# Table 3-1 (M, I_o, R, alpha, Xcg = 51.05 in, COR), released from 2% initial top
+# lateral drift (ITLD, section 3.5.2).
+# Column weight INFERRED as 1.18 kip (not the 1220 lb printed in 3.5.1): Table
+# 3-1's System 3 (the bare column) has M = 0.0031 k-s^2/in and I_o = 4.64 k-s^2-in,
+# which a 14x14x66 in prism has at 1180 lb (1220 lb gives I_o = 4.80); with it
+# all seven Table 3-1 columns of all three systems are reproduced (tests/test_specimens.c).
+# Pad: 1 in nonshrink grout, E = 6000 ksi (MODEL.md section 1), depth 14 in.
+# Body damping: Rayleigh ALPHA = 0.5 1/s, the value the thesis FE used at this
+# drift (section 3.6).  Pad damping: Hunt-Crossley, 5% of the pad's vertical mode
+# (winkrock's default law; not from the thesis).
+# The grout pads of Systems 2 and 3 were found inclined (Fig 3-11: beta = 1%); this
+# case declares a level pad, as built: see the *_inclined cases for beta = 0.01.
+units: kip-in-s
+name: system2_free_2pct
+source: "Kalliontzis 2014, Table 3-1 and sections 3.5.1-3.5.2, 3.6 (System 2, ITLD 2%)"
+body:
+  column: {width: 14, height: 66, depth: 14, weight: 1.18}
+  blocks:
+    - {width: 50, height: 12, depth: 50, weight: 2.38, bottom: 54.0}
+  rayleigh_alpha: 0.5
+pad:
+  modulus: 6000
+  thickness: 1
+  depth: 14
+  springs: 64
+  spacing: cosine
+  damping_law: hunt-crossley
+  damping_ratio: 0.05
+  tangential_ratio: 0.4
+  friction: 0.6          # thesis FE, Appendix
+initial:
+  drift: 0.02
+solver:
+  rtol: 1.0e-6
+  duration: 5.0
+  output_rate: 1000
+sensors:
+  - {name: top, x: 0, y: 66}
+  - {name: led_bl, x: -7, y: 0}
+  - {name: led_br, x: 7, y: 0}
