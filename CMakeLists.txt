@@ -38,7 +38,8 @@ target_link_libraries(winkrock PUBLIC
   SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
   ${KLU_LIBRARY} ${YAML_LIBRARY} ${MATH_LIBRARY})
 
-add_executable(winkrock_cli cli/main.c)
+file(GLOB WR_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.c)
+add_executable(winkrock_cli ${WR_CLI_SOURCES})
 set_target_properties(winkrock_cli PROPERTIES OUTPUT_NAME winkrock)
 target_include_directories(winkrock_cli PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(winkrock_cli PRIVATE winkrock)

@@ -1,33 +1,470 @@
+/* winkrock: command-line front end.  The library computes; this file reads
+ * arguments, calls it, prints and writes files. */
+#include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
-#include "winkrock/case.h"
-#include "winkrock/model.h"
+#include "cli.h"
+
+static const char *usage_text =
+    "usage: winkrock COMMAND [options]\n"
+    "\n"
+    "commands:\n"
+    "  run CASE      simulate one case; writes series, impacts and half cycles as CSV\n"
+    "  compare CASE  Winkler model and the rigid models side by side (one command)\n"
+    "  info CASE     derived body and pad properties (Table 3-1 quantities)\n"
+    "  bench         cost of System 1 at 3%% drift for N = 16 ... 4096 springs\n"
+    "\n"
+    "options (run, compare):\n"
+    "  --model M     winkler (default), srm, srm-linear, mfrm   [run only]\n"
+    "  --out DIR     output folder (default out/NAME)\n"
+    "  --springs N   override pad.springs\n"
+    "  --duration S  override solver.duration [s]\n"
+    "  --rtol R      override solver.rtol\n"
+    "  --quiet       no summary on stdout\n"
+    "\n"
+    "exit status: 0 ok, 1 usage, 2 bad input, 3 solver failure (partial series kept),\n"
+    "             4 the body overturned (series up to then kept), 5 file error\n";
+
+int cli_exit_for(wr_status st) {
+  switch (st) {
+  case WR_OK: return EXIT_OK;
+  case WR_OVERTURNED: return EXIT_OVERTURN;
+  case WR_ERR_INPUT:
+  case WR_ERR_CASE:
+  case WR_ERR_STATIC:
+  case WR_ERR_DATA: return EXIT_INPUT;
+  case WR_ERR_IO: return EXIT_IO;
+  case WR_ERR_SOLVER:
+  case WR_ERR_NOMEM: return EXIT_SOLVER;
+  }
+  return EXIT_SOLVER;
+}
+
+void cli_error(const wr_error *err) {
+  fprintf(stderr, "winkrock: %s: %s", err->status == WR_OVERTURNED ? "stopped" : "error",
+          err->message);
+  if (err->field[0]) fprintf(stderr, " [field: %s]", err->field);
+  fputc('\n', stderr);
+}
+
+int cli_mkdirs(const char *path) {
+  char buf[1024];
+  snprintf(buf, sizeof buf, "%s", path);
+  for (char *p = buf + 1; *p; ++p) {
+    if (*p == '/') {
+      *p = '\0';
+      if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
+      *p = '/';
+    }
+  }
+  if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
+  return 0;
+}
+
+typedef struct opts {
+  const char *case_path, *model, *out;
+  int springs, quiet;
+  double duration, rtol;
+} opts;
+
+static int parse_opts(int argc, char **argv, opts *o) {
+  memset(o, 0, sizeof *o);
+  o->model = "winkler";
+  o->duration = NAN;
+  o->rtol = NAN;
+  for (int i = 2; i < argc; ++i) {
+    const char *a = argv[i];
+    const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+    if (!strcmp(a, "--quiet")) { o->quiet = 1; continue; }
+    if (a[0] == '-' && a[1] == '-') {
+      if (!v) { fprintf(stderr, "winkrock: option %s needs a value\n", a); return -1; }
+      char *end;
+      if (!strcmp(a, "--model")) o->model = v;
+      else if (!strcmp(a, "--out")) o->out = v;
+      else if (!strcmp(a, "--springs")) {
+        long n = strtol(v, &end, 10);
+        if (*end || n < 2 || n > 1000000) { fprintf(stderr, "winkrock: --springs needs a whole number >= 2, got '%s'\n", v); return -1; }
+        o->springs = (int)n;
+      } else if (!strcmp(a, "--duration") || !strcmp(a, "--rtol")) {
+        double x = strtod(v, &end);
+        if (*end || !isfinite(x) || x <= 0) { fprintf(stderr, "winkrock: %s needs a positive number, got '%s'\n", a, v); return -1; }
+        if (a[2] == 'd') o->duration = x; else o->rtol = x;
+      } else { fprintf(stderr, "winkrock: unknown option %s\n", a); return -1; }
+      ++i;
+      continue;
+    }
+    if (o->case_path) { fprintf(stderr, "winkrock: unexpected argument '%s'\n", a); return -1; }
+    o->case_path = a;
+  }
+  if (!o->case_path) { fprintf(stderr, "winkrock: missing CASE file\n"); return -1; }
+  return 0;
+}
+
+static int load_case(const opts *o, wr_case *c) {
+  wr_error err;
+  if (wr_case_load(o->case_path, c, &err) != WR_OK) {
+    cli_error(&err);
+    return cli_exit_for(err.status);
+  }
+  if (o->springs) c->model.pad.n_springs = o->springs;
+  if (isfinite(o->duration)) c->model.solver.duration = o->duration;
+  if (isfinite(o->rtol)) c->model.solver.rtol = o->rtol;
+  if (!c->model.name[0]) snprintf(c->model.name, sizeof c->model.name, "case");
+  return 0;
+}
+
+static void out_dir(const opts *o, const wr_case *c, char *dir, size_t n) {
+  if (o->out) snprintf(dir, n, "%s", o->out);
+  else snprintf(dir, n, "out/%s", c->model.name);
+}
+
+/* ---- analysis of a series: impacts and half cycles ---------------------- */
+typedef struct analysed {
+  wr_series_summary s;
+  int ok;
+} analysed;
+
+static analysed analyse(const wr_table *t, double I_o, double theta0, wr_error *err) {
+  analysed a;
+  memset(&a, 0, sizeof a);
+  int ct = wr_table_col(t, "theta"), cw = wr_table_col(t, "theta_dot");
+  size_t n = t->nrows;
+  if (n < 3 || ct < 0) return a;
+  double *tt = malloc(n * sizeof *tt), *th = malloc(n * sizeof *th), *om = malloc(n * sizeof *om);
+  if (tt && th && om) {
+    wr_table_column(t, 0, tt);
+    wr_table_column(t, ct, th);
+    if (cw >= 0) wr_table_column(t, cw, om);
+    /* noise gate: half cycles below 1% of the release drift are bounce ripples */
+    a.ok = wr_series_impacts(tt, th, cw >= 0 ? om : NULL, n, I_o, 0.01 * fabs(theta0), &a.s, err) ==
+           WR_OK;
+  }
+  free(tt);
+  free(th);
+  free(om);
+  return a;
+}
+
+static int write_analysis(const analysed *a, const char *dir, const char *model, const wr_units *u,
+                          wr_error *err) {
+  char path[1200];
+  wr_table t;
+  wr_table_init(&t);
+  wr_table_add_col(&t, "t", "s");
+  wr_table_add_col(&t, "theta_dot_approach", "rad/s");
+  wr_table_add_col(&t, "theta_dot_depart", "rad/s");
+  wr_table_add_col(&t, "cor", "1");
+  wr_table_add_col(&t, "dK", u->energy);
+  for (size_t i = 0; i < a->s.n_impacts; ++i) {
+    const wr_impact *m = &a->s.impacts[i];
+    double row[5] = {m->t, m->theta_dot_approach, m->theta_dot_depart, m->cor, m->dK};
+    wr_table_push(&t, row);
+  }
+  snprintf(path, sizeof path, "%s/%s_impacts.csv", dir, model);
+  wr_status st = wr_table_write_csv(&t, path, err);
+  wr_table_free(&t);
+  if (st != WR_OK) return -1;
+  wr_table_init(&t);
+  wr_table_add_col(&t, "t_peak", "s");
+  wr_table_add_col(&t, "theta_peak", "rad");
+  wr_table_add_col(&t, "t_zero", "s");
+  wr_table_add_col(&t, "quarter_period", "s");
+  for (size_t i = 0; i < a->s.n_half; ++i) {
+    const wr_half_cycle *h = &a->s.half[i];
+    double row[4] = {h->t_peak, h->theta_peak, h->t_zero, h->quarter_period};
+    wr_table_push(&t, row);
+  }
+  snprintf(path, sizeof path, "%s/%s_half_cycles.csv", dir, model);
+  st = wr_table_write_csv(&t, path, err);
+  wr_table_free(&t);
+  return st == WR_OK ? 0 : -1;
+}
+
+static void print_props(const wr_case *c) {
+  const wr_model_def *d = &c->model;
+  const wr_units *u = &d->units;
+  wr_rigid_props p = wr_body_rigid_props(&d->body, u->g);
+  printf("case    %s%s%s\n", d->name, c->source[0] ? " - " : "", c->source);
+  printf("units   %s (g = %.6g %s/s^2)\n", u->system == WR_UNITS_KIP_IN_S ? "kip-in-s" : "N-m-s",
+         u->g, u->length);
+  printf("body    M = %.5g %s   I_o = %.5g %s   R = %.5g %s   alpha = %.4f rad   Xcg = %.4g %s\n",
+         p.mass, u->mass, p.I_o, u->inertia, p.R, u->length, p.alpha, p.cg_height, u->length);
+  printf("        COR (Eq 2-15) = %.4f   p (Eq 2-11) = %.4f 1/s   I_cg = %.5g\n", p.cor_housner, p.p,
+         d->body.inertia_cg);
+  double depth = d->pad.depth > 0 ? d->pad.depth : d->body.depth;
+  double kw = d->pad.modulus * depth / d->pad.thickness, B = 2 * d->body.half_width;
+  double W = p.mass * u->g * cos(d->pad.inclination);
+  double wv = sqrt(kw * B / p.mass);
+  const char *law[] = {"none", "Kelvin-Voigt", "Hunt-Crossley"};
+  const char *sp[] = {"uniform", "cosine", "power"};
+  printf("pad     k_w = %.5g %s/%s^2, N = %d (%s), dashpot %s zeta = %.3g, mu = %.3g, beta = %.4g rad\n",
+         kw, u->force, u->length, d->pad.n_springs, sp[d->pad.spacing], law[d->pad.law],
+         d->pad.damping_ratio, d->pad.friction, d->pad.inclination);
+  printf("        vertical pad mode T_v = %.4g ms, static penetration %.3g %s, uplift at %.3g rad\n",
+         2000 * M_PI / wv, W / (kw * B), u->length, 2 * W / (kw * B * B));
+}
+
+static void print_summary(const wr_case *c, const wr_result *r, const analysed *a, const char *dir) {
+  const wr_model_def *d = &c->model;
+  const wr_units *u = &d->units;
+  print_props(c);
+  const wr_table *t = &r->series;
+  int ccl = wr_table_col(t, "contact_length");
+  printf("release theta0 = %.4f rad (drift %.2f%%), contact length %.4g %s\n", d->initial.drift,
+         100 * d->initial.drift, t->nrows ? wr_table_at(t, 0, ccl) : NAN, u->length);
+  const char *ord[] = {"AMD", "COLAMD", "natural"};
+  printf("solver  IDAS + KLU (%s): %ld unknowns, %ld non-zeros; %ld steps, %ld residuals, %ld "
+         "Jacobians; %.3f s\n",
+         ord[d->solver.klu_ordering], r->stats.neq, r->stats.nnz, r->stats.steps,
+         r->stats.res_evals, r->stats.jac_evals, r->stats.wall_seconds);
+  if (t->nrows) {
+    size_t L = t->nrows - 1;
+    printf("energy  released %.5g %s; dissipated by t = %.3g s: pad %.4g, tangential %.4g, body %.4g\n",
+           r->stats.energy_ref, u->energy, wr_table_at(t, L, 0),
+           wr_table_at(t, L, wr_table_col(t, "D_pad")), wr_table_at(t, L, wr_table_col(t, "D_friction")),
+           wr_table_at(t, L, wr_table_col(t, "D_body")));
+    printf("        max balance error %.3g of the released energy%s\n", r->stats.max_balance_error,
+           r->stats.max_balance_error > 1e-3 ? "  ** LARGE: tighten solver.rtol **" : " (ok)");
+  }
+  if (a->ok) {
+    printf("\n half  t_peak [s]  theta_peak [rad]  T/4 [s]   |  impact  t [s]   approach [rad/s]  depart [rad/s]  COR     dK [%s]\n", u->energy);
+    size_t rows = a->s.n_half > a->s.n_impacts ? a->s.n_half : a->s.n_impacts;
+    if (rows > 12) rows = 12;
+    for (size_t i = 0; i < rows; ++i) {
+      if (i < a->s.n_half) {
+        const wr_half_cycle *h = &a->s.half[i];
+        printf(" %4zu  %10.4f  %16.5f  %7.4f   |", i + 1, h->t_peak, h->theta_peak, h->quarter_period);
+      } else {
+        printf(" %4s  %10s  %16s  %7s   |", "", "", "", "");
+      }
+      if (i < a->s.n_impacts) {
+        const wr_impact *m = &a->s.impacts[i];
+        printf("  %6zu  %7.4f  %16.5f  %14.5f  %6.4f  %.4g\n", i + 1, m->t, m->theta_dot_approach,
+               m->theta_dot_depart, m->cor, m->dK);
+      } else {
+        printf("\n");
+      }
+    }
+    printf(" (%zu half cycles, %zu impacts in all)\n", a->s.n_half, a->s.n_impacts);
+  }
+  printf("\nwrote %s/winkler_series.csv, winkler_impacts.csv, winkler_half_cycles.csv\n", dir);
+}
+
+static int cmd_run(int argc, char **argv) {
+  opts o;
+  if (parse_opts(argc, argv, &o) != 0) return EXIT_USAGE;
+  wr_case c;
+  int rc = load_case(&o, &c);
+  if (rc) return rc;
+  char dir[1024];
+  out_dir(&o, &c, dir, sizeof dir);
+  if (cli_mkdirs(dir) != 0) {
+    fprintf(stderr, "winkrock: error: cannot create output folder '%s': %s\n", dir, strerror(errno));
+    return EXIT_IO;
+  }
+  wr_error err, werr;
+  wr_status st;
+  wr_table series;
+  wr_rigid_props p = wr_body_rigid_props(&c.model.body, c.model.units.g);
+  const char *mname = o.model;
+  wr_result r;
+  memset(&r, 0, sizeof r);
+  if (!strcmp(o.model, "winkler")) {
+    wr_model *m;
+    st = wr_model_create(&c.model, &m, &err);
+    if (st != WR_OK) {
+      cli_error(&err);
+      return cli_exit_for(st);
+    }
+    st = wr_model_run(m, &r, &err);
+    wr_model_destroy(m);
+    series = r.series;
+  } else {
+    wr_rigid_kind k;
+    if (!strcmp(o.model, "srm")) k = WR_RIGID_SRM;
+    else if (!strcmp(o.model, "srm-linear")) k = WR_RIGID_SRM_LINEAR;
+    else if (!strcmp(o.model, "mfrm")) k = WR_RIGID_MFRM;
+    else {
+      fprintf(stderr, "winkrock: unknown model '%s' (winkler, srm, srm-linear, mfrm)\n", o.model);
+      return EXIT_USAGE;
+    }
+    wr_rigid_def rd = wr_model_rigid_def(&c.model, k);
+    st = wr_rigid_run(&rd, &series, &err);
+  }
+  char path[1200];
+  snprintf(path, sizeof path, "%s/%s_series.csv", dir, mname);
+  if (wr_table_write_csv(&series, path, &werr) != WR_OK) {
+    cli_error(&werr);
+    wr_table_free(&series);
+    return EXIT_IO;
+  }
+  wr_error aerr;
+  analysed a = analyse(&series, p.I_o, c.model.initial.drift, &aerr);
+  if (a.ok && write_analysis(&a, dir, mname, &c.model.units, &werr) != 0) {
+    cli_error(&werr);
+    return EXIT_IO;
+  }
+  if (!o.quiet) {
+    if (!strcmp(o.model, "winkler")) {
+      print_summary(&c, &r, &a, dir);
+    } else {
+      print_props(&c);
+      printf("model   %s: %zu rows, %zu impacts; wrote %s/%s_series.csv\n", mname, series.nrows,
+             a.s.n_impacts, dir, mname);
+    }
+  }
+  if (st != WR_OK) {
+    cli_error(&err);
+    fprintf(stderr, "winkrock: the %zu rows computed up to t = %.6g s were written to %s\n",
+            series.nrows, series.nrows ? wr_table_at(&series, series.nrows - 1, 0) : 0.0, path);
+  }
+  wr_series_summary_free(&a.s);
+  wr_table_free(&series);
+  return cli_exit_for(st);
+}
+
+static int cmd_info(int argc, char **argv) {
+  opts o;
+  if (parse_opts(argc, argv, &o) != 0) return EXIT_USAGE;
+  wr_case c;
+  int rc = load_case(&o, &c);
+  if (rc) return rc;
+  print_props(&c);
+  return EXIT_OK;
+}
+
+/* ---- compare ----------------------------------------------------------- */
+static int cmd_compare(int argc, char **argv) {
+  opts o;
+  if (parse_opts(argc, argv, &o) != 0) return EXIT_USAGE;
+  wr_case c;
+  int rc = load_case(&o, &c);
+  if (rc) return rc;
+  char dir[1024], path[1200];
+  out_dir(&o, &c, dir, sizeof dir);
+  if (cli_mkdirs(dir) != 0) {
+    fprintf(stderr, "winkrock: error: cannot create output folder '%s'\n", dir);
+    return EXIT_IO;
+  }
+  const wr_model_def *d = &c.model;
+  wr_rigid_props p = wr_body_rigid_props(&d->body, d->units.g);
+  enum { NM = 3 };
+  const char *names[NM] = {"winkler", "srm", "mfrm"};
+  wr_table series[NM];
+  analysed an[NM];
+  wr_status st[NM];
+  int have[NM] = {1, 1, d->mfrm_c > 0};
+  wr_error err[NM];
+  wr_result r;
+  memset(&r, 0, sizeof r);
+  {
+    wr_model *m;
+    st[0] = wr_model_create(d, &m, &err[0]);
+    if (st[0] != WR_OK) {
+      cli_error(&err[0]);
+      return cli_exit_for(st[0]);
+    }
+    st[0] = wr_model_run(m, &r, &err[0]);
+    wr_model_destroy(m);
+    series[0] = r.series;
+  }
+  for (int k = 1; k < NM; ++k) {
+    wr_table_init(&series[k]);
+    if (!have[k]) continue;
+    wr_rigid_def rd = wr_model_rigid_def(d, k == 1 ? WR_RIGID_SRM : WR_RIGID_MFRM);
+    st[k] = wr_rigid_run(&rd, &series[k], &err[k]);
+  }
+  for (int k = 0; k < NM; ++k) {
+    memset(&an[k], 0, sizeof an[k]);
+    if (!have[k]) continue;
+    wr_error werr;
+    snprintf(path, sizeof path, "%s/%s_series.csv", dir, names[k]);
+    if (wr_table_write_csv(&series[k], path, &werr) != WR_OK) {
+      cli_error(&werr);
+      return EXIT_IO;
+    }
+    an[k] = analyse(&series[k], p.I_o, d->initial.drift, &werr);
+    if (an[k].ok) write_analysis(&an[k], dir, names[k], &d->units, &werr);
+  }
+  print_props(&c);
+  double cor = d->cor_rigid > 0 ? d->cor_rigid : p.cor_housner;
+  printf("\nWinkler model vs Housner's SRM (nonlinear Eq 2-6, COR %.4f%s)%s\n", cor,
+         d->cor_rigid > 0 ? " from the case" : " from Eq 2-15",
+         have[2] ? " vs MFRM (Eq 3-24..3-30)" : "");
+  printf("linear closed forms: T/4 by Eq %s for the SRM peak, peak by Eq 3-7 (level base)\n\n",
+         d->pad.inclination != 0 ? "3-10" : "2-12");
+  printf(" half |  Winkler peak   T/4 [s] |  SRM peak   T/4 [s] | Eq 3-7 peak  Eq 2-12/3-10 T/4 |%s\n",
+         have[2] ? " MFRM peak  T/4 [s]" : "");
+  double a0 = d->initial.drift / p.alpha;
+  for (size_t i = 0; i < 16; ++i) {
+    int any = 0;
+    for (int k = 0; k < NM; ++k) any |= have[k] && an[k].ok && i < an[k].s.n_half;
+    if (!any) break;
+    printf(" %4zu |", i + 1);
+    for (int k = 0; k < 2; ++k) {
+      if (an[k].ok && i < an[k].s.n_half)
+        printf(" %12.5f  %8.4f |", an[k].s.half[i].theta_peak, an[k].s.half[i].quarter_period);
+      else
+        printf(" %12s  %8s |", "-", "-");
+    }
+    double lin_peak = p.alpha * wr_srm_amplitude_after((int)i, cor, a0);
+    double srm_pk = an[1].ok && i < an[1].s.n_half ? fabs(an[1].s.half[i].theta_peak) : lin_peak;
+    double beta = d->pad.inclination * ((i % 2) ? -1 : 1) * (d->initial.drift >= 0 ? 1 : -1);
+    printf(" %11.5f  %15.4f |", lin_peak, wr_srm_quarter_period_linear(p.p, p.alpha, beta, srm_pk));
+    if (have[2]) {
+      if (an[2].ok && i < an[2].s.n_half)
+        printf(" %9.5f  %8.4f", an[2].s.half[i].theta_peak, an[2].s.half[i].quarter_period);
+    }
+    printf("\n");
+  }
+  printf("\n impact |  Winkler t [s]  approach  COR     |  SRM t [s]  approach  COR\n");
+  for (size_t i = 0; i < 12; ++i) {
+    int any = (an[0].ok && i < an[0].s.n_impacts) || (an[1].ok && i < an[1].s.n_impacts);
+    if (!any) break;
+    printf(" %6zu |", i + 1);
+    for (int k = 0; k < 2; ++k) {
+      if (an[k].ok && i < an[k].s.n_impacts)
+        printf(" %12.4f  %8.4f  %6.4f |", an[k].s.impacts[i].t, an[k].s.impacts[i].theta_dot_approach,
+               an[k].s.impacts[i].cor);
+      else
+        printf(" %12s  %8s  %6s |", "-", "-", "-");
+    }
+    printf("\n");
+  }
+  printf("\nWinkler: %ld steps, %.3f s; max energy balance error %.3g%s\n", r.stats.steps,
+         r.stats.wall_seconds, r.stats.max_balance_error,
+         r.stats.max_balance_error > 1e-3 ? " ** LARGE **" : "");
+  printf("wrote %s/{winkler,srm%s}_{series,impacts,half_cycles}.csv\n", dir, have[2] ? ",mfrm" : "");
+  int code = EXIT_OK;
+  for (int k = 0; k < NM; ++k) {
+    if (have[k] && st[k] != WR_OK) {
+      fprintf(stderr, "winkrock: %s: ", names[k]);
+      cli_error(&err[k]);
+      if (code == EXIT_OK) code = cli_exit_for(st[k]);
+    }
+    wr_series_summary_free(&an[k].s);
+    wr_table_free(&series[k]);
+  }
+  return code;
+}
 
 int main(int argc, char **argv) {
-  if (argc < 3) {
-    fprintf(stderr, "usage: winkrock run CASE\n");
-    return 2;
+  if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
+    fputs(usage_text, argc < 2 ? stderr : stdout);
+    return argc < 2 ? EXIT_USAGE : EXIT_OK;
   }
-  wr_case c;
-  wr_error err;
-  if (wr_case_load(argv[2], &c, &err) != WR_OK) {
-    fprintf(stderr, "winkrock: %s [%s]\n", err.message, err.field);
-    return 3;
+  if (!strcmp(argv[1], "--version")) {
+    printf("winkrock %s\n", WINKROCK_VERSION);
+    return EXIT_OK;
   }
-  wr_model *m;
-  if (wr_model_create(&c.model, &m, &err) != WR_OK) {
-    fprintf(stderr, "winkrock: %s [%s]\n", err.message, err.field);
-    return 3;
-  }
-  wr_result r;
-  wr_status st = wr_model_run(m, &r, &err);
-  printf("status %s %s; rows %zu t_end %g steps %ld res %ld jac %ld wall %.3f s maxbal %.3g\n",
-         wr_status_name(st), err.message, r.series.nrows, r.t_end, r.stats.steps,
-         r.stats.res_evals, r.stats.jac_evals, r.stats.wall_seconds, r.stats.max_balance_error);
-  wr_table_write_csv(&r.series, "out.csv", &err);
-  wr_result_free(&r);
-  wr_model_destroy(m);
-  return 0;
+  if (!strcmp(argv[1], "run")) return cmd_run(argc, argv);
+  if (!strcmp(argv[1], "compare")) return cmd_compare(argc, argv);
+  if (!strcmp(argv[1], "info")) return cmd_info(argc, argv);
+  if (!strcmp(argv[1], "bench")) return cli_bench(argc, argv);
+  fprintf(stderr, "winkrock: unknown command '%s'\n\n%s", argv[1], usage_text);
+  return EXIT_USAGE;
 }

@@ -18,11 +18,11 @@
 wr_units wr_units_get(wr_unit_system s) {
   wr_units u;
   if (s == WR_UNITS_N_M_S) {
-    u = (wr_units){WR_UNITS_N_M_S, 9.80665, "m", "N", "kg", "Pa", "J", "N*m"};
+    u = (wr_units){WR_UNITS_N_M_S, 9.80665, "m", "N", "kg", "kg*m^2", "Pa", "J", "N*m"};
   } else {
     /* standard gravity 9.80665 m/s^2 = 386.0886 in/s^2 */
-    u = (wr_units){WR_UNITS_KIP_IN_S, 386.0886, "in", "kip", "kip*s^2/in", "ksi", "kip*in",
-                   "kip*in"};
+    u = (wr_units){WR_UNITS_KIP_IN_S, 386.0886, "in", "kip", "kip*s^2/in", "kip*s^2*in", "ksi",
+                   "kip*in", "kip*in"};
   }
   return u;
 }

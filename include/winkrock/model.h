@@ -41,6 +41,7 @@ typedef struct wr_units {
   const char *length;  /* "in" or "m" */
   const char *force;   /* "kip" or "N" */
   const char *mass;    /* "kip*s^2/in" or "kg" */
+  const char *inertia; /* "kip*s^2*in" or "kg*m^2" */
   const char *stress;  /* "ksi" or "Pa" */
   const char *energy;  /* "kip*in" or "J" */
   const char *moment;  /* "kip*in" or "N*m" */

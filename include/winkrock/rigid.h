@@ -112,6 +112,14 @@ double wr_srm_amplitude_after(int n, double cor, double theta0_over_alpha);
  * WR_ERR_SOLVER with err->time, WR_ERR_NOMEM. */
 wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err);
 
+/* The rigid-model definition of a case: M, I_o, R, alpha about the corner the
+ * body rocks on for theta > 0 (a centred CG makes both corners equal), beta
+ * from the pad inclination, COR from the case (rigid.cor) or Eq 2-15,
+ * theta0 = initial drift, duration and output rate from the solver section,
+ * MFRM c and r' from rigid.mfrm_c / rigid.mfrm_r. */
+struct wr_model_def;
+wr_rigid_def wr_model_rigid_def(const struct wr_model_def *d, wr_rigid_kind kind);
+
 #ifdef __cplusplus
 }
 #endif

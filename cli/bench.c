@@ -1,0 +1,106 @@
+/* winkrock bench: the cost of the Winkler model as the spring count grows.
+ * Prints medians over repeats (the machine is shared and noisy) of wall
+ * time, IDA steps, residual and Jacobian evaluations, and wall time per step
+ * per spring, plus the nonlinear SRM time for the same case. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "cli.h"
+
+static int cmp_d(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+static double now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+int cli_bench(int argc, char **argv) {
+  const char *case_path = "cases/system1_free_3pct.yaml";
+  int repeat = 3, quick = 0;
+  for (int i = 2; i < argc; ++i) {
+    if (!strcmp(argv[i], "--quick")) quick = 1;
+    else if (!strcmp(argv[i], "--case") && i + 1 < argc) case_path = argv[++i];
+    else if (!strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = atoi(argv[++i]);
+    else {
+      fprintf(stderr, "usage: winkrock bench [--case CASE] [--repeat R] [--quick]\n");
+      return EXIT_USAGE;
+    }
+  }
+  if (repeat < 1 || repeat > 50) repeat = 3;
+  if (quick) repeat = 1;
+  wr_case c;
+  wr_error err;
+  if (wr_case_load(case_path, &c, &err) != WR_OK) {
+    cli_error(&err);
+    return cli_exit_for(err.status);
+  }
+  const int ns_all[] = {16, 64, 256, 1024, 4096};
+  int nn = quick ? 3 : 5;
+  printf("winkrock bench: %s, %.3g s, drift %.3g, rtol %.1e, output %g Hz; median of %d\n",
+         c.model.name, c.model.solver.duration, c.model.initial.drift, c.model.solver.rtol,
+         c.model.solver.output_rate, repeat);
+  printf("%6s %8s %10s %8s %9s %8s %12s %14s %10s\n", "N", "unknowns", "wall [ms]", "steps",
+         "residuals", "Jacobians", "T/4 [s]", "us/step/spring", "max bal");
+  for (int k = 0; k < nn; ++k) {
+    wr_model_def d = c.model;
+    d.pad.n_springs = ns_all[k];
+    double w[50];
+    wr_result r;
+    memset(&r, 0, sizeof r);
+    double t4 = NAN;
+    for (int rep = 0; rep < repeat; ++rep) {
+      wr_model *m;
+      double t0 = now();
+      if (wr_model_create(&d, &m, &err) != WR_OK) {
+        cli_error(&err);
+        return cli_exit_for(err.status);
+      }
+      if (rep) wr_result_free(&r);
+      wr_status st = wr_model_run(m, &r, &err);
+      wr_model_destroy(m);
+      w[rep] = now() - t0;
+      if (st != WR_OK) {
+        cli_error(&err);
+        wr_result_free(&r);
+        return cli_exit_for(st);
+      }
+    }
+    int ct = wr_table_col(&r.series, "theta");
+    for (size_t i = 1; i < r.series.nrows; ++i) {
+      double a = wr_table_at(&r.series, i - 1, ct), b = wr_table_at(&r.series, i, ct);
+      if (a * b < 0) {
+        double ta = wr_table_at(&r.series, i - 1, 0), tb = wr_table_at(&r.series, i, 0);
+        t4 = ta + (tb - ta) * a / (a - b);
+        break;
+      }
+    }
+    qsort(w, (size_t)repeat, sizeof *w, cmp_d);
+    double med = w[repeat / 2];
+    printf("%6d %8ld %10.1f %8ld %9ld %8ld %12.6f %14.4f %10.2g\n", ns_all[k], r.stats.neq, 1e3 * med,
+           r.stats.steps, r.stats.res_evals, r.stats.jac_evals, t4,
+           1e6 * med / ((double)r.stats.steps * ns_all[k]), r.stats.max_balance_error);
+    wr_result_free(&r);
+  }
+  double w[50];
+  for (int rep = 0; rep < repeat; ++rep) {
+    wr_rigid_def rd = wr_model_rigid_def(&c.model, WR_RIGID_SRM);
+    wr_table t;
+    double t0 = now();
+    wr_status st = wr_rigid_run(&rd, &t, &err);
+    w[rep] = now() - t0;
+    wr_table_free(&t);
+    if (st != WR_OK) {
+      cli_error(&err);
+      return cli_exit_for(st);
+    }
+  }
+  qsort(w, (size_t)repeat, sizeof *w, cmp_d);
+  printf("SRM (nonlinear, CVODE): %.2f ms\n", 1e3 * w[repeat / 2]);
+  return EXIT_OK;
+}

@@ -1,0 +1,23 @@
+/* winkrock command-line tool: shared declarations. */
+#ifndef WR_CLI_H
+#define WR_CLI_H
+#include <stdio.h>
+
+#include "winkrock/winkrock.h"
+
+/* exit statuses (documented in README.md) */
+enum {
+  EXIT_OK = 0,
+  EXIT_USAGE = 1,
+  EXIT_INPUT = 2,     /* case file or definition rejected */
+  EXIT_SOLVER = 3,    /* IDA/CVODE failed; the partial series was written */
+  EXIT_OVERTURN = 4,  /* the body overturned; the series up to then was written */
+  EXIT_IO = 5
+};
+
+int cli_exit_for(wr_status st);
+void cli_error(const wr_error *err);
+int cli_bench(int argc, char **argv);
+/* mkdir -p */
+int cli_mkdirs(const char *path);
+#endif
