@@ -221,6 +221,8 @@ static void print_summary(const wr_case *c, const wr_result *r, const analysed *
          "Jacobians; %.3f s\n",
          ord[d->solver.klu_ordering], r->stats.neq, r->stats.nnz, r->stats.steps,
          r->stats.res_evals, r->stats.jac_evals, r->stats.wall_seconds);
+  printf("        %ld Newton iterations, %ld error-test failures, %ld convergence failures\n",
+         r->stats.nonlin_iters, r->stats.err_test_fails, r->stats.conv_fails);
   if (t->nrows) {
     size_t L = t->nrows - 1;
     printf("energy  released %.5g %s; dissipated by t = %.3g s: pad %.4g, tangential %.4g, body %.4g\n",

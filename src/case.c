@@ -82,9 +82,11 @@ static wr_status get_req(parser *p, yaml_node_t *map, const char *section, const
   int present;
   wr_status st = get_num(p, map, section, key, out, &present);
   if (st != WR_OK) return st;
-  if (!present)
-    return wr_error_set(p->err, WR_ERR_CASE, section, NAN, "missing required field '%s.%s'",
-                        section, key);
+  if (!present) {
+    char f[96];
+    snprintf(f, sizeof f, "%s.%s", section, key);
+    return wr_error_set(p->err, WR_ERR_CASE, f, NAN, "missing required field '%s'", f);
+  }
   return WR_OK;
 }
 

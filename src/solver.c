@@ -65,6 +65,7 @@ static int ewt_fn(N_Vector yy, N_Vector ew, void *ud) {
     if (f->tangential) {
       w[r + 1] = 1.0 / (rtol * fabs(y[r + 1]) + m->atol_force);
       w[r + 2] = 1.0 / (rtol * fabs(y[r + 2]) + m->atol_len);
+      { static double sc = -1; if (sc < 0) { const char *e = getenv("WR_EW_E"); sc = e ? atof(e) : 1.0; } w[r + 2] *= sc; }
     }
   }
   return 0;
@@ -217,12 +218,21 @@ static double wall_now(void) {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
+/* IDAGetReturnFlagName returns a malloc'd string: copy it and free it */
+static const char *flag_name(int flag, char *buf, size_t n) {
+  char *s = IDAGetReturnFlagName(flag);
+  snprintf(buf, n, "%s", s ? s : "unknown flag");
+  free(s);
+  return buf;
+}
+
 #define IDA_CHECK(call, what)                                                            \
   do {                                                                                   \
     int flag_ = (call);                                                                  \
     if (flag_ < 0) {                                                                     \
+      char fb_[64];                                                                      \
       st = wr_error_set(err, WR_ERR_SOLVER, "", 0.0, "%s failed: %s", what,              \
-                        IDAGetReturnFlagName(flag_));                                    \
+                        flag_name(flag_, fb_, sizeof fb_));                              \
       goto cleanup;                                                                      \
     }                                                                                    \
   } while (0)
@@ -335,6 +345,7 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
   IDA_CHECK(IDASetLinearSolver(mem, LS, A), "IDASetLinearSolver");
   IDA_CHECK(IDASetJacFn(mem, jac_fn), "IDASetJacFn");
   IDA_CHECK(IDASetMaxNumSteps(mem, sd->max_steps), "IDASetMaxNumSteps");
+  { const char *e = getenv("WR_MAXNLI"); if (e) IDA_CHECK(IDASetMaxNonlinIters(mem, atoi(e)), "IDASetMaxNonlinIters"); }
   IDA_CHECK(IDARootInit(mem, 2, root_fn), "IDARootInit");
   IDA_CHECK(IDAQuadInit(mem, quad_fn, yq), "IDAQuadInit");
   IDA_CHECK(IDASetQuadErrCon(mem, SUNTRUE), "IDASetQuadErrCon");
@@ -348,9 +359,15 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
     if (flag < 0) {
       double tcur = tret;
       IDAGetCurrentTime(mem, &tcur);
+      char fb[64];
       st = wr_error_set(err, WR_ERR_SOLVER, "", tcur, "IDA failed at t = %.6g s: %s (%s)", tcur,
-                        IDAGetReturnFlagName(flag), rc.last_msg);
+                        flag_name(flag, fb, sizeof fb), rc.last_msg);
       break;
+    }
+    if (getenv("WR_TRACE")) {
+      long ns; double hl; int ord;
+      IDAGetNumSteps(mem, &ns); IDAGetLastStep(mem, &hl); IDAGetLastOrder(mem, &ord);
+      fprintf(stderr, "TRACE %.4f %ld %.3e %d %.6f\n", tret, ns, hl, ord, y[Y_TH]);
     }
     double qv[NQ];
     N_Vector qn = N_VMake_Serial(NQ, qv, ctx);

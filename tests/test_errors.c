@@ -1,0 +1,206 @@
+/* Error paths (MODEL.md/brief "Bad input"): every bad input gets a clear
+ * message naming the field or the time, a non-zero status, never a crash,
+ * and a failed run keeps what it computed.  Independent answers: the
+ * documented status codes and exit statuses (README), and the physics of
+ * each failure (a column released beyond its slenderness angle overturns;
+ * friction 0.01 cannot hold a 3% drift whose base shear needs ~0.09 W). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "check.h"
+#include "common.h"
+#include "dae.h"
+#include "winkrock/case.h"
+
+static const char *base_case =
+    "units: kip-in-s\n"
+    "name: t\n"
+    "body:\n"
+    "  column: {width: 14, height: 66, depth: 14, weight: 1.18}\n"
+    "pad:\n"
+    "  modulus: MODULUS\n"
+    "  thickness: 1\n"
+    "  springs: 16\n"
+    "initial:\n"
+    "  drift: DRIFT\n"
+    "solver:\n"
+    "  duration: 1.0\n";
+
+static char *subst(const char *modulus, const char *drift) {
+  static char buf[2048];
+  char tmp[2048];
+  snprintf(tmp, sizeof tmp, "%s", base_case);
+  char *p = strstr(tmp, "MODULUS");
+  *p = '\0';
+  snprintf(buf, sizeof buf, "%s%s%s", tmp, modulus, p + 7);
+  snprintf(tmp, sizeof tmp, "%s", buf);
+  p = strstr(tmp, "DRIFT");
+  *p = '\0';
+  snprintf(buf, sizeof buf, "%s%s%s", tmp, drift, p + 5);
+  return buf;
+}
+
+static void expect_case_error(const char *text, const char *field, const char *label) {
+  /* field "" means: a syntax error, whose message must give the line */
+  wr_case c;
+  wr_error err;
+  wr_status st = wr_case_parse_string(text, &c, &err);
+  if (st == WR_OK) { /* the definition may still be rejected at the door */
+    wr_model *m = NULL;
+    st = wr_model_create(&c.model, &m, &err);
+    wr_model_destroy(m);
+  }
+  char what[800];
+  snprintf(what, sizeof what, "%s -> error naming '%s' (%s: %s)", label, field,
+           wr_status_name(st), err.message);
+  int named = *field ? strstr(err.field, field) != NULL : strstr(err.message, "line") != NULL;
+  CHECK_TRUE(st < 0 && named, what);
+}
+
+/* run the CLI; return its exit status and capture stderr */
+static int run_cli(const char *args, char *errbuf, size_t n) {
+  const char *cli = getenv("WR_CLI");
+  if (!cli) cli = "./winkrock";
+  char cmd[2048];
+  snprintf(cmd, sizeof cmd, "%s %s 2>&1 >/dev/null", cli, args);
+  FILE *p = popen(cmd, "r");
+  if (!p) return -1;
+  size_t got = fread(errbuf, 1, n - 1, p);
+  errbuf[got] = '\0';
+  int st = pclose(p);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+static void write_file(const char *path, const char *text) {
+  FILE *f = fopen(path, "w");
+  fputs(text, f);
+  fclose(f);
+}
+
+int main(void) {
+  /* ---- case files ---- */
+  expect_case_error(subst("6000", "0.03") + 16, "units", "missing units");
+  {
+    char t[2048];
+    snprintf(t, sizeof t, "%s", subst("6000", "0.03"));
+    memcpy(strstr(t, "kip-in-s"), "kip-ft-s", 8);
+    expect_case_error(t, "units", "unknown unit system kip-ft-s");
+  }
+  expect_case_error(subst("-6000", "0.03"), "pad.modulus", "negative pad modulus");
+  expect_case_error(subst("nan", "0.03"), "pad.modulus", "NaN pad modulus");
+  expect_case_error(subst("6 ksi", "0.03"), "pad.modulus", "modulus with a unit suffix");
+  expect_case_error(subst("[1, 2]", "0.03"), "pad.modulus", "modulus as a list");
+  expect_case_error(subst("6000", "inf"), "initial.drift", "infinite drift");
+  {
+    char t[2048];
+    snprintf(t, sizeof t, "%s", subst("6000", "0.03"));
+    char *p = strstr(t, "  thickness: 1\n");
+    memmove(p, p + 15, strlen(p + 15) + 1);
+    expect_case_error(t, "pad.thickness", "missing pad.thickness");
+  }
+  {
+    char t[2048];
+    snprintf(t, sizeof t, "%s  thicknes: 2\n", subst("6000", "0.03"));
+    /* appended under solver: -> unknown key in solver */
+    expect_case_error(t, "solver.thicknes", "misspelt key");
+  }
+  expect_case_error("units: kip-in-s\nbody: {column: {width: 14\n", "", "YAML syntax error");
+  {
+    wr_case c;
+    wr_error err;
+    wr_status st = wr_case_load("/nonexistent/dir/case.yaml", &c, &err);
+    CHECK_TRUE(st == WR_ERR_IO && strstr(err.message, "cannot open"), "unreadable case file -> WR_ERR_IO");
+  }
+  /* ---- the static start ---- */
+  {
+    wr_model_def d = system1_def(0.03, 32);
+    d.pad.friction = 0.01;
+    wr_model *m;
+    wr_error err;
+    wr_model_create(&d, &m, &err);
+    wr_result r;
+    wr_status st = wr_model_run(m, &r, &err);
+    CHECK_TRUE(st == WR_ERR_STATIC && !strcmp(err.field, "initial.drift"),
+               "mu = 0.01 cannot hold 3% drift -> WR_ERR_STATIC naming initial.drift");
+    wr_result_free(&r);
+    wr_model_destroy(m);
+  }
+  /* ---- overturning: System 1 released at 0.2 rad > alpha = 0.176 ---- */
+  {
+    wr_model_def d = system1_def(0.2, 32);
+    wr_model *m;
+    wr_error err;
+    wr_model_create(&d, &m, &err);
+    wr_result r;
+    wr_status st = wr_model_run(m, &r, &err);
+    int ct = wr_table_col(&r.series, "theta");
+    double last = r.series.nrows ? wr_table_at(&r.series, r.series.nrows - 1, ct) : NAN;
+    CHECK_TRUE(st == WR_OVERTURNED && isfinite(err.time) && err.time > 0,
+               "released beyond alpha -> WR_OVERTURNED with the time");
+    CHECK_TRUE(r.series.nrows > 10 && last > 0.2, "the series up to the overturn is kept");
+    wr_result_free(&r);
+    wr_model_destroy(m);
+  }
+  /* ---- solver failure: too few steps allowed ---- */
+  {
+    wr_model_def d = system1_def(0.03, 32);
+    d.solver.max_steps = 20;
+    d.solver.output_rate = 100;
+    wr_model *m;
+    wr_error err;
+    wr_model_create(&d, &m, &err);
+    wr_result r;
+    wr_status st = wr_model_run(m, &r, &err);
+    char what[800];
+    snprintf(what, sizeof what, "max_steps 20 -> WR_ERR_SOLVER with time and flag (%s)", err.message);
+    CHECK_TRUE(st == WR_ERR_SOLVER && isfinite(err.time) && strstr(err.message, "IDA_TOO_MUCH_WORK"), what);
+    CHECK_TRUE(r.series.nrows >= 1 && r.status == st, "the partial series is kept in the result");
+    wr_result_free(&r);
+    wr_model_destroy(m);
+  }
+  /* ---- a NaN state makes the residual ask IDA for a smaller step ---- */
+  {
+    wr_model_def d = system1_def(0.03, 8);
+    wr_model *m;
+    wr_error err;
+    wr_model_create(&d, &m, &err);
+    double *y = calloc((size_t)m->neq, sizeof *y), *yp = calloc((size_t)m->neq, sizeof *yp),
+           *res = calloc((size_t)m->neq, sizeof *res);
+    y[Y_TH] = NAN;
+    CHECK_TRUE(wr_dae_residual(m, y, yp, res) > 0, "NaN state -> recoverable residual failure (> 0)");
+    free(y); free(yp); free(res);
+    wr_model_destroy(m);
+  }
+  /* ---- the command line: exit statuses and messages ---- */
+  char dir[] = "/tmp/wr_test_errors_XXXXXX";
+  if (!mkdtemp(dir)) return 1;
+  char path[512], args[1024], msg[4096];
+  snprintf(path, sizeof path, "%s/bad.yaml", dir);
+  write_file(path, subst("-5", "0.03"));
+  snprintf(args, sizeof args, "run %s --out %s/o", path, dir);
+  int code = run_cli(args, msg, sizeof msg);
+  CHECK_TRUE(code == 2 && strstr(msg, "pad.modulus"), "CLI: negative modulus -> exit 2 naming pad.modulus");
+  snprintf(path, sizeof path, "%s/over.yaml", dir);
+  write_file(path, subst("6000", "0.25"));
+  snprintf(args, sizeof args, "run %s --out %s/over", path, dir);
+  code = run_cli(args, msg, sizeof msg);
+  CHECK_TRUE(code == 4 && strstr(msg, "overturned at t ="), "CLI: overturning -> exit 4 with the time");
+  snprintf(path, sizeof path, "%s/over/winkler_series.csv", dir);
+  CHECK_TRUE(access(path, R_OK) == 0, "CLI: the series up to the overturn was written");
+  snprintf(args, sizeof args, "run %s/none.yaml", dir);
+  code = run_cli(args, msg, sizeof msg);
+  CHECK_TRUE(code == 5 && strstr(msg, "cannot open"), "CLI: missing case file -> exit 5");
+  code = run_cli("frobnicate", msg, sizeof msg);
+  CHECK_TRUE(code == 1, "CLI: unknown command -> exit 1");
+  snprintf(args, sizeof args, "run %s/bad.yaml --springs 1", dir);
+  code = run_cli(args, msg, sizeof msg);
+  CHECK_TRUE(code == 1 && strstr(msg, "--springs"), "CLI: --springs 1 -> usage error naming it");
+  char cmd[600];
+  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+  if (system(cmd) != 0) printf("note: could not remove %s\n", dir);
+  CHECK_DONE();
+}
