@@ -25,7 +25,7 @@ pad:
   thickness: 1
   depth: 14
   springs: 64
-  spacing: cosine
+  spacing: power         # edges b(1-(1-|t|)^3): clustered at the corners (bench: converges faster than cosine)
   damping_law: hunt-crossley
   damping_ratio: 0.05
   tangential_ratio: 0.4
@@ -38,5 +38,9 @@ solver:
   output_rate: 1000
 sensors:
   - {name: top, x: 0, y: 66}
-  - {name: led_bl, x: -7, y: 0}
-  - {name: led_br, x: 7, y: 0}
+  # bottom-edge LEDs of the second instrumentation (Fig 3-5/3-6: four along the
+  # bottom edge); positions INFERRED (not printed): 4 in apart, 1 in above the base
+  - {name: led1, x: -6, y: 1, bottom: true}
+  - {name: led2, x: -2, y: 1, bottom: true}
+  - {name: led3, x: 2, y: 1, bottom: true}
+  - {name: led4, x: 6, y: 1, bottom: true}

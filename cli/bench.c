@@ -22,13 +22,15 @@ static double now(void) {
 
 int cli_bench(int argc, char **argv) {
   const char *case_path = "cases/system1_free_3pct.yaml";
+  const char *spacing = NULL;
   int repeat = 3, quick = 0;
   for (int i = 2; i < argc; ++i) {
     if (!strcmp(argv[i], "--quick")) quick = 1;
     else if (!strcmp(argv[i], "--case") && i + 1 < argc) case_path = argv[++i];
     else if (!strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = atoi(argv[++i]);
+    else if (!strcmp(argv[i], "--spacing") && i + 1 < argc) spacing = argv[++i];
     else {
-      fprintf(stderr, "usage: winkrock bench [--case CASE] [--repeat R] [--quick]\n");
+      fprintf(stderr, "usage: winkrock bench [--case CASE] [--repeat R] [--spacing S] [--quick]\n");
       return EXIT_USAGE;
     }
   }
@@ -40,13 +42,24 @@ int cli_bench(int argc, char **argv) {
     cli_error(&err);
     return cli_exit_for(err.status);
   }
+  if (spacing) {
+    if (!strcmp(spacing, "uniform")) c.model.pad.spacing = WR_SPACING_UNIFORM;
+    else if (!strcmp(spacing, "cosine")) c.model.pad.spacing = WR_SPACING_COSINE;
+    else if (!strcmp(spacing, "power")) c.model.pad.spacing = WR_SPACING_POWER;
+    else {
+      fprintf(stderr, "winkrock: --spacing must be uniform, cosine or power\n");
+      return EXIT_USAGE;
+    }
+  }
   const int ns_all[] = {16, 64, 256, 1024, 4096};
   int nn = quick ? 3 : 5;
-  printf("winkrock bench: %s, %.3g s, drift %.3g, rtol %.1e, output %g Hz; median of %d\n",
+  const char *spn[] = {"uniform", "cosine", "power"};
+  printf("winkrock bench: %s, %.3g s, drift %.3g, rtol %.1e, output %g Hz, %s spacing; median of %d\n",
          c.model.name, c.model.solver.duration, c.model.initial.drift, c.model.solver.rtol,
-         c.model.solver.output_rate, repeat);
-  printf("%6s %8s %10s %8s %9s %8s %12s %14s %10s\n", "N", "unknowns", "wall [ms]", "steps",
-         "residuals", "Jacobians", "T/4 [s]", "us/step/spring", "max bal");
+         c.model.solver.output_rate, spn[c.model.pad.spacing], repeat);
+  printf("%6s %8s %10s %8s %9s %8s %14s %9s %9s %9s %9s %8s\n", "N", "unknowns", "wall [ms]",
+         "steps", "residuals", "Jacobians", "us/step/spring", "a0 [L]", "T/4 [s]", "peak2", "COR1",
+         "max bal");
   for (int k = 0; k < nn; ++k) {
     wr_model_def d = c.model;
     d.pad.n_springs = ns_all[k];
@@ -71,20 +84,37 @@ int cli_bench(int argc, char **argv) {
         return cli_exit_for(st);
       }
     }
-    int ct = wr_table_col(&r.series, "theta");
-    for (size_t i = 1; i < r.series.nrows; ++i) {
-      double a = wr_table_at(&r.series, i - 1, ct), b = wr_table_at(&r.series, i, ct);
-      if (a * b < 0) {
-        double ta = wr_table_at(&r.series, i - 1, 0), tb = wr_table_at(&r.series, i, 0);
-        t4 = ta + (tb - ta) * a / (a - b);
-        break;
+    /* the outputs whose convergence in N is reported: contact length at
+     * release, first quarter period, second peak, first-impact COR */
+    const wr_table *t = &r.series;
+    size_t n = t->nrows;
+    double *tt = malloc(n * sizeof *tt), *th = malloc(n * sizeof *th), *om = malloc(n * sizeof *om);
+    double peak2 = NAN, cor1 = NAN;
+    if (tt && th && om) {
+      wr_table_column(t, 0, tt);
+      wr_table_column(t, wr_table_col(t, "theta"), th);
+      wr_table_column(t, wr_table_col(t, "theta_dot"), om);
+      wr_series_summary s;
+      wr_error e2;
+      wr_rigid_props p = wr_body_rigid_props(&d.body, d.units.g);
+      if (wr_series_impacts(tt, th, om, n, p.I_o, 0.01 * fabs(d.initial.drift), &s, &e2) == WR_OK) {
+        if (s.n_half > 0) t4 = s.half[0].quarter_period;
+        if (s.n_half > 1) peak2 = s.half[1].theta_peak;
+        if (s.n_impacts > 0) cor1 = s.impacts[0].cor;
+        wr_series_summary_free(&s);
       }
     }
+    free(tt);
+    free(th);
+    free(om);
     qsort(w, (size_t)repeat, sizeof *w, cmp_d);
     double med = w[repeat / 2];
-    printf("%6d %8ld %10.1f %8ld %9ld %8ld %12.6f %14.4f %10.2g\n", ns_all[k], r.stats.neq, 1e3 * med,
-           r.stats.steps, r.stats.res_evals, r.stats.jac_evals, t4,
-           1e6 * med / ((double)r.stats.steps * ns_all[k]), r.stats.max_balance_error);
+    printf("%6d %8ld %10.1f %8ld %9ld %8ld %14.4f %9.5f %9.6f %9.6f %9.5f %8.2g\n", ns_all[k],
+           r.stats.neq, 1e3 * med, r.stats.steps, r.stats.res_evals, r.stats.jac_evals,
+           1e6 * med / ((double)r.stats.steps * ns_all[k]),
+           wr_table_at(t, 0, wr_table_col(t, "contact_length")), t4, peak2, cor1,
+           r.stats.max_balance_error);
+    fflush(stdout);
     wr_result_free(&r);
   }
   double w[50];

@@ -12,7 +12,8 @@ enum {
   EXIT_INPUT = 2,     /* case file or definition rejected */
   EXIT_SOLVER = 3,    /* IDA/CVODE failed; the partial series was written */
   EXIT_OVERTURN = 4,  /* the body overturned; the series up to then was written */
-  EXIT_IO = 5
+  EXIT_IO = 5,
+  EXIT_BALANCE = 6    /* the run finished but its energy balance error exceeds solver.balance_tolerance */
 };
 
 int cli_exit_for(wr_status st);

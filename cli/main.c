@@ -27,7 +27,8 @@ static const char *usage_text =
     "  --quiet       no summary on stdout\n"
     "\n"
     "exit status: 0 ok, 1 usage, 2 bad input, 3 solver failure (partial series kept),\n"
-    "             4 the body overturned (series up to then kept), 5 file error\n";
+    "             4 the body overturned (series up to then kept), 5 file error,\n"
+    "             6 finished, but the energy balance error exceeds solver.balance_tolerance\n";
 
 int cli_exit_for(wr_status st) {
   switch (st) {
@@ -326,6 +327,15 @@ static int cmd_run(int argc, char **argv) {
   }
   wr_series_summary_free(&a.s);
   wr_table_free(&series);
+  if (st == WR_OK && !strcmp(o.model, "winkler") &&
+      r.stats.max_balance_error > c.model.solver.balance_tolerance) {
+    fprintf(stderr,
+            "winkrock: warning: energy balance error %.3g of the released energy exceeds "
+            "solver.balance_tolerance = %.3g; the numbers are not to be trusted: tighten "
+            "solver.rtol\n",
+            r.stats.max_balance_error, c.model.solver.balance_tolerance);
+    return EXIT_BALANCE;
+  }
   return cli_exit_for(st);
 }
 
@@ -442,6 +452,11 @@ static int cmd_compare(int argc, char **argv) {
          r.stats.max_balance_error > 1e-3 ? " ** LARGE **" : "");
   printf("wrote %s/{winkler,srm%s}_{series,impacts,half_cycles}.csv\n", dir, have[2] ? ",mfrm" : "");
   int code = EXIT_OK;
+  if (st[0] == WR_OK && r.stats.max_balance_error > d->solver.balance_tolerance) {
+    fprintf(stderr, "winkrock: warning: Winkler energy balance error %.3g exceeds %.3g: tighten solver.rtol\n",
+            r.stats.max_balance_error, d->solver.balance_tolerance);
+    code = EXIT_BALANCE;
+  }
   for (int k = 0; k < NM; ++k) {
     if (have[k] && st[k] != WR_OK) {
       fprintf(stderr, "winkrock: %s: ", names[k]);

@@ -282,7 +282,8 @@ static wr_status parse_pad(parser *p, yaml_node_t *pn) {
 static wr_status parse_solver(parser *p, yaml_node_t *sn) {
   wr_solver_def *s = &p->c->model.solver;
   static const char *const keys[] = {"rtol", "atol", "duration", "output_rate", "max_steps",
-                                     "ordering", "suppress_alg", "body_weighting", NULL};
+                                     "ordering", "suppress_alg", "body_weighting",
+                                     "max_nonlin_iters", "balance_tolerance", NULL};
   TRY(check_keys(p, sn, "solver", keys));
   TRY(get_num(p, sn, "solver", "rtol", &s->rtol, NULL));
   TRY(get_num(p, sn, "solver", "atol", &s->atol_angle, NULL));
@@ -295,6 +296,8 @@ static wr_status parse_solver(parser *p, yaml_node_t *sn) {
   TRY(parse_enum(p, sn, "solver", "ordering", ord, &s->klu_ordering));
   TRY(get_bool(p, sn, "solver", "suppress_alg", &s->suppress_alg));
   TRY(get_bool(p, sn, "solver", "body_weighting", &s->body_weighting));
+  TRY(get_int(p, sn, "solver", "max_nonlin_iters", &s->max_nonlin_iters));
+  TRY(get_num(p, sn, "solver", "balance_tolerance", &s->balance_tolerance, NULL));
   return WR_OK;
 }
 
@@ -349,7 +352,7 @@ static wr_status parse_doc(parser *p) {
       yaml_node_t *sv = node(p, *it);
       char sec[32];
       snprintf(sec, sizeof sec, "sensors[%d]", d->n_sensors);
-      static const char *const sk[] = {"name", "x", "y", NULL};
+      static const char *const sk[] = {"name", "x", "y", "bottom", NULL};
       TRY(check_keys(p, sv, sec, sk));
       wr_sensor_def *s = &d->sensors[d->n_sensors];
       const char *sname = scalar(map_get(p, sv, "name"));
@@ -359,6 +362,7 @@ static wr_status parse_doc(parser *p) {
       snprintf(s->name, sizeof s->name, "%s", sname);
       TRY(get_req(p, sv, sec, "x", &s->x));
       TRY(get_req(p, sv, sec, "y", &s->y));
+      TRY(get_bool(p, sv, sec, "bottom", &s->bottom));
       d->n_sensors++;
     }
   }

@@ -1,5 +1,5 @@
 /* The Winkler foundation: N compression-only spring-dashpots along the base,
- * each with an optional tangential spring capped by Coulomb friction.
+ * each with an optional tangential spring-dashpot capped by Coulomb friction.
  *
  * Derivation (docs/model.md has the long form).  Spring i sits at body-frame
  * s_i on the base line (y = 0 of the body frame).  With the CG at (xc, yc) in
@@ -11,29 +11,33 @@
  *   tangential velocity  X' = vx - om ry  (d X'/d th = -om rx)
  * Unknowns per spring: f_n (algebraic), and if tangential springs are on,
  * f_t (algebraic, force ON the body along x) and e (differential: elastic
- * tangential deformation).
+ * tangential deformation).  H = 1 while the spring is loaded (f_n > 0).
  *   Rn = f_n - phi(d, d')      phi = 0 for d <= 0, else max(0, k d + c d')
  *                              (Kelvin-Voigt) or max(0, k d + h d d')
  *                              (Hunt-Crossley): never a tensile force.
- *   Rt = f_t + clamp(kt e, -mu f_n, mu f_n) + ct (f_n/f_st) e'
- *        (the elastic force never exceeds Coulomb's bound, so a lifted spring
- *        carries none; f_st = k d_st is the spring's static force, making the
- *        tangential dashpot Hunt-Crossley-like: it vanishes with f_n and has no
- *        jump at touchdown)
- *   Re = e' - X' + psi(e, f_n)/tau,
- *        psi = sign(e) max(0, |e| - mu f_n/kt)   (viscoplastic Coulomb slip:
- *        stick while kt|e| < mu f_n, relax to the cap with time tau beyond)
+ *   Rt = f_t + clamp(kt e + ct g X', -mu f_n, mu f_n),   g = f_n/f_st
+ *        The whole tangential force is capped by Coulomb, so a lifted spring
+ *        carries none.  f_st = k d_st is the spring's static force: the
+ *        dashpot is Hunt-Crossley-like, vanishing with f_n (no jump at
+ *        touchdown), and acts on the contact-point velocity X'.
+ *   Re = e' - H X' + psi(e, f_n)/tau
+ *        psi = sign(e) max(0, |e| - mu f_n/kt) while loaded (viscoplastic
+ *        Coulomb slip: stick while kt|e| < mu f_n, relax to the cap with time
+ *        tau beyond); psi = e when lifted (the deformation relaxes to zero and
+ *        no longer follows the point).
  * Forces on the body rows: R3 -= f_t, R4 -= f_n, R5 -= rx f_n - ry f_t.
  * Jacobian entries (dR/dy + cj dR/dy'), with phi_d, phi_r the partials of phi:
  *   Rn: f_n 1; yg phi_d; th phi_d rx - phi_r om ry; vy phi_r; om phi_r rx
- *   Rt: f_t 1; e (kt inside the cap, 0 on it) + cj ct f_n/f_st;
- *       f_n (+-mu on the cap) + ct e'/f_st
- *   Re: e cj + psi_e/tau; vx -1; om ry; th om rx; f_n psi_fn/tau
+ *   Rt (inside the cap): f_t 1; e kt; vx ct g; om -ct g ry; th -ct g om rx;
+ *                        f_n ct X'/f_st
+ *   Rt (on the cap):     f_t 1; f_n +-mu
+ *   Re: e cj + psi_e/tau; while loaded: vx -1; om ry; th om rx; f_n psi_fn/tau
  *   R3: f_t -1     R4: f_n -1
  *   R5: f_n -rx; f_t ry; th ry f_n + rx f_t
  * Energy: stored 1/2 k d+^2 and 1/2 kt e^2; dissipation rates
- *   pad: (f_n - k d+) d' >= 0,
- *   tangential (dashpot + slip): -f_t X' - kt e e' = ct e'^2 + (kt e + ct e') psi/tau. */
+ *   pad: (f_n - k d+) d' >= 0 (both laws; clipped force: -k d d' > 0),
+ *   tangential (dashpot + slip): -f_t X' - kt e e'; loaded and inside the cap
+ *   this is ct g X'^2 + kt e psi/tau >= 0; lifted, kt e^2/tau >= 0. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -47,7 +51,7 @@ wr_pad_def wr_default_pad_def(void) {
   p.thickness = NAN;
   p.depth = 0;
   p.n_springs = 64;
-  p.spacing = WR_SPACING_COSINE;
+  p.spacing = WR_SPACING_POWER;
   p.spacing_power = 3.0;
   p.law = WR_DASHPOT_HUNT_CROSSLEY;
   p.damping_ratio = 0.0;
@@ -169,7 +173,14 @@ double wr_foundation_normal_law(const wr_foundation *f, int i, double pen, doubl
   *d_pen = *d_rate = 0.0;
   if (pen <= 0) return 0.0;
   switch (f->law) {
-  case WR_DASHPOT_KELVIN_VOIGT: val = k * pen + c * pen_rate; dp = k; dr = c; break;
+  case WR_DASHPOT_KELVIN_VOIGT:
+    if (pen < f->d_static) { /* onset ramp: the dashpot engages over the first d_st */
+      double g = pen / f->d_static;
+      val = k * pen + c * g * pen_rate; dp = k + c * pen_rate / f->d_static; dr = c * g;
+    } else {
+      val = k * pen + c * pen_rate; dp = k; dr = c;
+    }
+    break;
   case WR_DASHPOT_HUNT_CROSSLEY:
     val = k * pen + c * pen * pen_rate; dp = k + c * pen_rate; dr = c * pen; break;
   case WR_DASHPOT_NONE:
@@ -185,62 +196,89 @@ double wr_foundation_normal_law(const wr_foundation *f, int i, double pen, doubl
 static double slip_excess(const wr_foundation *f, int i, double e, double fn, double *d_e,
                           double *d_fn) {
   double kt = f->kt[i];
-  double lim = fn > 0 ? f->mu * fn / kt : 0.0;
   *d_e = *d_fn = 0.0;
-  if (lim <= 0) { /* lifted: the elastic part relaxes linearly to zero */
+  if (!(fn > 0)) { /* lifted: the elastic part relaxes linearly to zero */
     *d_e = 1.0;
     return e;
   }
+  double lim = f->mu * fn / kt;
   if (fabs(e) <= lim) return 0.0;
   *d_e = 1.0;
-  if (fn > 0) *d_fn = -copysign(f->mu / kt, e);
+  *d_fn = -copysign(f->mu / kt, e);
   return copysign(fabs(e) - lim, e);
 }
 
-/* clamp(kt e, -mu fn, mu fn) + ct (fn/f_st) e' and its partials */
-static double tangential_force(const wr_foundation *f, int i, double e, double ed, double fn,
-                               double *d_e, double *d_ed, double *d_fn) {
-  double fst = f->k[i] * f->d_static, g = fn > 0 ? fn / fst : 0.0;
-  double el = f->kt[i] * e, cap = fn > 0 ? f->mu * fn : 0.0, de = f->kt[i], dfn = 0.0;
-  if (el > cap) { el = cap; de = 0.0; dfn = fn > 0 ? f->mu : 0.0; }
-  else if (el < -cap) { el = -cap; de = 0.0; dfn = fn > 0 ? -f->mu : 0.0; }
-  if (d_e) *d_e = de;
-  if (d_ed) *d_ed = f->ct[i] * g;
-  if (d_fn) *d_fn = dfn + (fn > 0 ? f->ct[i] * ed / fst : 0.0);
-  return el + f->ct[i] * g * ed;
+/* clamp(kt e + ct g X', -mu fn, mu fn) and its partials in e, X' and fn */
+typedef struct tforce { double v, d_e, d_x, d_fn; } tforce;
+static tforce tangential_force(const wr_foundation *f, int i, double e, double xd, double fn) {
+  tforce t = {0, 0, 0, 0};
+  if (!(fn > 0)) return t; /* no normal force, no tangential force */
+  double fst = f->k[i] * f->d_static, g = fn / fst, cap = f->mu * fn;
+  double trial = f->kt[i] * e + f->ct[i] * g * xd;
+  if (trial > cap) {
+    t.v = cap;
+    t.d_fn = f->mu;
+  } else if (trial < -cap) {
+    t.v = -cap;
+    t.d_fn = -f->mu;
+  } else {
+    t.v = trial;
+    t.d_e = f->kt[i];
+    t.d_x = f->ct[i] * g;
+    t.d_fn = f->ct[i] * xd / fst;
+  }
+  return t;
+}
+
+/* one spring's kinematics, with cos/sin of theta computed once per call */
+typedef struct kin {
+  double c, s, xc, yc;
+} kin;
+static inline kin kin_of(const wr_model *m, const double *y) {
+  return (kin){cos(y[Y_TH]), sin(y[Y_TH]), m->def.body.cg_x, m->def.body.cg_y};
+}
+static inline wr_basepoint kin_point(const kin *k, double s) {
+  double px = s - k->xc, py = -k->yc;
+  return (wr_basepoint){px * k->c - py * k->s, px * k->s + py * k->c};
 }
 
 void wr_foundation_residual(const wr_model *m, const double *y, const double *yp, double *res) {
   const wr_foundation *f = &m->fnd;
-  double om = y[Y_OM];
+  kin k = kin_of(m, y);
+  double om = y[Y_OM], vx = y[Y_VX], vy = y[Y_VY], yg = y[Y_YG];
+  double sfn = 0, sft = 0, mom = 0;
   for (int i = 0; i < f->n; ++i) {
     long r = f->off + (long)f->per * i;
-    double pen, rate, dp, dr;
-    wr_basepoint bp;
-    wr_foundation_gap(m, i, y, &pen, &rate, &bp);
+    double dp, dr;
+    wr_basepoint bp = kin_point(&k, f->s[i]);
+    double pen = -(yg + bp.ry), rate = -(vy + om * bp.rx);
     double fn = y[r];
     res[r] = fn - wr_foundation_normal_law(f, i, pen, rate, &dp, &dr);
-    res[Y_VY] -= fn;
-    res[Y_OM] -= bp.rx * fn;
+    sfn += fn;
+    mom += bp.rx * fn;
     if (f->tangential) {
-      double ft = y[r + 1], e = y[r + 2], pe, pf;
-      res[r + 1] = ft + tangential_force(f, i, e, yp[r + 2], fn, NULL, NULL, NULL);
-      res[r + 2] = yp[r + 2] - (y[Y_VX] - om * bp.ry) + slip_excess(f, i, e, fn, &pe, &pf) / f->tau;
-      res[Y_VX] -= ft;
-      res[Y_OM] += bp.ry * ft;
+      double ft = y[r + 1], e = y[r + 2], pe, pf, xd = vx - om * bp.ry;
+      res[r + 1] = ft + tangential_force(f, i, e, xd, fn).v;
+      res[r + 2] = yp[r + 2] - (fn > 0 ? xd : 0.0) + slip_excess(f, i, e, fn, &pe, &pf) / f->tau;
+      sft += ft;
+      mom -= bp.ry * ft;
     }
   }
+  res[Y_VX] -= sft;
+  res[Y_VY] -= sfn;
+  res[Y_OM] -= mom;
 }
 
 void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const double *yp,
                             wr_emitter *e) {
   const wr_foundation *f = &m->fnd;
-  double om = y[Y_OM];
+  kin k = kin_of(m, y);
+  double om = y[Y_OM], vx = y[Y_VX], vy = y[Y_VY], yg = y[Y_YG];
   for (int i = 0; i < f->n; ++i) {
     long r = f->off + (long)f->per * i;
-    double pen, rate, pd, pr;
-    wr_basepoint bp;
-    wr_foundation_gap(m, i, y, &pen, &rate, &bp);
+    double pd, pr;
+    wr_basepoint bp = kin_point(&k, f->s[i]);
+    double pen = -(yg + bp.ry), rate = -(vy + om * bp.rx);
     (void)wr_foundation_normal_law(f, i, pen, rate, &pd, &pr);
     double fn = y[r];
     wr_emit(e, r, r, 1.0);
@@ -252,17 +290,20 @@ void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const
     wr_emit(e, Y_OM, r, -bp.rx);
     double th_entry = bp.ry * fn;
     if (f->tangential) {
-      double ft = y[r + 1], ev = y[r + 2], pe, pf;
+      double ft = y[r + 1], ev = y[r + 2], pe, pf, xd = vx - om * bp.ry;
+      double H = fn > 0 ? 1.0 : 0.0;
       (void)slip_excess(f, i, ev, fn, &pe, &pf);
-      double d_e, d_ed, d_fn;
-      (void)tangential_force(f, i, ev, yp[r + 2], fn, &d_e, &d_ed, &d_fn);
+      tforce t = tangential_force(f, i, ev, xd, fn);
       wr_emit(e, r + 1, r + 1, 1.0);
-      wr_emit(e, r + 1, r + 2, d_e + cj * d_ed);
-      wr_emit(e, r + 1, r, d_fn);
+      wr_emit(e, r + 1, r + 2, t.d_e);
+      wr_emit(e, r + 1, r, t.d_fn);
+      wr_emit(e, r + 1, Y_VX, t.d_x);
+      wr_emit(e, r + 1, Y_OM, -t.d_x * bp.ry);
+      wr_emit(e, r + 1, Y_TH, -t.d_x * om * bp.rx);
       wr_emit(e, r + 2, r + 2, cj + pe / f->tau);
-      wr_emit(e, r + 2, Y_VX, -1.0);
-      wr_emit(e, r + 2, Y_OM, bp.ry);
-      wr_emit(e, r + 2, Y_TH, om * bp.rx);
+      wr_emit(e, r + 2, Y_VX, -H);
+      wr_emit(e, r + 2, Y_OM, H * bp.ry);
+      wr_emit(e, r + 2, Y_TH, H * om * bp.rx);
       wr_emit(e, r + 2, r, pf / f->tau);
       wr_emit(e, Y_VX, r + 1, -1.0);
       wr_emit(e, Y_OM, r + 1, bp.ry);
@@ -276,14 +317,14 @@ void wr_foundation_energy_eval(const wr_model *m, const double *y, const double 
                                wr_foundation_energy *out) {
   const wr_foundation *f = &m->fnd;
   memset(out, 0, sizeof *out);
-  double th = y[Y_TH], fs = 0;
+  kin k = kin_of(m, y);
+  double fs = 0;
   /* vector from the CG to the base centre, to take moments about it */
-  wr_basepoint c0 = wr_body_point(m, 0.0, 0.0, th);
+  wr_basepoint c0 = kin_point(&k, 0.0);
   for (int i = 0; i < f->n; ++i) {
     long r = f->off + (long)f->per * i;
-    double pen, rate;
-    wr_basepoint bp;
-    wr_foundation_gap(m, i, y, &pen, &rate, &bp);
+    wr_basepoint bp = kin_point(&k, f->s[i]);
+    double pen = -(y[Y_YG] + bp.ry), rate = -(y[Y_VY] + y[Y_OM] * bp.rx);
     double fn = y[r], pp = pen > 0 ? pen : 0.0;
     out->spring_n += 0.5 * f->k[i] * pp * pp;
     out->power_pad += (fn - f->k[i] * pp) * rate;
@@ -291,10 +332,9 @@ void wr_foundation_energy_eval(const wr_model *m, const double *y, const double 
     fs += fn * f->s[i];
     double ft = 0;
     if (f->tangential) {
-      double ev = y[r + 2], pe = 0, pf = 0;
+      double ev = y[r + 2];
       ft = y[r + 1];
       out->spring_t += 0.5 * f->kt[i] * ev * ev;
-      (void)pe; (void)pf;
       out->power_friction += -ft * (y[Y_VX] - y[Y_OM] * bp.ry) - f->kt[i] * ev * yp[r + 2];
       out->fh += ft;
     }

@@ -16,7 +16,8 @@ wr_solver_def wr_default_solver_def(void) {
   s.klu_ordering = 0;
   s.suppress_alg = 1;
   s.body_weighting = 1;
-  s.stop_amplitude = 0.0;
+  s.max_nonlin_iters = 8;
+  s.balance_tolerance = 1e-3;
   return s;
 }
 
@@ -81,8 +82,14 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
           "friction coefficient must be >= 0, got %g", p->friction);
   REQUIRE(isfinite(p->slip_time) && p->slip_time >= 0, "pad.slip_time",
           "slip time must be >= 0, got %g", p->slip_time);
-  REQUIRE(isfinite(p->inclination) && fabs(p->inclination) < 0.5, "pad.inclination",
-          "inclination must be finite and below 0.5 rad, got %g", p->inclination);
+  {
+    double aL = atan2(b->half_width + b->cg_x, b->cg_y), aR = atan2(b->half_width - b->cg_x, b->cg_y);
+    REQUIRE(isfinite(p->inclination) && p->inclination < aL && -p->inclination < aR,
+            "pad.inclination",
+            "inclination %g rad must be finite and smaller than the slenderness angles (%.4f, "
+            "%.4f rad): the body could not stand",
+            p->inclination, aL, aR);
+  }
   REQUIRE(isfinite(p->left_factor) && p->left_factor > 0, "pad.left_factor",
           "stiffness factor must be positive, got %g", p->left_factor);
   REQUIRE(isfinite(p->right_factor) && p->right_factor > 0, "pad.right_factor",
@@ -108,6 +115,10 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
           "solver.output_rate", "output rate must be positive and give < 5e7 rows, got %g",
           s->output_rate);
   REQUIRE(s->max_steps > 0, "solver.max_steps", "max_steps must be positive");
+  REQUIRE(s->max_nonlin_iters >= 1 && s->max_nonlin_iters <= 100, "solver.max_nonlin_iters",
+          "max_nonlin_iters must be 1..100");
+  REQUIRE(isfinite(s->balance_tolerance) && s->balance_tolerance > 0, "solver.balance_tolerance",
+          "balance tolerance must be positive");
   REQUIRE(s->klu_ordering >= 0 && s->klu_ordering <= 2, "solver.ordering",
           "KLU ordering must be amd, colamd or natural");
   REQUIRE(d->n_sensors >= 0 && d->n_sensors <= WR_MAX_SENSORS, "sensors", "at most %d sensors",

@@ -18,6 +18,7 @@
 #include <time.h>
 
 #include "dae.h"
+#include "winkrock/series.h"
 
 enum { Q_PAD = 0, Q_FRICTION = 1, Q_BODY = 2, NQ = 3 };
 
@@ -65,7 +66,6 @@ static int ewt_fn(N_Vector yy, N_Vector ew, void *ud) {
     if (f->tangential) {
       w[r + 1] = 1.0 / (rtol * fabs(y[r + 1]) + m->atol_force);
       w[r + 2] = 1.0 / (rtol * fabs(y[r + 2]) + m->atol_len);
-      { static double sc = -1; if (sc < 0) { const char *e = getenv("WR_EW_E"); sc = e ? atof(e) : 1.0; } w[r + 2] *= sc; }
     }
   }
   return 0;
@@ -180,11 +180,28 @@ static void fill_row(const wr_model *m, const rest_state *rest, double t, const 
   else cl = pm > 0 ? s0 + hb : hb - s0;
   row[C_CL] = cl;
   row[C_NA] = (pm > 0) != (pp > 0) ? s0 : NAN;
-  /* LED way: zero crossing of the vertical displacement from rest of the base line */
-  double dm = y[Y_YG] + wr_body_point(m, -hb, 0.0, th).ry - (rest->yg - b->cg_y);
-  double dp = y[Y_YG] + wr_body_point(m, hb, 0.0, th).ry - (rest->yg - b->cg_y);
-  double sl = line_zero(dm, dp, hb);
-  row[C_NALED] = fabs(sl) <= hb ? sl : NAN;
+  /* LED way (Fig 3-37): line through the vertical displacements from rest of
+   * the bottom-edge sensors, at their rest positions; its zero crossing.
+   * Without such sensors, the base line's own corners stand in. */
+  {
+    double lx[WR_MAX_SENSORS + 2], ld[WR_MAX_SENSORS + 2];
+    int nl = 0;
+    for (int i = 0; i < m->def.n_sensors; ++i) {
+      const wr_sensor_def *s = &m->def.sensors[i];
+      if (!s->bottom) continue;
+      wr_basepoint p = wr_body_point(m, s->x, s->y, th);
+      lx[nl] = s->x;
+      ld[nl++] = y[Y_YG] + p.ry - (rest->yg + s->y - b->cg_y);
+    }
+    if (nl < 2) {
+      nl = 0;
+      for (int k = -1; k <= 1; k += 2) {
+        lx[nl] = k * hb;
+        ld[nl++] = y[Y_YG] + wr_body_point(m, k * hb, 0.0, th).ry - (rest->yg - b->cg_y);
+      }
+    }
+    row[C_NALED] = wr_led_neutral_axis(lx, ld, nl, hb);
+  }
   row[C_COP] = fe.cop;
   /* rotation centre: point of the base line whose vertical velocity is zero */
   double vm = y[Y_VY] + y[Y_OM] * wr_body_point(m, -hb, 0.0, th).rx;
@@ -301,6 +318,12 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
     rest = (rest_state){yr[Y_XG], yr[Y_YG], wr_body_gravity(m, yr), fr.spring_n};
     free(yr);
   }
+  if (y[Y_TH] >= m->theta_over_pos || y[Y_TH] <= -m->theta_over_neg) {
+    st = wr_error_set(err, WR_OVERTURNED, "initial.drift", 0.0,
+                      "the body is released at theta = %.4f rad, beyond its overturning angle "
+                      "(%.4f rad): it overturns at t = 0",
+                      y[Y_TH], y[Y_TH] > 0 ? m->theta_over_pos : -m->theta_over_neg);
+  }
   double q0[NQ] = {0, 0, 0};
   fill_row(m, &rest, 0.0, y, ypd, q0, 0.0, row);
   double E0 = row[C_ETOT];
@@ -310,6 +333,7 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
     st = wr_error_set(err, WR_ERR_NOMEM, "", 0.0, "out of memory");
     goto cleanup;
   }
+  if (st != WR_OK) goto cleanup;
 
   double *idv = N_VGetArrayPointer(id);
   for (long i = 0; i < neq; ++i) idv[i] = 1.0;
@@ -345,7 +369,7 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
   IDA_CHECK(IDASetLinearSolver(mem, LS, A), "IDASetLinearSolver");
   IDA_CHECK(IDASetJacFn(mem, jac_fn), "IDASetJacFn");
   IDA_CHECK(IDASetMaxNumSteps(mem, sd->max_steps), "IDASetMaxNumSteps");
-  { const char *e = getenv("WR_MAXNLI"); if (e) IDA_CHECK(IDASetMaxNonlinIters(mem, atoi(e)), "IDASetMaxNonlinIters"); }
+  IDA_CHECK(IDASetMaxNonlinIters(mem, sd->max_nonlin_iters), "IDASetMaxNonlinIters");
   IDA_CHECK(IDARootInit(mem, 2, root_fn), "IDARootInit");
   IDA_CHECK(IDAQuadInit(mem, quad_fn, yq), "IDAQuadInit");
   IDA_CHECK(IDASetQuadErrCon(mem, SUNTRUE), "IDASetQuadErrCon");
@@ -364,15 +388,14 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
                         flag_name(flag, fb, sizeof fb), rc.last_msg);
       break;
     }
-    if (getenv("WR_TRACE")) {
-      long ns; double hl; int ord;
-      IDAGetNumSteps(mem, &ns); IDAGetLastStep(mem, &hl); IDAGetLastOrder(mem, &ord);
-      fprintf(stderr, "TRACE %.4f %ld %.3e %d %.6f\n", tret, ns, hl, ord, y[Y_TH]);
-    }
-    double qv[NQ];
+    double qv[NQ], tq;
     N_Vector qn = N_VMake_Serial(NQ, qv, ctx);
-    IDAGetQuad(mem, &tret, qn);
-    N_VDestroy(qn);
+    int qflag = qn ? IDAGetQuad(mem, &tq, qn) : -1;
+    if (qn) N_VDestroy(qn);
+    if (qflag < 0) {
+      st = wr_error_set(err, WR_ERR_SOLVER, "", tret, "IDAGetQuad failed at t = %.6g s", tret);
+      break;
+    }
     fill_row(m, &rest, tret, y, ypd, qv, E0, row);
     maxbal = fmax(maxbal, fabs(row[C_BAL]) / r->stats.energy_ref);
     if (wr_table_push(&r->series, row) != WR_OK) {

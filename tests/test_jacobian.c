@@ -20,8 +20,17 @@ static double max_jac_error(wr_model *m, const double *y, const double *yp, doub
   double *rp = malloc((size_t)n * sizeof *rp), *rm = malloc((size_t)n * sizeof *rm);
   double *col = malloc((size_t)n * sizeof *col);
   double worst = 0, scale = 0;
+  /* step: relative to the variable, floored by the size of its class (body
+   * state, or f_n / f_t / e over all springs) so that near-zero variables
+   * are not perturbed below the residual's roundoff */
+  double cls[3] = {0, 0, 0};
+  for (long j = m->fnd.off; j < n; ++j) {
+    int c = (int)((j - m->fnd.off) % m->fnd.per);
+    cls[c] = fmax(cls[c], fabs(y[j]));
+  }
   for (long j = 0; j < n; ++j) {
-    double h = 1e-7 * (fabs(y[j]) + 1e-6);
+    double floor_j = j < m->fnd.off ? 1e-6 : cls[(j - m->fnd.off) % m->fnd.per];
+    double h = 1e-7 * (fabs(y[j]) + floor_j);
     memcpy(yv, y, (size_t)n * sizeof *yv);
     memcpy(ypv, yp, (size_t)n * sizeof *ypv);
     /* perturb y_j by h and y'_j by cj*h: the directional derivative is J(:,j) */
@@ -66,10 +75,20 @@ int main(void) {
         y[r] *= 1.0 + 0.1 * (i % 3);      /* forces off their law: residual nonzero */
         /* f_n = 0 (a lifted spring) is a kink of the tangential law and of
          * the slip limit, where no derivative exists: test beside it */
-        if (y[r] == 0.0) y[r] = 1e-3;
-        if (tang) y[r + 2] *= (i % 2) ? 3.0 : 0.5; /* some beyond the slip cap */
+        if (y[r] == 0.0) y[r] = (i % 2) ? 1e-3 : -1e-3; /* loaded a little, or pulled (Newton iterates) */
+        /* tangential deformation: some springs beyond the slip limit, some within */
+        if (tang) y[r + 2] = (i % 2 ? 2.0 : 0.4) * m->fnd.mu * fabs(y[r]) / m->fnd.kt[i] * (i % 4 < 2 ? 1 : -1);
         yp[r + (tang ? 2 : 0)] = 0.01 * i;
       }
+      /* which branches does this state exercise? (lifted, sticking, slipping) */
+      int lifted = 0, stick = 0, slip = 0;
+      for (int i = 0; i < m->fnd.n; ++i) {
+        long r = m->fnd.off + (long)m->fnd.per * i;
+        if (!(y[r] > 0)) ++lifted;
+        else if (tang && m->fnd.kt[i] * fabs(y[r + 2]) > m->fnd.mu * y[r]) ++slip;
+        else ++stick;
+      }
+      printf("     state: %d lifted, %d loaded within the slip limit, %d beyond it\n", lifted, stick, slip);
       double scale, err_rel = max_jac_error(m, y, yp, 1e3, &scale);
       char what[96];
       snprintf(what, sizeof what, "Jacobian vs difference quotient (%s, tangential %d)",
@@ -91,7 +110,7 @@ int main(void) {
     nnz[k] = m->nnz;
     wr_model_destroy(m);
   }
-  /* per spring: Rn 5 + Rt 3 + Re 5 + body rows (R3,R4,R5: 4) = 17 entries */
-  CHECK_NEAR((double)(nnz[1] - nnz[0]) / (4096 - 64), 17.0, 1e-9, "non-zeros per spring");
+  /* per spring: Rn 5 + Rt 6 + Re 5 + body rows (R3,R4,R5: 4) = 20 entries */
+  CHECK_NEAR((double)(nnz[1] - nnz[0]) / (4096 - 64), 20.0, 1e-9, "non-zeros per spring");
   CHECK_DONE();
 }

@@ -132,6 +132,7 @@ wr_pad_def wr_default_pad_def(void);
 typedef struct wr_sensor_def {
   char name[24];
   double x, y;   /* body-frame position [L] */
+  int bottom;    /* a bottom-edge LED: used for the LED-style neutral axis (na_led) */
 } wr_sensor_def;
 
 typedef struct wr_initial_def {
@@ -147,7 +148,8 @@ typedef struct wr_solver_def {
   int klu_ordering;     /* 0 AMD (default), 1 COLAMD, 2 natural */
   int suppress_alg;     /* exclude the algebraic forces from the error test (default 1) */
   int body_weighting;   /* body states weigh as if alone in the WRMS norm (default 1) */
-  double stop_amplitude;/* stop when |theta| and |theta'| stay below this for 0.5 s; 0 = never */
+  int max_nonlin_iters; /* Newton iterations per step before IDA cuts h (default 8) */
+  double balance_tolerance; /* energy balance error (of the released energy) above which a run is flagged (default 1e-3) */
 } wr_solver_def;
 wr_solver_def wr_default_solver_def(void);
 

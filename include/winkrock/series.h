@@ -86,6 +86,13 @@ wr_status wr_series_impacts(const double *t, const double *theta,
 /* Free the arrays and zero the counts (safe on a zeroed or freed summary). */
 void wr_series_summary_free(wr_series_summary *s);
 
+/* The experiment's neutral axis (thesis Fig 3-37, 4-11): least-squares line
+ * through the vertical displacements dy[i] of bottom-edge sensors at
+ * horizontal positions x[i], and its zero crossing.  Returns the crossing
+ * [L], or NaN when n < 2, the line is flat, or the crossing lies farther
+ * than `reach` from the centre of the sensors. */
+double wr_led_neutral_axis(const double *x, const double *dy, int n, double reach);
+
 #ifdef __cplusplus
 }
 #endif
