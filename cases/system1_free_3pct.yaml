@@ -36,6 +36,10 @@ solver:
   rtol: 1.0e-6
   duration: 5.0
   output_rate: 1000
+rigid:
+  # MFRM continuous dissipation fitted by the thesis for this test: c = 20 k-in-s and r = 80% (section 3.7.3, Fig 3-33)
+  mfrm_c: 20
+  mfrm_r: 0.8
 sensors:
   - {name: top, x: 0, y: 66}
   # bottom-edge LEDs of the second instrumentation (Fig 3-5/3-6: four along the

@@ -226,7 +226,7 @@ static wr_status parse_enum(parser *p, yaml_node_t *map, const char *section, co
 static wr_status parse_pad(parser *p, yaml_node_t *pn) {
   wr_pad_def *pd = &p->c->model.pad;
   static const char *const keys[] = {"modulus", "thickness", "depth", "springs", "spacing",
-                                     "spacing_power", "damping_law", "damping_ratio",
+                                     "spacing_power", "damping_law", "damping_ratio", "hc_alpha",
                                      "tangential_ratio", "tangential_damping_ratio", "friction", "slip_time", "inclination",
                                      "left_factor", "right_factor", "profile", NULL};
   TRY(check_keys(p, pn, "pad", keys));
@@ -244,6 +244,7 @@ static wr_status parse_pad(parser *p, yaml_node_t *pn) {
   TRY(parse_enum(p, pn, "pad", "damping_law", law, &v));
   pd->law = (wr_dashpot_law)v;
   TRY(get_num(p, pn, "pad", "damping_ratio", &pd->damping_ratio, NULL));
+  TRY(get_num(p, pn, "pad", "hc_alpha", &pd->hc_alpha, NULL));
   TRY(get_num(p, pn, "pad", "tangential_ratio", &pd->tangential_ratio, NULL));
   TRY(get_num(p, pn, "pad", "tangential_damping_ratio", &pd->tangential_damping_ratio, NULL));
   TRY(get_num(p, pn, "pad", "friction", &pd->friction, NULL));

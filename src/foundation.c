@@ -138,7 +138,9 @@ wr_status wr_foundation_build(wr_model *m, wr_error *err) {
   f->law = p->law;
   for (int j = 0; j < n; ++j) {
     double c = 2.0 * p->damping_ratio * f->k[j] / f->omega_v;
-    f->c[j] = p->law == WR_DASHPOT_HUNT_CROSSLEY ? c / f->d_static : c;
+    f->c[j] = p->law == WR_DASHPOT_HUNT_CROSSLEY
+                  ? (p->hc_alpha > 0 ? p->hc_alpha * f->k[j] : c / f->d_static)
+                  : c;
     f->kt[j] = p->tangential_ratio * f->k[j];
   }
   /* tangential dashpots: ratio of the horizontal (sway) mode of the body */

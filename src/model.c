@@ -74,6 +74,10 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
           "unknown damping law");
   REQUIRE(isfinite(p->damping_ratio) && p->damping_ratio >= 0, "pad.damping_ratio",
           "damping ratio must be >= 0, got %g", p->damping_ratio);
+  REQUIRE(isfinite(p->hc_alpha) && p->hc_alpha >= 0, "pad.hc_alpha",
+          "Hunt-Crossley alpha must be >= 0, got %g", p->hc_alpha);
+  REQUIRE(p->hc_alpha == 0 || p->law == WR_DASHPOT_HUNT_CROSSLEY, "pad.hc_alpha",
+          "hc_alpha needs damping_law: hunt-crossley");
   REQUIRE(isfinite(p->tangential_ratio) && p->tangential_ratio >= 0, "pad.tangential_ratio",
           "tangential stiffness ratio must be >= 0, got %g", p->tangential_ratio);
   REQUIRE(isfinite(p->tangential_damping_ratio), "pad.tangential_damping_ratio",

@@ -114,7 +114,9 @@ typedef struct wr_pad_def {
   wr_spacing spacing;
   double spacing_power;  /* p for WR_SPACING_POWER (default 3) */
   wr_dashpot_law law;
-  double damping_ratio;  /* zeta of the pad's vertical mode (M on k_w B); c_i = 2 zeta k_i/omega_v */
+  double damping_ratio;  /* zeta of the pad's vertical mode (M on k_w B); c_i = 2 zeta k_i/omega_v
+                            (Hunt-Crossley: divided by the static penetration d_st) */
+  double hc_alpha;       /* Hunt-Crossley alpha [s/L]: f = k d (1 + alpha d'); > 0 overrides damping_ratio */
   double tangential_ratio; /* k_t / k_n per spring (default 0.4 ~ G/E for nu = 0.25); 0 = no tangential springs */
   double tangential_damping_ratio; /* zeta of the sway mode (M on sum kt); < 0: damping_ratio */
   double friction;       /* mu; Coulomb cap mu f_n on each tangential spring's elastic part */
