@@ -187,16 +187,32 @@ static wr_status parse_body(parser *p, yaml_node_t *bn) {
     d->body.rayleigh_alpha = alpha;
     c->has_geometry = 1;
   } else {
-    static const char *const rk[] = {"mass", "weight", "inertia_cg", "cg_x", "cg_y", "width",
-                                     "height", "depth", NULL};
+    static const char *const rk[] = {"mass", "weight", "inertia_cg", "inertia_o", "cg_x", "cg_y",
+                                     "width", "height", "depth", NULL};
     TRY(check_keys(p, rig, "body.rigid", rk));
     TRY(get_mass(p, rig, "body.rigid", g, &d->body.mass));
-    TRY(get_req(p, rig, "body.rigid", "inertia_cg", &d->body.inertia_cg));
+    int has_cg = 0, has_o = 0;
+    double io = NAN;
+    TRY(get_num(p, rig, "body.rigid", "inertia_cg", &d->body.inertia_cg, &has_cg));
+    TRY(get_num(p, rig, "body.rigid", "inertia_o", &io, &has_o));
+    if (has_cg == has_o)
+      return wr_error_set(p->err, WR_ERR_CASE, "body.rigid.inertia_cg", NAN,
+                          "'body.rigid' needs exactly one of inertia_cg (about the CG) or "
+                          "inertia_o (about the corner it rocks on for theta > 0, the -x one)");
     TRY(get_num(p, rig, "body.rigid", "cg_x", &d->body.cg_x, NULL));
     TRY(get_req(p, rig, "body.rigid", "cg_y", &d->body.cg_y));
     double w = NAN;
     TRY(get_req(p, rig, "body.rigid", "width", &w));
     d->body.half_width = w / 2;
+    if (has_o) {
+      /* parallel axes: I_cg = I_o - M ((b + xc)^2 + yc^2) */
+      double bx = d->body.half_width + d->body.cg_x, yc = d->body.cg_y;
+      d->body.inertia_cg = io - d->body.mass * (bx * bx + yc * yc);
+      if (!(d->body.inertia_cg > 0))
+        return wr_error_set(p->err, WR_ERR_CASE, "body.rigid.inertia_o", NAN,
+                            "inertia_o = %g is not above M R^2 = %g: no body has it", io,
+                            d->body.mass * (bx * bx + yc * yc));
+    }
     TRY(get_req(p, rig, "body.rigid", "height", &d->body.height));
     TRY(get_req(p, rig, "body.rigid", "depth", &d->body.depth));
   }

@@ -10,6 +10,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "check.h"
 #include "winkrock/case.h"
@@ -60,6 +61,32 @@ int main(void) {
                      fabs(c2.model.initial.drift - 0.01 * dr) < 1e-12,
                  what);
     }
+  }
+  /* the same body given directly by Table 3-1's M, I_o and Xcg (a rigid
+   * body definition): R, alpha and COR follow from them alone */
+  {
+    const char *txt =
+        "units: kip-in-s\n"
+        "body:\n"
+        "  rigid: {mass: 0.0092, inertia_o: 17.43, cg_y: 39.35, width: 14, height: 66, depth: 14}\n"
+        "pad: {modulus: 6000, thickness: 1}\n"
+        "initial: {drift: 0.03}\n";
+    wr_case c;
+    wr_error err;
+    CHECK_TRUE(wr_case_parse_string(txt, &c, &err) == WR_OK, "rigid body by M, I_o, Xcg parses");
+    wr_rigid_props p = wr_body_rigid_props(&c.model.body, c.model.units.g);
+    CHECK_NEAR(p.I_o, 17.43, 1e-9, "rigid body: I_o round trip (parallel axes)");
+    CHECK_NEAR(p.R, 39.97, 0.005, "rigid body: R = sqrt(b^2 + Xcg^2), Table 3-1");
+    CHECK_NEAR(p.alpha, 0.176, 0.0005, "rigid body: alpha = atan(b/Xcg), Table 3-1");
+    const char *bad =
+        "units: kip-in-s\n"
+        "body:\n"
+        "  rigid: {mass: 0.0092, inertia_o: 10, cg_y: 39.35, width: 14, height: 66, depth: 14}\n"
+        "pad: {modulus: 6000, thickness: 1}\n"
+        "initial: {drift: 0.03}\n";
+    CHECK_TRUE(wr_case_parse_string(bad, &c, &err) == WR_ERR_CASE &&
+                   !strcmp(err.field, "body.rigid.inertia_o"),
+               "rigid body: I_o below M R^2 is rejected naming body.rigid.inertia_o");
   }
   CHECK_DONE();
 }

@@ -67,5 +67,29 @@ int main(void) {
     snprintf(what, sizeof what, "theta=%.3g: error falls as N grows", th);
     CHECK_TRUE(errs[2] < errs[0] || errs[0] < 1e-6, what);
   }
+  /* off-centre CG: at rest the centre of pressure must sit under the CG
+   * (moment balance), so the bed tilts until the linear pressure's centroid
+   * has moved by x_cg: theta_rest = 12 W x_cg / (k_w B^3) (closed form, full
+   * contact).  The tilt is found here by bisection on the centre of pressure. */
+  {
+    wr_model_def d = system1_def(0.0, 2001);
+    d.pad.spacing = WR_SPACING_UNIFORM;
+    d.body.cg_x = 1.0;
+    wr_model *m;
+    wr_error err;
+    if (wr_model_create(&d, &m, &err) != WR_OK) abort();
+    double lo = -1e-5, hi = 1e-5, W2 = d.body.mass * d.units.g;
+    wr_static_state s;
+    for (int it = 0; it < 100; ++it) {
+      double mid = 0.5 * (lo + hi);
+      wr_model_static_tilt(m, mid, 0.0, &s, &err);
+      /* moment of the pad about the CG must vanish: cop (body s) = x_cg */
+      if (s.cop > d.body.cg_x) lo = mid; else hi = mid;
+    }
+    double kw2 = d.pad.modulus * d.pad.depth / d.pad.thickness;
+    CHECK_REL(fabs(0.5 * (lo + hi)), 12 * W2 * 1.0 / (kw2 * B * B * B), 1e-4,
+              "off-centre CG: rest tilt 12 W x_cg/(k_w B^3)");
+    wr_model_destroy(m);
+  }
   CHECK_DONE();
 }
