@@ -257,6 +257,20 @@ static void print_summary(const wr_case *c, const wr_result *r, const analysed *
   printf("\nwrote %s/winkler_series.csv, winkler_impacts.csv, winkler_half_cycles.csv\n", dir);
 }
 
+/* Create and run the Winkler model.  Returns -1 (after printing) when the
+ * definition is rejected; otherwise 0 with *st the run's status. */
+static int run_winkler(const wr_model_def *d, wr_result *r, wr_status *st, wr_error *err) {
+  wr_model *m;
+  *st = wr_model_create(d, &m, err);
+  if (*st != WR_OK) {
+    cli_error(err);
+    return -1;
+  }
+  *st = wr_model_run(m, r, err);
+  wr_model_destroy(m);
+  return 0;
+}
+
 static int cmd_run(int argc, char **argv) {
   opts o;
   if (parse_opts(argc, argv, &o) != 0) return EXIT_USAGE;
@@ -277,14 +291,7 @@ static int cmd_run(int argc, char **argv) {
   wr_result r;
   memset(&r, 0, sizeof r);
   if (!strcmp(o.model, "winkler")) {
-    wr_model *m;
-    st = wr_model_create(&c.model, &m, &err);
-    if (st != WR_OK) {
-      cli_error(&err);
-      return cli_exit_for(st);
-    }
-    st = wr_model_run(m, &r, &err);
-    wr_model_destroy(m);
+    if (run_winkler(&c.model, &r, &st, &err) != 0) return cli_exit_for(st);
     series = r.series;
   } else {
     wr_rigid_kind k;
@@ -373,17 +380,8 @@ static int cmd_compare(int argc, char **argv) {
   wr_error err[NM];
   wr_result r;
   memset(&r, 0, sizeof r);
-  {
-    wr_model *m;
-    st[0] = wr_model_create(d, &m, &err[0]);
-    if (st[0] != WR_OK) {
-      cli_error(&err[0]);
-      return cli_exit_for(st[0]);
-    }
-    st[0] = wr_model_run(m, &r, &err[0]);
-    wr_model_destroy(m);
-    series[0] = r.series;
-  }
+  if (run_winkler(d, &r, &st[0], &err[0]) != 0) return cli_exit_for(st[0]);
+  series[0] = r.series;
   for (int k = 1; k < NM; ++k) {
     wr_table_init(&series[k]);
     if (!have[k]) continue;
