@@ -318,6 +318,69 @@ static wr_status parse_solver(parser *p, yaml_node_t *sn) {
   return WR_OK;
 }
 
+/* tendons: a list; EA given as ea [F] or area [L^2] x modulus [F/L^2]; the
+ * yield force as yield_force [F] or yield_stress [F/L^2] x area */
+static wr_status parse_tendons(parser *p, yaml_node_t *tn) {
+  wr_model_def *d = &p->c->model;
+  if (tn->type != YAML_SEQUENCE_NODE)
+    return wr_error_set(p->err, WR_ERR_CASE, "tendons", NAN, "'tendons' must be a list");
+  for (yaml_node_item_t *it = tn->data.sequence.items.start; it < tn->data.sequence.items.top; ++it) {
+    if (d->n_tendons >= WR_MAX_TENDONS)
+      return wr_error_set(p->err, WR_ERR_CASE, "tendons", NAN, "at most %d tendons", WR_MAX_TENDONS);
+    yaml_node_t *tv = node(p, *it);
+    char sec[32];
+    snprintf(sec, sizeof sec, "tendons[%d]", d->n_tendons);
+    static const char *const tk[] = {"body_x", "body_y", "found_x", "found_y", "ea", "area",
+                                     "modulus", "free_length", "prestress", "yield_force",
+                                     "yield_stress", "yield_time", NULL};
+    TRY(check_keys(p, tv, sec, tk));
+    wr_tendon_def *t = &d->tendons[d->n_tendons];
+    memset(t, 0, sizeof *t);
+    TRY(get_num(p, tv, sec, "body_x", &t->body_x, NULL));
+    TRY(get_req(p, tv, sec, "body_y", &t->body_y));
+    TRY(get_num(p, tv, sec, "found_x", &t->found_x, NULL));
+    TRY(get_req(p, tv, sec, "found_y", &t->found_y));
+    int has_ea, has_a, has_e;
+    double area = NAN, mod = NAN;
+    TRY(get_num(p, tv, sec, "ea", &t->ea, &has_ea));
+    TRY(get_num(p, tv, sec, "area", &area, &has_a));
+    TRY(get_num(p, tv, sec, "modulus", &mod, &has_e));
+    char f[64];
+    snprintf(f, sizeof f, "%s.ea", sec);
+    if (has_ea == (has_a && has_e) || (has_a != has_e))
+      return wr_error_set(p->err, WR_ERR_CASE, f, NAN,
+                          "'%s' needs either ea or both area and modulus", sec);
+    if (!has_ea) {
+      if (!(area > 0)) {
+        snprintf(f, sizeof f, "%s.area", sec);
+        return wr_error_set(p->err, WR_ERR_CASE, f, NAN, "'%s.area' must be positive, got %g",
+                            sec, area);
+      }
+      t->ea = area * mod;
+    }
+    TRY(get_num(p, tv, sec, "free_length", &t->free_length, NULL));
+    TRY(get_req(p, tv, sec, "prestress", &t->prestress));
+    int has_fy, has_sy;
+    double sy = NAN;
+    TRY(get_num(p, tv, sec, "yield_force", &t->yield_force, &has_fy));
+    TRY(get_num(p, tv, sec, "yield_stress", &sy, &has_sy));
+    if (has_fy && has_sy) {
+      snprintf(f, sizeof f, "%s.yield_force", sec);
+      return wr_error_set(p->err, WR_ERR_CASE, f, NAN, "give yield_force or yield_stress, not both");
+    }
+    if (has_sy) {
+      if (!has_a) {
+        snprintf(f, sizeof f, "%s.yield_stress", sec);
+        return wr_error_set(p->err, WR_ERR_CASE, f, NAN, "yield_stress needs area");
+      }
+      t->yield_force = sy * area;
+    }
+    TRY(get_num(p, tv, sec, "yield_time", &t->yield_time, NULL));
+    d->n_tendons++;
+  }
+  return WR_OK;
+}
+
 static wr_status parse_doc(parser *p) {
   wr_case *c = p->c;
   wr_model_def *d = &c->model;
@@ -325,7 +388,7 @@ static wr_status parse_doc(parser *p) {
   if (!root || root->type != YAML_MAPPING_NODE)
     return wr_error_set(p->err, WR_ERR_CASE, "", NAN, "the case file must be a YAML mapping");
   static const char *const keys[] = {"units", "name", "source", "body", "pad", "initial",
-                                     "solver", "sensors", "rigid", NULL};
+                                     "solver", "sensors", "rigid", "tendons", NULL};
   TRY(check_keys(p, root, "", keys));
   const char *u = scalar(map_get(p, root, "units"));
   wr_unit_system us;
@@ -359,6 +422,8 @@ static wr_status parse_doc(parser *p) {
   TRY(get_num(p, rn, "rigid", "cor", &d->cor_rigid, NULL));
   TRY(get_num(p, rn, "rigid", "mfrm_c", &d->mfrm_c, NULL));
   TRY(get_num(p, rn, "rigid", "mfrm_r", &d->mfrm_r, NULL));
+  yaml_node_t *tn = map_get(p, root, "tendons");
+  if (tn) TRY(parse_tendons(p, tn));
   yaml_node_t *se = map_get(p, root, "sensors");
   if (se) {
     if (se->type != YAML_SEQUENCE_NODE)

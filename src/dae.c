@@ -29,6 +29,7 @@ int wr_dae_residual(const wr_model *m, const double *y, const double *yp, double
   wr_body_residual(m, y, yp, res);
   for (long i = WR_NBODY; i < m->neq; ++i) res[i] = 0.0;
   wr_foundation_residual(m, y, yp, res);
+  wr_tendons_residual(m, y, yp, res);
   return 0;
 }
 
@@ -36,6 +37,7 @@ void wr_dae_jacobian(const wr_model *m, double cj, const double *y, const double
                      wr_emitter *e) {
   wr_body_jacobian(m, cj, y, e);
   wr_foundation_jacobian(m, cj, y, yp, e);
+  wr_tendons_jacobian(m, cj, y, yp, e);
 }
 
 /* sort key: column-major */

@@ -57,11 +57,33 @@ typedef struct wr_foundation {
 /* Kinematics of a base point at body-frame s: vector from CG to the point. */
 typedef struct wr_basepoint { double rx, ry; } wr_basepoint;
 
+/* ---- tendons (src/tendon.c) ---------------------------------------------- */
+typedef struct wr_tendons {
+  int n;
+  long off;          /* index of tendon 0's force */
+  int per;           /* unknowns per tendon: 1 (T) or 2 (T, plastic elongation p) */
+  int yielding;      /* some tendon has a yield force */
+  double k[WR_MAX_TENDONS];      /* EA / L_u [F/L] */
+  double l_rest[WR_MAX_TENDONS]; /* anchor distance at rest [L] */
+  double ax[WR_MAX_TENDONS], ay[WR_MAX_TENDONS]; /* foundation anchors (foundation frame) */
+  double tau;        /* yield relaxation time [s] */
+} wr_tendons;
+
+/* Geometry of tendon j at pose (xg, yg, theta): unit vector u from the body
+ * anchor toward the foundation anchor, length L, CG-to-anchor (rx, ry), and
+ * the partials of L and u in (xg, yg, theta). */
+typedef struct wr_tendon_geom {
+  double L, ux, uy, rx, ry;
+  double dL[3], dux[3], duy[3];
+} wr_tendon_geom;
+
 struct wr_model {
   wr_model_def def;
   double gx, gy;               /* gravity components in the foundation frame [L/s^2] */
   double theta_over_pos, theta_over_neg; /* overturning thresholds [rad] */
   wr_foundation fnd;
+  wr_tendons tdn;
+  double rest_xg, rest_yg;     /* upright rest pose on the springs (tendons at F_PT) */
   long neq;
   /* CSC pattern built once from the elements' connectivity */
   long nnz;
@@ -93,6 +115,27 @@ void wr_foundation_energy_eval(const wr_model *m, const double *y, const double 
                                wr_foundation_energy *out);
 wr_basepoint wr_body_point(const wr_model *m, double sx, double sy, double theta);
 
+/* tendon.c */
+wr_status wr_tendons_build(wr_model *m, double rest_xg, double rest_yg, wr_error *err);
+wr_tendon_geom wr_tendon_geometry(const wr_model *m, int j, double xg, double yg, double th);
+/* force for a given elongation over rest and plastic elongation: max(0, F_PT + k (dl - p)) */
+double wr_tendon_force_law(const wr_model *m, int j, double dl, double p);
+/* quasi-static loading from rest: the law, capped at the yield force */
+double wr_tendon_static_force(const wr_model *m, int j, double dl);
+void wr_tendons_residual(const wr_model *m, const double *y, const double *yp, double *res);
+void wr_tendons_jacobian(const wr_model *m, double cj, const double *y, const double *yp,
+                         wr_emitter *e);
+typedef struct wr_tendon_energy {
+  double stored;       /* int T dL, relative to rest [F L] */
+  double power_yield;  /* T p' [F L/s] */
+} wr_tendon_energy;
+void wr_tendons_energy_eval(const wr_model *m, const double *y, const double *yp,
+                            wr_tendon_energy *out);
+/* total tendon force on the body and its moment about the CG at a pose, with
+ * the forces given by the law at plastic elongation 0 (static states) */
+void wr_tendons_static_load(const wr_model *m, double xg, double yg, double th, double *fx,
+                            double *fy, double *mom);
+
 /* body.c */
 void wr_body_residual(const wr_model *m, const double *y, const double *yp, double *res);
 void wr_body_jacobian(const wr_model *m, double cj, const double *y, wr_emitter *e);
@@ -115,7 +158,10 @@ typedef struct wr_static_solution {
  * jack at the top centre, released at t = 0 (velocities 0, yp consistent). */
 wr_status wr_static_initial(const wr_model *m, double theta, double *y, double *yp,
                             wr_static_solution *sol, wr_error *err);
-/* Vertical equilibrium at rotation theta: yg such that sum f_n = load. */
-double wr_static_vertical(const wr_model *m, double theta, double load);
+/* Vertical equilibrium at rotation theta (CG at xg): yg such that springs +
+ * tendons + gravity balance an extra downward load.  With
+ * tendons_at_prestress the tendons pull exactly F_PT (the rest pose). */
+double wr_static_vertical(const wr_model *m, double theta, double xg, double extra,
+                          int tendons_at_prestress);
 
 #endif

@@ -1,5 +1,6 @@
 /* The model handle: defaults, validation at the door, create/destroy. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -131,6 +132,33 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
     REQUIRE(isfinite(d->sensors[i].x) && isfinite(d->sensors[i].y), "sensors",
             "sensor %d position must be finite", i);
   REQUIRE(isfinite(d->cor_rigid) && d->cor_rigid <= 1, "rigid.cor", "COR must be <= 1");
+  REQUIRE(d->n_tendons >= 0 && d->n_tendons <= WR_MAX_TENDONS, "tendons", "at most %d tendons",
+          WR_MAX_TENDONS);
+  for (int j = 0; j < d->n_tendons; ++j) {
+    const wr_tendon_def *t = &d->tendons[j];
+    char f[40];
+    snprintf(f, sizeof f, "tendons[%d]", j);
+    REQUIRE(isfinite(t->body_x) && isfinite(t->body_y) && isfinite(t->found_x) &&
+                isfinite(t->found_y),
+            f, "tendon %d: anchor positions must be finite", j);
+    REQUIRE(t->body_y > 0, f,
+            "tendon %d: the body anchor (y = %g) must lie above the base (y > 0), inside the body",
+            j, t->body_y);
+    REQUIRE(t->found_y < 0, f,
+            "tendon %d: the foundation anchor (y = %g) must lie below the pad surface (y < 0): it "
+            "cannot sit inside the body's base",
+            j, t->found_y);
+    REQUIRE(isfinite(t->ea) && t->ea > 0, f, "tendon %d: EA (area x modulus) must be positive, got %g",
+            j, t->ea);
+    REQUIRE(isfinite(t->free_length) && t->free_length >= 0, f,
+            "tendon %d: free length must be >= 0, got %g", j, t->free_length);
+    REQUIRE(isfinite(t->prestress) && t->prestress >= 0, f,
+            "tendon %d: prestress F_PT must be >= 0, got %g", j, t->prestress);
+    REQUIRE(isfinite(t->yield_force) && (t->yield_force <= 0 || t->yield_force > t->prestress), f,
+            "tendon %d: prestress %g is at or beyond the yield force %g", j, t->prestress,
+            t->yield_force);
+    REQUIRE(isfinite(t->yield_time) && t->yield_time >= 0, f, "tendon %d: yield_time must be >= 0", j);
+  }
   return WR_OK;
 }
 
@@ -148,7 +176,18 @@ wr_status wr_model_create(const wr_model_def *def, wr_model **out, wr_error *err
   m->gy = -g * cos(beta);
   st = wr_foundation_build(m, err);
   if (st != WR_OK) goto fail;
-  m->neq = WR_NBODY + (long)m->fnd.per * m->fnd.n;
+  /* the upright rest pose, with the tendons pulling exactly F_PT; it defines
+   * the tendons' rest lengths (zero elongation) */
+  m->tdn.n = def->n_tendons;
+  for (int j = 0; j < def->n_tendons; ++j) {
+    m->tdn.ax[j] = def->tendons[j].found_x; /* base centre at x = 0 at rest */
+    m->tdn.ay[j] = def->tendons[j].found_y;
+  }
+  m->rest_xg = def->body.cg_x;
+  m->rest_yg = wr_static_vertical(m, 0.0, m->rest_xg, 0.0, 1);
+  st = wr_tendons_build(m, m->rest_xg, m->rest_yg, err);
+  if (st != WR_OK) goto fail;
+  m->neq = WR_NBODY + (long)m->fnd.per * m->fnd.n + (long)m->tdn.per * m->tdn.n;
   st = wr_dae_build_pattern(m, err);
   if (st != WR_OK) goto fail;
   /* overturning: well past the tipping angle about either corner */

@@ -20,7 +20,7 @@
 #include "dae.h"
 #include "winkrock/series.h"
 
-enum { Q_PAD = 0, Q_FRICTION = 1, Q_BODY = 2, NQ = 3 };
+enum { Q_PAD = 0, Q_FRICTION = 1, Q_BODY = 2, Q_YIELD = 3, NQ = 4 };
 
 typedef struct run_ctx {
   const wr_model *m;
@@ -68,6 +68,11 @@ static int ewt_fn(N_Vector yy, N_Vector ew, void *ud) {
       w[r + 2] = 1.0 / (rtol * fabs(y[r + 2]) + m->atol_len);
     }
   }
+  for (int j = 0; j < m->tdn.n; ++j) {
+    long r = m->tdn.off + (long)m->tdn.per * j;
+    w[r] = 1.0 / (rtol * fabs(y[r]) + m->atol_force);
+    if (m->tdn.yielding) w[r + 1] = 1.0 / (rtol * fabs(y[r + 1]) + m->atol_len);
+  }
   return 0;
 }
 
@@ -88,6 +93,9 @@ static int quad_fn(realtype t, N_Vector yy, N_Vector yp, N_Vector rq, void *ud) 
   q[Q_PAD] = fe.power_pad;
   q[Q_FRICTION] = fe.power_friction;
   q[Q_BODY] = wr_body_power(c->m, y);
+  wr_tendon_energy te;
+  wr_tendons_energy_eval(c->m, y, N_VGetArrayPointer(yp), &te);
+  q[Q_YIELD] = te.power_yield;
   return 0;
 }
 
@@ -99,8 +107,8 @@ static void err_fn(int code, const char *module, const char *function, char *msg
 /* ---- output columns ------------------------------------------------------ */
 enum {
   C_T, C_TH, C_OM, C_TOP, C_DRIFT, C_BX, C_BY, C_CL, C_NA, C_NALED, C_COP, C_ROT,
-  C_FH, C_FV, C_FT, C_MB, C_EK, C_EG, C_ESN, C_EST, C_DPAD, C_DFR, C_DBODY, C_ETOT, C_BAL,
-  C_NFIXED
+  C_FH, C_FV, C_FT, C_MB, C_EK, C_EG, C_ESN, C_EST, C_ETD, C_DPAD, C_DFR, C_DBODY, C_DYLD,
+  C_ETOT, C_BAL, C_NFIXED
 };
 
 static void setup_columns(const wr_model *m, wr_table *t) {
@@ -128,9 +136,11 @@ static void setup_columns(const wr_model *m, wr_table *t) {
   wr_table_add_col(t, "E_gravity", fl);
   wr_table_add_col(t, "E_spring_n", fl);
   wr_table_add_col(t, "E_spring_t", fl);
+  wr_table_add_col(t, "E_tendon", fl);
   wr_table_add_col(t, "D_pad", fl);
   wr_table_add_col(t, "D_friction", fl);
   wr_table_add_col(t, "D_body", fl);
+  wr_table_add_col(t, "D_yield", fl);
   wr_table_add_col(t, "E_total", fl);
   wr_table_add_col(t, "balance_error", fl);
   for (int i = 0; i < m->def.n_sensors; ++i) {
@@ -139,6 +149,15 @@ static void setup_columns(const wr_model *m, wr_table *t) {
     wr_table_add_col(t, nm, u->length);
     snprintf(nm, sizeof nm, "%s_dy", m->def.sensors[i].name);
     wr_table_add_col(t, nm, u->length);
+  }
+  for (int j = 0; j < m->def.n_tendons; ++j) {
+    char nm[WR_NAME_LEN];
+    snprintf(nm, sizeof nm, "tendon%d_force", j + 1);
+    wr_table_add_col(t, nm, u->force);
+    snprintf(nm, sizeof nm, "tendon%d_elong", j + 1);
+    wr_table_add_col(t, nm, u->length);
+    snprintf(nm, sizeof nm, "tendon%d_rpt", j + 1);
+    wr_table_add_col(t, nm, "1");
   }
 }
 
@@ -216,11 +235,24 @@ static void fill_row(const wr_model *m, const rest_state *rest, double t, const 
   row[C_EG] = wr_body_gravity(m, y) - rest->Eg;
   row[C_ESN] = fe.spring_n - rest->En;
   row[C_EST] = fe.spring_t;
+  wr_tendon_energy te;
+  wr_tendons_energy_eval(m, y, yp, &te);
+  row[C_ETD] = te.stored;
   row[C_DPAD] = q[Q_PAD];
   row[C_DFR] = q[Q_FRICTION];
   row[C_DBODY] = q[Q_BODY];
-  row[C_ETOT] = row[C_EK] + row[C_EG] + row[C_ESN] + row[C_EST];
-  row[C_BAL] = row[C_ETOT] + q[Q_PAD] + q[Q_FRICTION] + q[Q_BODY] - E0;
+  row[C_DYLD] = q[Q_YIELD];
+  row[C_ETOT] = row[C_EK] + row[C_EG] + row[C_ESN] + row[C_EST] + row[C_ETD];
+  row[C_BAL] = row[C_ETOT] + q[Q_PAD] + q[Q_FRICTION] + q[Q_BODY] + q[Q_YIELD] - E0;
+  /* tendons: base forces include them; r_PT = elongation / (b theta) (Eq 4-16) */
+  int base = C_NFIXED + 2 * m->def.n_sensors;
+  for (int j = 0; j < m->tdn.n; ++j) {
+    wr_tendon_geom g = wr_tendon_geometry(m, j, y[Y_XG], y[Y_YG], th);
+    double dl = g.L - m->tdn.l_rest[j];
+    row[base + 3 * j] = y[m->tdn.off + (long)m->tdn.per * j];
+    row[base + 3 * j + 1] = dl;
+    row[base + 3 * j + 2] = fabs(th) > 1e-6 ? dl / (hb * fabs(th)) : NAN;
+  }
   for (int i = 0; i < m->def.n_sensors; ++i) {
     const wr_sensor_def *s = &m->def.sensors[i];
     wr_basepoint p = wr_body_point(m, s->x, s->y, th);
@@ -306,8 +338,8 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
       st = wr_error_set(err, WR_ERR_NOMEM, "", 0.0, "out of memory");
       goto cleanup;
     }
-    yr[Y_YG] = wr_static_vertical(m, 0.0, -b->mass * m->gy);
-    yr[Y_XG] = b->cg_x;
+    yr[Y_YG] = m->rest_yg;
+    yr[Y_XG] = m->rest_xg;
     wr_foundation_energy fr;
     for (int i = 0; i < m->fnd.n; ++i) {
       double pen, rate, dp, dr;
@@ -324,7 +356,7 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
                       "(%.4f rad): it overturns at t = 0",
                       y[Y_TH], y[Y_TH] > 0 ? m->theta_over_pos : -m->theta_over_neg);
   }
-  double q0[NQ] = {0, 0, 0};
+  double q0[NQ] = {0, 0, 0, 0};
   fill_row(m, &rest, 0.0, y, ypd, q0, 0.0, row);
   double E0 = row[C_ETOT];
   r->stats.energy_ref = E0 > 0 ? E0 : fabs(E0) + 1e-300;
@@ -342,6 +374,7 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
     idv[k] = 0.0;
     if (m->fnd.tangential) idv[k + 1] = 0.0;
   }
+  for (int j = 0; j < m->tdn.n; ++j) idv[m->tdn.off + (long)m->tdn.per * j] = 0.0;
   N_VConst(0.0, yq);
 
   mem = IDACreate(ctx);

@@ -6,8 +6,29 @@
 
 #include "dae.h"
 
-/* yg such that sum_i k_i max(0, q_i - yg) = load, with q_i = -ry_i. */
-double wr_static_vertical(const wr_model *m, double theta, double load) {
+/* Net upward force on the body at height yg (theta, xg fixed): the springs'
+ * static forces, the tendons (their law, or exactly F_PT when
+ * `tendons_at_prestress`, which defines the rest pose), gravity, minus an
+ * extra downward load.  Decreasing in yg. */
+static double vertical_residual(const wr_model *m, double th, double xg, double yg, double extra,
+                                int tendons_at_prestress) {
+  const wr_foundation *f = &m->fnd;
+  double sum = 0;
+  for (int i = 0; i < f->n; ++i) {
+    double pen = -wr_body_point(m, f->s[i], 0.0, th).ry - yg;
+    if (pen > 0) sum += f->k[i] * pen;
+  }
+  for (int j = 0; j < m->tdn.n; ++j) {
+    wr_tendon_geom g = wr_tendon_geometry(m, j, xg, yg, th);
+    double T = tendons_at_prestress ? m->def.tendons[j].prestress
+                                    : wr_tendon_static_force(m, j, g.L - m->tdn.l_rest[j]);
+    sum += T * g.uy;
+  }
+  return sum + m->def.body.mass * m->gy - extra;
+}
+
+double wr_static_vertical(const wr_model *m, double theta, double xg, double extra,
+                          int tendons_at_prestress) {
   const wr_foundation *f = &m->fnd;
   double qmax = -INFINITY, qmin = INFINITY;
   for (int i = 0; i < f->n; ++i) {
@@ -15,27 +36,34 @@ double wr_static_vertical(const wr_model *m, double theta, double load) {
     qmax = fmax(qmax, q);
     qmin = fmin(qmin, q);
   }
-  double hi = qmax, lo = qmin - load / f->k_total;
-  for (int it = 0; it < 200 && hi - lo > 1e-15 * (fabs(hi) + fabs(lo) + 1e-300); ++it) {
-    double mid = 0.5 * (lo + hi), sum = 0;
-    for (int i = 0; i < f->n; ++i) {
-      double pen = -wr_body_point(m, f->s[i], 0.0, theta).ry - mid;
-      if (pen > 0) sum += f->k[i] * pen;
-    }
-    if (sum > load) lo = mid; else hi = mid;
+  /* bracket: above qmax no spring touches (net force < 0); below, expand */
+  double hi = qmax, step = (fabs(m->def.body.mass * m->gy) + fabs(extra)) / f->k_total + 1e-12;
+  double lo = qmin - step;
+  for (int it = 0; it < 200 && vertical_residual(m, theta, xg, lo, extra, tendons_at_prestress) < 0;
+       ++it) {
+    step *= 2;
+    lo = qmin - step;
   }
-  /* exact on the active set */
+  for (int it = 0; it < 200 && hi - lo > 1e-15 * (fabs(hi) + fabs(lo) + 1e-300); ++it) {
+    double mid = 0.5 * (lo + hi);
+    if (vertical_residual(m, theta, xg, mid, extra, tendons_at_prestress) > 0) lo = mid;
+    else hi = mid;
+  }
   double yg = 0.5 * (lo + hi);
-  for (int pass = 0; pass < 3; ++pass) {
-    double sk = 0, skq = 0;
-    for (int i = 0; i < f->n; ++i) {
-      double q = -wr_body_point(m, f->s[i], 0.0, theta).ry;
-      if (q - yg > 0) {
-        sk += f->k[i];
-        skq += f->k[i] * q;
+  if (m->tdn.n == 0) {
+    /* springs only: exact on the active set (piecewise linear) */
+    double load = -m->def.body.mass * m->gy + extra;
+    for (int pass = 0; pass < 3; ++pass) {
+      double sk = 0, skq = 0;
+      for (int i = 0; i < f->n; ++i) {
+        double q = -wr_body_point(m, f->s[i], 0.0, theta).ry;
+        if (q - yg > 0) {
+          sk += f->k[i];
+          skq += f->k[i] * q;
+        }
       }
+      if (sk > 0) yg = (skq - load) / sk;
     }
-    if (sk > 0) yg = (skq - load) / sk;
   }
   return yg;
 }
@@ -43,7 +71,7 @@ double wr_static_vertical(const wr_model *m, double theta, double load) {
 typedef struct {
   const wr_model *m;
   const double *fn;
-  double A, ryP;
+  double A, ryP, fx_tendon;
 } shear_ctx;
 
 static double shear_force(const shear_ctx *c, int i, double e) {
@@ -63,7 +91,7 @@ static double shear_balance(const shear_ctx *c, double e, double theta, double *
     sryft += wr_body_point(c->m, f->s[i], 0.0, theta).ry * ft;
   }
   *jack = (c->A - sryft) / c->ryP;
-  return sft + *jack + c->m->def.body.mass * c->m->gx;
+  return sft + *jack + c->m->def.body.mass * c->m->gx + c->fx_tendon;
 }
 
 wr_status wr_static_initial(const wr_model *m, double theta, double *y, double *yp,
@@ -75,8 +103,24 @@ wr_status wr_static_initial(const wr_model *m, double theta, double *y, double *
   memset(yp, 0, (size_t)m->neq * sizeof *yp);
   memset(sol, 0, sizeof *sol);
   y[Y_TH] = theta;
-  y[Y_YG] = wr_static_vertical(m, theta, W);
   y[Y_XG] = -wr_body_point(m, 0.0, 0.0, theta).rx; /* base centre at x = 0 */
+  y[Y_YG] = wr_static_vertical(m, theta, y[Y_XG], 0.0, 0);
+  (void)W;
+  double tfx, tfy, tmom;
+  wr_tendons_static_load(m, y[Y_XG], y[Y_YG], theta, &tfx, &tfy, &tmom);
+  for (int j = 0; j < m->tdn.n; ++j) {
+    wr_tendon_geom g = wr_tendon_geometry(m, j, y[Y_XG], y[Y_YG], theta);
+    long r = m->tdn.off + (long)m->tdn.per * j;
+    double dl = g.L - m->tdn.l_rest[j], fy = m->def.tendons[j].yield_force;
+    double T = wr_tendon_force_law(m, j, dl, 0.0);
+    if (fy > 0 && T > fy) {
+      /* pulled quasi-statically past yield by the jack: it flowed to F_y and
+       * keeps the plastic elongation p = (trial - F_y)/k */
+      y[r + 1] = (T - fy) / m->tdn.k[j];
+      T = fy;
+    }
+    y[r] = T;
+  }
   double *fn = malloc((size_t)f->n * sizeof *fn);
   if (!fn) return wr_error_set(err, WR_ERR_NOMEM, "", 0.0, "out of memory");
   double A = 0, sfn = 0;
@@ -89,10 +133,11 @@ wr_status wr_static_initial(const wr_model *m, double theta, double *y, double *
     sfn += fn[i];
     y[f->off + (long)f->per * i] = fn[i];
   }
+  A += tmom;
   double sft = 0, mom = A;
   wr_status st = WR_OK;
   if (f->tangential) {
-    shear_ctx c = {m, fn, A, wr_body_point(m, 0.0, b->height, theta).ry};
+    shear_ctx c = {m, fn, A, wr_body_point(m, 0.0, b->height, theta).ry, tfx};
     double emax = 0, jack;
     for (int i = 0; i < f->n; ++i)
       if (fn[i] > 0) emax = fmax(emax, f->mu * fn[i] / f->kt[i]);
@@ -122,22 +167,18 @@ wr_status wr_static_initial(const wr_model *m, double theta, double *y, double *
       wr_basepoint bp = wr_body_point(m, f->s[i], 0.0, theta);
       mom += bp.rx * fn[i] - bp.ry * ft;
     }
+    mom += tmom;
   } else {
-    if (fabs(b->mass * m->gx) > 1e-12 * W) {
-      st = wr_error_set(err, WR_ERR_STATIC, "pad.friction", 0.0,
-                        "an inclined foundation (beta = %g) needs friction and tangential "
-                        "springs to hold the column",
-                        m->def.pad.inclination);
-      goto cleanup;
-    }
+    /* frictionless: held by a couple (and, on an inclined pad or with a
+     * leaning tendon, a horizontal force at the CG); at release it slides */
     sol->jack = -A;
     sol->jack_is_couple = 1;
   }
   sol->yg = y[Y_YG];
   sol->xg = y[Y_XG];
   /* released at t = 0: the jack is gone, velocities are zero */
-  yp[Y_VX] = (b->mass * m->gx + sft) / b->mass;
-  yp[Y_VY] = (b->mass * m->gy + sfn) / b->mass;
+  yp[Y_VX] = (b->mass * m->gx + sft + tfx) / b->mass;
+  yp[Y_VY] = (b->mass * m->gy + sfn + tfy) / b->mass;
   yp[Y_OM] = mom / b->inertia_cg;
 cleanup:
   free(fn);
@@ -150,11 +191,19 @@ wr_status wr_model_static_tilt(const wr_model *m, double theta, double extra_loa
   if (!isfinite(theta) || !isfinite(extra_load))
     return wr_error_set(err, WR_ERR_INPUT, "theta", NAN, "theta and load must be finite");
   const wr_foundation *f = &m->fnd;
-  double load = -m->def.body.mass * m->gy + extra_load;
   double *y = calloc((size_t)m->neq, sizeof *y);
   if (!y) return wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
   y[Y_TH] = theta;
-  y[Y_YG] = wr_static_vertical(m, theta, load);
+  y[Y_XG] = -wr_body_point(m, 0.0, 0.0, theta).rx; /* base centre held at x = 0 */
+  y[Y_YG] = wr_static_vertical(m, theta, y[Y_XG], extra_load, 0);
+  out->tendon_force = 0;
+  out->tendon_elongation = NAN;
+  for (int j = 0; j < m->tdn.n; ++j) {
+    wr_tendon_geom g = wr_tendon_geometry(m, j, y[Y_XG], y[Y_YG], theta);
+    double dl = g.L - m->tdn.l_rest[j];
+    out->tendon_force += wr_tendon_static_force(m, j, dl);
+    if (j == 0) out->tendon_elongation = dl;
+  }
   wr_basepoint c0 = wr_body_point(m, 0.0, 0.0, theta);
   double sfn = 0, sfs = 0, mom = 0;
   for (int i = 0; i < f->n; ++i) {

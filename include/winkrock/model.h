@@ -130,6 +130,21 @@ typedef struct wr_pad_def {
 } wr_pad_def;
 wr_pad_def wr_default_pad_def(void);
 
+/* ---- unbonded post-tensioned tendons ------------------------------------ */
+#define WR_MAX_TENDONS 8
+typedef struct wr_tendon_def {
+  double body_x, body_y;   /* body anchor, body frame [L] (e.g. the top centre (0, H)) */
+  double found_x, found_y; /* foundation anchor, foundation frame, from the base centre at
+                              rest [L]; found_y < 0 lies below the pad surface */
+  double ea;               /* axial rigidity E A [F] (or area x modulus in the case file) */
+  double free_length;      /* unbonded length L_u [L] (stiffness EA/L_u); <= 0: the anchor
+                              distance at rest */
+  double prestress;        /* F_PT [F], the force at rest (upright) */
+  double yield_force;      /* F_y [F]; <= 0: elastic.  Beyond it the strand yields and loses
+                              prestress (elastic-plastic, viscoplastic regularisation) */
+  double yield_time;       /* relaxation time of yielding [s]; <= 0: T_v / 20 */
+} wr_tendon_def;
+
 /* ---- sensors, initial state, solver ------------------------------------ */
 typedef struct wr_sensor_def {
   char name[24];
@@ -163,6 +178,8 @@ typedef struct wr_model_def {
   wr_solver_def solver;
   int n_sensors;
   wr_sensor_def sensors[WR_MAX_SENSORS];
+  int n_tendons;
+  wr_tendon_def tendons[WR_MAX_TENDONS];
   double cor_rigid;      /* COR for the rigid models; <= 0: Housner Eq 2-15 */
   double mfrm_c;         /* MFRM c [F L s] (Eq 3-24) */
   double mfrm_r;         /* MFRM recovery r' (Eq 3-25) */
@@ -200,11 +217,13 @@ void wr_result_free(wr_result *r);
 wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err);
 
 /* Static response on the springs (no dynamics): the body held at rotation
- * theta under its weight plus an extra downward force `extra_load` [F]
- * through the base centre.  Returns contact length [L], centre of pressure
+ * theta (base centre held at x = 0) under its weight, its tendons and an
+ * extra downward force `extra_load` [F] through the base centre.  Returns contact length [L], centre of pressure
  * (body-frame s) [L] and the base moment about the base centre [F L]. */
 typedef struct wr_static_state {
   double theta, yg, contact_length, cop, moment, vertical_force;
+  double tendon_force;      /* sum of the tendon forces [F] */
+  double tendon_elongation; /* elongation of tendon 0 over rest [L] (NaN without tendons) */
 } wr_static_state;
 wr_status wr_model_static_tilt(const wr_model *m, double theta, double extra_load,
                                wr_static_state *out, wr_error *err);

@@ -1,0 +1,69 @@
+/* The analytic Jacobian against central difference quotients of the residual
+ * (shared by test_jacobian and test_tendon). */
+#ifndef WR_TEST_JACOBIAN_CHECK_H
+#define WR_TEST_JACOBIAN_CHECK_H
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dae.h"
+
+static inline double max_jac_error(wr_model *m, const double *y, const double *yp, double cj,
+                            double *scale_out) {
+  long n = m->neq;
+  double *data = calloc((size_t)m->nnz, sizeof *data);
+  wr_emitter e = {.values = 1, .slot = m->slot, .data = data};
+  wr_dae_jacobian(m, cj, y, yp, &e);
+  double *yv = malloc((size_t)n * sizeof *yv), *ypv = malloc((size_t)n * sizeof *ypv);
+  double *rp = malloc((size_t)n * sizeof *rp), *rm = malloc((size_t)n * sizeof *rm);
+  double *col = malloc((size_t)n * sizeof *col);
+  double worst = 0, scale = 0;
+  /* step: relative to the variable, floored by the size of its class (body
+   * state, or f_n / f_t / e over all springs) so that near-zero variables
+   * are not perturbed below the residual's roundoff */
+  double cls[3] = {0, 0, 0};
+  for (long j = m->fnd.off; j < n; ++j) {
+    int c = (int)((j - m->fnd.off) % m->fnd.per);
+    cls[c] = fmax(cls[c], fabs(y[j]));
+  }
+  for (long j = 0; j < n; ++j) {
+    double floor_j = j < m->fnd.off ? 1e-6 : cls[(j - m->fnd.off) % m->fnd.per];
+    double h = 1e-7 * (fabs(y[j]) + floor_j);
+    memcpy(yv, y, (size_t)n * sizeof *yv);
+    memcpy(ypv, yp, (size_t)n * sizeof *ypv);
+    /* perturb y_j by h and y'_j by cj*h: the directional derivative is J(:,j) */
+    yv[j] = y[j] + h; ypv[j] = yp[j] + cj * h;
+    wr_dae_residual(m, yv, ypv, rp);
+    yv[j] = y[j] - h; ypv[j] = yp[j] - cj * h;
+    wr_dae_residual(m, yv, ypv, rm);
+    for (long i = 0; i < n; ++i) col[i] = (rp[i] - rm[i]) / (2 * h);
+    for (long k = m->colptr[j]; k < m->colptr[j + 1]; ++k) col[m->rowval[k]] -= data[k];
+    for (long i = 0; i < n; ++i) {
+      double ref = 0;
+      for (long k = m->colptr[j]; k < m->colptr[j + 1]; ++k) ref = fmax(ref, fabs(data[k]));
+      scale = fmax(scale, ref);
+      if (fabs(col[i]) / (ref + 1e-30) > worst && getenv("WR_DEBUG")) printf("  worst now at row %ld col %ld: diff %g ref %g\n", i, j, col[i], ref);
+      worst = fmax(worst, fabs(col[i]) / (ref + 1e-30));
+    }
+  }
+  free(data); free(yv); free(ypv); free(rp); free(rm); free(col);
+  *scale_out = scale;
+  return worst;
+}
+
+/* Perturb a static state so that every branch is exercised: moving body,
+ * forces off their laws, lifted springs just beside f_n = 0 (a kink with no
+ * derivative), tangential deformation beyond and within the slip limit. */
+static inline void perturb_state(wr_model *m, double *y, double *yp) {
+  int tang = m->fnd.tangential;
+  y[Y_OM] = -0.3; y[Y_VY] = 0.05; y[Y_VX] = 0.2;
+  for (int i = 0; i < m->fnd.n; ++i) {
+    long r = m->fnd.off + (long)m->fnd.per * i;
+    y[r] *= 1.0 + 0.1 * (i % 3);
+    if (y[r] == 0.0) y[r] = (i % 2) ? 1e-3 : -1e-3;
+    if (tang) y[r + 2] = (i % 2 ? 2.0 : 0.4) * m->fnd.mu * fabs(y[r]) / m->fnd.kt[i] * (i % 4 < 2 ? 1 : -1);
+    yp[r + (tang ? 2 : 0)] = 0.01 * i;
+  }
+}
+#endif
