@@ -16,6 +16,8 @@ static const char *usage_text =
     "  run CASE      simulate one case; writes series, impacts and half cycles as CSV\n"
     "  compare CASE  Winkler model and the rigid models side by side (one command)\n"
     "  info CASE     derived body and pad properties (Table 3-1 quantities)\n"
+    "  pushover CASE quasi-static drift (jack at the top): moment, neutral axis, tendon, r_PT\n"
+    "                [--max D] [--steps N] [--cyclic] [--out DIR]\n"
     "  bench         cost of System 1 at 3%% drift for N = 16 ... 4096 springs\n"
     "\n"
     "options (run, compare):\n"
@@ -467,6 +469,95 @@ static int cmd_compare(int argc, char **argv) {
   return code;
 }
 
+/* ---- pushover ----------------------------------------------------------- */
+static int cmd_pushover(int argc, char **argv) {
+  double dmax = NAN;
+  int steps = 30, cyclic = 0;
+  /* strip the pushover-only options, leave the rest to parse_opts */
+  char *rest[64];
+  int nr = 0;
+  for (int i = 0; i < argc && nr < 63; ++i) {
+    char *end;
+    if (i >= 2 && !strcmp(argv[i], "--cyclic")) { cyclic = 1; continue; }
+    if (i >= 2 && (!strcmp(argv[i], "--max") || !strcmp(argv[i], "--steps")) && i + 1 < argc) {
+      double v = strtod(argv[i + 1], &end);
+      if (*end || !isfinite(v) || v <= 0) {
+        fprintf(stderr, "winkrock: %s needs a positive number, got '%s'\n", argv[i], argv[i + 1]);
+        return EXIT_USAGE;
+      }
+      if (argv[i][2] == 'm') dmax = v; else steps = (int)v;
+      ++i;
+      continue;
+    }
+    rest[nr++] = argv[i];
+  }
+  rest[nr] = NULL;
+  opts o;
+  if (parse_opts(nr, rest, &o) != 0) return EXIT_USAGE;
+  wr_case c;
+  int rc = load_case(&o, &c);
+  if (rc) return rc;
+  if (!isfinite(dmax)) dmax = fabs(c.model.initial.drift) > 0 ? fabs(c.model.initial.drift) : 0.03;
+  if (steps < 1 || steps > 100000) steps = 30;
+  int n = cyclic ? 4 * steps + 1 : steps + 1;
+  double *dr = malloc((size_t)n * sizeof *dr);
+  if (!dr) return EXIT_SOLVER;
+  for (int k = 0; k < n; ++k) {
+    if (!cyclic) { dr[k] = dmax * k / steps; continue; }
+    /* 0 -> +max -> -max -> 0 */
+    double s = (double)k / steps;
+    dr[k] = dmax * (s <= 1 ? s : (s <= 3 ? 2 - s : s - 4));
+  }
+  dr[0] = dr[0] == 0 ? 1e-9 * dmax : dr[0];
+  char dir[1024], path[1200];
+  out_dir(&o, &c, dir, sizeof dir);
+  if (cli_mkdirs(dir) != 0) {
+    fprintf(stderr, "winkrock: error: cannot create output folder '%s'\n", dir);
+    free(dr);
+    return EXIT_IO;
+  }
+  wr_model *m;
+  wr_error err;
+  wr_status st = wr_model_create(&c.model, &m, &err);
+  if (st != WR_OK) {
+    cli_error(&err);
+    free(dr);
+    return cli_exit_for(st);
+  }
+  wr_table t;
+  st = wr_model_pushover(m, dr, n, &t, &err);
+  wr_model_destroy(m);
+  free(dr);
+  snprintf(path, sizeof path, "%s/pushover.csv", dir);
+  wr_error werr;
+  if (t.nrows && wr_table_write_csv(&t, path, &werr) != WR_OK) {
+    cli_error(&werr);
+    wr_table_free(&t);
+    return EXIT_IO;
+  }
+  if (!o.quiet) {
+    const wr_units *u = &c.model.units;
+    print_props(&c);
+    printf("\npushover (static, jack at the top; r_PT = elongation / (b theta), Eq 4-16)\n");
+    printf(" %8s %9s %12s %14s %14s %12s %12s %12s %7s\n", "drift", "theta", "jack", "base moment",
+           "contact", "centre pres.", "tendon", "elongation", "r_PT");
+    printf(" %8s %9s %12s %14s %14s %12s %12s %12s %7s\n", "[%]", "[rad]", u->force, u->moment,
+           u->length, u->length, u->force, u->length, "[1]");
+    size_t every = t.nrows > 20 ? t.nrows / 20 : 1;
+    for (size_t i = 0; i < t.nrows; ++i) {
+      if (i % every && i + 1 != t.nrows) continue;
+      printf(" %8.4f %9.5f %12.5g %14.5g %14.5g %12.5g %12.5g %12.5g %7.4f\n",
+             100 * wr_table_at(&t, i, 0), wr_table_at(&t, i, 1), wr_table_at(&t, i, 3),
+             wr_table_at(&t, i, 4), wr_table_at(&t, i, 7), wr_table_at(&t, i, 9),
+             wr_table_at(&t, i, 10), wr_table_at(&t, i, 11), wr_table_at(&t, i, 12));
+    }
+    printf("wrote %s\n", path);
+  }
+  wr_table_free(&t);
+  if (st != WR_OK) cli_error(&err);
+  return cli_exit_for(st);
+}
+
 int main(int argc, char **argv) {
   if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
     fputs(usage_text, argc < 2 ? stderr : stdout);
@@ -479,6 +570,7 @@ int main(int argc, char **argv) {
   if (!strcmp(argv[1], "run")) return cmd_run(argc, argv);
   if (!strcmp(argv[1], "compare")) return cmd_compare(argc, argv);
   if (!strcmp(argv[1], "info")) return cmd_info(argc, argv);
+  if (!strcmp(argv[1], "pushover")) return cmd_pushover(argc, argv);
   if (!strcmp(argv[1], "bench")) return cli_bench(argc, argv);
   fprintf(stderr, "winkrock: unknown command '%s'\n\n%s", argv[1], usage_text);
   return EXIT_USAGE;

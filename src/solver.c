@@ -261,6 +261,24 @@ static void fill_row(const wr_model *m, const rest_state *rest, double t, const 
   }
 }
 
+/* the upright rest state on the springs: reference for displacements and energies */
+static int compute_rest(const wr_model *m, rest_state *rest) {
+  double *yr = calloc((size_t)m->neq, sizeof *yr);
+  if (!yr) return -1;
+  yr[Y_YG] = m->rest_yg;
+  yr[Y_XG] = m->rest_xg;
+  wr_foundation_energy fr;
+  for (int i = 0; i < m->fnd.n; ++i) {
+    double pen, rate, dp, dr;
+    wr_foundation_gap(m, i, yr, &pen, &rate, NULL);
+    yr[m->fnd.off + (long)m->fnd.per * i] = wr_foundation_normal_law(&m->fnd, i, pen, 0, &dp, &dr);
+  }
+  wr_foundation_energy_eval(m, yr, yr, &fr);
+  *rest = (rest_state){yr[Y_XG], yr[Y_YG], wr_body_gravity(m, yr), fr.spring_n};
+  free(yr);
+  return 0;
+}
+
 static double wall_now(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -332,23 +350,9 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
 
   /* upright rest on the springs: reference for displacements and energies */
   rest_state rest;
-  {
-    double *yr = calloc((size_t)neq, sizeof *yr);
-    if (!yr) {
-      st = wr_error_set(err, WR_ERR_NOMEM, "", 0.0, "out of memory");
-      goto cleanup;
-    }
-    yr[Y_YG] = m->rest_yg;
-    yr[Y_XG] = m->rest_xg;
-    wr_foundation_energy fr;
-    for (int i = 0; i < m->fnd.n; ++i) {
-      double pen, rate, dp, dr;
-      wr_foundation_gap(m, i, yr, &pen, &rate, NULL);
-      yr[m->fnd.off + (long)m->fnd.per * i] = wr_foundation_normal_law(&m->fnd, i, pen, 0, &dp, &dr);
-    }
-    wr_foundation_energy_eval(m, yr, yr, &fr);
-    rest = (rest_state){yr[Y_XG], yr[Y_YG], wr_body_gravity(m, yr), fr.spring_n};
-    free(yr);
+  if (compute_rest(m, &rest) != 0) {
+    st = wr_error_set(err, WR_ERR_NOMEM, "", 0.0, "out of memory");
+    goto cleanup;
   }
   if (y[Y_TH] >= m->theta_over_pos || y[Y_TH] <= -m->theta_over_neg) {
     st = wr_error_set(err, WR_OVERTURNED, "initial.drift", 0.0,
@@ -466,5 +470,71 @@ cleanup:
   if (yq) N_VDestroy(yq);
   free(row);
   if (ctx) SUNContext_Free(&ctx);
+  return st;
+}
+
+/* Quasi-static pushover: the jack-held static state at each drift (the same
+ * equilibrium the dynamic runs start from), with the series' definitions of
+ * contact length, neutral axis, centre of pressure, base forces and tendon
+ * quantities.  No history is carried between drifts (a yielding tendon's
+ * plastic elongation is that of monotonic loading to each drift). */
+wr_status wr_model_pushover(const wr_model *m, const double *drifts, int n, wr_table *out,
+                            wr_error *err) {
+  wr_error_clear(err);
+  if (!m || !drifts || !out || n < 1) return wr_error_set(err, WR_ERR_INPUT, "", NAN, "bad arguments");
+  const wr_units *u = &m->def.units;
+  wr_table_init(out);
+  wr_table_add_col(out, "drift", "1");
+  wr_table_add_col(out, "theta", "rad");
+  wr_table_add_col(out, "top_disp", u->length);
+  wr_table_add_col(out, "jack_force", u->force);
+  wr_table_add_col(out, "base_moment", u->moment);
+  wr_table_add_col(out, "Fv", u->force);
+  wr_table_add_col(out, "Fh", u->force);
+  wr_table_add_col(out, "contact_length", u->length);
+  wr_table_add_col(out, "na_edge", u->length);
+  wr_table_add_col(out, "cop", u->length);
+  wr_table_add_col(out, "tendon_force", u->force);
+  wr_table_add_col(out, "tendon_elong", u->length);
+  wr_table_add_col(out, "r_pt", "1");
+  rest_state rest;
+  wr_table series;
+  double *y = calloc((size_t)m->neq, sizeof *y), *yp = calloc((size_t)m->neq, sizeof *yp);
+  wr_status st = WR_OK;
+  setup_columns(m, &series);
+  double *row = calloc((size_t)series.ncols, sizeof *row);
+  if (!y || !yp || !row || compute_rest(m, &rest) != 0) {
+    st = wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
+    goto cleanup;
+  }
+  double q0[NQ] = {0, 0, 0, 0};
+  for (int k = 0; k < n; ++k) {
+    if (!isfinite(drifts[k]) || drifts[k] >= m->theta_over_pos || drifts[k] <= -m->theta_over_neg) {
+      st = wr_error_set(err, WR_ERR_INPUT, "drift", NAN,
+                        "pushover drift %g is not finite or beyond the overturning angle", drifts[k]);
+      goto cleanup;
+    }
+    wr_static_solution sol;
+    st = wr_static_initial(m, drifts[k], y, yp, &sol, err);
+    if (st != WR_OK) goto cleanup;
+    fill_row(m, &rest, 0.0, y, yp, q0, 0.0, row);
+    double T = 0, el = NAN, rpt = NAN;
+    int base = C_NFIXED + 2 * m->def.n_sensors;
+    for (int j = 0; j < m->tdn.n; ++j) T += row[base + 3 * j];
+    if (m->tdn.n > 0) {
+      el = row[base + 1];
+      rpt = row[base + 2];
+    }
+    double prow[13] = {drifts[k], row[C_TH], row[C_TOP], sol.jack, row[C_MB], row[C_FV], row[C_FH],
+                       row[C_CL], row[C_NA], row[C_COP], T, el, rpt};
+    if (wr_table_push(out, prow) != WR_OK) {
+      st = wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
+      goto cleanup;
+    }
+  }
+cleanup:
+  free(y);
+  free(yp);
+  free(row);
   return st;
 }

@@ -47,6 +47,30 @@ static double static_elongation(wr_model_def d, double th, double *tforce, doubl
   return s.tendon_elongation;
 }
 
+/* Rigid limit, controlled rocking: the quarter period of a rigid body rocking
+ * about its corner with the strand, from the energy integral
+ *   I_o th'^2/2 = U(th0) - U(th),  U = M g R cos(alpha - th) + F_PT e + k e^2/2,
+ * e(th) the exact elongation for rotation about the corner (-b, 0); by
+ * quadrature after th = th0 - u^2 (the nonlinear SRM-CR, Eq A-2, with the
+ * strand's true geometry). */
+static double strand_e(double th, double Hh, double Dd) {
+  double ax = -b + b * cos(th) - Hh * sin(th), ay = b * sin(th) + Hh * cos(th) + Dd;
+  return hypot(ax, ay) - (Hh + Dd);
+}
+static double srm_cr_quarter(double M, double g, double R, double alpha, double Io, double fpt,
+                             double k, double Hh, double Dd, double th0) {
+  const int n = 20000;
+  double U0 = M * g * R * cos(alpha - th0) + fpt * strand_e(th0, Hh, Dd) +
+              0.5 * k * pow(strand_e(th0, Hh, Dd), 2);
+  double Us = sqrt(th0), sum = 0;
+  for (int i = 0; i < n; ++i) {
+    double u = (i + 0.5) * Us / n, th = th0 - u * u, e = strand_e(th, Hh, Dd);
+    double U = M * g * R * cos(alpha - th) + fpt * e + 0.5 * k * e * e;
+    sum += 2 * u / sqrt(2 * (U0 - U) / Io);
+  }
+  return sum * Us / n;
+}
+
 int main(void) {
   /* ---- Jacobian with a tendon, elastic and yielding ---- */
   for (int yield = 0; yield <= 1; ++yield) {
@@ -150,6 +174,54 @@ int main(void) {
     CHECK_TRUE(5.5 - k * p0 < 5.5 && p0 > 0, "prestress lost: F_PT - k p < F_PT");
     wr_result_free(&res);
     wr_model_destroy(m);
+  }
+  /* ---- rigid limit of the controlled-rocking quarter period ---- */
+  {
+    const double Dd = 114.0, fpt = 5.5;
+    const double E[3] = {600, 6000, 60000};
+    double errs[3], tq[3], q = NAN;
+    for (int k = 0; k < 3; ++k) {
+      wr_model_def d = system1_def(0.03, 128);
+      d.n_tendons = 1;
+      d.tendons[0] = (wr_tendon_def){0, H, 0, -Dd, 0.217 * 29000, 0, fpt, 0, 0};
+      d.pad.modulus = E[k];
+      d.pad.law = WR_DASHPOT_NONE;
+      d.solver.rtol = 1e-8;
+      d.solver.atol_angle = 1e-12;
+      d.solver.duration = 0.13;
+      d.solver.output_rate = 50000;
+      wr_model *m;
+      wr_error err;
+      wr_model_create(&d, &m, &err);
+      wr_rigid_props p = wr_body_rigid_props(&d.body, d.units.g);
+      if (k == 0)
+        q = srm_cr_quarter(p.mass, d.units.g, p.R, p.alpha, p.I_o, fpt, m->tdn.k[0], H, Dd, 0.03);
+      wr_result res;
+      wr_model_run(m, &res, &err);
+      const wr_table *s = &res.series;
+      int ct = wr_table_col(s, "theta");
+      double tz = NAN;
+      for (size_t i = 1; i < s->nrows && isnan(tz); ++i) {
+        double a = wr_table_at(s, i - 1, ct), c2 = wr_table_at(s, i, ct);
+        if (a * c2 < 0) {
+          double ta = wr_table_at(s, i - 1, 0), tb = wr_table_at(s, i, 0);
+          tz = ta + (tb - ta) * a / (a - c2);
+        }
+      }
+      errs[k] = fabs(tz - q) / q;
+      tq[k] = tz;
+      printf("     E_pad %6g ksi: T/4 = %.6f s vs rigid SRM-CR %.6f s, error %.3e\n", E[k], tz, q, errs[k]);
+      wr_result_free(&res);
+      wr_model_destroy(m);
+    }
+    CHECK_TRUE(errs[0] > errs[1] && errs[1] > errs[2],
+               "controlled rocking: T/4 error falls as the pad stiffens");
+    double order = log10(errs[1] / errs[2]);
+    printf("     observed order per decade of stiffness %.3f\n", order);
+    CHECK_TRUE(order > 0.4 && order < 0.7, "order about 1/2 (contact length ~ k^-1/2)");
+    /* Richardson with the error ~ k^-1/2: T_inf = T3 - (T2 - T3)/(sqrt(10) - 1) */
+    double tinf = tq[2] - (tq[1] - tq[2]) / (sqrt(10.0) - 1.0);
+    CHECK_REL(tinf, q, 3e-4, "extrapolated rigid limit = the rigid SRM-CR quarter period");
   }
   /* ---- bad tendon definitions ---- */
   {

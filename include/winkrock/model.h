@@ -228,6 +228,16 @@ typedef struct wr_static_state {
 wr_status wr_model_static_tilt(const wr_model *m, double theta, double extra_load,
                                wr_static_state *out, wr_error *err);
 
+/* Quasi-static pushover: the jack-held static equilibrium at each drift
+ * (theta = drift), as the dynamic runs start from.  Writes one row per drift:
+ * drift, theta, top_disp, jack_force (horizontal, at the top centre; for a
+ * frictionless pad the moment of the holding couple), base_moment (pad
+ * forces about the base centre), Fv, Fh, contact_length, na_edge, cop,
+ * tendon_force (sum), tendon_elong and r_pt = elong/(b theta) of tendon 1.
+ * `out` is initialised here and must be freed with wr_table_free. */
+wr_status wr_model_pushover(const wr_model *m, const double *drifts, int n, wr_table *out,
+                            wr_error *err);
+
 const wr_model_def *wr_model_get_def(const wr_model *m);
 long wr_model_neq(const wr_model *m);
 
