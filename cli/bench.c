@@ -20,8 +20,10 @@ static double now(void) {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
+static int bench_case(const char *case_path, const char *spacing, int repeat, int quick);
+
 int cli_bench(int argc, char **argv) {
-  const char *case_path = "cases/system1_free_3pct.yaml";
+  const char *case_path = NULL;
   const char *spacing = NULL;
   int repeat = 3, quick = 0;
   for (int i = 2; i < argc; ++i) {
@@ -36,6 +38,15 @@ int cli_bench(int argc, char **argv) {
   }
   if (repeat < 1 || repeat > 50) repeat = 3;
   if (quick) repeat = 1;
+  if (case_path) return bench_case(case_path, spacing, repeat, quick);
+  /* the free-rocking case of issue 2 and the controlled-rocking case of issue 3 */
+  int rc = bench_case("cases/system1_free_3pct.yaml", spacing, repeat, quick);
+  if (rc != EXIT_OK) return rc;
+  printf("\n");
+  return bench_case("cases/system1_cr_5p5kip_3pct.yaml", spacing, repeat, quick);
+}
+
+static int bench_case(const char *case_path, const char *spacing, int repeat, int quick) {
   wr_case c;
   wr_error err;
   if (wr_case_load(case_path, &c, &err) != WR_OK) {

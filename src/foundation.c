@@ -20,18 +20,20 @@
  *        carries none.  f_st = k d_st is the spring's static force: the
  *        dashpot is Hunt-Crossley-like, vanishing with f_n (no jump at
  *        touchdown), and acts on the contact-point velocity X'.
- *   Re = e' - H X' + psi(e, f_n)/tau
+ *   Re = e' - H X' + psi(e, f_n)/tau,   H = min(1, f_n/f_st) for f_n > 0, else 0
  *        psi = sign(e) max(0, |e| - mu f_n/kt) while loaded (viscoplastic
  *        Coulomb slip: stick while kt|e| < mu f_n, relax to the cap with time
  *        tau beyond); psi = e when lifted (the deformation relaxes to zero and
- *        no longer follows the point).
+ *        no longer follows the point).  H ramps in over the spring's static
+ *        force: a step at f_n = 0 made Newton fail (IDA_CONV_FAIL at h = 6e-11,
+ *        controlled rocking, N = 16); below f_st the spring slips anyway.
  * Forces on the body rows: R3 -= f_t, R4 -= f_n, R5 -= rx f_n - ry f_t.
  * Jacobian entries (dR/dy + cj dR/dy'), with phi_d, phi_r the partials of phi:
  *   Rn: f_n 1; yg phi_d; th phi_d rx - phi_r om ry; vy phi_r; om phi_r rx
  *   Rt (inside the cap): f_t 1; e kt; vx ct g; om -ct g ry; th -ct g om rx;
  *                        f_n ct X'/f_st
  *   Rt (on the cap):     f_t 1; f_n +-mu
- *   Re: e cj + psi_e/tau; while loaded: vx -1; om ry; th om rx; f_n psi_fn/tau
+ *   Re: e cj + psi_e/tau; vx -H; om H ry; th H om rx; f_n psi_fn/tau - X' dH/df_n
  *   R3: f_t -1     R4: f_n -1
  *   R5: f_n -rx; f_t ry; th ry f_n + rx f_t
  * Energy: stored 1/2 k d+^2 and 1/2 kt e^2; dissipation rates
@@ -210,6 +212,13 @@ static double slip_excess(const wr_foundation *f, int i, double e, double fn, do
   return copysign(fabs(e) - lim, e);
 }
 
+/* H(f_n): how far the elastic deformation follows the contact point */
+static double tracking(const wr_foundation *f, int i, double fn, double *d_fn) {
+  double fst = f->k[i] * f->d_static, h = fn / fst;
+  if (d_fn) *d_fn = (fn > 0 && h < 1) ? 1.0 / fst : 0.0;
+  return fn > 0 ? (h < 1 ? h : 1.0) : 0.0;
+}
+
 /* clamp(kt e + ct g X', -mu fn, mu fn) and its partials in e, X' and fn */
 typedef struct tforce { double v, d_e, d_x, d_fn; } tforce;
 static tforce tangential_force(const wr_foundation *f, int i, double e, double xd, double fn) {
@@ -261,7 +270,7 @@ void wr_foundation_residual(const wr_model *m, const double *y, const double *yp
     if (f->tangential) {
       double ft = y[r + 1], e = y[r + 2], pe, pf, xd = vx - om * bp.ry;
       res[r + 1] = ft + tangential_force(f, i, e, xd, fn).v;
-      res[r + 2] = yp[r + 2] - (fn > 0 ? xd : 0.0) + slip_excess(f, i, e, fn, &pe, &pf) / f->tau;
+      res[r + 2] = yp[r + 2] - tracking(f, i, fn, NULL) * xd + slip_excess(f, i, e, fn, &pe, &pf) / f->tau;
       sft += ft;
       mom -= bp.ry * ft;
     }
@@ -293,7 +302,7 @@ void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const
     double th_entry = bp.ry * fn;
     if (f->tangential) {
       double ft = y[r + 1], ev = y[r + 2], pe, pf, xd = vx - om * bp.ry;
-      double H = fn > 0 ? 1.0 : 0.0;
+      double dH, H = tracking(f, i, fn, &dH);
       (void)slip_excess(f, i, ev, fn, &pe, &pf);
       tforce t = tangential_force(f, i, ev, xd, fn);
       wr_emit(e, r + 1, r + 1, 1.0);
@@ -306,7 +315,7 @@ void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const
       wr_emit(e, r + 2, Y_VX, -H);
       wr_emit(e, r + 2, Y_OM, H * bp.ry);
       wr_emit(e, r + 2, Y_TH, H * om * bp.rx);
-      wr_emit(e, r + 2, r, pf / f->tau);
+      wr_emit(e, r + 2, r, pf / f->tau - dH * xd);
       wr_emit(e, Y_VX, r + 1, -1.0);
       wr_emit(e, Y_OM, r + 1, bp.ry);
       th_entry += bp.rx * ft;

@@ -124,6 +124,26 @@ int main(void) {
     double ux = H * sin(th) / (H + D), V = W + T * sqrt(1 - ux * ux);
     CHECK_REL(cl, sqrt(2 * V / (kw * th)), 2e-3, "contact length sqrt(2(W + T_v)/(k_w theta))");
   }
+  /* ---- the pushover (jack-held, with friction) gives the same contact length ---- */
+  {
+    wr_model_def d = with_tendon(0.0, 1024, 10.85);
+    wr_model *m;
+    wr_error err;
+    wr_model_create(&d, &m, &err);
+    double dr[3] = {1e-3, 1e-2, 3e-2};
+    wr_table t;
+    wr_status st = wr_model_pushover(m, dr, 3, &t, &err);
+    double W = d.body.mass * d.units.g, kw = d.pad.modulus * d.pad.depth / d.pad.thickness, worst = 0;
+    for (size_t i = 0; st == WR_OK && i < t.nrows; ++i) {
+      double th = wr_table_at(&t, i, 1), T = wr_table_at(&t, i, 10), cl = wr_table_at(&t, i, 7);
+      double ux = H * sin(th) / (H + D), V = W + T * sqrt(1 - ux * ux);
+      worst = fmax(worst, fabs(cl / sqrt(2 * V / (kw * th)) - 1));
+    }
+    CHECK_TRUE(st == WR_OK && t.nrows == 3, "pushover runs at 0.1%, 1%, 3% drift");
+    CHECK_NEAR(worst, 0.0, 3e-3, "pushover contact length = sqrt(2(W + T_v)/(k_w theta)) at each drift");
+    wr_table_free(&t);
+    wr_model_destroy(m);
+  }
   /* ---- energy with the tendon, no damping or friction ---- */
   {
     wr_model_def d = with_tendon(0.02, 32, 5.5);
