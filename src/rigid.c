@@ -1,4 +1,5 @@
-/* winkrock: rigid rocking models (SRM, linearised SRM, MFRM) on CVODE.
+/* winkrock: rigid rocking models (SRM, linearised SRM, MFRM, SRM-CR and its
+ * linearisation) on CVODE.
  * Models and conventions: include/winkrock/rigid.h, docs/rigid-models.md. */
 #include "winkrock/rigid.h"
 
@@ -23,11 +24,23 @@ enum { IR_IMPACT = 0, IR_PEAK = 1, IR_TIP = 2, NROOT = 3 };
 /* Solver-side state of one run (the description stays in wr_rigid_def). */
 typedef struct rigid_sim {
   wr_rigid_kind kind;
+  int linear;           /* SRM_LINEAR or SRM_CR_LINEAR */
   double I_o, MgR, p2;  /* p2 = MgR / I_o (Eq 2-11 squared) */
   double alpha, beta;
   double S;             /* +1 rocking on corner O (theta > 0), -1 on O' */
   double a_s;           /* effective slenderness alpha - S*beta */
+  double tip;           /* tipping angle on the current corner (a_s without a strand) */
   double c, bc, r;      /* MFRM c, c / I_o, r' */
+  /* Strand (SRM_CR kinds with k_pt or f_pt > 0; tendon = 0 otherwise, and
+   * then every strand term is skipped, so the path is the SRM's exactly). */
+  int tendon;
+  double Fb;            /* F_PT b: moment of the prestress [F L] (Eq 4-11, A-2) */
+  double K;             /* r_PT k b^2: moment stiffness of F_el [F L] (Eq 4-16, 4-17) */
+  double f_pt, k_el;    /* F_PT and r_PT k b: F_T = F_PT + k_el sin|theta| (or |theta|) */
+  /* Simplified COR (Fig 4-23): block properties and the point-mass position. */
+  int simplified;
+  double mass, g, R, b_pt, h_pt;
+  double peak;          /* |theta| at the preceding displacement peak */
   double sqrt_cor;      /* velocity ratio at an impact */
   double e_impact;      /* cumulative impact loss */
   char solver_msg[256]; /* last CVODE error message (the library never prints) */
@@ -140,6 +153,36 @@ double wr_srm_amplitude_after(int n, double cor, double theta0_over_alpha) {
   return 1.0 - sqrt(1.0 - pow(cor, n) * e);  /* Eq 3-7, normalised */
 }
 
+static int positive(double v) { return isfinite(v) && v > 0.0; }
+
+double wr_srm_cr_p(double I_o, double M, double g, double R, double k, double b) {
+  if (!(positive(I_o) && positive(M) && positive(g) && positive(R) && positive(b) &&
+        isfinite(k) && k >= 0.0))
+    return NAN;
+  double d = k * b * b - M * g * R;
+  return d > 0.0 ? sqrt(d / I_o) : NAN; /* Eq 4-14 */
+}
+
+double wr_srm_cr_quarter_period(double I_o, double M, double g, double R, double alpha,
+                                double k, double f_pt, double b, double r_pt, double theta0) {
+  if (!(positive(I_o) && positive(M) && positive(g) && positive(R) && positive(b) &&
+        isfinite(alpha) && alpha > 0.0 && alpha < 0.5 * WR_PI && isfinite(k) && k >= 0.0 &&
+        isfinite(f_pt) && f_pt >= 0.0 && isfinite(r_pt) && r_pt > 0.0 && r_pt <= 1.0 &&
+        isfinite(theta0)))
+    return NAN;
+  double x = fabs(theta0);
+  if (x == 0.0) return 0.0;
+  double MgR = M * g * R;
+  double beta_c = (MgR * alpha + f_pt * b) / I_o;   /* Eq 4-13 */
+  double s = (r_pt * k * b * b - MgR) / I_o;        /* p_c^2, Eq 4-14 with Eq 4-17 */
+  if (s == 0.0) return sqrt(2.0 * x / beta_c);      /* theta = theta0 - beta_c t^2 / 2 */
+  double z = x * s / beta_c;
+  /* acos(1/(1+z)) = atan(sqrt(z (2+z))): Eq 4-15 without its cancellation */
+  if (s > 0.0) return atan(sqrt(z * (2.0 + z))) / sqrt(s);
+  if (z <= -1.0) return INFINITY; /* at or past the unstable equilibrium beta_c / q^2 */
+  return atanh(sqrt(-z * (2.0 + z))) / sqrt(-s); /* acosh(1/(1+z)) */
+}
+
 /* ---------------------------------------------------------------- definition */
 
 wr_rigid_def wr_default_rigid_def(void) {
@@ -158,6 +201,12 @@ wr_rigid_def wr_default_rigid_def(void) {
   d.output_dt = 1e-3;
   d.c_mfrm = 0.0;
   d.r_mfrm = 0.0;
+  d.k_pt = 0.0;
+  d.f_pt = 0.0;
+  d.r_pt = 1.0;
+  d.b_pt = NAN;
+  d.h_pt = NAN;
+  d.simplified_cor = 0;
   d.rtol = 1e-10;
   d.stop_below = 1e-6;
   d.energy_unit = "kip*in";
@@ -169,10 +218,17 @@ wr_rigid_def wr_default_rigid_def(void) {
     if (!(cond)) return wr_error_set(err, WR_ERR_INPUT, field, NAN, __VA_ARGS__); \
   } while (0)
 
+/* Does the strand enter the equations (a CR kind with a strand)? */
+static int strand_acts(const wr_rigid_def *d) {
+  return (d->kind == WR_RIGID_SRM_CR || d->kind == WR_RIGID_SRM_CR_LINEAR) &&
+         (d->k_pt > 0.0 || d->f_pt > 0.0);
+}
+
 /* Check every field; on success *cor is the COR to apply. */
 static wr_status validate(const wr_rigid_def *d, double *cor, wr_error *err) {
   REQUIRE(d->kind == WR_RIGID_SRM || d->kind == WR_RIGID_SRM_LINEAR ||
-              d->kind == WR_RIGID_MFRM,
+              d->kind == WR_RIGID_MFRM || d->kind == WR_RIGID_SRM_CR ||
+              d->kind == WR_RIGID_SRM_CR_LINEAR,
           "kind", "unknown rigid model kind %d", (int)d->kind);
   REQUIRE(isfinite(d->mass) && d->mass > 0.0, "mass",
           "mass must be finite and > 0 (got %g)", d->mass);
@@ -201,12 +257,30 @@ static wr_status validate(const wr_rigid_def *d, double *cor, wr_error *err) {
           "c_mfrm must be finite and >= 0 (got %g)", d->c_mfrm);
   REQUIRE(isfinite(d->r_mfrm) && d->r_mfrm >= 0.0 && d->r_mfrm <= 1.0, "r_mfrm",
           "r_mfrm must be in [0, 1] (got %g)", d->r_mfrm);
+  REQUIRE(isfinite(d->k_pt) && d->k_pt >= 0.0, "k_pt",
+          "k_pt must be finite and >= 0 (got %g)", d->k_pt);
+  REQUIRE(isfinite(d->f_pt) && d->f_pt >= 0.0, "f_pt",
+          "f_pt must be finite and >= 0 (got %g)", d->f_pt);
+  REQUIRE(isfinite(d->r_pt) && d->r_pt > 0.0 && d->r_pt <= 1.0, "r_pt",
+          "r_pt must be in (0, 1] (got %g)", d->r_pt);
+  REQUIRE(isnan(d->b_pt) || (isfinite(d->b_pt) && d->b_pt > 0.0), "b_pt",
+          "b_pt must be > 0, or NaN for R sin(alpha) (got %g)", d->b_pt);
+  REQUIRE(isnan(d->h_pt) || (isfinite(d->h_pt) && d->h_pt > 0.0), "h_pt",
+          "h_pt must be > 0, or NaN for 2 R cos(alpha) (got %g)", d->h_pt);
+  REQUIRE(d->simplified_cor == 0 || d->simplified_cor == 1, "simplified_cor",
+          "simplified_cor must be 0 or 1 (got %d)", d->simplified_cor);
+  REQUIRE(!(d->simplified_cor && d->cor > 0.0), "simplified_cor",
+          "simplified_cor = 1 computes the COR of every impact; it cannot be combined with "
+          "cor = %g (leave cor <= 0)",
+          d->cor);
   REQUIRE(isfinite(d->rtol) && d->rtol >= 1e-14 && d->rtol <= 1e-3, "rtol",
           "rtol must be in [1e-14, 1e-3] (got %g)", d->rtol);
   REQUIRE(isfinite(d->stop_below) && d->stop_below > 0.0, "stop_below",
           "stop_below must be finite and > 0 (got %g)", d->stop_below);
   if (d->cor > 0.0) {
     *cor = d->cor;
+  } else if (d->simplified_cor && strand_acts(d)) {
+    *cor = 1.0; /* replaced at every impact (checked there) */
   } else {
     double q = 1.0 - d->mass * d->R * d->R / d->I_o * (1.0 - cos(2.0 * d->alpha));
     REQUIRE(q > 0.0, "cor",
@@ -220,9 +294,30 @@ static wr_status validate(const wr_rigid_def *d, double *cor, wr_error *err) {
 
 /* ---------------------------------------------------------------- equations */
 
+/* Tipping angle on the current corner: the first zero in (0, pi/2] of the
+ * restoring moment m(x), x = S theta, or pi/2 (the end of the model's range)
+ * when m stays positive.  Without a strand it is a_s.
+ *   SRM-CR (A-2):  m = MgR sin(a_s - x) + Fb + K sin x
+ *                    = A cos x + B sin x + Fb,  A = MgR sin a_s, B = K - MgR cos a_s
+ *                    = C cos(x + phi) + Fb,     C = hypot(A, B), phi = atan2(-B, A)
+ *   linear (A-3):  m = MgR a_s + Fb + (K - MgR) x */
+static double tipping_angle(const rigid_sim *s) {
+  if (!s->tendon) return s->a_s;
+  double x = 0.5 * WR_PI;
+  if (s->linear) {
+    if (s->K < s->MgR) x = (s->MgR * s->a_s + s->Fb) / (s->MgR - s->K);
+  } else {
+    double A = s->MgR * sin(s->a_s), B = s->K - s->MgR * cos(s->a_s);
+    double C = hypot(A, B);
+    if (B < 0.0 && s->Fb <= C) x = acos(-s->Fb / C) - atan2(-B, A);
+  }
+  return x < 0.5 * WR_PI ? x : 0.5 * WR_PI;
+}
+
 static void set_side(rigid_sim *s, double S) {
   s->S = S;
   s->a_s = s->alpha - S * s->beta;
+  s->tip = tipping_angle(s);
 }
 
 /* MFRM: is the block falling towards the base (theta*theta_dot < 0)? */
@@ -231,8 +326,27 @@ static int approaching(const rigid_sim *s, double w) { return s->S * w < 0.0; }
 /* Gravity: theta'' = -(MgR/I_o) S sin(a_s - S theta) (Eq 2-6, 3-8 with S beta),
  * linearised -(MgR/I_o)(S a_s - theta) (Eq 2-9, 3-3). */
 static double gravity_acc(const rigid_sim *s, double th) {
-  if (s->kind == WR_RIGID_SRM_LINEAR) return -s->p2 * (s->S * s->a_s - th);
+  if (s->linear) return -s->p2 * (s->S * s->a_s - th);
   return -s->p2 * s->S * sin(s->a_s - s->S * th);
+}
+
+/* Strand: theta'' = -S (F_PT b + r_PT k b^2 sin(S theta)) / I_o (Eq A-2, the
+ * force along the centreline at the constant lever arm b, F_el = r_PT k b
+ * sin|theta|), linearised -S (F_PT b + r_PT k b^2 S theta) / I_o (Eq 4-11,
+ * A-3).  S sin(S theta) = sin(theta). */
+static double tendon_acc(const rigid_sim *s, double th) {
+  return -(s->S * s->Fb + s->K * (s->linear ? th : sin(th))) / s->I_o;
+}
+
+/* d(tendon_acc)/d(theta) */
+static double tendon_jac(const rigid_sim *s, double th) {
+  return -s->K * (s->linear ? 1.0 : cos(th)) / s->I_o;
+}
+
+/* 1 - cos(x) without cancellation */
+static double one_minus_cos(double x) {
+  double h = sin(0.5 * x);
+  return 2.0 * h * h;
 }
 
 /* Potential energy relative to theta = 0 on the current corner: Eq 3-11 /
@@ -240,12 +354,21 @@ static double gravity_acc(const rigid_sim *s, double th) {
  * linearised form, consistent with the equation of motion. */
 static double potential(const rigid_sim *s, double th) {
   double x = s->S * th;
-  if (s->kind == WR_RIGID_SRM_LINEAR) return s->MgR * (s->a_s * x - 0.5 * x * x);
+  if (s->linear) return s->MgR * (s->a_s * x - 0.5 * x * x);
   return s->MgR * (cos(s->a_s - x) - cos(s->a_s));
 }
 
+/* Strand energy, U_PT + U_el: Eq A-11 F_PT b |theta| and Eq A-12
+ * r_PT k b^2 (1 - cos theta), or k b^2 theta^2 / 2 for the linearised
+ * model; zero at theta = 0, so it is continuous through an impact. */
+static double tendon_potential(const rigid_sim *s, double th) {
+  double x = s->S * th;
+  return s->Fb * x + s->K * (s->linear ? 0.5 * x * x : one_minus_cos(x));
+}
+
 static double energy(const rigid_sim *s, double th, double w) {
-  return 0.5 * s->I_o * w * w + potential(s, th);
+  double E = 0.5 * s->I_o * w * w + potential(s, th);
+  return s->tendon ? E + tendon_potential(s, th) : E;
 }
 
 static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user) {
@@ -255,6 +378,7 @@ static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user) {
   sunrealtype *D = N_VGetArrayPointer(ydot);
   double th = Y[IY_TH], w = Y[IY_W];
   double acc = gravity_acc(s, th), power = 0.0;
+  if (s->tendon) acc += tendon_acc(s, th);
   if (s->kind == WR_RIGID_MFRM) {
     if (approaching(s, w)) { /* Eq 3-24: + c theta_dot */
       acc -= s->bc * w;
@@ -278,8 +402,8 @@ static int jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user,
   double th = Y[IY_TH], w = Y[IY_W];
   SUNMatZero(J);
   SM_ELEMENT_D(J, IY_TH, IY_W) = 1.0;
-  SM_ELEMENT_D(J, IY_W, IY_TH) =
-      s->kind == WR_RIGID_SRM_LINEAR ? s->p2 : s->p2 * cos(s->a_s - s->S * th);
+  SM_ELEMENT_D(J, IY_W, IY_TH) = s->linear ? s->p2 : s->p2 * cos(s->a_s - s->S * th);
+  if (s->tendon) SM_ELEMENT_D(J, IY_W, IY_TH) += tendon_jac(s, th);
   if (s->kind == WR_RIGID_MFRM) {
     if (approaching(s, w)) {
       SM_ELEMENT_D(J, IY_W, IY_W) = -s->bc;
@@ -293,14 +417,14 @@ static int jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user,
 }
 
 /* g0: impact (S theta falls through 0); g1: displacement peak (theta_dot = 0);
- * g2: tipping (S theta reaches a_s, the effective angle alpha - S beta). */
+ * g2: tipping (S theta reaches tip: a_s = alpha - S beta without a strand). */
 static int roots(sunrealtype t, N_Vector y, sunrealtype *g, void *user) {
   (void)t;
   const rigid_sim *s = user;
   const sunrealtype *Y = N_VGetArrayPointer(y);
   g[IR_IMPACT] = s->S * Y[IY_TH];
   g[IR_PEAK] = Y[IY_W];
-  g[IR_TIP] = s->a_s - s->S * Y[IY_TH];
+  g[IR_TIP] = s->tip - s->S * Y[IY_TH];
   return 0;
 }
 
@@ -312,7 +436,29 @@ static void silent_handler(int code, const char *module, const char *function, c
              function ? function : "", msg ? msg : "");
 }
 
+/* Simplified COR (Fig 4-23): the total strand force at the preceding peak,
+ * F_T = F_PT + F_el(peak), as a point mass F_T / g at the top of the block
+ * (b_pt, h_pt from the rocking corner) added to the block; Housner's Eq 2-15
+ * with those fictitious M, R, alpha, I_o.  Returns the velocity ratio
+ * (Eq 2-13); <= 0 means the fictitious block would not rock on. */
+static double simplified_ratio(const rigid_sim *s) {
+  double F_T = s->f_pt + s->k_el * (s->linear ? s->peak : sin(s->peak));
+  double m = F_T / s->g, M2 = s->mass + m;
+  double X = (s->mass * s->R * sin(s->alpha) + m * s->b_pt) / M2;
+  double Y = (s->mass * s->R * cos(s->alpha) + m * s->h_pt) / M2;
+  double R2 = hypot(X, Y), a2 = atan2(X, Y);
+  double I2 = s->I_o + m * (s->b_pt * s->b_pt + s->h_pt * s->h_pt);
+  return 1.0 - M2 * R2 * R2 / I2 * (1.0 - cos(2.0 * a2)); /* Eq 2-13 (2-15 squared) */
+}
+
 /* ---------------------------------------------------------------- driver */
+
+/* What the tipping angle is, for the messages. */
+static const char *tip_what(const rigid_sim *s) {
+  if (!s->tendon) return "alpha - S*beta";
+  if (s->tip >= 0.5 * WR_PI) return "pi/2, the end of the model's range";
+  return "restoring moment of gravity and strand zero";
+}
 
 static wr_status push_row(wr_table *out, const rigid_sim *s, double t, double th, double w,
                           double e_cont, wr_error *err) {
@@ -329,7 +475,13 @@ static void scale_atol(const rigid_sim *s, double E, double E0, double rtol,
                        double floor_amp, N_Vector atol) {
   sunrealtype *A = N_VGetArrayPointer(atol);
   double amp = E / (s->MgR * sin(s->a_s));
-  if (!(amp <= s->a_s)) amp = s->a_s;
+  if (s->tendon) {
+    /* U ~ m0 x + c2 x^2 near the base (m0 the moment at theta = 0); solve
+     * U = E for x, or take E / m0 when U is concave there (an underestimate). */
+    double m0 = s->MgR * sin(s->a_s) + s->Fb, c2 = 0.5 * (s->K - s->MgR);
+    amp = c2 > 0.0 ? 2.0 * E / (m0 + sqrt(m0 * m0 + 4.0 * c2 * E)) : E / m0;
+  }
+  if (!(amp <= s->tip)) amp = s->tip;
   if (amp < floor_amp) amp = floor_amp;
   double wsc = sqrt(2.0 * E / s->I_o);
   if (!(wsc >= sqrt(s->p2) * floor_amp)) wsc = sqrt(s->p2) * floor_amp;
@@ -375,6 +527,7 @@ wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err) {
     return wr_error_set(err, WR_ERR_INPUT, "out", NAN, "cannot add the output columns");
 
   sim.kind = def->kind;
+  sim.linear = def->kind == WR_RIGID_SRM_LINEAR || def->kind == WR_RIGID_SRM_CR_LINEAR;
   sim.I_o = def->I_o;
   sim.MgR = def->mass * def->g * def->R;
   sim.p2 = sim.MgR / def->I_o;
@@ -384,6 +537,21 @@ wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err) {
   sim.bc = sim.c / def->I_o;
   sim.r = def->r_mfrm;
   sim.sqrt_cor = sqrt(cor);
+  if (strand_acts(def)) {
+    double b = isnan(def->b_pt) ? def->R * sin(def->alpha) : def->b_pt;
+    sim.tendon = 1;
+    sim.f_pt = def->f_pt;
+    sim.Fb = def->f_pt * b;
+    sim.k_el = def->r_pt * def->k_pt * b;
+    sim.K = sim.k_el * b;
+    sim.simplified = def->simplified_cor;
+    sim.mass = def->mass;
+    sim.g = def->g;
+    sim.R = def->R;
+    sim.b_pt = b;
+    sim.h_pt = isnan(def->h_pt) ? 2.0 * def->R * cos(def->alpha) : def->h_pt;
+  }
+  sim.peak = fabs(def->theta0);
   set_side(&sim, def->theta0 >= 0.0 ? 1.0 : -1.0);
   /* The phase switch at theta_dot = 0 only has a kink to restart at when
    * the MFRM terms are non-zero; with c = 0 MFRM takes the SRM path exactly. */
@@ -395,11 +563,11 @@ wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err) {
   st = push_row(out, &sim, 0.0, th0, 0.0, 0.0, err);
   if (st != WR_OK) goto cleanup;
   if (fabs(th0) < def->stop_below) goto cleanup; /* at rest */
-  if (sim.S * th0 >= sim.a_s) {
+  if (sim.S * th0 >= sim.tip) {
     st = wr_error_set(err, WR_OVERTURNED, "theta0", 0.0,
                       "overturned at t = 0 s: |theta0| = %g rad is not below the tipping "
-                      "angle alpha - S*beta = %g rad",
-                      fabs(th0), sim.a_s);
+                      "angle %g rad (%s)",
+                      fabs(th0), sim.tip, tip_what(&sim));
     goto cleanup;
   }
 
@@ -466,13 +634,24 @@ wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err) {
       if (st != WR_OK) goto cleanup;
       st = wr_error_set(err, WR_OVERTURNED, "", tnow,
                         "overturned at t = %.9g s: |theta| reached the tipping angle "
-                        "alpha - S*beta = %g rad (S = %+g)",
-                        tnow, sim.a_s, sim.S);
+                        "%g rad (%s, S = %+g)",
+                        tnow, sim.tip, tip_what(&sim), sim.S);
       goto cleanup;
     }
     if (found[IR_IMPACT]) {
       /* Eq 2-14: theta_dot2 = sqrt(COR) theta_dot1; the block continues in
        * the same direction onto the opposite corner. */
+      if (sim.simplified) {
+        double q = simplified_ratio(&sim);
+        if (!(q > 0.0)) {
+          st = wr_error_set(err, WR_ERR_INPUT, "simplified_cor", tnow,
+                            "at the impact at t = %.9g s the simplified COR's velocity ratio "
+                            "(Eq 2-13 for the block plus the point mass) is %g <= 0",
+                            tnow, q);
+          goto cleanup;
+        }
+        sim.sqrt_cor = q;
+      }
       double w1 = Y[IY_W], w2 = w1 * sim.sqrt_cor, ec = Y[IY_E];
       st = push_row(out, &sim, tnow, 0.0, w1, ec, err);
       if (st != WR_OK) goto cleanup;
@@ -486,6 +665,7 @@ wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err) {
       scale_atol(&sim, energy(&sim, 0.0, w2), E0, def->rtol, floor_amp, atol);
       CV_CHECK(CVodeSVtolerances(mem, def->rtol, atol), tnow);
     } else if (found[IR_PEAK]) {
+      sim.peak = fabs(Y[IY_TH]);
       st = push_row(out, &sim, tnow, Y[IY_TH], Y[IY_W], Y[IY_E], err);
       if (st != WR_OK || fabs(Y[IY_TH]) < def->stop_below) goto cleanup;
       if (restart_at_peaks) { /* MFRM phase switch (Eq 3-24 -> 3-25) */

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "winkrock/model.h"
 #include "winkrock/rigid.h"
 #include "winkrock/series.h"
 
@@ -491,6 +492,430 @@ static void test_input_errors(void) {
              "(h) closed forms: NaN on bad input, INFINITY past tipping");
 }
 
+/* ---------------------------------------------------------------- SRM-CR */
+
+/* The controlled rocking example of Sec 4.2.2 (Fig 4-4, 4-5): R = 40 in,
+ * alpha = 10.1 deg, M = 9.3 lb s^2/in, k = 35 k/in, F_PT = 5 k; I_o = 4/3 M R^2
+ * (Eq 4-3's block, which the example implies); the strand on the
+ * centreline, b = R sin(alpha). */
+#define F44_R 40.0
+#define F44_ALPHA (10.1 * 3.14159265358979323846 / 180.0)
+#define F44_M 0.0093
+#define F44_I (4.0 / 3.0 * F44_M * F44_R * F44_R)
+#define F44_K 35.0
+#define F44_F 5.0
+
+static wr_rigid_def fig44(wr_rigid_kind kind, double theta0, double cor) {
+  wr_rigid_def d = wr_default_rigid_def();
+  d.kind = kind;
+  d.mass = F44_M;
+  d.I_o = F44_I;
+  d.R = F44_R;
+  d.alpha = F44_ALPHA;
+  d.k_pt = F44_K;
+  d.f_pt = F44_F;
+  d.theta0 = theta0;
+  d.cor = cor;
+  return d;
+}
+
+/* Eq 4-13..4-15 written out here, independently of the library:
+ * beta_c = (MgR alpha + F b)/I_o, p_c = sqrt((k b^2 - MgR)/I_o),
+ * T/4 = acos(beta_c / (beta_c + theta0 p_c^2)) / p_c. */
+static double eq415(double I, double M, double R, double al, double k, double F, double b,
+                    double th0) {
+  double MgR = M * G_IN * R, bc = (MgR * al + F * b) / I, pc = sqrt((k * b * b - MgR) / I);
+  return acos(bc / (bc + th0 * pc * pc)) / pc;
+}
+
+/* (i) SRM_CR_LINEAR against Eq 4-12..4-15 on the Fig 4-4/4-5 example */
+static void test_cr_linear(void) {
+  const double al = F44_ALPHA, b = F44_R * sin(F44_ALPHA), MgR = F44_M * G_IN * F44_R;
+  const double bc = (MgR * al + F44_F * b) / F44_I, pc = sqrt((F44_K * b * b - MgR) / F44_I);
+  CHECK_REL(wr_srm_cr_p(F44_I, F44_M, G_IN, F44_R, F44_K, b), pc, 1e-15,
+            "(i) wr_srm_cr_p vs Eq 4-14 (Fig 4-4 example)");
+  CHECK_TRUE(isnan(wr_srm_cr_p(F44_I, F44_M, G_IN, F44_R, MgR / (b * b), b)) &&
+                 isnan(wr_srm_cr_p(F44_I, F44_M, G_IN, F44_R, 1.0, b)),
+             "(i) wr_srm_cr_p NaN for k b^2 <= M g R");
+  const double ratios[3] = {0.25, 0.5, 0.75};
+  for (int i = 0; i < 3; ++i) {
+    double th0 = ratios[i] * al, want = eq415(F44_I, F44_M, F44_R, al, F44_K, F44_F, b, th0);
+    char what[96];
+    snprintf(what, sizeof what, "(i) wr_srm_cr_quarter_period vs Eq 4-15, th0/alpha=%.2f",
+             ratios[i]);
+    CHECK_REL(wr_srm_cr_quarter_period(F44_I, F44_M, G_IN, F44_R, al, F44_K, F44_F, b, 1.0,
+                                       th0),
+              want, 1e-13, what);
+    wr_rigid_def d = fig44(WR_RIGID_SRM_CR_LINEAR, th0, 1.0);
+    d.duration = 1.0;
+    wr_table tab;
+    wr_series_summary s;
+    CHECK_TRUE(run_and_analyse(&d, &tab, &s) == WR_OK && s.n_half >= 3, "(i) SRM_CR_LINEAR run");
+    if (s.n_half >= 3) {
+      snprintf(what, sizeof what, "(i) run T/4 vs Eq 4-15, th0/alpha=%.2f", ratios[i]);
+      CHECK_REL(s.half[0].quarter_period, want, 1e-6, what);
+      CHECK_REL(s.half[2].quarter_period, want, 1e-6, "(i) ... 3rd half cycle (cor=1) repeats");
+    }
+    if (i == 1) {
+      /* Eq 4-12: theta = -beta_c/p_c^2 + (theta0 + beta_c/p_c^2) cos(p_c t), t <= T/4 */
+      int ct = wr_table_col(&tab, "t"), cth = wr_table_col(&tab, "theta");
+      double worst = 0.0;
+      for (size_t r = 0; r < tab.nrows; ++r) {
+        double t = wr_table_at(&tab, r, ct);
+        if (t > want) break;
+        double e = fabs(wr_table_at(&tab, r, cth) -
+                        (-bc / (pc * pc) + (th0 + bc / (pc * pc)) * cos(pc * t)));
+        if (e > worst) worst = e;
+      }
+      /* default rtol 1e-10; the same bound as (b)'s Eq 2-10 check */
+      CHECK_NEAR(worst / th0, 0.0, 3e-9, "(i) theta(t) vs Eq 4-12 over T/4 (rel. theta0)");
+    }
+    wr_table_free(&tab);
+    wr_series_summary_free(&s);
+  }
+  /* The thesis's reading of Fig 4-4 / 4-5: F_PT matters most at small
+   * theta0/alpha, k at large theta0/alpha (relative change of T/4 for +10%). */
+  double sF[2], sk[2];
+  for (int i = 0; i < 2; ++i) {
+    double th0 = (i ? 0.75 : 0.25) * al;
+    double t0 = wr_srm_cr_quarter_period(F44_I, F44_M, G_IN, F44_R, al, F44_K, F44_F, b, 1, th0);
+    sF[i] = fabs(wr_srm_cr_quarter_period(F44_I, F44_M, G_IN, F44_R, al, F44_K, 1.1 * F44_F, b,
+                                          1, th0) / t0 - 1.0);
+    sk[i] = fabs(wr_srm_cr_quarter_period(F44_I, F44_M, G_IN, F44_R, al, 1.1 * F44_K, F44_F, b,
+                                          1, th0) / t0 - 1.0);
+  }
+  CHECK_TRUE(sF[0] > sF[1] && sk[1] > sk[0],
+             "(i) Fig 4-4/4-5: F_PT affects T/4 more at th0/a=0.25, k more at 0.75");
+
+  /* Softer strand (k b^2 < M g R): the linear motion is cosh-like;
+   * T/4 = acosh(1/(1 - theta0 q^2/beta_c)) / q, q^2 = (MgR - k b^2)/I_o. */
+  {
+    const double k = 1.0, th0 = 0.5 * al, q = sqrt((MgR - k * b * b) / F44_I);
+    const double want = acosh(1.0 / (1.0 - th0 * q * q / bc)) / q;
+    wr_rigid_def d = fig44(WR_RIGID_SRM_CR_LINEAR, th0, 1.0);
+    d.k_pt = k;
+    d.duration = 1.0;
+    wr_table tab;
+    wr_series_summary s;
+    CHECK_TRUE(run_and_analyse(&d, &tab, &s) == WR_OK && s.n_half >= 1, "(i) soft-strand run");
+    if (s.n_half >= 1) CHECK_REL(s.half[0].quarter_period, want, 1e-6, "(i) soft strand: run T/4 vs acosh form");
+    CHECK_REL(wr_srm_cr_quarter_period(F44_I, F44_M, G_IN, F44_R, al, k, F44_F, b, 1.0, th0), want,
+              1e-12, "(i) soft strand: closed form vs acosh form");
+    wr_table_free(&tab);
+    wr_series_summary_free(&s);
+    /* k b^2 = M g R: theta = theta0 - beta_c t^2/2, continuous on both sides */
+    double k0 = MgR / (b * b), t0 = sqrt(2.0 * th0 / bc);
+    CHECK_REL(wr_srm_cr_quarter_period(F44_I, F44_M, G_IN, F44_R, al, k0 * (1 + 1e-9), F44_F, b, 1,
+                                       th0), t0, 1e-8, "(i) k b^2 -> MgR from above: sqrt(2 th0/beta_c)");
+    CHECK_REL(wr_srm_cr_quarter_period(F44_I, F44_M, G_IN, F44_R, al, k0 * (1 - 1e-9), F44_F, b, 1,
+                                       th0), t0, 1e-8, "(i) k b^2 -> MgR from below");
+  }
+}
+
+/* (j) nonlinear SRM_CR vs SRM_CR_LINEAR in the slender limit: sin -> its
+ * argument in Eq A-2 gives Eq A-3, so T/4 agrees with Eq 4-15 to O(alpha^2)
+ * for theta0 = alpha/2 (strand scaled so that its terms stay comparable:
+ * k b^2 = 3 MgR, F_PT b = MgR alpha). */
+static void test_cr_slender(void) {
+  double dif[2];
+  for (int i = 0; i < 2; ++i) {
+    double a = 0.01 * (i + 1);
+    wr_rigid_def d = wr_default_rigid_def();
+    d.kind = WR_RIGID_SRM_CR;
+    d.mass = 1.0;
+    d.R = 1.0;
+    d.I_o = 1.5;
+    d.g = 10.0;
+    d.alpha = a;
+    d.theta0 = 0.5 * a;
+    d.cor = 1.0;
+    double b = sin(a), MgR = d.mass * d.g * d.R;
+    d.k_pt = 3.0 * MgR / (b * b);
+    d.f_pt = MgR * a / b;
+    d.duration = 2.0;
+    d.stop_below = 1e-3 * a;
+    wr_table tab;
+    wr_series_summary s;
+    dif[i] = NAN;
+    CHECK_TRUE(run_and_analyse(&d, &tab, &s) == WR_OK && s.n_half >= 1, "(j) SRM_CR slender run");
+    if (s.n_half >= 1) {
+      /* Eq 4-13..4-15 (g = 10 here, not the G_IN of eq415) */
+      double bc = (MgR * a + d.f_pt * b) / d.I_o, pc = sqrt((d.k_pt * b * b - MgR) / d.I_o);
+      double ql = acos(bc / (bc + d.theta0 * pc * pc)) / pc;
+      dif[i] = fabs(s.half[0].quarter_period - ql) / ql;
+    }
+    wr_table_free(&tab);
+    wr_series_summary_free(&s);
+  }
+  CHECK_NEAR(dif[0], 0.0, 0.01 * 0.01, "(j) |T4_CR - Eq 4-15|/T4 at alpha=0.01 <= alpha^2");
+  CHECK_NEAR(log2(dif[1] / dif[0]), 2.0, 0.1, "(j) ... and it is O(alpha^2) (order)");
+}
+
+static int tables_identical(const wr_table *a, const wr_table *b) {
+  return a->nrows == b->nrows && a->ncols == b->ncols &&
+         memcmp(a->data, b->data, a->nrows * (size_t)a->ncols * sizeof(double)) == 0;
+}
+
+/* (k) without a strand the CR kinds are SRM / SRM_LINEAR bit for bit; the
+ * free-rocking kinds ignore the strand fields. */
+static void test_cr_zero_strand(void) {
+  for (int lin = 0; lin < 2; ++lin) {
+    wr_rigid_def d = sys1(lin ? WR_RIGID_SRM_LINEAR : WR_RIGID_SRM, 0.03, -1.0);
+    d.duration = 3.0;
+    wr_rigid_def c = d;
+    c.kind = lin ? WR_RIGID_SRM_CR_LINEAR : WR_RIGID_SRM_CR;
+    c.r_pt = 0.5;
+    c.b_pt = 3.0;
+    c.simplified_cor = 1;
+    wr_rigid_def f = d;
+    f.k_pt = 35.0;
+    f.f_pt = 5.0;
+    wr_table ts, tc, tf;
+    CHECK_TRUE(wr_rigid_run(&d, &ts, NULL) == WR_OK && wr_rigid_run(&c, &tc, NULL) == WR_OK &&
+                   wr_rigid_run(&f, &tf, NULL) == WR_OK,
+               "(k) runs");
+    CHECK_TRUE(tables_identical(&ts, &tc), lin ? "(k) SRM_CR_LINEAR k=F=0 bit-identical to SRM_LINEAR"
+                                               : "(k) SRM_CR k=F=0 bit-identical to SRM");
+    CHECK_TRUE(tables_identical(&ts, &tf), "(k) free-rocking kind ignores k_pt, f_pt");
+    wr_table_free(&ts);
+    wr_table_free(&tc);
+    wr_table_free(&tf);
+  }
+}
+
+/* (l) modified SRM-CR: r_PT < 1 scales the elongation (Eq 4-16) and so
+ * F_el (Eq 4-17), i.e. k -> r_PT k in Eq 4-14/4-15: longer T/4. */
+static void test_cr_rpt(void) {
+  const double al = F44_ALPHA, b = F44_R * sin(F44_ALPHA), th0 = 0.5 * al, r = 0.4;
+  double t_lin[2] = {NAN, NAN}, t_nl[2] = {NAN, NAN};
+  for (int i = 0; i < 2; ++i) {
+    for (int lin = 0; lin < 2; ++lin) {
+      wr_rigid_def d = fig44(lin ? WR_RIGID_SRM_CR_LINEAR : WR_RIGID_SRM_CR, th0, 1.0);
+      d.r_pt = i ? r : 1.0;
+      d.duration = 1.0;
+      wr_table tab;
+      wr_series_summary s;
+      CHECK_TRUE(run_and_analyse(&d, &tab, &s) == WR_OK && s.n_half >= 1, "(l) run");
+      if (s.n_half >= 1) (lin ? t_lin : t_nl)[i] = s.half[0].quarter_period;
+      wr_table_free(&tab);
+      wr_series_summary_free(&s);
+    }
+  }
+  double want = eq415(F44_I, F44_M, F44_R, al, r * F44_K, F44_F, b, th0);
+  CHECK_REL(t_lin[1], want, 1e-6, "(l) r_pt=0.4: run T/4 vs Eq 4-15 with k -> r_PT k");
+  CHECK_REL(wr_srm_cr_quarter_period(F44_I, F44_M, G_IN, F44_R, al, F44_K, F44_F, b, r, th0), want,
+            1e-13, "(l) wr_srm_cr_quarter_period(r_pt=0.4) vs the same");
+  CHECK_TRUE(t_lin[1] > 1.05 * t_lin[0] && t_nl[1] > 1.05 * t_nl[0],
+             "(l) r_pt=0.4 lengthens T/4 (linear and nonlinear) by > 5%");
+}
+
+/* U(theta) of Eq A-10..A-12 (with r_PT in U_el), written out here. */
+static double cr_energy0(const wr_rigid_def *d, int lin) {
+  double x = fabs(d->theta0), b = d->R * sin(d->alpha), MgR = d->mass * d->g * d->R;
+  double K = d->r_pt * d->k_pt * b * b;
+  if (lin) return MgR * (d->alpha * x - 0.5 * x * x) + d->f_pt * b * x + 0.5 * K * x * x;
+  return MgR * (cos(d->alpha - x) - cos(d->alpha)) + d->f_pt * b * x + K * (1.0 - cos(x));
+}
+
+/* (m) energy K + U_g + U_PT + U_el (Eq A-9..A-12): conserved between
+ * impacts, and energy + e_impact = E0 with impacts.  The deviation is the
+ * integration error accumulated over ~11 half cycles in 3 s: 1.5e-6 /
+ * 1.8e-8 / 1.3e-9 / 8.5e-11 at rtol 1e-8 / 1e-10 / 1e-11 / 1e-12 (SRM_CR,
+ * cor = 1), so rtol = 1e-11 here for a 1e-8 bound. */
+static void test_cr_energy(void) {
+  const double th0 = 0.5 * F44_ALPHA;
+  for (int lin = 0; lin < 2; ++lin) {
+    wr_rigid_def d = fig44(lin ? WR_RIGID_SRM_CR_LINEAR : WR_RIGID_SRM_CR, th0, 1.0);
+    d.r_pt = 0.7;
+    d.duration = 3.0;
+    d.rtol = 1e-11;
+    wr_table tab;
+    wr_series_summary s;
+    CHECK_TRUE(wr_rigid_run(&d, &tab, NULL) == WR_OK, "(m) run cor=1");
+    double E0 = wr_table_at(&tab, 0, wr_table_col(&tab, "energy"));
+    CHECK_REL(E0, cr_energy0(&d, lin), 1e-14,
+              lin ? "(m) E0 = linearised U_g + U_PT + U_el" : "(m) E0 = Eq A-10 + A-11 + A-12");
+    CHECK_NEAR(max_dev(&tab, "energy", E0, E0), 0.0, 1e-8,
+               lin ? "(m) SRM_CR_LINEAR |E-E0|/E0, cor=1, 3 s" : "(m) SRM_CR |E-E0|/E0, cor=1, 3 s");
+    wr_table_free(&tab);
+    for (int simp = 0; simp < 2; ++simp) {
+      d.cor = -1.0;
+      d.simplified_cor = simp;
+      CHECK_TRUE(run_and_analyse(&d, &tab, &s) == WR_OK && s.n_impacts >= 10,
+                 "(m) run with impacts");
+      CHECK_NEAR(balance_error(&tab), 0.0, 1e-8,
+                 simp ? "(m) balance energy + e_impact = E0 (simplified COR)"
+                      : "(m) balance energy + e_impact = E0 (Housner COR)");
+      double sum = 0.0;
+      for (size_t k = 0; k < s.n_impacts; ++k) sum += s.impacts[k].dK;
+      double ei = wr_table_at(&tab, tab.nrows - 1, wr_table_col(&tab, "e_impact"));
+      CHECK_REL(sum, ei, 1e-9, "(m) sum of series dK = e_impact column");
+      wr_table_free(&tab);
+      wr_series_summary_free(&s);
+    }
+  }
+}
+
+/* Simplified COR (Fig 4-23) written out: the force F_T as a point mass
+ * F_T/g at the top centre (b, h) joins the block; Eq 2-15 for the result. */
+static double simplified_cor(const wr_rigid_def *d, double F_T) {
+  double b = d->R * sin(d->alpha), h = 2.0 * d->R * cos(d->alpha), m = F_T / d->g;
+  double M2 = d->mass + m;
+  double X = (d->mass * b + m * b) / M2, Y = (d->mass * d->R * cos(d->alpha) + m * h) / M2;
+  double I2 = d->I_o + m * (b * b + h * h);
+  return wr_srm_cor_housner(M2, hypot(X, Y), I2, atan2(X, Y));
+}
+
+/* (n) simplified COR: each impact's COR (measured from the rates) is
+ * Eq 2-15 of the block plus the point mass of the strand force at the
+ * preceding peak; it exceeds Housner's COR. */
+static void test_cr_simplified_cor(void) {
+  const double b = F44_R * sin(F44_ALPHA);
+  const double r_housner = wr_srm_cor_housner(F44_M, F44_R, F44_I, F44_ALPHA);
+  for (int lin = 0; lin < 2; ++lin) {
+    wr_rigid_def d = fig44(lin ? WR_RIGID_SRM_CR_LINEAR : WR_RIGID_SRM_CR, 0.6 * F44_ALPHA, -1.0);
+    d.simplified_cor = 1;
+    d.r_pt = 0.8;
+    d.duration = 2.0;
+    wr_table tab;
+    wr_series_summary s;
+    CHECK_TRUE(run_and_analyse(&d, &tab, &s) == WR_OK && s.n_impacts >= 3 && s.n_peaks >= 3,
+               "(n) simplified-COR run");
+    double worst = 0.0, first = NAN;
+    for (size_t k = 0; k < 3 && k < s.n_impacts && k < s.n_peaks; ++k) {
+      double x = fabs(s.theta_peaks[k]); /* the peak before impact k */
+      double F_T = d.f_pt + d.r_pt * d.k_pt * b * (lin ? x : sin(x)); /* Eq 4-16, 4-17 / A-2 */
+      double want = simplified_cor(&d, F_T);
+      if (k == 0) first = want;
+      double e = fabs(s.impacts[k].cor - want) / want;
+      if (e > worst) worst = e;
+    }
+    CHECK_NEAR(worst, 0.0, 1e-9, lin ? "(n) linear: COR of impacts 1..3 vs Fig 4-23 rule"
+                                     : "(n) COR of impacts 1..3 vs Fig 4-23 rule");
+    CHECK_TRUE(first > r_housner && s.n_impacts >= 2 && s.impacts[1].cor < s.impacts[0].cor,
+               "(n) simplified COR > Housner's and falls with the peak");
+    wr_table_free(&tab);
+    wr_series_summary_free(&s);
+  }
+}
+
+/* Zero in (0, pi/2) of the SRM-CR restoring moment (Eq A-2), by bisection. */
+static double cr_moment(const wr_rigid_def *d, double x, int lin) {
+  double b = d->R * sin(d->alpha), MgR = d->mass * d->g * d->R, K = d->k_pt * b * b;
+  if (lin) return MgR * (d->alpha - x) + d->f_pt * b + K * x;
+  return MgR * sin(d->alpha - x) + d->f_pt * b + K * sin(x);
+}
+static double cr_tip(const wr_rigid_def *d, int lin) {
+  double lo = 0.0, hi = 0.5 * 3.14159265358979323846;
+  for (int i = 0; i < 200; ++i) {
+    double mid = 0.5 * (lo + hi);
+    if (cr_moment(d, mid, lin) > 0.0) lo = mid; else hi = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+/* (o) overturning with a soft strand: the tipping angle is the zero of the
+ * restoring moment; a stiff strand has none below pi/2. */
+static void test_cr_overturn(void) {
+  for (int lin = 0; lin < 2; ++lin) {
+    wr_rigid_def d = sys1(lin ? WR_RIGID_SRM_CR_LINEAR : WR_RIGID_SRM_CR, 0.0, 1.0);
+    d.k_pt = 0.5;
+    d.f_pt = 0.2;
+    double tip = cr_tip(&d, lin);
+    wr_table tab;
+    wr_error err;
+    d.theta0 = tip * (1.0 + 1e-9);
+    wr_status st = wr_rigid_run(&d, &tab, &err);
+    CHECK_TRUE(st == WR_OVERTURNED && err.time == 0.0,
+               lin ? "(o) linear: theta0 just above the moment zero -> overturned at t = 0"
+                   : "(o) theta0 just above the moment zero -> overturned at t = 0");
+    wr_table_free(&tab);
+    d.theta0 = tip * (1.0 - 1e-6);
+    d.duration = 1.0;
+    st = wr_rigid_run(&d, &tab, &err);
+    CHECK_TRUE(st == WR_OK, "(o) ... just below it rocks back");
+    wr_table_free(&tab);
+    CHECK_TRUE(tip > SYS1_ALPHA, "(o) the strand raises the tipping angle above alpha");
+  }
+  /* stiff strand: the moment stays positive up to pi/2 -> no overturning */
+  wr_rigid_def d = fig44(WR_RIGID_SRM_CR, 1.2 * F44_ALPHA, 1.0);
+  d.duration = 0.5;
+  wr_table tab;
+  CHECK_TRUE(wr_rigid_run(&d, &tab, NULL) == WR_OK, "(o) stiff strand: released past alpha, rocks");
+  wr_table_free(&tab);
+}
+
+/* (p) the case's strands */
+static void test_cr_case(void) {
+  wr_model_def m = wr_default_model_def();
+  m.units = wr_units_get(WR_UNITS_KIP_IN_S);
+  m.body.mass = 0.0093;
+  m.body.inertia_cg = 2.5;
+  m.body.cg_y = 39.35;
+  m.body.half_width = 7.0;
+  m.body.height = 66.0;
+  m.initial.drift = 0.01;
+  CHECK_TRUE(wr_model_rigid_kind(&m, 0) == WR_RIGID_SRM && wr_model_rigid_kind(&m, 1) == WR_RIGID_SRM_LINEAR,
+             "(p) no tendons -> SRM / SRM_LINEAR");
+  m.n_tendons = 2;
+  m.tendons[0] = (wr_tendon_def){.body_x = 0, .body_y = 66, .found_x = 0, .found_y = -114,
+                                 .ea = 0.217 * 29000, .free_length = 0, .prestress = 5.5};
+  m.tendons[1] = (wr_tendon_def){.body_x = 1, .body_y = 66, .found_x = 1, .found_y = -24,
+                                 .ea = 1000, .free_length = 200, .prestress = 1.5};
+  CHECK_TRUE(wr_model_rigid_kind(&m, 0) == WR_RIGID_SRM_CR &&
+                 wr_model_rigid_kind(&m, 1) == WR_RIGID_SRM_CR_LINEAR,
+             "(p) tendons -> SRM_CR / SRM_CR_LINEAR");
+  wr_rigid_def d = wr_model_rigid_def(&m, WR_RIGID_SRM_CR);
+  /* k = EA / L_u summed; tendon 0 has L_u = anchor distance 66 + 114 = 180 in */
+  CHECK_REL(d.k_pt, 0.217 * 29000 / 180.0 + 1000.0 / 200.0, 1e-14, "(p) k_pt = sum EA/L_u");
+  CHECK_REL(d.f_pt, 7.0, 1e-15, "(p) f_pt = sum F_PT");
+  CHECK_TRUE(d.kind == WR_RIGID_SRM_CR && isnan(d.b_pt) && d.h_pt == 66.0 && d.r_pt == 1.0 &&
+                 d.simplified_cor == 0,
+             "(p) kind kept, b_pt NaN, h_pt = column height, r_pt 1");
+}
+
+/* (q) SRM-CR input errors name the field */
+static void test_cr_input_errors(void) {
+  struct {
+    const char *field;
+    wr_rigid_def d;
+  } cases[9];
+  int nc = 0;
+  wr_rigid_def base = fig44(WR_RIGID_SRM_CR, 0.05, -1.0);
+  cases[nc].field = "k_pt", cases[nc].d = base, cases[nc++].d.k_pt = -1.0;
+  cases[nc].field = "f_pt", cases[nc].d = base, cases[nc++].d.f_pt = NAN;
+  cases[nc].field = "r_pt", cases[nc].d = base, cases[nc++].d.r_pt = 0.0;
+  cases[nc].field = "r_pt", cases[nc].d = base, cases[nc++].d.r_pt = 1.01;
+  cases[nc].field = "b_pt", cases[nc].d = base, cases[nc++].d.b_pt = -2.0;
+  cases[nc].field = "h_pt", cases[nc].d = base, cases[nc++].d.h_pt = INFINITY;
+  cases[nc].field = "simplified_cor", cases[nc].d = base, cases[nc++].d.simplified_cor = 2;
+  cases[nc].field = "simplified_cor", cases[nc].d = base, cases[nc].d.simplified_cor = 1,
+  cases[nc++].d.cor = 0.9;
+  cases[nc].field = "k_pt", cases[nc].d = base, cases[nc].d.kind = WR_RIGID_SRM,
+  cases[nc++].d.k_pt = NAN; /* validated for every kind */
+  for (int i = 0; i < nc; ++i) {
+    wr_table tab;
+    wr_error err;
+    wr_status st = wr_rigid_run(&cases[i].d, &tab, &err);
+    char what[96];
+    snprintf(what, sizeof what, "(q) bad %s -> WR_ERR_INPUT, field \"%s\"", cases[i].field,
+             cases[i].field);
+    CHECK_TRUE(st == WR_ERR_INPUT && strcmp(err.field, cases[i].field) == 0 && tab.nrows == 0,
+               what);
+    wr_table_free(&tab);
+  }
+  const double b = F44_R * sin(F44_ALPHA);
+  CHECK_TRUE(isnan(wr_srm_cr_quarter_period(F44_I, F44_M, G_IN, F44_R, F44_ALPHA, F44_K, F44_F, b,
+                                            0.0, 0.05)) &&
+                 isnan(wr_srm_cr_quarter_period(F44_I, F44_M, G_IN, F44_R, F44_ALPHA, -1, F44_F, b,
+                                                1.0, 0.05)) &&
+                 isinf(wr_srm_cr_quarter_period(F44_I, F44_M, G_IN, F44_R, F44_ALPHA, 0.0, 0.0, b,
+                                                1.0, F44_ALPHA)) &&
+                 wr_srm_cr_quarter_period(F44_I, F44_M, G_IN, F44_R, F44_ALPHA, F44_K, F44_F, b,
+                                          1.0, 0.0) == 0.0,
+             "(q) wr_srm_cr_quarter_period: NaN on bad input, INFINITY past tipping, 0 at 0");
+}
+
 int main(void) {
   test_housner_cor();
   test_quarter_period();
@@ -500,5 +925,14 @@ int main(void) {
   test_overturn();
   test_mfrm();
   test_input_errors();
+  test_cr_linear();
+  test_cr_slender();
+  test_cr_zero_strand();
+  test_cr_rpt();
+  test_cr_energy();
+  test_cr_simplified_cor();
+  test_cr_overturn();
+  test_cr_case();
+  test_cr_input_errors();
   CHECK_DONE();
 }

@@ -8,8 +8,21 @@
  *                        nonlinear SRM plus continuous dissipation c*theta_dot
  *                        while the block falls towards the base, and recovery
  *                        -r'*c*theta_dot while it rises; impacts as SRM.
+ *   WR_RIGID_SRM_CR      SRM-CR, controlled rocking (Appendix Eq A-2): the
+ *                        nonlinear SRM plus an unbonded post-tensioned strand
+ *                        whose force F_PT + F_el acts along the column
+ *                        centreline at the constant lever arm b about the
+ *                        rocking corner, F_el = r_PT k b sin|theta| (Eq A-1,
+ *                        4-16, 4-17); impacts as SRM (Eq 4-9 = A-8).
+ *   WR_RIGID_SRM_CR_LINEAR  the same, linearised: Eq 4-11 / A-3 (closed
+ *                        forms Eq 4-12..4-15 are exact for it).
  *
- * All three take a base inclination beta (Eq 3-8..3-12): on the corner with
+ * The CR kinds with r_PT < 1 are the thesis's "modified SRM-CR" (Eq 4-16,
+ * 4-17); with simplified_cor = 1 the COR of each impact follows the
+ * simplified approach of Fig 4-23.  With k_pt = f_pt = 0 they are SRM and
+ * SRM_LINEAR exactly.
+ *
+ * All kinds take a base inclination beta (Eq 3-8..3-12): on the corner with
  * sign S = sign(theta) the effective slenderness is alpha_S = alpha - S*beta.
  * Sign convention: theta > 0 rocks on one corner (O, effective angle
  * alpha - beta), theta < 0 on the other (O', alpha + beta).  See
@@ -31,7 +44,9 @@ extern "C" {
 typedef enum wr_rigid_kind {
   WR_RIGID_SRM = 0,
   WR_RIGID_SRM_LINEAR = 1,
-  WR_RIGID_MFRM = 2
+  WR_RIGID_MFRM = 2,
+  WR_RIGID_SRM_CR = 3,
+  WR_RIGID_SRM_CR_LINEAR = 4
 } wr_rigid_kind;
 
 typedef struct wr_rigid_def {
@@ -50,6 +65,22 @@ typedef struct wr_rigid_def {
   double output_dt;  /* output interval [s]; default 1e-3 */
   double c_mfrm;     /* MFRM continuous dissipation c [F*L*s] (Eq 3-24); >= 0; default 0 */
   double r_mfrm;     /* MFRM recovery fraction r' (Eq 3-25), 0..1; default 0 */
+  /* Controlled rocking (used by the SRM_CR kinds; validated always, ignored by
+   * SRM, SRM_LINEAR and MFRM, so a case's free-rocking comparison can keep
+   * its strand data): */
+  double k_pt;       /* strand axial stiffness k = EA / L_u [F/L], >= 0; default 0 */
+  double f_pt;       /* initial prestress F_PT [F], >= 0; default 0 */
+  double r_pt;       /* elongation reduction factor r_PT of the modified SRM-CR
+                        (Eq 4-16, 4-17: x = r_PT b theta), 0 < r_pt <= 1; default 1 */
+  double b_pt;       /* horizontal lever arm b of the strand about the rocking corner [L],
+                        > 0; NaN (default): R sin(alpha), the strand on the centreline */
+  double h_pt;       /* height of the block's top edge [L] (the point mass of the
+                        simplified COR, Fig 4-23), > 0; NaN (default): 2 R cos(alpha),
+                        the top of a block with its CG at mid-height */
+  int simplified_cor; /* 1: COR of each impact by the simplified approach (Fig 4-23):
+                        Eq 2-15 for the block plus a point mass (F_PT + F_el(peak)) / g
+                        at (b_pt, h_pt), F_el at the preceding displacement peak;
+                        requires cor <= 0.  0 (default): constant COR */
   double rtol;       /* CVODE relative tolerance, 1e-14..1e-3; default 1e-10 */
   double stop_below; /* stop at a displacement peak with |theta| < stop_below [rad];
                         > 0 (prevents the Zeno pile-up of impacts); default 1e-6 */
@@ -90,6 +121,27 @@ double wr_srm_quarter_period_nonlinear(double p, double alpha, double beta, doub
  * 0 <= cor <= 1, 0 <= theta0_over_alpha <= 1; NaN otherwise. */
 double wr_srm_amplitude_after(int n, double cor, double theta0_over_alpha);
 
+/* Controlled-rocking dynamic parameter p_c = sqrt((k b^2 - M g R) / I_o),
+ * Eq 4-14 / A-6 [1/s].  For the modified SRM-CR pass r_PT * k as k
+ * (Eq 4-17: F_el = k r_PT b theta).  NaN when k b^2 <= M g R (the linearised
+ * motion is then not harmonic) or on invalid input. */
+double wr_srm_cr_p(double I_o, double M, double g, double R, double k, double b);
+
+/* Quarter period (release from rest at theta0 to the first impact) of the
+ * linearised SRM-CR, Eq 4-11 with F_el = r_PT k b theta (Eq 4-16, 4-17):
+ *   s = (r_PT k b^2 - M g R) / I_o,  beta_c = (M g R alpha + F_PT b) / I_o (Eq 4-13),
+ *   s > 0:  (1/p_c) acos(beta_c / (beta_c + |theta0| p_c^2)),  p_c^2 = s   (Eq 4-15),
+ *   s = 0:  sqrt(2 |theta0| / beta_c),
+ *   s < 0:  (1/q) acosh(1 / (1 - |theta0| q^2 / beta_c)),  q^2 = -s
+ * (the last two solve the same linear equation when the strand is softer
+ * than Eq 4-15 assumes).  Evaluated as atan / atanh forms that stay accurate
+ * as s -> 0.  alpha is the slenderness on the rocking corner (alpha - S beta
+ * on an inclined base).  Returns 0 for theta0 = 0, +INFINITY when s < 0 and
+ * |theta0| >= beta_c / q^2 (no return), NaN on invalid input (I_o, M, g,
+ * R, b > 0; 0 < alpha < pi/2; k, f_pt >= 0; 0 < r_pt <= 1). */
+double wr_srm_cr_quarter_period(double I_o, double M, double g, double R, double alpha,
+                                double k, double f_pt, double b, double r_pt, double theta0);
+
 /* Integrate the model with CVODE (Adams, dense Newton, analytic Jacobian)
  * from release until `duration`, or until a displacement peak smaller than
  * `stop_below` (WR_OK), or until the block overturns (WR_OVERTURNED; the
@@ -100,7 +152,8 @@ double wr_srm_amplitude_after(int n, double cor, double theta0_over_alpha);
  * Columns:
  *   t [s], theta [rad], theta_dot [rad/s],
  *   energy   [energy_unit]  K + U (Eq 3-13 + Eq 3-11/3-12; for SRM_LINEAR the
- *                           consistent linearised U, see docs),
+ *                           consistent linearised U, see docs); the SRM_CR
+ *                           kinds add U_PT + U_el (Eq A-9..A-12),
  *   e_impact [energy_unit]  cumulative impact loss, sum of dK (Eq 3-15),
  *   e_cont   [energy_unit]  cumulative net continuous dissipation (MFRM),
  *   so energy + e_impact + e_cont = energy at release (the balance).
@@ -116,9 +169,17 @@ wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err);
  * body rocks on for theta > 0 (a centred CG makes both corners equal), beta
  * from the pad inclination, COR from the case (rigid.cor) or Eq 2-15,
  * theta0 = initial drift, duration and output rate from the solver section,
- * MFRM c and r' from rigid.mfrm_c / rigid.mfrm_r. */
+ * MFRM c and r' from rigid.mfrm_c / rigid.mfrm_r, and the strands summed:
+ * k_pt = sum EA / L_u (L_u <= 0: the anchor distance at rest), f_pt = sum
+ * F_PT; b_pt = NaN (R sin alpha), h_pt = the column height (body.height),
+ * r_pt = 1, simplified_cor = 0.  The strands' yield is not modelled. */
 struct wr_model_def;
 wr_rigid_def wr_model_rigid_def(const struct wr_model_def *d, wr_rigid_kind kind);
+
+/* The rigid kind matching a case: WR_RIGID_SRM_CR (linear != 0:
+ * WR_RIGID_SRM_CR_LINEAR) when it has tendons, else WR_RIGID_SRM
+ * (WR_RIGID_SRM_LINEAR). */
+wr_rigid_kind wr_model_rigid_kind(const struct wr_model_def *d, int linear);
 
 #ifdef __cplusplus
 }
