@@ -21,7 +21,8 @@ static const char *usage_text =
     "  bench         cost of System 1 at 3%% drift for N = 16 ... 4096 springs\n"
     "\n"
     "options (run, compare):\n"
-    "  --model M     winkler (default), srm, srm-linear, mfrm   [run only]\n"
+    "  --model M     winkler (default), srm, srm-linear, mfrm, srm-cr, srm-cr-linear,\n"
+    "                srm-cr-rpt, srm-cr-scor   [run only]\n"
     "  --out DIR     output folder (default out/NAME)\n"
     "  --springs N   override pad.springs\n"
     "  --duration S  override solver.duration [s]\n"
@@ -273,6 +274,38 @@ static int run_winkler(const wr_model_def *d, wr_result *r, wr_status *st, wr_er
   return 0;
 }
 
+/* r_PT of the Winkler model at the initial drift (static, jack-held) */
+static double winkler_static_rpt(const wr_model_def *d) {
+  wr_model *m;
+  wr_error err;
+  double rpt = NAN, th = d->initial.drift;
+  if (d->n_tendons == 0 || th == 0 || wr_model_create(d, &m, &err) != WR_OK) return NAN;
+  wr_table t;
+  if (wr_model_pushover(m, &th, 1, &t, &err) == WR_OK && t.nrows == 1) rpt = wr_table_at(&t, 0, 12);
+  wr_table_free(&t);
+  wr_model_destroy(m);
+  return rpt;
+}
+
+/* the rigid models by name, from a case */
+static int rigid_model_def(const wr_model_def *d, const char *name, wr_rigid_def *rd) {
+  if (!strcmp(name, "srm")) *rd = wr_model_rigid_def(d, WR_RIGID_SRM);
+  else if (!strcmp(name, "srm-linear")) *rd = wr_model_rigid_def(d, WR_RIGID_SRM_LINEAR);
+  else if (!strcmp(name, "mfrm")) *rd = wr_model_rigid_def(d, WR_RIGID_MFRM);
+  else if (!strcmp(name, "srm-cr")) *rd = wr_model_rigid_def(d, WR_RIGID_SRM_CR);
+  else if (!strcmp(name, "srm-cr-linear")) *rd = wr_model_rigid_def(d, WR_RIGID_SRM_CR_LINEAR);
+  else if (!strcmp(name, "srm-cr-rpt")) {
+    *rd = wr_model_rigid_def(d, WR_RIGID_SRM_CR);
+    rd->r_pt = d->r_pt > 0 ? d->r_pt : winkler_static_rpt(d);
+  } else if (!strcmp(name, "srm-cr-scor")) {
+    *rd = wr_model_rigid_def(d, WR_RIGID_SRM_CR);
+    rd->simplified_cor = 1;
+    rd->cor = -1;
+  } else
+    return -1;
+  return 0;
+}
+
 static int cmd_run(int argc, char **argv) {
   opts o;
   if (parse_opts(argc, argv, &o) != 0) return EXIT_USAGE;
@@ -296,15 +329,12 @@ static int cmd_run(int argc, char **argv) {
     if (run_winkler(&c.model, &r, &st, &err) != 0) return cli_exit_for(st);
     series = r.series;
   } else {
-    wr_rigid_kind k;
-    if (!strcmp(o.model, "srm")) k = WR_RIGID_SRM;
-    else if (!strcmp(o.model, "srm-linear")) k = WR_RIGID_SRM_LINEAR;
-    else if (!strcmp(o.model, "mfrm")) k = WR_RIGID_MFRM;
-    else {
-      fprintf(stderr, "winkrock: unknown model '%s' (winkler, srm, srm-linear, mfrm)\n", o.model);
+    wr_rigid_def rd;
+    if (rigid_model_def(&c.model, o.model, &rd) != 0) {
+      fprintf(stderr, "winkrock: unknown model '%s' (winkler, srm, srm-linear, mfrm, srm-cr, "
+                      "srm-cr-linear, srm-cr-rpt, srm-cr-scor)\n", o.model);
       return EXIT_USAGE;
     }
-    wr_rigid_def rd = wr_model_rigid_def(&c.model, k);
     st = wr_rigid_run(&rd, &series, &err);
   }
   char path[1200];
@@ -373,21 +403,31 @@ static int cmd_compare(int argc, char **argv) {
   }
   const wr_model_def *d = &c.model;
   wr_rigid_props p = wr_body_rigid_props(&d->body, d->units.g);
-  enum { NM = 3 };
-  const char *names[NM] = {"winkler", "srm", "mfrm"};
+  int cr = d->n_tendons > 0;
+  enum { NM = 4 };
+  /* free rocking: Winkler, SRM, MFRM; controlled rocking: Winkler, SRM-CR,
+   * SRM-CR with r_PT (Eq 4-16/4-17), SRM-CR with the simplified COR (Fig 4-23) */
+  const char *names[NM] = {"winkler", cr ? "srm-cr" : "srm", cr ? "srm-cr-rpt" : "mfrm",
+                           cr ? "srm-cr-scor" : ""};
+  const char *labels[NM] = {"Winkler", cr ? "SRM-CR" : "SRM", cr ? "SRM-CR r_PT" : "MFRM",
+                            cr ? "SRM-CR sCOR" : ""};
   wr_table series[NM];
   analysed an[NM];
   wr_status st[NM];
-  int have[NM] = {1, 1, d->mfrm_c > 0};
+  int have[NM] = {1, 1, cr || d->mfrm_c > 0, cr};
   wr_error err[NM];
   wr_result r;
   memset(&r, 0, sizeof r);
+  double rpt_used = NAN;
   if (run_winkler(d, &r, &st[0], &err[0]) != 0) return cli_exit_for(st[0]);
   series[0] = r.series;
   for (int k = 1; k < NM; ++k) {
     wr_table_init(&series[k]);
+    st[k] = WR_OK;
     if (!have[k]) continue;
-    wr_rigid_def rd = wr_model_rigid_def(d, k == 1 ? WR_RIGID_SRM : WR_RIGID_MFRM);
+    wr_rigid_def rd;
+    rigid_model_def(d, names[k], &rd);
+    if (!strcmp(names[k], "srm-cr-rpt")) rpt_used = rd.r_pt;
     st[k] = wr_rigid_run(&rd, &series[k], &err[k]);
   }
   for (int k = 0; k < NM; ++k) {
@@ -404,53 +444,78 @@ static int cmd_compare(int argc, char **argv) {
   }
   print_props(&c);
   double cor = d->cor_rigid > 0 ? d->cor_rigid : p.cor_housner;
-  printf("\nWinkler model vs Housner's SRM (nonlinear Eq 2-6, COR %.4f%s)%s\n", cor,
-         d->cor_rigid > 0 ? " from the case" : " from Eq 2-15",
-         have[2] ? " vs MFRM (Eq 3-24..3-30)" : "");
-  printf("linear closed forms: T/4 by Eq %s for the SRM peak, peak by Eq 3-7 (level base)\n\n",
-         d->pad.inclination != 0 ? "3-10" : "2-12");
-  printf(" half |  Winkler peak   T/4 [s] |  SRM peak   T/4 [s] | Eq 3-7 peak  Eq 2-12/3-10 T/4 |%s\n",
-         have[2] ? " MFRM peak  T/4 [s]" : "");
+  wr_rigid_def r1 = wr_model_rigid_def(d, cr ? WR_RIGID_SRM_CR : WR_RIGID_SRM);
+  if (cr) {
+    printf("\nWinkler model vs SRM-CR (nonlinear Eq A-2, COR %.4f), SRM-CR with r_PT = %.4f (Eq 4-16/4-17; %s)\n"
+           "and SRM-CR with the simplified COR (Fig 4-23); strand k = %.4g %s/%s, F_PT = %.4g %s\n",
+           cor, rpt_used, d->r_pt > 0 ? "from the case" : "the Winkler model's static value at the release drift",
+           r1.k_pt, d->units.force, d->units.length, r1.f_pt, d->units.force);
+    printf("linear closed form: T/4 by Eq 4-15 for the SRM-CR peak\n\n");
+  } else {
+    printf("\nWinkler model vs Housner's SRM (nonlinear Eq 2-6, COR %.4f%s)%s\n", cor,
+           d->cor_rigid > 0 ? " from the case" : " from Eq 2-15",
+           have[2] ? " vs MFRM (Eq 3-24..3-30)" : "");
+    printf("linear closed forms: T/4 by Eq %s for the SRM peak, peak by Eq 3-7 (level base)\n\n",
+           d->pad.inclination != 0 ? "3-10" : "2-12");
+  }
+  printf(" half |");
+  for (int k = 0; k < NM; ++k)
+    if (have[k]) printf(" %12s  T/4 [s] |", labels[k]);
+  printf(cr ? "  Eq 4-15 T/4\n" : " Eq 3-7 peak  Eq 2-12/3-10 T/4\n");
   double a0 = d->initial.drift / p.alpha;
   for (size_t i = 0; i < 16; ++i) {
     int any = 0;
     for (int k = 0; k < NM; ++k) any |= have[k] && an[k].ok && i < an[k].s.n_half;
     if (!any) break;
     printf(" %4zu |", i + 1);
-    for (int k = 0; k < 2; ++k) {
+    for (int k = 0; k < NM; ++k) {
+      if (!have[k]) continue;
       if (an[k].ok && i < an[k].s.n_half)
-        printf(" %12.5f  %8.4f |", an[k].s.half[i].theta_peak, an[k].s.half[i].quarter_period);
+        printf(" %12.5f  %7.4f |", an[k].s.half[i].theta_peak, an[k].s.half[i].quarter_period);
       else
-        printf(" %12s  %8s |", "-", "-");
+        printf(" %12s  %7s |", "-", "-");
     }
-    double lin_peak = p.alpha * wr_srm_amplitude_after((int)i, cor, a0);
-    double srm_pk = an[1].ok && i < an[1].s.n_half ? fabs(an[1].s.half[i].theta_peak) : lin_peak;
-    double beta = d->pad.inclination * ((i % 2) ? -1 : 1) * (d->initial.drift >= 0 ? 1 : -1);
-    printf(" %11.5f  %15.4f |", lin_peak, wr_srm_quarter_period_linear(p.p, p.alpha, beta, srm_pk));
-    if (have[2]) {
-      if (an[2].ok && i < an[2].s.n_half)
-        printf(" %9.5f  %8.4f", an[2].s.half[i].theta_peak, an[2].s.half[i].quarter_period);
+    double srm_pk = an[1].ok && i < an[1].s.n_half ? fabs(an[1].s.half[i].theta_peak) : NAN;
+    if (cr) {
+      double bpt = p.R * sin(p.alpha);
+      printf("  %10.4f\n", wr_srm_cr_quarter_period(p.I_o, p.mass, d->units.g, p.R, p.alpha, r1.k_pt,
+                                                     r1.f_pt, bpt, 1.0, srm_pk));
+    } else {
+      double lin_peak = p.alpha * wr_srm_amplitude_after((int)i, cor, a0);
+      if (!isfinite(srm_pk)) srm_pk = lin_peak;
+      double beta = d->pad.inclination * ((i % 2) ? -1 : 1) * (d->initial.drift >= 0 ? 1 : -1);
+      printf(" %11.5f  %15.4f\n", lin_peak, wr_srm_quarter_period_linear(p.p, p.alpha, beta, srm_pk));
     }
-    printf("\n");
   }
-  printf("\n impact |  Winkler t [s]  approach  COR     |  SRM t [s]  approach  COR\n");
+  printf("\n impact |");
+  for (int k = 0; k < NM; ++k)
+    if (have[k]) printf(" %11s t [s]  approach  COR    |", labels[k]);
+  printf("\n");
   for (size_t i = 0; i < 12; ++i) {
-    int any = (an[0].ok && i < an[0].s.n_impacts) || (an[1].ok && i < an[1].s.n_impacts);
+    int any = 0;
+    for (int k = 0; k < NM; ++k) any |= have[k] && an[k].ok && i < an[k].s.n_impacts;
     if (!any) break;
     printf(" %6zu |", i + 1);
-    for (int k = 0; k < 2; ++k) {
+    for (int k = 0; k < NM; ++k) {
+      if (!have[k]) continue;
       if (an[k].ok && i < an[k].s.n_impacts)
-        printf(" %12.4f  %8.4f  %6.4f |", an[k].s.impacts[i].t, an[k].s.impacts[i].theta_dot_approach,
-               an[k].s.impacts[i].cor);
+        printf(" %17.4f  %8.4f  %6.4f |", an[k].s.impacts[i].t,
+               an[k].s.impacts[i].theta_dot_approach, an[k].s.impacts[i].cor);
       else
-        printf(" %12s  %8s  %6s |", "-", "-", "-");
+        printf(" %17s  %8s  %6s |", "-", "-", "-");
     }
     printf("\n");
   }
   printf("\nWinkler: %ld steps, %.3f s; max energy balance error %.3g%s\n", r.stats.steps,
          r.stats.wall_seconds, r.stats.max_balance_error,
          r.stats.max_balance_error > 1e-3 ? " ** LARGE **" : "");
-  printf("wrote %s/{winkler,srm%s}_{series,impacts,half_cycles}.csv\n", dir, have[2] ? ",mfrm" : "");
+  printf("wrote %s/{", dir);
+  for (int k = 0, first = 1; k < NM; ++k)
+    if (have[k]) {
+      printf("%s%s", first ? "" : ",", names[k]);
+      first = 0;
+    }
+  printf("}_{series,impacts,half_cycles}.csv\n");
   int code = EXIT_OK;
   if (st[0] == WR_OK && r.stats.max_balance_error > d->solver.balance_tolerance) {
     fprintf(stderr, "winkrock: warning: Winkler energy balance error %.3g exceeds %.3g: tighten solver.rtol\n",

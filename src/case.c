@@ -417,11 +417,12 @@ static wr_status parse_doc(parser *p) {
   yaml_node_t *sn = map_get(p, root, "solver");
   if (sn) TRY(parse_solver(p, sn));
   yaml_node_t *rn = map_get(p, root, "rigid");
-  static const char *const rk[] = {"cor", "mfrm_c", "mfrm_r", NULL};
+  static const char *const rk[] = {"cor", "mfrm_c", "mfrm_r", "r_pt", NULL};
   TRY(check_keys(p, rn, "rigid", rk));
   TRY(get_num(p, rn, "rigid", "cor", &d->cor_rigid, NULL));
   TRY(get_num(p, rn, "rigid", "mfrm_c", &d->mfrm_c, NULL));
   TRY(get_num(p, rn, "rigid", "mfrm_r", &d->mfrm_r, NULL));
+  TRY(get_num(p, rn, "rigid", "r_pt", &d->r_pt, NULL));
   yaml_node_t *tn = map_get(p, root, "tendons");
   if (tn) TRY(parse_tendons(p, tn));
   yaml_node_t *se = map_get(p, root, "sensors");

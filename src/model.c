@@ -132,6 +132,7 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
     REQUIRE(isfinite(d->sensors[i].x) && isfinite(d->sensors[i].y), "sensors",
             "sensor %d position must be finite", i);
   REQUIRE(isfinite(d->cor_rigid) && d->cor_rigid <= 1, "rigid.cor", "COR must be <= 1");
+  REQUIRE(isfinite(d->r_pt) && d->r_pt <= 1, "rigid.r_pt", "r_PT must be <= 1 (<= 0: from the Winkler model)");
   REQUIRE(d->n_tendons >= 0 && d->n_tendons <= WR_MAX_TENDONS, "tendons", "at most %d tendons",
           WR_MAX_TENDONS);
   for (int j = 0; j < d->n_tendons; ++j) {

@@ -183,6 +183,8 @@ typedef struct wr_model_def {
   double cor_rigid;      /* COR for the rigid models; <= 0: Housner Eq 2-15 */
   double mfrm_c;         /* MFRM c [F L s] (Eq 3-24) */
   double mfrm_r;         /* MFRM recovery r' (Eq 3-25) */
+  double r_pt;           /* r_PT for the modified SRM-CR (Eq 4-16/4-17); <= 0: the Winkler
+                            model's static value at the initial drift (compare) */
   char name[64];
 } wr_model_def;
 wr_model_def wr_default_model_def(void);
