@@ -18,6 +18,7 @@ static const char *usage_text =
     "  info CASE     derived body and pad properties (Table 3-1 quantities)\n"
     "  pushover CASE quasi-static drift (jack at the top): moment, neutral axis, tendon, r_PT\n"
     "                [--max D] [--steps N] [--cyclic] [--out DIR]\n"
+    "  predict CASE...  r_PT and T/4 of the Winkler model next to SRM-CR (tendon cases)\n"
     "  bench         cost of System 1 at 3%% drift for N = 16 ... 4096 springs\n"
     "\n"
     "options (run, compare):\n"
@@ -623,6 +624,112 @@ static int cmd_pushover(int argc, char **argv) {
   return cli_exit_for(st);
 }
 
+/* ---- predict: r_PT and T/4 of the Winkler model next to SRM-CR ----------- */
+static int cmd_predict(int argc, char **argv) {
+  const char *outdir = "out/predict";
+  int ncase = 0;
+  for (int i = 2; i < argc; ++i) {
+    if (!strcmp(argv[i], "--out") && i + 1 < argc) { outdir = argv[++i]; continue; }
+    if (argv[i][0] == '-') { fprintf(stderr, "winkrock: unknown option %s\n", argv[i]); return EXIT_USAGE; }
+    ++ncase;
+  }
+  if (!ncase) {
+    fprintf(stderr, "usage: winkrock predict CASE... [--out DIR]   (cases with tendons)\n");
+    return EXIT_USAGE;
+  }
+  if (cli_mkdirs(outdir) != 0) {
+    fprintf(stderr, "winkrock: error: cannot create output folder '%s'\n", outdir);
+    return EXIT_IO;
+  }
+  wr_table t;
+  wr_table_init(&t);
+  printf("Winkler model vs SRM-CR: r_PT = elongation / (b theta) at the release drift (static,\n"
+         "jack-held), first quarter period T/4 of the Winkler run, of SRM-CR (Eq 4-15 and the\n"
+         "nonlinear Eq A-2) and of the modified SRM-CR with the Winkler r_PT (Eq 4-16/4-17).\n"
+         "The Winkler runs keep the case's body damping (Rayleigh ALPHA); SRM-CR has none.\n\n");
+  printf(" %-36s %8s %6s %8s %10s %10s %10s %10s %8s\n", "case", "F_PT", "drift", "r_PT",
+         "T/4 Wink.", "Eq 4-15", "Eq A-2", "A-2 r_PT", "Wink/A-2");
+  int code = EXIT_OK;
+  for (int i = 2; i < argc; ++i) {
+    if (!strcmp(argv[i], "--out")) { ++i; continue; }
+    wr_case c;
+    wr_error err;
+    if (wr_case_load(argv[i], &c, &err) != WR_OK) {
+      cli_error(&err);
+      code = cli_exit_for(err.status);
+      continue;
+    }
+    wr_model_def *d = &c.model;
+    if (d->n_tendons == 0) {
+      fprintf(stderr, "winkrock: %s has no tendons; skipped\n", argv[i]);
+      continue;
+    }
+    if (t.ncols == 0) {
+      wr_table_add_col(&t, "f_pt", d->units.force);
+      wr_table_add_col(&t, "drift", "1");
+      wr_table_add_col(&t, "r_pt_winkler", "1");
+      wr_table_add_col(&t, "T4_winkler", "s");
+      wr_table_add_col(&t, "T4_srm_cr_eq4_15", "s");
+      wr_table_add_col(&t, "T4_srm_cr_A2", "s");
+      wr_table_add_col(&t, "T4_srm_cr_rpt", "s");
+    }
+    wr_rigid_props p = wr_body_rigid_props(&d->body, d->units.g);
+    wr_rigid_def rd = wr_model_rigid_def(d, WR_RIGID_SRM_CR);
+    double q415 = wr_srm_cr_quarter_period(p.I_o, p.mass, d->units.g, p.R, p.alpha, rd.k_pt, rd.f_pt,
+                                           p.R * sin(p.alpha), 1.0, d->initial.drift);
+    double rpt = winkler_static_rpt(d);
+    /* the first quarter only: run to 2.5 x the SRM-CR estimate */
+    double t4[3] = {NAN, NAN, NAN};
+    d->solver.duration = fmin(d->solver.duration, 2.5 * q415);
+    d->solver.output_rate = fmax(d->solver.output_rate, 10000);
+    rd.duration = d->solver.duration;
+    rd.output_dt = 1.0 / d->solver.output_rate;
+    wr_result r;
+    wr_status st;
+    wr_table rs[2];
+    const wr_table *tabs[3] = {NULL, NULL, NULL};
+    if (run_winkler(d, &r, &st, &err) == 0 && (st == WR_OK || r.series.nrows > 2)) tabs[0] = &r.series;
+    wr_rigid_def rr = rd;
+    rr.r_pt = isfinite(rpt) && rpt > 0 && rpt <= 1 ? rpt : 1.0;
+    st = wr_rigid_run(&rd, &rs[0], &err);
+    tabs[1] = &rs[0];
+    st = wr_rigid_run(&rr, &rs[1], &err);
+    tabs[2] = &rs[1];
+    for (int k = 0; k < 3; ++k) {
+      if (!tabs[k]) continue;
+      int ct = wr_table_col(tabs[k], "theta");
+      for (size_t j = 1; j < tabs[k]->nrows && isnan(t4[k]); ++j) {
+        double a = wr_table_at(tabs[k], j - 1, ct), b2 = wr_table_at(tabs[k], j, ct);
+        if (a * b2 <= 0 && a != 0) {
+          double ta = wr_table_at(tabs[k], j - 1, 0), tb = wr_table_at(tabs[k], j, 0);
+          t4[k] = ta + (tb - ta) * a / (a - b2);
+        }
+      }
+    }
+    const char *base = strrchr(argv[i], '/');
+    base = base ? base + 1 : argv[i];
+    printf(" %-36.36s %8.4g %5.1f%% %8.4f %10.5f %10.5f %10.5f %10.5f %8.4f\n", base, rd.f_pt,
+           100 * d->initial.drift, rpt, t4[0], q415, t4[1], t4[2], t4[0] / t4[1]);
+    fflush(stdout);
+    double row[7] = {rd.f_pt, d->initial.drift, rpt, t4[0], q415, t4[1], t4[2]};
+    wr_table_push(&t, row);
+    wr_result_free(&r);
+    wr_table_free(&rs[0]);
+    wr_table_free(&rs[1]);
+  }
+  char path[1200];
+  snprintf(path, sizeof path, "%s/predict.csv", outdir);
+  wr_error werr;
+  if (wr_table_write_csv(&t, path, &werr) != WR_OK) {
+    cli_error(&werr);
+    code = EXIT_IO;
+  } else {
+    printf("\nwrote %s\n", path);
+  }
+  wr_table_free(&t);
+  return code;
+}
+
 int main(int argc, char **argv) {
   if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
     fputs(usage_text, argc < 2 ? stderr : stdout);
@@ -636,6 +743,7 @@ int main(int argc, char **argv) {
   if (!strcmp(argv[1], "compare")) return cmd_compare(argc, argv);
   if (!strcmp(argv[1], "info")) return cmd_info(argc, argv);
   if (!strcmp(argv[1], "pushover")) return cmd_pushover(argc, argv);
+  if (!strcmp(argv[1], "predict")) return cmd_predict(argc, argv);
   if (!strcmp(argv[1], "bench")) return cli_bench(argc, argv);
   fprintf(stderr, "winkrock: unknown command '%s'\n\n%s", argv[1], usage_text);
   return EXIT_USAGE;
