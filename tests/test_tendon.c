@@ -17,6 +17,7 @@
 #include "common.h"
 #include "jacobian_check.h"
 #include "winkrock/case.h"
+#include "winkrock/rigid.h"
 
 static const double H = 66.0, D = 30.0, b = 7.0;
 
@@ -242,6 +243,83 @@ int main(void) {
     /* Richardson with the error ~ k^-1/2: T_inf = T3 - (T2 - T3)/(sqrt(10) - 1) */
     double tinf = tq[2] - (tq[1] - tq[2]) / (sqrt(10.0) - 1.0);
     CHECK_REL(tinf, q, 3e-4, "extrapolated rigid limit = the rigid SRM-CR quarter period");
+  }
+  /* ---- rigid limit vs the thesis's SRM-CR (Eq 4-12, 4-15, A-2) ----
+   * SRM-CR takes the strand force along the centreline with lever arm b and
+   * elongation b sin(theta) (Eq 4-10).  The true geometry drops below that by
+   * theta H D/(2(H+D)) per radian (see rigid_elongation), so the comparison
+   * uses a short anchor below the base (D = 1 in: 0.49 theta per radian) and
+   * a small drift (0.5%), where the two agree to ~1e-4 in the elongation. The
+   * stiffness is kept at 35 kip/in (free length 180 in). */
+  {
+    const double Dd = 1.0, fpt = 5.5, th0 = 0.005;
+    const double E[3] = {600, 6000, 60000};
+    double tq[3], qa2 = NAN, q415 = NAN, dev = NAN;
+    for (int k = 0; k < 3; ++k) {
+      wr_model_def d = system1_def(th0, 128);
+      d.n_tendons = 1;
+      d.tendons[0] = (wr_tendon_def){0, H, 0, -Dd, 0.217 * 29000, 180.0, fpt, 0, 0};
+      d.pad.modulus = E[k];
+      d.pad.law = WR_DASHPOT_NONE;
+      d.solver.rtol = 1e-8;
+      d.solver.atol_angle = 1e-12;
+      d.solver.duration = 0.08;
+      d.solver.output_rate = 50000;
+      wr_model *m;
+      wr_error err;
+      wr_model_create(&d, &m, &err);
+      wr_result res;
+      wr_model_run(m, &res, &err);
+      const wr_table *s = &res.series;
+      int ct = wr_table_col(s, "theta");
+      tq[k] = NAN;
+      for (size_t i = 1; i < s->nrows && isnan(tq[k]); ++i) {
+        double a = wr_table_at(s, i - 1, ct), c2 = wr_table_at(s, i, ct);
+        if (a * c2 < 0) {
+          double ta = wr_table_at(s, i - 1, 0), tb = wr_table_at(s, i, 0);
+          tq[k] = ta + (tb - ta) * a / (a - c2);
+        }
+      }
+      if (k == 2) {
+        wr_rigid_props p = wr_body_rigid_props(&d.body, d.units.g);
+        wr_rigid_def rd = wr_model_rigid_def(&d, WR_RIGID_SRM_CR);
+        wr_table rt;
+        if (wr_rigid_run(&rd, &rt, &err) == WR_OK) {
+          int cr = wr_table_col(&rt, "theta");
+          for (size_t i = 1; i < rt.nrows && isnan(qa2); ++i) {
+            double a = wr_table_at(&rt, i - 1, cr), c2 = wr_table_at(&rt, i, cr);
+            if (a * c2 <= 0 && a != 0) {
+              double ta = wr_table_at(&rt, i - 1, 0), tb = wr_table_at(&rt, i, 0);
+              qa2 = ta + (tb - ta) * a / (a - c2);
+            }
+          }
+        }
+        wr_table_free(&rt);
+        /* Eq 4-12..4-15 evaluated here: beta = (M g R alpha + F_PT b)/I_o,
+         * p_c^2 = (k b^2 - M g R)/I_o, theta(t) = -beta/p_c^2 + (th0 + beta/p_c^2) cos(p_c t) */
+        double bb = p.R * sin(p.alpha), kk = m->tdn.k[0], g = d.units.g;
+        double beta = (p.mass * g * p.R * p.alpha + fpt * bb) / p.I_o;
+        double pc = sqrt((kk * bb * bb - p.mass * g * p.R) / p.I_o);
+        q415 = acos(beta / (beta + th0 * pc * pc)) / pc;
+        dev = 0;
+        for (size_t i = 0; i < s->nrows; ++i) {
+          double tt = wr_table_at(s, i, 0);
+          if (tt > q415) break;
+          double eq = -beta / (pc * pc) + (th0 + beta / (pc * pc)) * cos(pc * tt);
+          dev = fmax(dev, fabs(wr_table_at(s, i, ct) - eq) / th0);
+        }
+      }
+      wr_result_free(&res);
+      wr_model_destroy(m);
+    }
+    double tinf = tq[2] - (tq[1] - tq[2]) / (sqrt(10.0) - 1.0);
+    printf("     0.5%% drift, short anchor: Winkler T/4 %.6f %.6f %.6f -> %.6f; SRM-CR A-2 %.6f, Eq 4-15 %.6f\n",
+           tq[0], tq[1], tq[2], tinf, qa2, q415);
+    /* budget: elongation geometry 1e-4, the linearised gravity of Eq 4-11 ~ alpha^2/6 of its
+     * share of the restoring moment (~2e-3 here) */
+    CHECK_REL(tinf, qa2, 1e-3, "rigid limit = SRM-CR (nonlinear Eq A-2) quarter period");
+    CHECK_REL(tinf, q415, 3e-3, "rigid limit = SRM-CR closed form Eq 4-15");
+    CHECK_NEAR(dev, 0.0, 0.02, "first quarter theta(t) of the stiffest pad vs Eq 4-12 (max / theta0)");
   }
   /* ---- bad tendon definitions ---- */
   {
