@@ -282,7 +282,8 @@ static double winkler_static_rpt(const wr_model_def *d) {
   double rpt = NAN, th = d->initial.drift;
   if (d->n_tendons == 0 || th == 0 || wr_model_create(d, &m, &err) != WR_OK) return NAN;
   wr_table t;
-  if (wr_model_pushover(m, &th, 1, &t, &err) == WR_OK && t.nrows == 1) rpt = wr_table_at(&t, 0, 12);
+  if (wr_model_pushover(m, &th, 1, &t, &err) == WR_OK && t.nrows == 1)
+    rpt = wr_table_at(&t, 0, wr_table_col(&t, "r_pt"));
   wr_table_free(&t);
   wr_model_destroy(m);
   return rpt;
@@ -605,17 +606,18 @@ static int cmd_pushover(int argc, char **argv) {
     const wr_units *u = &c.model.units;
     print_props(&c);
     printf("\npushover (static, jack at the top; r_PT = elongation / (b theta), Eq 4-16)\n");
-    printf(" %8s %9s %12s %14s %14s %12s %12s %12s %7s\n", "drift", "theta", "jack", "base moment",
-           "contact", "centre pres.", "tendon", "elongation", "r_PT");
-    printf(" %8s %9s %12s %14s %14s %12s %12s %12s %7s\n", "[%]", "[rad]", u->force, u->moment,
-           u->length, u->length, u->force, u->length, "[1]");
+    printf(" %8s %9s %12s %14s %12s %12s %12s %12s %12s %7s\n", "drift", "theta", "jack",
+           "base moment", "contact", "centre pres.", "rot. centre", "tendon", "elongation", "r_PT");
+    printf(" %8s %9s %12s %14s %12s %12s %12s %12s %12s %7s\n", "[%]", "[rad]", u->force, u->moment,
+           u->length, u->length, u->length, u->force, u->length, "[1]");
     size_t every = t.nrows > 20 ? t.nrows / 20 : 1;
     for (size_t i = 0; i < t.nrows; ++i) {
       if (i % every && i + 1 != t.nrows) continue;
-      printf(" %8.4f %9.5f %12.5g %14.5g %14.5g %12.5g %12.5g %12.5g %7.4f\n",
+      printf(" %8.4f %9.5f %12.5g %14.5g %12.5g %12.5g %12.5g %12.5g %12.5g %7.4f\n",
              100 * wr_table_at(&t, i, 0), wr_table_at(&t, i, 1), wr_table_at(&t, i, 3),
              wr_table_at(&t, i, 4), wr_table_at(&t, i, 7), wr_table_at(&t, i, 9),
-             wr_table_at(&t, i, 10), wr_table_at(&t, i, 11), wr_table_at(&t, i, 12));
+             wr_table_at(&t, i, 10), wr_table_at(&t, i, 11), wr_table_at(&t, i, 12),
+             wr_table_at(&t, i, 13));
     }
     printf("wrote %s\n", path);
   }

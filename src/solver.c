@@ -494,6 +494,7 @@ wr_status wr_model_pushover(const wr_model *m, const double *drifts, int n, wr_t
   wr_table_add_col(out, "contact_length", u->length);
   wr_table_add_col(out, "na_edge", u->length);
   wr_table_add_col(out, "cop", u->length);
+  wr_table_add_col(out, "rot_centre", u->length);
   wr_table_add_col(out, "tendon_force", u->force);
   wr_table_add_col(out, "tendon_elong", u->length);
   wr_table_add_col(out, "r_pt", "1");
@@ -508,6 +509,7 @@ wr_status wr_model_pushover(const wr_model *m, const double *drifts, int n, wr_t
     goto cleanup;
   }
   double q0[NQ] = {0, 0, 0, 0};
+  double hb = m->def.body.half_width, prev_m = NAN, prev_p = NAN;
   for (int k = 0; k < n; ++k) {
     if (!isfinite(drifts[k]) || drifts[k] >= m->theta_over_pos || drifts[k] <= -m->theta_over_neg) {
       st = wr_error_set(err, WR_ERR_INPUT, "drift", NAN,
@@ -525,8 +527,16 @@ wr_status wr_model_pushover(const wr_model *m, const double *drifts, int n, wr_t
       el = row[base + 1];
       rpt = row[base + 2];
     }
-    double prow[13] = {drifts[k], row[C_TH], row[C_TOP], sol.jack, row[C_MB], row[C_FV], row[C_FH],
-                       row[C_CL], row[C_NA], row[C_COP], T, el, rpt};
+    /* rotation centre of the step from the previous drift: the point of the
+     * base line whose vertical position did not change */
+    double ym = y[Y_YG] + wr_body_point(m, -hb, 0.0, y[Y_TH]).ry;
+    double ypp = y[Y_YG] + wr_body_point(m, hb, 0.0, y[Y_TH]).ry;
+    double rc = k > 0 ? line_zero(ym - prev_m, ypp - prev_p, hb) : NAN;
+    if (!(fabs(rc) <= 10 * hb)) rc = NAN;
+    prev_m = ym;
+    prev_p = ypp;
+    double prow[14] = {drifts[k], row[C_TH], row[C_TOP], sol.jack, row[C_MB], row[C_FV], row[C_FH],
+                       row[C_CL], row[C_NA], row[C_COP], rc, T, el, rpt};
     if (wr_table_push(out, prow) != WR_OK) {
       st = wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
       goto cleanup;

@@ -136,7 +136,8 @@ int main(void) {
     wr_status st = wr_model_pushover(m, dr, 3, &t, &err);
     double W = d.body.mass * d.units.g, kw = d.pad.modulus * d.pad.depth / d.pad.thickness, worst = 0;
     for (size_t i = 0; st == WR_OK && i < t.nrows; ++i) {
-      double th = wr_table_at(&t, i, 1), T = wr_table_at(&t, i, 10), cl = wr_table_at(&t, i, 7);
+      double th = wr_table_at(&t, i, 1), T = wr_table_at(&t, i, wr_table_col(&t, "tendon_force"));
+      double cl = wr_table_at(&t, i, wr_table_col(&t, "contact_length"));
       double ux = H * sin(th) / (H + D), V = W + T * sqrt(1 - ux * ux);
       worst = fmax(worst, fabs(cl / sqrt(2 * V / (kw * th)) - 1));
     }

@@ -235,7 +235,9 @@ wr_status wr_model_static_tilt(const wr_model *m, double theta, double extra_loa
  * drift, theta, top_disp, jack_force (horizontal, at the top centre; for a
  * frictionless pad the moment of the holding couple), base_moment (pad
  * forces about the base centre), Fv, Fh, contact_length, na_edge, cop,
- * tendon_force (sum), tendon_elong and r_pt = elong/(b theta) of tendon 1.
+ * rot_centre (the base-line point that did not move vertically since the
+ * previous drift: the rotation centre of that step), tendon_force (sum),
+ * tendon_elong and r_pt = elong/(b theta) of tendon 1.
  * `out` is initialised here and must be freed with wr_table_free. */
 wr_status wr_model_pushover(const wr_model *m, const double *drifts, int n, wr_table *out,
                             wr_error *err);
