@@ -648,9 +648,11 @@ static int cmd_predict(int argc, char **argv) {
   printf("Winkler model vs SRM-CR: r_PT = elongation / (b theta) at the release drift (static,\n"
          "jack-held), first quarter period T/4 of the Winkler run, of SRM-CR (Eq 4-15 and the\n"
          "nonlinear Eq A-2) and of the modified SRM-CR with the Winkler r_PT (Eq 4-16/4-17).\n"
+         "'rigid' is elongation/(b theta) of a rigid body on its corner with the strand's true\n"
+         "geometry: r_PT / rigid is the share of the deformable base.\n"
          "The Winkler runs keep the case's body damping (Rayleigh ALPHA); SRM-CR has none.\n\n");
-  printf(" %-36s %8s %6s %8s %10s %10s %10s %10s %8s\n", "case", "F_PT", "drift", "r_PT",
-         "T/4 Wink.", "Eq 4-15", "Eq A-2", "A-2 r_PT", "Wink/A-2");
+  printf(" %-36s %8s %6s %8s %8s %10s %10s %10s %10s %8s\n", "case", "F_PT", "drift", "r_PT",
+         "rigid", "T/4 Wink.", "Eq 4-15", "Eq A-2", "A-2 r_PT", "Wink/A-2");
   int code = EXIT_OK;
   for (int i = 2; i < argc; ++i) {
     if (!strcmp(argv[i], "--out")) { ++i; continue; }
@@ -670,6 +672,7 @@ static int cmd_predict(int argc, char **argv) {
       wr_table_add_col(&t, "f_pt", d->units.force);
       wr_table_add_col(&t, "drift", "1");
       wr_table_add_col(&t, "r_pt_winkler", "1");
+      wr_table_add_col(&t, "r_pt_rigid_geometry", "1");
       wr_table_add_col(&t, "T4_winkler", "s");
       wr_table_add_col(&t, "T4_srm_cr_eq4_15", "s");
       wr_table_add_col(&t, "T4_srm_cr_A2", "s");
@@ -710,10 +713,12 @@ static int cmd_predict(int argc, char **argv) {
     }
     const char *base = strrchr(argv[i], '/');
     base = base ? base + 1 : argv[i];
-    printf(" %-36.36s %8.4g %5.1f%% %8.4f %10.5f %10.5f %10.5f %10.5f %8.4f\n", base, rd.f_pt,
-           100 * d->initial.drift, rpt, t4[0], q415, t4[1], t4[2], t4[0] / t4[1]);
+    double rig = wr_tendon_rigid_elongation(d, 0, d->initial.drift) /
+                 (d->body.half_width * fabs(d->initial.drift));
+    printf(" %-36.36s %8.4g %5.1f%% %8.4f %8.4f %10.5f %10.5f %10.5f %10.5f %8.4f\n", base, rd.f_pt,
+           100 * d->initial.drift, rpt, rig, t4[0], q415, t4[1], t4[2], t4[0] / t4[1]);
     fflush(stdout);
-    double row[7] = {rd.f_pt, d->initial.drift, rpt, t4[0], q415, t4[1], t4[2]};
+    double row[8] = {rd.f_pt, d->initial.drift, rpt, rig, t4[0], q415, t4[1], t4[2]};
     wr_table_push(&t, row);
     wr_result_free(&r);
     wr_table_free(&rs[0]);

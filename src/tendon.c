@@ -165,3 +165,14 @@ void wr_tendons_static_load(const wr_model *m, double xg, double yg, double th, 
     *mom += T * (g.rx * g.uy - g.ry * g.ux);
   }
 }
+
+double wr_tendon_rigid_elongation(const wr_model_def *d, int j, double theta) {
+  if (!d || j < 0 || j >= d->n_tendons) return NAN;
+  const wr_tendon_def *t = &d->tendons[j];
+  /* rigid body on a rigid base, rocking on the corner it rocks on for this
+   * sign of theta (s = -b for theta > 0), base centre at the origin at rest */
+  double px = theta >= 0 ? -d->body.half_width : d->body.half_width;
+  double c = cos(theta), s = sin(theta), vx = t->body_x - px, vy = t->body_y;
+  double ax = px + vx * c - vy * s, ay = vx * s + vy * c;
+  return hypot(ax - t->found_x, ay - t->found_y) - hypot(t->body_x - t->found_x, t->body_y - t->found_y);
+}

@@ -197,6 +197,13 @@ int main(void) {
     wr_result_free(&res);
     wr_model_destroy(m);
   }
+  /* ---- the library's rigid-corner reference elongation = the test's own ---- */
+  {
+    wr_model_def d = with_tendon(0.03, 16, 5.5);
+    d.tendons[0].found_y = -114;
+    CHECK_REL(wr_tendon_rigid_elongation(&d, 0, 0.03), strand_e(0.03, H, 114), 1e-12,
+              "wr_tendon_rigid_elongation = rotation about the corner (test's formula)");
+  }
   /* ---- rigid limit of the controlled-rocking quarter period ---- */
   {
     const double Dd = 114.0, fpt = 5.5;

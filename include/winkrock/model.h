@@ -242,6 +242,11 @@ wr_status wr_model_static_tilt(const wr_model *m, double theta, double extra_loa
 wr_status wr_model_pushover(const wr_model *m, const double *drifts, int n, wr_table *out,
                             wr_error *err);
 
+/* Elongation of tendon j for a rigid body rotating by theta about its corner
+ * on a rigid base (the rigid-corner reference of Eq 4-10, with the strand's
+ * true geometry: b theta to first order) [L]. NaN for a bad index. */
+double wr_tendon_rigid_elongation(const wr_model_def *d, int j, double theta);
+
 const wr_model_def *wr_model_get_def(const wr_model *m);
 long wr_model_neq(const wr_model *m);
 
