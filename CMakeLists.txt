@@ -26,6 +26,8 @@ find_library(KLU_LIBRARY klu REQUIRED)
 find_path(YAML_INCLUDE_DIR yaml.h REQUIRED)
 find_library(YAML_LIBRARY yaml REQUIRED)
 find_library(MATH_LIBRARY m REQUIRED)
+find_library(LAPACK_LIBRARY lapack REQUIRED)
+find_library(BLAS_LIBRARY blas REQUIRED)
 
 file(GLOB WR_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
 add_library(winkrock ${WR_LIB_SOURCES})
@@ -36,7 +38,7 @@ target_link_libraries(winkrock PUBLIC
   SUNDIALS::idas_shared SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
   SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared
   SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
-  ${KLU_LIBRARY} ${YAML_LIBRARY} ${MATH_LIBRARY})
+  ${KLU_LIBRARY} ${YAML_LIBRARY} ${LAPACK_LIBRARY} ${BLAS_LIBRARY} ${MATH_LIBRARY})
 
 file(GLOB WR_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.c)
 add_executable(winkrock_cli ${WR_CLI_SOURCES})

@@ -19,6 +19,7 @@ static const char *usage_text =
     "  pushover CASE quasi-static drift (jack at the top): moment, neutral axis, tendon, r_PT\n"
     "                [--max D] [--steps N] [--cyclic] [--out DIR]\n"
     "  predict CASE...  r_PT and T/4 of the Winkler model next to SRM-CR (tendon cases)\n"
+    "  modes CASE    fixed-base bending frequencies and shapes of the column [--modes N]\n"
     "  bench         cost of System 1 at 3%% drift for N = 16 ... 4096 springs\n"
     "\n"
     "options (run, compare):\n"
@@ -737,6 +738,95 @@ static int cmd_predict(int argc, char **argv) {
   return code;
 }
 
+/* ---- modes: fixed-base bending modes of the column ---------------------- */
+static int cmd_modes(int argc, char **argv) {
+  int nm = 3;
+  char *rest[64];
+  int nr = 0;
+  for (int i = 0; i < argc && nr < 63; ++i) {
+    if (i >= 2 && !strcmp(argv[i], "--modes") && i + 1 < argc) {
+      char *end;
+      long v = strtol(argv[i + 1], &end, 10);
+      if (*end || v < 1 || v > WR_MAX_MODES) {
+        fprintf(stderr, "winkrock: --modes needs 1..%d, got '%s'\n", WR_MAX_MODES, argv[i + 1]);
+        return EXIT_USAGE;
+      }
+      nm = (int)v;
+      ++i;
+      continue;
+    }
+    rest[nr++] = argv[i];
+  }
+  rest[nr] = NULL;
+  opts o;
+  if (parse_opts(nr, rest, &o) != 0) return EXIT_USAGE;
+  wr_case c;
+  int rc = load_case(&o, &c);
+  if (rc) return rc;
+  if (!c.has_geometry) {
+    fprintf(stderr, "winkrock: error: 'modes' needs the body by geometry (body.column) [field: body]\n");
+    return EXIT_INPUT;
+  }
+  if (c.model.flex.modes > 0) nm = c.model.flex.modes;
+  wr_modes m;
+  wr_error err;
+  wr_status st = wr_column_modes(&c.geometry, &c.model.flex, nm, &m, &err);
+  if (st != WR_OK) {
+    cli_error(&err);
+    return cli_exit_for(st);
+  }
+  const wr_units *u = &c.model.units;
+  print_props(&c);
+  printf("\nfixed-base bending modes: Euler-Bernoulli column, E = %.5g %s, EI factor %.3g, %d elements;\n"
+         "blocks as rigid bodies (mass and rotary inertia) at their centroid heights\n\n",
+         c.model.flex.modulus, u->stress, c.model.flex.ei_factor, c.model.flex.elements);
+  printf(" mode  f [Hz]      T [s]       omega [rad/s]  modal mass (top = 1) [%s]  damping\n", u->mass);
+  for (int k = 0; k < m.n_modes; ++k)
+    printf(" %4d  %10.4f  %10.6f  %13.5g  %27.5g  %7.3f\n", k + 1, m.omega[k] / (2 * M_PI),
+           2 * M_PI / m.omega[k], m.omega[k], m.modal_mass[k], c.model.flex.damping[k]);
+  printf("\n shapes (lateral deflection, top = 1) at every %s:\n  height [%s]", "8th node", u->length);
+  for (int k = 0; k < m.n_modes && k < 6; ++k) printf("   mode %d", k + 1);
+  printf("\n");
+  for (int i = 0; i < m.n_nodes; ++i) {
+    if (i % 8 && i + 1 != m.n_nodes) continue;
+    printf("  %11.3f", m.height[i]);
+    for (int k = 0; k < m.n_modes && k < 6; ++k) printf(" %8.4f", m.shape[k * m.n_nodes + i]);
+    printf("\n");
+  }
+  char dir[1024], path[1200];
+  out_dir(&o, &c, dir, sizeof dir);
+  int code = EXIT_OK;
+  if (cli_mkdirs(dir) == 0) {
+    wr_table t;
+    wr_table_init(&t);
+    wr_table_add_col(&t, "height", u->length);
+    for (int k = 0; k < m.n_modes; ++k) {
+      char nm2[32];
+      snprintf(nm2, sizeof nm2, "mode%d", k + 1);
+      wr_table_add_col(&t, nm2, "1");
+    }
+    double row[WR_MAX_MODES + 1];
+    for (int i = 0; i < m.n_nodes; ++i) {
+      row[0] = m.height[i];
+      for (int k = 0; k < m.n_modes; ++k) row[k + 1] = m.shape[k * m.n_nodes + i];
+      wr_table_push(&t, row);
+    }
+    snprintf(path, sizeof path, "%s/modes.csv", dir);
+    wr_error werr;
+    if (wr_table_write_csv(&t, path, &werr) != WR_OK) {
+      cli_error(&werr);
+      code = EXIT_IO;
+    } else {
+      printf("wrote %s\n", path);
+    }
+    wr_table_free(&t);
+  } else {
+    code = EXIT_IO;
+  }
+  wr_modes_free(&m);
+  return code;
+}
+
 int main(int argc, char **argv) {
   if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
     fputs(usage_text, argc < 2 ? stderr : stdout);
@@ -751,6 +841,7 @@ int main(int argc, char **argv) {
   if (!strcmp(argv[1], "info")) return cmd_info(argc, argv);
   if (!strcmp(argv[1], "pushover")) return cmd_pushover(argc, argv);
   if (!strcmp(argv[1], "predict")) return cmd_predict(argc, argv);
+  if (!strcmp(argv[1], "modes")) return cmd_modes(argc, argv);
   if (!strcmp(argv[1], "bench")) return cli_bench(argc, argv);
   fprintf(stderr, "winkrock: unknown command '%s'\n\n%s", argv[1], usage_text);
   return EXIT_USAGE;

@@ -388,7 +388,7 @@ static wr_status parse_doc(parser *p) {
   if (!root || root->type != YAML_MAPPING_NODE)
     return wr_error_set(p->err, WR_ERR_CASE, "", NAN, "the case file must be a YAML mapping");
   static const char *const keys[] = {"units", "name", "source", "body", "pad", "initial",
-                                     "solver", "sensors", "rigid", "tendons", NULL};
+                                     "solver", "sensors", "rigid", "tendons", "flexible", NULL};
   TRY(check_keys(p, root, "", keys));
   const char *u = scalar(map_get(p, root, "units"));
   wr_unit_system us;
@@ -423,6 +423,39 @@ static wr_status parse_doc(parser *p) {
   TRY(get_num(p, rn, "rigid", "mfrm_c", &d->mfrm_c, NULL));
   TRY(get_num(p, rn, "rigid", "mfrm_r", &d->mfrm_r, NULL));
   TRY(get_num(p, rn, "rigid", "r_pt", &d->r_pt, NULL));
+  yaml_node_t *fx = map_get(p, root, "flexible");
+  if (fx) {
+    static const char *const fk[] = {"modulus", "ei_factor", "elements", "modes", "damping", NULL};
+    TRY(check_keys(p, fx, "flexible", fk));
+    TRY(get_req(p, fx, "flexible", "modulus", &d->flex.modulus));
+    TRY(get_num(p, fx, "flexible", "ei_factor", &d->flex.ei_factor, NULL));
+    TRY(get_int(p, fx, "flexible", "elements", &d->flex.elements));
+    TRY(get_int(p, fx, "flexible", "modes", &d->flex.modes));
+    yaml_node_t *dl = map_get(p, fx, "damping");
+    if (dl) {
+      if (dl->type == YAML_SCALAR_NODE) {
+        double z;
+        TRY(get_num(p, fx, "flexible", "damping", &z, NULL));
+        for (int k = 0; k < WR_MAX_MODES; ++k) d->flex.damping[k] = z;
+      } else if (dl->type == YAML_SEQUENCE_NODE) {
+        int k = 0;
+        for (yaml_node_item_t *it = dl->data.sequence.items.start;
+             it < dl->data.sequence.items.top && k < WR_MAX_MODES; ++it, ++k) {
+          const char *s = scalar(node(p, *it));
+          char *end;
+          double z = s ? strtod(s, &end) : NAN;
+          if (!s || end == s || *end || !isfinite(z) || z < 0)
+            return wr_error_set(p->err, WR_ERR_CASE, "flexible.damping", NAN,
+                                "'flexible.damping' entry %d must be a ratio >= 0", k);
+          d->flex.damping[k] = z;
+        }
+        for (; k < WR_MAX_MODES; ++k) d->flex.damping[k] = d->flex.damping[k - 1 > 0 ? k - 1 : 0];
+      } else {
+        return wr_error_set(p->err, WR_ERR_CASE, "flexible.damping", NAN,
+                            "'flexible.damping' must be a ratio or a list of ratios");
+      }
+    }
+  }
   yaml_node_t *tn = map_get(p, root, "tendons");
   if (tn) TRY(parse_tendons(p, tn));
   yaml_node_t *se = map_get(p, root, "sensors");

@@ -29,6 +29,9 @@ wr_model_def wr_default_model_def(void) {
   d.body = wr_default_body_def();
   d.pad = wr_default_pad_def();
   d.solver = wr_default_solver_def();
+  d.flex.ei_factor = 1.0;
+  d.flex.elements = 40;
+  for (int k = 0; k < WR_MAX_MODES; ++k) d.flex.damping[k] = 0.02;
   d.initial.drift = 0.0;
   d.cor_rigid = 0.0;
   d.mfrm_r = 0.0;
@@ -133,6 +136,9 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
             "sensor %d position must be finite", i);
   REQUIRE(isfinite(d->cor_rigid) && d->cor_rigid <= 1, "rigid.cor", "COR must be <= 1");
   REQUIRE(isfinite(d->r_pt) && d->r_pt <= 1, "rigid.r_pt", "r_PT must be <= 1 (<= 0: from the Winkler model)");
+  REQUIRE(d->flex.modes == 0, "flexible.modes",
+          "flexible column modes are computed by 'winkrock modes' but not yet coupled to the "
+          "rocking dynamics: set flexible.modes to 0 for a run (issue 4)");
   REQUIRE(d->n_tendons >= 0 && d->n_tendons <= WR_MAX_TENDONS, "tendons", "at most %d tendons",
           WR_MAX_TENDONS);
   for (int j = 0; j < d->n_tendons; ++j) {

@@ -115,6 +115,13 @@ int main(void) {
     wr_status st = wr_case_load("/nonexistent/dir/case.yaml", &c, &err);
     CHECK_TRUE(st == WR_ERR_IO && strstr(err.message, "cannot open"), "unreadable case file -> WR_ERR_IO");
   }
+  {
+    char txt[2048];
+    snprintf(txt, sizeof txt, "%sflexible: {modulus: 3825, modes: 2}\n", subst("6000", "0.03"));
+    expect_case_error(txt, "flexible.modes", "flexible modes asked of a run (not coupled yet)");
+    snprintf(txt, sizeof txt, "%sflexible: {modulus: 3825, damping: [0.02, -1]}\n", subst("6000", "0.03"));
+    expect_case_error(txt, "flexible.damping", "negative modal damping");
+  }
   /* ---- the static start ---- */
   {
     wr_model_def d = system1_def(0.03, 32);

@@ -145,6 +145,17 @@ typedef struct wr_tendon_def {
   double yield_time;       /* relaxation time of yielding [s]; <= 0: T_v / 20 */
 } wr_tendon_def;
 
+/* ---- flexible column (bending modes; include/winkrock/modes.h) ---------- */
+#define WR_MAX_MODES 16
+
+typedef struct wr_flex_def {
+  double modulus;     /* column Young's modulus E [F/L^2]; <= 0: rigid column */
+  double ei_factor;   /* effective EI / gross EI (cracked section), default 1 */
+  int elements;       /* beam elements over the height (default 40) */
+  int modes;          /* modes kept (default 0 = rigid) */
+  double damping[WR_MAX_MODES]; /* modal damping ratios (default 0.02) */
+} wr_flex_def;
+
 /* ---- sensors, initial state, solver ------------------------------------ */
 typedef struct wr_sensor_def {
   char name[24];
@@ -180,6 +191,7 @@ typedef struct wr_model_def {
   wr_sensor_def sensors[WR_MAX_SENSORS];
   int n_tendons;
   wr_tendon_def tendons[WR_MAX_TENDONS];
+  wr_flex_def flex;      /* column flexibility (modes > 0: not yet coupled to the DAE) */
   double cor_rigid;      /* COR for the rigid models; <= 0: Housner Eq 2-15 */
   double mfrm_c;         /* MFRM c [F L s] (Eq 3-24) */
   double mfrm_r;         /* MFRM recovery r' (Eq 3-25) */

@@ -3,6 +3,7 @@
 #define WINKROCK_H
 #include "winkrock/case.h"
 #include "winkrock/model.h"
+#include "winkrock/modes.h"
 #include "winkrock/rigid.h"
 #include "winkrock/series.h"
 #include "winkrock/status.h"

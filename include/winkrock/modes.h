@@ -1,0 +1,42 @@
+/* winkrock: bending modes of the column with its attached blocks.
+ *
+ * The column is an Euler-Bernoulli beam (no shear deformation, no rotary
+ * inertia of the column section) of height H and stiffness EI = ei_factor *
+ * E * d w^3 / 12 (w the in-plane width, d the depth; ei_factor < 1 for a
+ * cracked section), discretised by cubic Hermite elements with consistent
+ * mass.  Each attached block is a rigid body on the column at its centroid
+ * height: its mass on the lateral displacement and its rotary inertia
+ * m (w^2 + h^2)/12 on the rotation of the node placed there.  Fixed base.
+ * The generalised eigenproblem K phi = omega^2 M phi is solved by LAPACK
+ * (dsygv). */
+#ifndef WINKROCK_MODES_H
+#define WINKROCK_MODES_H
+
+#include "winkrock/model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+wr_flex_def wr_default_flex_def(void);
+
+typedef struct wr_modes {
+  int n_modes;
+  double omega[WR_MAX_MODES];   /* fixed-base circular frequencies [rad/s] */
+  double modal_mass[WR_MAX_MODES]; /* phi^T M phi with the top deflection normalised to 1 [M] */
+  int n_nodes;                  /* nodes from the base (node 0, fixed) to the top */
+  double *height;               /* node heights [L], n_nodes */
+  double *shape;                /* shape[k * n_nodes + i]: lateral deflection of mode k at node i (top = 1) */
+  double *slope;                /* shape rotation [1/L] likewise */
+} wr_modes;
+
+/* Fixed-base modes of a column with blocks.  `n_modes` <= WR_MAX_MODES.
+ * Errors name the field ("flexible.modulus", ...). */
+wr_status wr_column_modes(const wr_geometry_def *g, const wr_flex_def *f, int n_modes,
+                          wr_modes *out, wr_error *err);
+void wr_modes_free(wr_modes *m);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

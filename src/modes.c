@@ -1,0 +1,154 @@
+/* Fixed-base bending modes of the column with its blocks (see modes.h).
+ *
+ * Element (length l, EI, m per length), DOFs (w1, t1, w2, t2):
+ *   K = EI/l^3 [12 6l -12 6l; 6l 4l^2 -6l 2l^2; -12 -6l 12 -6l; 6l 2l^2 -6l 4l^2]
+ *   M = m l/420 [156 22l 54 -13l; 22l 4l^2 13l -3l^2; 54 13l 156 -22l; -13l -3l^2 -22l 4l^2]
+ * Nodes: uniform over H, plus one at each block's centroid height (merged
+ * when closer than 1e-9 H to an existing node). */
+#include "winkrock/modes.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+extern void dsygv_(const int *itype, const char *jobz, const char *uplo, const int *n, double *a,
+                   const int *lda, double *b, const int *ldb, double *w, double *work,
+                   const int *lwork, int *info);
+
+wr_flex_def wr_default_flex_def(void) {
+  wr_flex_def f;
+  memset(&f, 0, sizeof f);
+  f.ei_factor = 1.0;
+  f.elements = 40;
+  f.modes = 0;
+  for (int k = 0; k < WR_MAX_MODES; ++k) f.damping[k] = 0.02;
+  return f;
+}
+
+void wr_modes_free(wr_modes *m) {
+  if (!m) return;
+  free(m->height);
+  free(m->shape);
+  free(m->slope);
+  memset(m, 0, sizeof *m);
+}
+
+static int cmp_d(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+wr_status wr_column_modes(const wr_geometry_def *g, const wr_flex_def *f, int n_modes,
+                          wr_modes *out, wr_error *err) {
+  memset(out, 0, sizeof *out);
+  if (!g || !f) return wr_error_set(err, WR_ERR_INPUT, "", NAN, "null argument");
+  if (!(f->modulus > 0) || !isfinite(f->modulus))
+    return wr_error_set(err, WR_ERR_INPUT, "flexible.modulus", NAN,
+                        "column modulus must be positive, got %g", f->modulus);
+  if (!(f->ei_factor > 0) || !isfinite(f->ei_factor))
+    return wr_error_set(err, WR_ERR_INPUT, "flexible.ei_factor", NAN,
+                        "EI factor must be positive, got %g", f->ei_factor);
+  if (f->elements < 1 || f->elements > 2000)
+    return wr_error_set(err, WR_ERR_INPUT, "flexible.elements", NAN, "need 1 to 2000 elements");
+  if (n_modes < 1 || n_modes > WR_MAX_MODES)
+    return wr_error_set(err, WR_ERR_INPUT, "flexible.modes", NAN, "need 1 to %d modes", WR_MAX_MODES);
+  if (!(g->height > 0) || !(g->width > 0) || !(g->depth > 0) || !(g->mass > 0))
+    return wr_error_set(err, WR_ERR_INPUT, "body.column", NAN,
+                        "the column needs positive width, depth, height and mass");
+  double H = g->height, EI = f->ei_factor * f->modulus * g->depth * pow(g->width, 3) / 12.0;
+  double mu = g->mass / H;
+  /* node heights */
+  int nmax = f->elements + 1 + g->n_blocks;
+  double *z = malloc((size_t)nmax * sizeof *z);
+  if (!z) return wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
+  int nz = 0;
+  for (int i = 0; i <= f->elements; ++i) z[nz++] = H * i / f->elements;
+  for (int b = 0; b < g->n_blocks; ++b) {
+    double yc = g->blocks[b].y_bottom + g->blocks[b].height / 2;
+    if (yc < 0 || yc > H) continue; /* a block centred beyond the column: not on the beam */
+    z[nz++] = yc;
+  }
+  qsort(z, (size_t)nz, sizeof *z, cmp_d);
+  int nn = 0;
+  for (int i = 0; i < nz; ++i)
+    if (nn == 0 || z[i] - z[nn - 1] > 1e-9 * H) z[nn++] = z[i];
+  if (n_modes > 2 * (nn - 1)) n_modes = 2 * (nn - 1);
+  /* assemble over the free DOFs (node 0 fixed): dof 2(i-1) = w_i, 2(i-1)+1 = t_i */
+  int n = 2 * (nn - 1);
+  double *K = calloc((size_t)n * n, sizeof *K), *M = calloc((size_t)n * n, sizeof *M);
+  double *w = malloc((size_t)n * sizeof *w);
+  int lwork = 64 * n + 64;
+  double *work = malloc((size_t)lwork * sizeof *work);
+  wr_status st = WR_OK;
+  if (!K || !M || !w || !work) {
+    st = wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
+    goto cleanup;
+  }
+  for (int e = 0; e + 1 < nn; ++e) {
+    double l = z[e + 1] - z[e];
+    double ke[4][4] = {{12, 6 * l, -12, 6 * l},
+                       {6 * l, 4 * l * l, -6 * l, 2 * l * l},
+                       {-12, -6 * l, 12, -6 * l},
+                       {6 * l, 2 * l * l, -6 * l, 4 * l * l}};
+    double me[4][4] = {{156, 22 * l, 54, -13 * l},
+                       {22 * l, 4 * l * l, 13 * l, -3 * l * l},
+                       {54, 13 * l, 156, -22 * l},
+                       {-13 * l, -3 * l * l, -22 * l, 4 * l * l}};
+    int dof[4] = {2 * e - 2, 2 * e - 1, 2 * e, 2 * e + 1}; /* node e (fixed if e == 0), node e+1 */
+    for (int a = 0; a < 4; ++a)
+      for (int c = 0; c < 4; ++c) {
+        if (dof[a] < 0 || dof[c] < 0) continue;
+        K[dof[a] * n + dof[c]] += EI / (l * l * l) * ke[a][c];
+        M[dof[a] * n + dof[c]] += mu * l / 420.0 * me[a][c];
+      }
+  }
+  for (int b = 0; b < g->n_blocks; ++b) {
+    const wr_block_def *bk = &g->blocks[b];
+    double yc = bk->y_bottom + bk->height / 2;
+    int node = -1;
+    for (int i = 1; i < nn; ++i)
+      if (fabs(z[i] - yc) <= 1e-9 * H) node = i;
+    if (node < 0) continue;
+    int dw = 2 * (node - 1), dt = dw + 1;
+    M[dw * n + dw] += bk->mass;
+    M[dt * n + dt] += bk->mass * (bk->width * bk->width + bk->height * bk->height) / 12.0;
+  }
+  {
+    int itype = 1, info = 0;
+    dsygv_(&itype, "V", "U", &n, K, &n, M, &n, w, work, &lwork, &info);
+    if (info != 0) {
+      st = wr_error_set(err, WR_ERR_SOLVER, "flexible", NAN, "LAPACK dsygv failed (info %d)", info);
+      goto cleanup;
+    }
+  }
+  /* K now holds the M-orthonormal eigenvectors in its columns (column-major = rows here) */
+  out->n_modes = n_modes;
+  out->n_nodes = nn;
+  out->height = malloc((size_t)nn * sizeof *out->height);
+  out->shape = calloc((size_t)n_modes * nn, sizeof *out->shape);
+  out->slope = calloc((size_t)n_modes * nn, sizeof *out->slope);
+  if (!out->height || !out->shape || !out->slope) {
+    st = wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
+    goto cleanup;
+  }
+  memcpy(out->height, z, (size_t)nn * sizeof *z);
+  for (int k = 0; k < n_modes; ++k) {
+    const double *v = K + (size_t)k * n; /* eigenvector k (LAPACK column-major) */
+    double top = v[2 * (nn - 2)];
+    double s = fabs(top) > 0 ? 1.0 / top : 1.0;
+    out->omega[k] = sqrt(fmax(w[k], 0.0));
+    out->modal_mass[k] = s * s; /* v^T M v = 1 before scaling */
+    for (int i = 1; i < nn; ++i) {
+      out->shape[k * nn + i] = s * v[2 * (i - 1)];
+      out->slope[k * nn + i] = s * v[2 * (i - 1) + 1];
+    }
+  }
+cleanup:
+  free(z);
+  free(K);
+  free(M);
+  free(w);
+  free(work);
+  if (st != WR_OK) wr_modes_free(out);
+  return st;
+}
