@@ -186,6 +186,8 @@ static wr_status parse_body(parser *p, yaml_node_t *bn) {
     TRY(wr_body_from_geometry(ge, &d->body, p->err));
     d->body.rayleigh_alpha = alpha;
     c->has_geometry = 1;
+    d->has_geometry = 1;
+    d->geometry = *ge;
   } else {
     static const char *const rk[] = {"mass", "weight", "inertia_cg", "inertia_o", "cg_x", "cg_y",
                                      "width", "height", "depth", NULL};

@@ -30,6 +30,7 @@ int wr_dae_residual(const wr_model *m, const double *y, const double *yp, double
   for (long i = WR_NBODY; i < m->neq; ++i) res[i] = 0.0;
   wr_foundation_residual(m, y, yp, res);
   wr_tendons_residual(m, y, yp, res);
+  wr_flex_residual(m, y, yp, res);
   return 0;
 }
 
@@ -38,6 +39,7 @@ void wr_dae_jacobian(const wr_model *m, double cj, const double *y, const double
   wr_body_jacobian(m, cj, y, e);
   wr_foundation_jacobian(m, cj, y, yp, e);
   wr_tendons_jacobian(m, cj, y, yp, e);
+  wr_flex_jacobian(m, cj, y, yp, e);
 }
 
 /* sort key: column-major */

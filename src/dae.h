@@ -77,12 +77,25 @@ typedef struct wr_tendon_geom {
   double dL[3], dux[3], duy[3];
 } wr_tendon_geom;
 
+/* ---- flexible column (src/flex.c) ---------------------------------------- */
+typedef struct wr_flex {
+  int n;                       /* modes coupled */
+  long off;                    /* index of mode 0's coordinate q (then its rate r) */
+  double S[WR_MAX_MODES];      /* int phi dm */
+  double c[WR_MAX_MODES];      /* rotation coupling about the CG */
+  double mk[WR_MAX_MODES], kk[WR_MAX_MODES], dk[WR_MAX_MODES]; /* modal mass, stiffness, damping */
+  double phi_top[WR_MAX_MODES], slope_top[WR_MAX_MODES];       /* at the column top */
+  int n_nodes;
+  double *height, *shape;      /* node shapes for the sensors (owned) */
+} wr_flex;
+
 struct wr_model {
   wr_model_def def;
   double gx, gy;               /* gravity components in the foundation frame [L/s^2] */
   double theta_over_pos, theta_over_neg; /* overturning thresholds [rad] */
   wr_foundation fnd;
   wr_tendons tdn;
+  wr_flex flx;
   double rest_xg, rest_yg;     /* upright rest pose on the springs (tendons at F_PT) */
   long neq;
   /* CSC pattern built once from the elements' connectivity */
@@ -135,6 +148,23 @@ void wr_tendons_energy_eval(const wr_model *m, const double *y, const double *yp
  * the forces given by the law at plastic elongation 0 (static states) */
 void wr_tendons_static_load(const wr_model *m, double xg, double yg, double th, double *fx,
                             double *fy, double *mom);
+
+/* flex.c */
+wr_status wr_flex_build(wr_model *m, wr_error *err);
+void wr_flex_free(wr_flex *f);
+void wr_flex_residual(const wr_model *m, const double *y, const double *yp, double *res);
+void wr_flex_jacobian(const wr_model *m, double cj, const double *y, const double *yp, wr_emitter *e);
+typedef struct wr_flex_energy {
+  double modal;     /* coupling kinetic + modal kinetic + strain [F L] */
+  double gravity;   /* -(g . e) (S . q): gravity potential of the deflection [F L] */
+  double power;     /* modal damping dissipation rate [F L/s] */
+} wr_flex_energy;
+void wr_flex_energy_eval(const wr_model *m, const double *y, wr_flex_energy *out);
+/* lateral deflection (body x) at height h and the top rotation of the column */
+double wr_flex_deflection(const wr_model *m, const double *y, double h);
+/* static deflection under the jack (horizontal force at the top) and gravity,
+ * then consistent accelerations of the coupled body and modes */
+wr_status wr_flex_initial(const wr_model *m, double jack, double *y, double *yp, wr_error *err);
 
 /* body.c */
 void wr_body_residual(const wr_model *m, const double *y, const double *yp, double *res);

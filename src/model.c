@@ -136,9 +136,20 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
             "sensor %d position must be finite", i);
   REQUIRE(isfinite(d->cor_rigid) && d->cor_rigid <= 1, "rigid.cor", "COR must be <= 1");
   REQUIRE(isfinite(d->r_pt) && d->r_pt <= 1, "rigid.r_pt", "r_PT must be <= 1 (<= 0: from the Winkler model)");
-  REQUIRE(d->flex.modes == 0, "flexible.modes",
-          "flexible column modes are computed by 'winkrock modes' but not yet coupled to the "
-          "rocking dynamics: set flexible.modes to 0 for a run (issue 4)");
+  REQUIRE(d->flex.modes >= 0 && d->flex.modes <= WR_MAX_MODES, "flexible.modes",
+          "flexible.modes must be 0..%d", WR_MAX_MODES);
+  if (d->flex.modes > 0) {
+    REQUIRE(d->has_geometry, "flexible.modes",
+            "flexible modes need the body by geometry (body.column and blocks)");
+    REQUIRE(isfinite(d->flex.modulus) && d->flex.modulus > 0, "flexible.modulus",
+            "flexible.modulus must be positive, got %g", d->flex.modulus);
+    REQUIRE(d->n_tendons == 0, "flexible.modes",
+            "flexible modes together with tendons are not supported yet (the strand anchor "
+            "does not follow the deflection): use one or the other");
+    for (int k = 0; k < d->flex.modes; ++k)
+      REQUIRE(isfinite(d->flex.damping[k]) && d->flex.damping[k] >= 0, "flexible.damping",
+              "modal damping ratio %d must be >= 0", k + 1);
+  }
   REQUIRE(d->n_tendons >= 0 && d->n_tendons <= WR_MAX_TENDONS, "tendons", "at most %d tendons",
           WR_MAX_TENDONS);
   for (int j = 0; j < d->n_tendons; ++j) {
@@ -194,7 +205,10 @@ wr_status wr_model_create(const wr_model_def *def, wr_model **out, wr_error *err
   m->rest_yg = wr_static_vertical(m, 0.0, m->rest_xg, 0.0, 1);
   st = wr_tendons_build(m, m->rest_xg, m->rest_yg, err);
   if (st != WR_OK) goto fail;
-  m->neq = WR_NBODY + (long)m->fnd.per * m->fnd.n + (long)m->tdn.per * m->tdn.n;
+  st = wr_flex_build(m, err);
+  if (st != WR_OK) goto fail;
+  m->flx.off = WR_NBODY + (long)m->fnd.per * m->fnd.n + (long)m->tdn.per * m->tdn.n;
+  m->neq = m->flx.off + 2L * m->flx.n;
   st = wr_dae_build_pattern(m, err);
   if (st != WR_OK) goto fail;
   /* overturning: well past the tipping angle about either corner */
@@ -212,6 +226,7 @@ fail:
 void wr_model_destroy(wr_model *m) {
   if (!m) return;
   wr_foundation_free(&m->fnd);
+  wr_flex_free(&m->flx);
   free(m->colptr);
   free(m->rowval);
   free(m->slot);

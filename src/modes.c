@@ -40,6 +40,11 @@ static int cmp_d(const void *a, const void *b) {
 
 wr_status wr_column_modes(const wr_geometry_def *g, const wr_flex_def *f, int n_modes,
                           wr_modes *out, wr_error *err) {
+  return wr_column_modes_cg(g, f, n_modes, g ? g->height / 2 : 0.0, out, err);
+}
+
+wr_status wr_column_modes_cg(const wr_geometry_def *g, const wr_flex_def *f, int n_modes,
+                             double cg_y, wr_modes *out, wr_error *err) {
   memset(out, 0, sizeof *out);
   if (!g || !f) return wr_error_set(err, WR_ERR_INPUT, "", NAN, "null argument");
   if (!(f->modulus > 0) || !isfinite(f->modulus))
@@ -74,13 +79,14 @@ wr_status wr_column_modes(const wr_geometry_def *g, const wr_flex_def *f, int n_
     if (nn == 0 || z[i] - z[nn - 1] > 1e-9 * H) z[nn++] = z[i];
   if (n_modes > 2 * (nn - 1)) n_modes = 2 * (nn - 1);
   /* assemble over the free DOFs (node 0 fixed): dof 2(i-1) = w_i, 2(i-1)+1 = t_i */
-  int n = 2 * (nn - 1);
+  int n = 2 * (nn - 1), nf = 2 * nn;
   double *K = calloc((size_t)n * n, sizeof *K), *M = calloc((size_t)n * n, sizeof *M);
+  double *Mf = calloc((size_t)nf * nf, sizeof *Mf); /* all dofs, node 0 included */
   double *w = malloc((size_t)n * sizeof *w);
   int lwork = 64 * n + 64;
   double *work = malloc((size_t)lwork * sizeof *work);
   wr_status st = WR_OK;
-  if (!K || !M || !w || !work) {
+  if (!K || !M || !w || !work || !Mf) {
     st = wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
     goto cleanup;
   }
@@ -97,6 +103,7 @@ wr_status wr_column_modes(const wr_geometry_def *g, const wr_flex_def *f, int n_
     int dof[4] = {2 * e - 2, 2 * e - 1, 2 * e, 2 * e + 1}; /* node e (fixed if e == 0), node e+1 */
     for (int a = 0; a < 4; ++a)
       for (int c = 0; c < 4; ++c) {
+        Mf[(dof[a] + 2) * nf + (dof[c] + 2)] += mu * l / 420.0 * me[a][c];
         if (dof[a] < 0 || dof[c] < 0) continue;
         K[dof[a] * n + dof[c]] += EI / (l * l * l) * ke[a][c];
         M[dof[a] * n + dof[c]] += mu * l / 420.0 * me[a][c];
@@ -110,8 +117,11 @@ wr_status wr_column_modes(const wr_geometry_def *g, const wr_flex_def *f, int n_
       if (fabs(z[i] - yc) <= 1e-9 * H) node = i;
     if (node < 0) continue;
     int dw = 2 * (node - 1), dt = dw + 1;
+    double Jb = bk->mass * (bk->width * bk->width + bk->height * bk->height) / 12.0;
     M[dw * n + dw] += bk->mass;
-    M[dt * n + dt] += bk->mass * (bk->width * bk->width + bk->height * bk->height) / 12.0;
+    M[dt * n + dt] += Jb;
+    Mf[(dw + 2) * nf + dw + 2] += bk->mass;
+    Mf[(dt + 2) * nf + dt + 2] += Jb;
   }
   {
     int itype = 1, info = 0;
@@ -142,6 +152,24 @@ wr_status wr_column_modes(const wr_geometry_def *g, const wr_flex_def *f, int n_
       out->shape[k * nn + i] = s * v[2 * (i - 1)];
       out->slope[k * nn + i] = s * v[2 * (i - 1) + 1];
     }
+    /* coupling integrals phi^T Mf r with the rigid-motion vectors of the body
+     * frame: translation r = (w 1, t 0); rotation about the CG r = (w -(z - cg_y),
+     * t -1) (a CCW rotation moves a point at height z by -(z - cg_y) and turns a
+     * section by -dw/dz = +1) */
+    double sum_t = 0, sum_c = 0;
+    for (int i = 0; i < nf; ++i) {
+      int node = i / 2;
+      double phi_i = node == 0 ? 0.0 : (i % 2 ? out->slope[k * nn + node] : out->shape[k * nn + node]);
+      if (phi_i == 0.0) continue;
+      for (int j = 0; j < nf; ++j) {
+        int nj = j / 2;
+        double rx = j % 2 ? 0.0 : 1.0, rt = j % 2 ? -1.0 : -(z[nj] - cg_y);
+        sum_t += phi_i * Mf[i * nf + j] * rx;
+        sum_c += phi_i * Mf[i * nf + j] * rt;
+      }
+    }
+    out->s_trans[k] = sum_t;
+    out->c_rot[k] = sum_c;
   }
 cleanup:
   free(z);
@@ -149,6 +177,7 @@ cleanup:
   free(M);
   free(w);
   free(work);
+  free(Mf);
   if (st != WR_OK) wr_modes_free(out);
   return st;
 }

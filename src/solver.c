@@ -20,7 +20,7 @@
 #include "dae.h"
 #include "winkrock/series.h"
 
-enum { Q_PAD = 0, Q_FRICTION = 1, Q_BODY = 2, Q_YIELD = 3, NQ = 4 };
+enum { Q_PAD = 0, Q_FRICTION = 1, Q_BODY = 2, Q_YIELD = 3, Q_MODAL = 4, NQ = 5 };
 
 typedef struct run_ctx {
   const wr_model *m;
@@ -73,6 +73,11 @@ static int ewt_fn(N_Vector yy, N_Vector ew, void *ud) {
     w[r] = 1.0 / (rtol * fabs(y[r]) + m->atol_force);
     if (m->tdn.yielding) w[r + 1] = 1.0 / (rtol * fabs(y[r + 1]) + m->atol_len);
   }
+  for (int j = 0; j < m->flx.n; ++j) {
+    long r = m->flx.off + 2 * j;
+    w[r] = body_scale / (rtol * fabs(y[r]) + m->atol_len);
+    w[r + 1] = body_scale / (rtol * fabs(y[r + 1]) + m->atol_vel);
+  }
   return 0;
 }
 
@@ -96,6 +101,9 @@ static int quad_fn(realtype t, N_Vector yy, N_Vector yp, N_Vector rq, void *ud) 
   wr_tendon_energy te;
   wr_tendons_energy_eval(c->m, y, N_VGetArrayPointer(yp), &te);
   q[Q_YIELD] = te.power_yield;
+  wr_flex_energy fl;
+  wr_flex_energy_eval(c->m, y, &fl);
+  q[Q_MODAL] = fl.power;
   return 0;
 }
 
@@ -107,8 +115,8 @@ static void err_fn(int code, const char *module, const char *function, char *msg
 /* ---- output columns ------------------------------------------------------ */
 enum {
   C_T, C_TH, C_OM, C_TOP, C_DRIFT, C_BX, C_BY, C_CL, C_NA, C_NALED, C_COP, C_ROT,
-  C_FH, C_FV, C_FT, C_MB, C_EK, C_EG, C_ESN, C_EST, C_ETD, C_DPAD, C_DFR, C_DBODY, C_DYLD,
-  C_ETOT, C_BAL, C_NFIXED
+  C_FH, C_FV, C_FT, C_MB, C_EK, C_EG, C_ESN, C_EST, C_ETD, C_EMOD, C_DPAD, C_DFR, C_DBODY,
+  C_DYLD, C_DMOD, C_TOPF, C_RELROT, C_ETOT, C_BAL, C_NFIXED
 };
 
 static void setup_columns(const wr_model *m, wr_table *t) {
@@ -137,10 +145,14 @@ static void setup_columns(const wr_model *m, wr_table *t) {
   wr_table_add_col(t, "E_spring_n", fl);
   wr_table_add_col(t, "E_spring_t", fl);
   wr_table_add_col(t, "E_tendon", fl);
+  wr_table_add_col(t, "E_modal", fl);
   wr_table_add_col(t, "D_pad", fl);
   wr_table_add_col(t, "D_friction", fl);
   wr_table_add_col(t, "D_body", fl);
   wr_table_add_col(t, "D_yield", fl);
+  wr_table_add_col(t, "D_modal", fl);
+  wr_table_add_col(t, "top_flex", u->length);
+  wr_table_add_col(t, "rel_rotation", "rad");
   wr_table_add_col(t, "E_total", fl);
   wr_table_add_col(t, "balance_error", fl);
   for (int i = 0; i < m->def.n_sensors; ++i) {
@@ -148,6 +160,11 @@ static void setup_columns(const wr_model *m, wr_table *t) {
     snprintf(nm, sizeof nm, "%s_dx", m->def.sensors[i].name);
     wr_table_add_col(t, nm, u->length);
     snprintf(nm, sizeof nm, "%s_dy", m->def.sensors[i].name);
+    wr_table_add_col(t, nm, u->length);
+  }
+  for (int j = 0; j < m->def.flex.modes; ++j) {
+    char nm[WR_NAME_LEN];
+    snprintf(nm, sizeof nm, "q%d", j + 1);
     wr_table_add_col(t, nm, u->length);
   }
   for (int j = 0; j < m->def.n_tendons; ++j) {
@@ -185,7 +202,8 @@ static void fill_row(const wr_model *m, const rest_state *rest, double t, const 
   row[C_T] = t;
   row[C_TH] = th;
   row[C_OM] = y[Y_OM];
-  row[C_TOP] = y[Y_XG] + top.rx - top_rest_x;
+  double u_top = wr_flex_deflection(m, y, b->height);
+  row[C_TOP] = y[Y_XG] + top.rx + u_top * cos(th) - top_rest_x;
   row[C_DRIFT] = row[C_TOP] / b->height;
   row[C_BX] = y[Y_XG] + c0.rx - base_rest_x;
   row[C_BY] = y[Y_YG] + c0.ry - base_rest_y;
@@ -238,14 +256,26 @@ static void fill_row(const wr_model *m, const rest_state *rest, double t, const 
   wr_tendon_energy te;
   wr_tendons_energy_eval(m, y, yp, &te);
   row[C_ETD] = te.stored;
+  wr_flex_energy fx;
+  wr_flex_energy_eval(m, y, &fx);
+  row[C_EMOD] = fx.modal;
+  row[C_EG] += fx.gravity;
+  row[C_DMOD] = q[Q_MODAL];
+  row[C_TOPF] = u_top * cos(th);
+  {
+    double rr = 0;
+    for (int j = 0; j < m->flx.n; ++j) rr -= m->flx.slope_top[j] * y[m->flx.off + 2 * j];
+    row[C_RELROT] = rr; /* top minus bottom rotation (CCW), Fig 3-13 */
+  }
   row[C_DPAD] = q[Q_PAD];
   row[C_DFR] = q[Q_FRICTION];
   row[C_DBODY] = q[Q_BODY];
   row[C_DYLD] = q[Q_YIELD];
-  row[C_ETOT] = row[C_EK] + row[C_EG] + row[C_ESN] + row[C_EST] + row[C_ETD];
-  row[C_BAL] = row[C_ETOT] + q[Q_PAD] + q[Q_FRICTION] + q[Q_BODY] + q[Q_YIELD] - E0;
+  row[C_ETOT] = row[C_EK] + row[C_EG] + row[C_ESN] + row[C_EST] + row[C_ETD] + row[C_EMOD];
+  row[C_BAL] = row[C_ETOT] + q[Q_PAD] + q[Q_FRICTION] + q[Q_BODY] + q[Q_YIELD] + q[Q_MODAL] - E0;
+  for (int j = 0; j < m->flx.n; ++j) row[C_NFIXED + 2 * m->def.n_sensors + j] = y[m->flx.off + 2 * j];
   /* tendons: base forces include them; r_PT = elongation / (b theta) (Eq 4-16) */
-  int base = C_NFIXED + 2 * m->def.n_sensors;
+  int base = C_NFIXED + 2 * m->def.n_sensors + m->flx.n;
   for (int j = 0; j < m->tdn.n; ++j) {
     wr_tendon_geom g = wr_tendon_geometry(m, j, y[Y_XG], y[Y_YG], th);
     double dl = g.L - m->tdn.l_rest[j];
@@ -256,8 +286,9 @@ static void fill_row(const wr_model *m, const rest_state *rest, double t, const 
   for (int i = 0; i < m->def.n_sensors; ++i) {
     const wr_sensor_def *s = &m->def.sensors[i];
     wr_basepoint p = wr_body_point(m, s->x, s->y, th);
-    row[C_NFIXED + 2 * i] = y[Y_XG] + p.rx - (rest->xg + s->x - b->cg_x);
-    row[C_NFIXED + 2 * i + 1] = y[Y_YG] + p.ry - (rest->yg + s->y - b->cg_y);
+    double us = wr_flex_deflection(m, y, s->y);
+    row[C_NFIXED + 2 * i] = y[Y_XG] + p.rx + us * cos(th) - (rest->xg + s->x - b->cg_x);
+    row[C_NFIXED + 2 * i + 1] = y[Y_YG] + p.ry + us * sin(th) - (rest->yg + s->y - b->cg_y);
   }
 }
 
@@ -346,6 +377,7 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
   double *y = N_VGetArrayPointer(yy), *ypd = N_VGetArrayPointer(yp);
   wr_static_solution sol;
   st = wr_static_initial(m, m->def.initial.drift, y, ypd, &sol, err);
+  if (st == WR_OK) st = wr_flex_initial(m, sol.jack_is_couple ? 0.0 : sol.jack, y, ypd, err);
   if (st != WR_OK) goto cleanup;
 
   /* upright rest on the springs: reference for displacements and energies */
@@ -360,7 +392,7 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
                       "(%.4f rad): it overturns at t = 0",
                       y[Y_TH], y[Y_TH] > 0 ? m->theta_over_pos : -m->theta_over_neg);
   }
-  double q0[NQ] = {0, 0, 0, 0};
+  double q0[NQ] = {0, 0, 0, 0, 0};
   fill_row(m, &rest, 0.0, y, ypd, q0, 0.0, row);
   double E0 = row[C_ETOT];
   r->stats.energy_ref = E0 > 0 ? E0 : fabs(E0) + 1e-300;
@@ -508,7 +540,7 @@ wr_status wr_model_pushover(const wr_model *m, const double *drifts, int n, wr_t
     st = wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
     goto cleanup;
   }
-  double q0[NQ] = {0, 0, 0, 0};
+  double q0[NQ] = {0, 0, 0, 0, 0};
   double hb = m->def.body.half_width, prev_m = NAN, prev_p = NAN;
   for (int k = 0; k < n; ++k) {
     if (!isfinite(drifts[k]) || drifts[k] >= m->theta_over_pos || drifts[k] <= -m->theta_over_neg) {
@@ -521,7 +553,7 @@ wr_status wr_model_pushover(const wr_model *m, const double *drifts, int n, wr_t
     if (st != WR_OK) goto cleanup;
     fill_row(m, &rest, 0.0, y, yp, q0, 0.0, row);
     double T = 0, el = NAN, rpt = NAN;
-    int base = C_NFIXED + 2 * m->def.n_sensors;
+    int base = C_NFIXED + 2 * m->def.n_sensors + m->flx.n;
     for (int j = 0; j < m->tdn.n; ++j) T += row[base + 3 * j];
     if (m->tdn.n > 0) {
       el = row[base + 1];

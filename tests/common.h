@@ -7,7 +7,7 @@
 
 #include "winkrock/model.h"
 
-static wr_model_def system1_def(double drift, int n_springs) {
+static inline wr_model_def system1_def(double drift, int n_springs) {
   wr_model_def d = wr_default_model_def();
   wr_geometry_def g;
   memset(&g, 0, sizeof g);

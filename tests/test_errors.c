@@ -117,8 +117,8 @@ int main(void) {
   }
   {
     char txt[2048];
-    snprintf(txt, sizeof txt, "%sflexible: {modulus: 3825, modes: 2}\n", subst("6000", "0.03"));
-    expect_case_error(txt, "flexible.modes", "flexible modes asked of a run (not coupled yet)");
+    snprintf(txt, sizeof txt, "%sflexible: {modulus: 0, modes: 2}\n", subst("6000", "0.03"));
+    expect_case_error(txt, "flexible.modulus", "flexible modes with a zero column modulus");
     snprintf(txt, sizeof txt, "%sflexible: {modulus: 3825, damping: [0.02, -1]}\n", subst("6000", "0.03"));
     expect_case_error(txt, "flexible.damping", "negative modal damping");
   }

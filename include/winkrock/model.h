@@ -191,7 +191,9 @@ typedef struct wr_model_def {
   wr_sensor_def sensors[WR_MAX_SENSORS];
   int n_tendons;
   wr_tendon_def tendons[WR_MAX_TENDONS];
-  wr_flex_def flex;      /* column flexibility (modes > 0: not yet coupled to the DAE) */
+  wr_flex_def flex;      /* column flexibility: modes > 0 couples bending modes to the rocking */
+  int has_geometry;      /* the body was given by geometry (needed for the modes) */
+  wr_geometry_def geometry;
   double cor_rigid;      /* COR for the rigid models; <= 0: Housner Eq 2-15 */
   double mfrm_c;         /* MFRM c [F L s] (Eq 3-24) */
   double mfrm_r;         /* MFRM recovery r' (Eq 3-25) */

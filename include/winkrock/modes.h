@@ -24,16 +24,23 @@ typedef struct wr_modes {
   int n_modes;
   double omega[WR_MAX_MODES];   /* fixed-base circular frequencies [rad/s] */
   double modal_mass[WR_MAX_MODES]; /* phi^T M phi with the top deflection normalised to 1 [M] */
+  double s_trans[WR_MAX_MODES]; /* int phi dm: coupling with the body's translation [M] */
+  double c_rot[WR_MAX_MODES];   /* int -(y - y_cg) phi dm - sum J_b phi'(y_b): coupling with the
+                                   body's rotation about the CG [M L] */
   int n_nodes;                  /* nodes from the base (node 0, fixed) to the top */
   double *height;               /* node heights [L], n_nodes */
   double *shape;                /* shape[k * n_nodes + i]: lateral deflection of mode k at node i (top = 1) */
   double *slope;                /* shape rotation [1/L] likewise */
 } wr_modes;
 
-/* Fixed-base modes of a column with blocks.  `n_modes` <= WR_MAX_MODES.
+/* Fixed-base modes of a column with blocks.  `cg_y` is the CG height of the
+ * whole body (for c_rot).  `n_modes` <= WR_MAX_MODES.
  * Errors name the field ("flexible.modulus", ...). */
 wr_status wr_column_modes(const wr_geometry_def *g, const wr_flex_def *f, int n_modes,
                           wr_modes *out, wr_error *err);
+/* the same with the coupling integrals about a CG at height cg_y */
+wr_status wr_column_modes_cg(const wr_geometry_def *g, const wr_flex_def *f, int n_modes,
+                             double cg_y, wr_modes *out, wr_error *err);
 void wr_modes_free(wr_modes *m);
 
 #ifdef __cplusplus

@@ -1,0 +1,119 @@
+/* Flexible column coupled to rocking (issue 4).  Independent answers:
+ *  - the analytic Jacobian against difference quotients of the residual;
+ *  - conservation of energy (Lagrangian coupling; no damping, no friction);
+ *  - EI -> infinity recovers the rigid-column Winkler model;
+ *  - convergence in the number of modes (the change from adding a mode falls). */
+#include <math.h>
+#include <stdio.h>
+
+#include "check.h"
+#include "common.h"
+#include "jacobian_check.h"
+
+/* System 2 (block at the column top), by geometry */
+static wr_model_def system2_flex(int modes, double modulus) {
+  wr_model_def d = wr_default_model_def();
+  double g = d.units.g;
+  wr_geometry_def ge;
+  memset(&ge, 0, sizeof ge);
+  ge.width = 14; ge.height = 66; ge.depth = 14; ge.mass = 1.18 / g;
+  ge.n_blocks = 1;
+  ge.blocks[0] = (wr_block_def){50, 12, 50, 2.38 / g, 0.0, 54.0};
+  wr_error err;
+  if (wr_body_from_geometry(&ge, &d.body, &err) != WR_OK) abort();
+  d.has_geometry = 1;
+  d.geometry = ge;
+  d.pad.modulus = 6000; d.pad.thickness = 1; d.pad.depth = 14; d.pad.n_springs = 32;
+  d.initial.drift = 0.02;
+  d.flex.modulus = modulus;
+  d.flex.modes = modes;
+  return d;
+}
+
+static double first_quarter(wr_model_def d, double *peak2, double *bal) {
+  wr_model *m;
+  wr_error err;
+  if (wr_model_create(&d, &m, &err) != WR_OK) { printf("%s\n", err.message); exit(1); }
+  wr_result r;
+  wr_status st = wr_model_run(m, &r, &err);
+  if (st != WR_OK) printf("run: %s\n", err.message);
+  const wr_table *t = &r.series;
+  int ct = wr_table_col(t, "theta");
+  double tz = NAN, pk = 0;
+  for (size_t i = 1; i < t->nrows; ++i) {
+    double a = wr_table_at(t, i - 1, ct), b = wr_table_at(t, i, ct);
+    if (isnan(tz) && a * b < 0) {
+      double ta = wr_table_at(t, i - 1, 0), tb = wr_table_at(t, i, 0);
+      tz = ta + (tb - ta) * a / (a - b);
+    }
+    if (!isnan(tz) && b < pk) pk = b;
+  }
+  if (peak2) *peak2 = pk;
+  if (bal) *bal = r.stats.max_balance_error;
+  wr_result_free(&r);
+  wr_model_destroy(m);
+  return tz;
+}
+
+int main(void) {
+  /* ---- Jacobian with 3 modes, moving and deflected ---- */
+  {
+    wr_model_def d = system2_flex(3, 3825);
+    d.pad.damping_ratio = 0.1;
+    wr_model *m;
+    wr_error err;
+    if (wr_model_create(&d, &m, &err) != WR_OK) { printf("%s\n", err.message); return 1; }
+    double *y = calloc((size_t)m->neq, sizeof *y), *yp = calloc((size_t)m->neq, sizeof *yp);
+    wr_static_solution sol;
+    wr_static_initial(m, 0.02, y, yp, &sol, &err);
+    perturb_state(m, y, yp);
+    for (int j = 0; j < m->flx.n; ++j) {
+      y[m->flx.off + 2 * j] = 1e-3 / (j + 1);
+      y[m->flx.off + 2 * j + 1] = 0.05 * (j % 2 ? -1 : 1);
+      yp[m->flx.off + 2 * j + 1] = 3.0;
+    }
+    yp[Y_VX] = 2.0; yp[Y_VY] = -1.0; yp[Y_OM] = 0.5;
+    double scale, e = max_jac_error(m, y, yp, 1e3, &scale);
+    CHECK_NEAR(e, 0.0, 1e-5, "Jacobian with 3 coupled modes vs difference quotients");
+    free(y); free(yp);
+    wr_model_destroy(m);
+  }
+  /* ---- energy: no damping anywhere ---- */
+  {
+    wr_model_def d = system2_flex(2, 3825);
+    d.pad.law = WR_DASHPOT_NONE;
+    d.pad.friction = 0.0;
+    d.flex.damping[0] = d.flex.damping[1] = 0.0;
+    d.solver.rtol = 1e-10;
+    d.solver.atol_angle = 1e-12;
+    d.solver.duration = 1.0;
+    double bal;
+    (void)first_quarter(d, NULL, &bal);
+    CHECK_NEAR(bal, 0.0, 1e-4, "energy conserved with 2 undamped modes (1 s, rtol 1e-10)");
+  }
+  /* ---- EI -> infinity: the rigid-column model ---- */
+  {
+    wr_model_def rigid = system2_flex(0, 0);
+    rigid.solver.duration = 1.0;
+    wr_model_def stiff = system2_flex(2, 3825e6);
+    stiff.solver.duration = 1.0;
+    double p0, p1;
+    double t0 = first_quarter(rigid, &p0, NULL), t1 = first_quarter(stiff, &p1, NULL);
+    printf("     rigid T/4 %.6f peak2 %.6f; E x 1e6: T/4 %.6f peak2 %.6f\n", t0, p0, t1, p1);
+    CHECK_REL(t1, t0, 1e-4, "EI x 1e6: first quarter period = rigid column");
+    CHECK_REL(p1, p0, 1e-3, "EI x 1e6: second peak = rigid column");
+  }
+  /* ---- convergence in the number of modes ---- */
+  {
+    double tq[5];
+    for (int n = 1; n <= 4; ++n) {
+      wr_model_def d = system2_flex(n, 3825 * 0.05); /* soft (cracked) column: the modes matter */
+      d.solver.duration = 0.6;
+      tq[n] = first_quarter(d, NULL, NULL);
+    }
+    printf("     T/4 with 1..4 modes: %.6f %.6f %.6f %.6f\n", tq[1], tq[2], tq[3], tq[4]);
+    CHECK_TRUE(fabs(tq[3] - tq[4]) < fabs(tq[1] - tq[4]) && fabs(tq[3] - tq[4]) < 1e-3 * tq[4],
+               "T/4 converges as modes are added (3 vs 4 modes within 0.1%)");
+  }
+  CHECK_DONE();
+}
