@@ -75,6 +75,7 @@ typedef struct wr_tendons {
 typedef struct wr_tendon_geom {
   double L, ux, uy, rx, ry;
   double dL[3], dux[3], duy[3];
+  double dL_a, dux_a, duy_a; /* partials in the anchor's lateral deflection u_a */
 } wr_tendon_geom;
 
 /* ---- flexible column (src/flex.c) ---------------------------------------- */
@@ -85,6 +86,7 @@ typedef struct wr_flex {
   double c[WR_MAX_MODES];      /* rotation coupling about the CG */
   double mk[WR_MAX_MODES], kk[WR_MAX_MODES], dk[WR_MAX_MODES]; /* modal mass, stiffness, damping */
   double phi_top[WR_MAX_MODES], slope_top[WR_MAX_MODES];       /* at the column top */
+  double phi_anchor[WR_MAX_TENDONS][WR_MAX_MODES];             /* at each tendon's body anchor */
   int n_nodes;
   double *height, *shape;      /* node shapes for the sensors (owned) */
 } wr_flex;
@@ -131,6 +133,8 @@ wr_basepoint wr_body_point(const wr_model *m, double sx, double sy, double theta
 /* tendon.c */
 wr_status wr_tendons_build(wr_model *m, double rest_xg, double rest_yg, wr_error *err);
 wr_tendon_geom wr_tendon_geometry(const wr_model *m, int j, double xg, double yg, double th);
+/* the same in a DAE state: the body anchor also moves with the column's deflection */
+wr_tendon_geom wr_tendon_geometry_y(const wr_model *m, int j, const double *y);
 /* force for a given elongation over rest and plastic elongation: max(0, F_PT + k (dl - p)) */
 double wr_tendon_force_law(const wr_model *m, int j, double dl, double p);
 /* quasi-static loading from rest: the law, capped at the yield force */

@@ -62,6 +62,19 @@ wr_status wr_flex_build(wr_model *m, wr_error *err) {
   f->height = md.height;
   f->shape = md.shape;
   free(md.slope);
+  /* the shapes at the tendons' body anchors (linear between nodes; exact at a node) */
+  for (int j = 0; j < d->n_tendons; ++j) {
+    double q1[WR_MAX_MODES + 2 * WR_MAX_MODES] = {0};
+    for (int k = 0; k < f->n; ++k) {
+      memset(q1, 0, sizeof q1);
+      q1[2 * k] = 1.0;
+      /* wr_flex_deflection reads y[off + 2k]: evaluate with a unit modal vector */
+      const long off = f->off;
+      f->off = 0;
+      f->phi_anchor[j][k] = wr_flex_deflection(m, q1, d->tendons[j].body_y);
+      f->off = off;
+    }
+  }
   return WR_OK;
 }
 
@@ -105,8 +118,8 @@ void wr_flex_residual(const wr_model *m, const double *y, const double *yp, doub
   double ae = yp[Y_VX] * k.ex + yp[Y_VY] * k.ey;
   for (int j = 0; j < f->n; ++j) {
     long q = f->off + 2 * j;
-    res[q] = yp[q] - y[q + 1];
-    res[q + 1] = f->S[j] * (ae + k.vd * om) + f->c[j] * yp[Y_OM] + f->mk[j] * yp[q + 1] +
+    res[q] += yp[q] - y[q + 1];
+    res[q + 1] += f->S[j] * (ae + k.vd * om) + f->c[j] * yp[Y_OM] + f->mk[j] * yp[q + 1] +
                  f->dk[j] * y[q + 1] + f->kk[j] * y[q] - k.ge * f->S[j];
   }
 }
@@ -177,11 +190,18 @@ double wr_flex_deflection(const wr_model *m, const double *y, double h) {
 wr_status wr_flex_initial(const wr_model *m, double jack, double *y, double *yp, wr_error *err) {
   const wr_flex *f = &m->flx;
   if (f->n == 0) return WR_OK;
-  /* static deflection: k_k q_k = (g . e) S_k + jack cos(th) phi_k(H) */
+  /* static deflection: k_k q_k = (g . e) S_k + jack cos(th) phi_k(H)
+   *   + sum_j T_j (u_j . e) phi_k(anchor_j)   (the strands' lateral pull) */
   double th = y[Y_TH], ge = m->gx * cos(th) + m->gy * sin(th);
   for (int j = 0; j < f->n; ++j) {
     long q = f->off + 2 * j;
-    y[q] = (ge * f->S[j] + jack * cos(th) * f->phi_top[j]) / f->kk[j];
+    double Q = ge * f->S[j] + jack * cos(th) * f->phi_top[j];
+    for (int t = 0; t < m->tdn.n; ++t) {
+      wr_tendon_geom g = wr_tendon_geometry(m, t, y[Y_XG], y[Y_YG], th);
+      Q += y[m->tdn.off + (long)m->tdn.per * t] * (g.ux * cos(th) + g.uy * sin(th)) *
+           f->phi_anchor[t][j];
+    }
+    y[q] = Q / f->kk[j];
     y[q + 1] = 0.0;
   }
   /* consistent accelerations, jack removed: the residual is linear in

@@ -143,9 +143,6 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
             "flexible modes need the body by geometry (body.column and blocks)");
     REQUIRE(isfinite(d->flex.modulus) && d->flex.modulus > 0, "flexible.modulus",
             "flexible.modulus must be positive, got %g", d->flex.modulus);
-    REQUIRE(d->n_tendons == 0, "flexible.modes",
-            "flexible modes together with tendons are not supported yet (the strand anchor "
-            "does not follow the deflection): use one or the other");
     for (int k = 0; k < d->flex.modes; ++k)
       REQUIRE(isfinite(d->flex.damping[k]) && d->flex.damping[k] >= 0, "flexible.damping",
               "modal damping ratio %d must be >= 0", k + 1);

@@ -277,7 +277,7 @@ static void fill_row(const wr_model *m, const rest_state *rest, double t, const 
   /* tendons: base forces include them; r_PT = elongation / (b theta) (Eq 4-16) */
   int base = C_NFIXED + 2 * m->def.n_sensors + m->flx.n;
   for (int j = 0; j < m->tdn.n; ++j) {
-    wr_tendon_geom g = wr_tendon_geometry(m, j, y[Y_XG], y[Y_YG], th);
+    wr_tendon_geom g = wr_tendon_geometry_y(m, j, y);
     double dl = g.L - m->tdn.l_rest[j];
     row[base + 3 * j] = y[m->tdn.off + (long)m->tdn.per * j];
     row[base + 3 * j + 1] = dl;

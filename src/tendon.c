@@ -51,10 +51,14 @@ wr_status wr_tendons_build(wr_model *m, double rest_xg, double rest_yg, wr_error
   return WR_OK;
 }
 
-wr_tendon_geom wr_tendon_geometry(const wr_model *m, int j, double xg, double yg, double th) {
+static wr_tendon_geom geometry(const wr_model *m, int j, double xg, double yg, double th,
+                               double ua) {
   const wr_tendon_def *d = &m->def.tendons[j];
   wr_tendon_geom g;
   wr_basepoint r = wr_body_point(m, d->body_x, d->body_y, th);
+  double ex = cos(th), ey = sin(th);
+  r.rx += ua * ex; /* the column's lateral deflection at the anchor, along the body x axis */
+  r.ry += ua * ey;
   double dx = m->tdn.ax[j] - xg - r.rx, dy = m->tdn.ay[j] - yg - r.ry;
   g.L = hypot(dx, dy);
   g.ux = dx / g.L;
@@ -69,7 +73,26 @@ wr_tendon_geom wr_tendon_geometry(const wr_model *m, int j, double xg, double yg
     g.dux[q] = (ddx[q] - g.ux * ud) / g.L;
     g.duy[q] = (ddy[q] - g.uy * ud) / g.L;
   }
+  /* dd/du_a = -e */
+  double ud = -(g.ux * ex + g.uy * ey);
+  g.dL_a = ud;
+  g.dux_a = (-ex - g.ux * ud) / g.L;
+  g.duy_a = (-ey - g.uy * ud) / g.L;
   return g;
+}
+
+wr_tendon_geom wr_tendon_geometry(const wr_model *m, int j, double xg, double yg, double th) {
+  return geometry(m, j, xg, yg, th, 0.0);
+}
+
+static double anchor_deflection(const wr_model *m, int j, const double *y) {
+  double ua = 0;
+  for (int k = 0; k < m->flx.n; ++k) ua += m->flx.phi_anchor[j][k] * y[m->flx.off + 2 * k];
+  return ua;
+}
+
+wr_tendon_geom wr_tendon_geometry_y(const wr_model *m, int j, const double *y) {
+  return geometry(m, j, y[Y_XG], y[Y_YG], y[Y_TH], anchor_deflection(m, j, y));
 }
 
 double wr_tendon_force_law(const wr_model *m, int j, double dl, double p) {
@@ -92,10 +115,13 @@ void wr_tendons_residual(const wr_model *m, const double *y, const double *yp, d
   const wr_tendons *t = &m->tdn;
   for (int j = 0; j < t->n; ++j) {
     long r = t->off + (long)t->per * j;
-    wr_tendon_geom g = wr_tendon_geometry(m, j, y[Y_XG], y[Y_YG], y[Y_TH]);
+    wr_tendon_geom g = wr_tendon_geometry_y(m, j, y);
     double p = t->yielding ? y[r + 1] : 0.0, T = y[r];
     double trial = m->def.tendons[j].prestress + t->k[j] * (g.L - t->l_rest[j] - p);
     res[r] = T - (trial > 0 ? trial : 0.0);
+    /* generalised force on the column's modes: T u . e phi_k(anchor) */
+    double ue = g.ux * cos(y[Y_TH]) + g.uy * sin(y[Y_TH]);
+    for (int k = 0; k < m->flx.n; ++k) res[m->flx.off + 2 * k + 1] -= T * ue * m->flx.phi_anchor[j][k];
     if (t->yielding) {
       int fl;
       res[r + 1] = yp[r + 1] - plastic_rate(m, j, trial, &fl);
@@ -109,22 +135,26 @@ void wr_tendons_residual(const wr_model *m, const double *y, const double *yp, d
 void wr_tendons_jacobian(const wr_model *m, double cj, const double *y, const double *yp,
                          wr_emitter *e) {
   const wr_tendons *t = &m->tdn;
+  const wr_flex *fx = &m->flx;
   const long qcol[3] = {Y_XG, Y_YG, Y_TH};
+  double th = y[Y_TH], ex = cos(th), ey = sin(th);
   for (int j = 0; j < t->n; ++j) {
     long r = t->off + (long)t->per * j;
-    wr_tendon_geom g = wr_tendon_geometry(m, j, y[Y_XG], y[Y_YG], y[Y_TH]);
+    wr_tendon_geom g = wr_tendon_geometry_y(m, j, y);
     double p = t->yielding ? y[r + 1] : 0.0, T = y[r];
     double trial = m->def.tendons[j].prestress + t->k[j] * (g.L - t->l_rest[j] - p);
     double act = trial > 0 ? 1.0 : 0.0;
-    /* moment arm m = rx uy - ry ux and its partials (drx/dth = -ry, dry/dth = rx) */
+    int fl = 0;
+    if (t->yielding) (void)plastic_rate(m, j, trial, &fl);
+    /* moment arm m = rx uy - ry ux and its partials (drx/dth = -ry, dry/dth = rx;
+     * d(rx, ry)/du_a = e) */
     double mm = g.rx * g.uy - g.ry * g.ux, dm[3];
     for (int q = 0; q < 3; ++q) dm[q] = g.rx * g.duy[q] - g.ry * g.dux[q];
     dm[2] += -g.ry * g.uy - g.rx * g.ux;
+    double dm_a = ex * g.uy - ey * g.ux + g.rx * g.duy_a - g.ry * g.dux_a;
     wr_emit(e, r, r, 1.0);
     for (int q = 0; q < 3; ++q) wr_emit(e, r, qcol[q], -act * t->k[j] * g.dL[q]);
     if (t->yielding) {
-      int fl;
-      (void)plastic_rate(m, j, trial, &fl);
       wr_emit(e, r, r + 1, act * t->k[j]);
       wr_emit(e, r + 1, r + 1, cj + (fl ? 1.0 / t->tau : 0.0));
       for (int q = 0; q < 3; ++q) wr_emit(e, r + 1, qcol[q], fl ? -g.dL[q] / t->tau : 0.0);
@@ -137,6 +167,28 @@ void wr_tendons_jacobian(const wr_model *m, double cj, const double *y, const do
       wr_emit(e, Y_VY, qcol[q], -T * g.duy[q]);
       wr_emit(e, Y_OM, qcol[q], -T * dm[q]);
     }
+    /* the modes: the anchor deflection u_a = sum phi_k q_k, and the generalised
+     * force -T (u . e) phi_k in the modal rows */
+    double ue = g.ux * ex + g.uy * ey;
+    for (int k = 0; k < fx->n; ++k) {
+      double ph = fx->phi_anchor[j][k];
+      long qk = fx->off + 2 * k, rk = qk + 1;
+      wr_emit(e, r, qk, -act * t->k[j] * g.dL_a * ph);
+      if (t->yielding) wr_emit(e, r + 1, qk, fl ? -g.dL_a * ph / t->tau : 0.0);
+      wr_emit(e, Y_VX, qk, -T * g.dux_a * ph);
+      wr_emit(e, Y_VY, qk, -T * g.duy_a * ph);
+      wr_emit(e, Y_OM, qk, -T * dm_a * ph);
+      wr_emit(e, rk, r, -ue * ph);
+      for (int q = 0; q < 3; ++q) {
+        double due = g.dux[q] * ex + g.duy[q] * ey;
+        if (q == 2) due += -g.ux * ey + g.uy * ex; /* u . de/dth */
+        wr_emit(e, rk, qcol[q], -T * due * ph);
+      }
+      for (int l = 0; l < fx->n; ++l) {
+        double due = g.dux_a * ex + g.duy_a * ey;
+        wr_emit(e, rk, fx->off + 2 * l, -T * due * ph * fx->phi_anchor[j][l]);
+      }
+    }
   }
 }
 
@@ -146,7 +198,7 @@ void wr_tendons_energy_eval(const wr_model *m, const double *y, const double *yp
   memset(out, 0, sizeof *out);
   for (int j = 0; j < t->n; ++j) {
     long r = t->off + (long)t->per * j;
-    wr_tendon_geom g = wr_tendon_geometry(m, j, y[Y_XG], y[Y_YG], y[Y_TH]);
+    wr_tendon_geom g = wr_tendon_geometry_y(m, j, y);
     double p = t->yielding ? y[r + 1] : 0.0, fpt = m->def.tendons[j].prestress, k = t->k[j];
     double el = g.L - t->l_rest[j] - p, slack = -fpt / k;
     out->stored += el > slack ? fpt * el + 0.5 * k * el * el : -0.5 * fpt * fpt / k;

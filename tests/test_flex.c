@@ -78,6 +78,46 @@ int main(void) {
     free(y); free(yp);
     wr_model_destroy(m);
   }
+  /* ---- Jacobian with 2 modes and a strand anchored at the top (elastic, yielding) ---- */
+  for (int yield = 0; yield <= 1; ++yield) {
+    wr_model_def d = system2_flex(2, 3825);
+    d.n_tendons = 1;
+    d.tendons[0] = (wr_tendon_def){0, 66, 0, -114, 0.217 * 29000, 0, 5.5, yield ? 8.0 : 0.0, 0};
+    wr_model *m;
+    wr_error err;
+    if (wr_model_create(&d, &m, &err) != WR_OK) { printf("%s\n", err.message); return 1; }
+    double *y = calloc((size_t)m->neq, sizeof *y), *yp = calloc((size_t)m->neq, sizeof *yp);
+    wr_static_solution sol;
+    wr_static_initial(m, 0.02, y, yp, &sol, &err);
+    perturb_state(m, y, yp);
+    for (int j = 0; j < m->flx.n; ++j) {
+      y[m->flx.off + 2 * j] = 2e-3 / (j + 1);
+      y[m->flx.off + 2 * j + 1] = 0.05;
+      yp[m->flx.off + 2 * j + 1] = -2.0;
+    }
+    if (yield) y[m->tdn.off + 1] = 0.001;
+    y[m->tdn.off] *= 1.02;
+    double scale, e = max_jac_error(m, y, yp, 1e3, &scale);
+    CHECK_NEAR(e, 0.0, 1e-5, yield ? "Jacobian, modes + yielding strand, vs difference quotients"
+                                   : "Jacobian, modes + elastic strand, vs difference quotients");
+    free(y); free(yp);
+    wr_model_destroy(m);
+  }
+  /* ---- energy with modes and a strand ---- */
+  {
+    wr_model_def d = system2_flex(2, 3825);
+    d.n_tendons = 1;
+    d.tendons[0] = (wr_tendon_def){0, 66, 0, -114, 0.217 * 29000, 0, 5.5, 0, 0};
+    d.pad.law = WR_DASHPOT_NONE;
+    d.pad.friction = 0.0;
+    d.flex.damping[0] = d.flex.damping[1] = 0.0;
+    d.solver.rtol = 1e-10;
+    d.solver.atol_angle = 1e-12;
+    d.solver.duration = 0.5;
+    double bal;
+    (void)first_quarter(d, NULL, &bal);
+    CHECK_NEAR(bal, 0.0, 1e-4, "energy conserved with 2 modes and a strand (0.5 s, rtol 1e-10)");
+  }
   /* ---- energy: no damping anywhere ---- */
   {
     wr_model_def d = system2_flex(2, 3825);
