@@ -15,7 +15,7 @@
 # differently.  Column modulus 3825 ksi: the concrete modulus the Appendix FE
 # measured for these units (A.5); gross section (ei_factor 1; a cracked-section
 # factor is for the fit to set).  `winkrock modes` prints its fixed-base modes;
-# the coupling of the modes to the rocking DAE is not built yet (modes: 0).
+# three modes are coupled to the rocking (docs/model.md, "Flexible column").
 # The grout pads of Systems 2 and 3 were found inclined (Fig 3-11: beta = 1%); this
 # case declares a level pad, as built: see the *_inclined cases for beta = 0.01.
 units: kip-in-s
@@ -40,7 +40,7 @@ flexible:
   modulus: 3825          # ksi, A.5
   ei_factor: 1.0
   elements: 40
-  modes: 0               # >0 once the modes are coupled to the DAE (issue 4)
+  modes: 3               # fixed-base bending modes coupled to the rocking
   damping: 0.02          # modal damping ratio (not from the thesis)
 initial:
   drift: 0.03

@@ -21,29 +21,35 @@ static double now(void) {
 }
 
 static int bench_case(const char *case_path, const char *spacing, int repeat, int quick);
+static int bench_modes(const char *case_path, int repeat, int quick);
 
 int cli_bench(int argc, char **argv) {
   const char *case_path = NULL;
   const char *spacing = NULL;
-  int repeat = 3, quick = 0;
+  int repeat = 3, quick = 0, modes_only = 0;
   for (int i = 2; i < argc; ++i) {
     if (!strcmp(argv[i], "--quick")) quick = 1;
     else if (!strcmp(argv[i], "--case") && i + 1 < argc) case_path = argv[++i];
     else if (!strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = atoi(argv[++i]);
     else if (!strcmp(argv[i], "--spacing") && i + 1 < argc) spacing = argv[++i];
+    else if (!strcmp(argv[i], "--modes")) modes_only = 1;
     else {
-      fprintf(stderr, "usage: winkrock bench [--case CASE] [--repeat R] [--spacing S] [--quick]\n");
+      fprintf(stderr, "usage: winkrock bench [--case CASE] [--repeat R] [--spacing S] [--modes] [--quick]\n");
       return EXIT_USAGE;
     }
   }
   if (repeat < 1 || repeat > 50) repeat = 3;
   if (quick) repeat = 1;
+  if (modes_only) return bench_modes(case_path ? case_path : "cases/system2_free_3pct_flexible.yaml", repeat, quick);
   if (case_path) return bench_case(case_path, spacing, repeat, quick);
   /* the free-rocking case of issue 2 and the controlled-rocking case of issue 3 */
   int rc = bench_case("cases/system1_free_3pct.yaml", spacing, repeat, quick);
   if (rc != EXIT_OK) return rc;
   printf("\n");
-  return bench_case("cases/system1_cr_5p5kip_3pct.yaml", spacing, repeat, quick);
+  rc = bench_case("cases/system1_cr_5p5kip_3pct.yaml", spacing, repeat, quick);
+  if (rc != EXIT_OK) return rc;
+  printf("\n");
+  return bench_modes("cases/system2_free_3pct_flexible.yaml", repeat, quick);
 }
 
 static int bench_case(const char *case_path, const char *spacing, int repeat, int quick) {
@@ -143,5 +149,61 @@ static int bench_case(const char *case_path, const char *spacing, int repeat, in
   }
   qsort(w, (size_t)repeat, sizeof *w, cmp_d);
   printf("SRM (nonlinear, CVODE): %.2f ms\n", 1e3 * w[repeat / 2]);
+  return EXIT_OK;
+}
+
+/* System 2 with 0, 1 and 3 bending modes: the modes must keep the cost linear in N */
+static int bench_modes(const char *case_path, int repeat, int quick) {
+  wr_case c;
+  wr_error err;
+  if (wr_case_load(case_path, &c, &err) != WR_OK) {
+    cli_error(&err);
+    return cli_exit_for(err.status);
+  }
+  printf("winkrock bench: %s with 0, 1, 3 column modes; median of %d\n", c.model.name, repeat);
+  printf("%6s %6s %8s %10s %8s %14s %9s %10s\n", "modes", "N", "unknowns", "wall [ms]", "steps",
+         "us/step/spring", "T/4 [s]", "max bal");
+  const int modes[3] = {0, 1, 3}, ns[2] = {64, 1024};
+  for (int a = 0; a < 3; ++a)
+    for (int bi = 0; bi < (quick ? 1 : 2); ++bi) {
+      wr_model_def d = c.model;
+      d.flex.modes = modes[a];
+      d.pad.n_springs = ns[bi];
+      double w[50];
+      wr_result r;
+      memset(&r, 0, sizeof r);
+      for (int rep = 0; rep < repeat; ++rep) {
+        wr_model *m;
+        double t0 = now();
+        if (wr_model_create(&d, &m, &err) != WR_OK) {
+          cli_error(&err);
+          return cli_exit_for(err.status);
+        }
+        if (rep) wr_result_free(&r);
+        wr_status st = wr_model_run(m, &r, &err);
+        wr_model_destroy(m);
+        w[rep] = now() - t0;
+        if (st != WR_OK) {
+          cli_error(&err);
+          wr_result_free(&r);
+          return cli_exit_for(st);
+        }
+      }
+      qsort(w, (size_t)repeat, sizeof *w, cmp_d);
+      double med = w[repeat / 2], t4 = NAN;
+      int ct = wr_table_col(&r.series, "theta");
+      for (size_t i = 1; i < r.series.nrows && isnan(t4); ++i) {
+        double x0 = wr_table_at(&r.series, i - 1, ct), x1 = wr_table_at(&r.series, i, ct);
+        if (x0 * x1 < 0) {
+          double ta = wr_table_at(&r.series, i - 1, 0), tb = wr_table_at(&r.series, i, 0);
+          t4 = ta + (tb - ta) * x0 / (x0 - x1);
+        }
+      }
+      printf("%6d %6d %8ld %10.1f %8ld %14.4f %9.5f %10.2g\n", modes[a], ns[bi], r.stats.neq,
+             1e3 * med, r.stats.steps, 1e6 * med / ((double)r.stats.steps * ns[bi]), t4,
+             r.stats.max_balance_error);
+      fflush(stdout);
+      wr_result_free(&r);
+    }
   return EXIT_OK;
 }

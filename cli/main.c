@@ -406,28 +406,38 @@ static int cmd_compare(int argc, char **argv) {
   }
   const wr_model_def *d = &c.model;
   wr_rigid_props p = wr_body_rigid_props(&d->body, d->units.g);
-  int cr = d->n_tendons > 0;
-  enum { NM = 4 };
+  int cr = d->n_tendons > 0, flex = d->flex.modes > 0;
+  enum { NM = 5 };
   /* free rocking: Winkler, SRM, MFRM; controlled rocking: Winkler, SRM-CR,
-   * SRM-CR with r_PT (Eq 4-16/4-17), SRM-CR with the simplified COR (Fig 4-23) */
+   * SRM-CR with r_PT (Eq 4-16/4-17), SRM-CR with the simplified COR (Fig 4-23);
+   * a flexible column adds the rigid-column Winkler model */
   const char *names[NM] = {"winkler", cr ? "srm-cr" : "srm", cr ? "srm-cr-rpt" : "mfrm",
-                           cr ? "srm-cr-scor" : ""};
-  const char *labels[NM] = {"Winkler", cr ? "SRM-CR" : "SRM", cr ? "SRM-CR r_PT" : "MFRM",
-                            cr ? "SRM-CR sCOR" : ""};
+                           cr ? "srm-cr-scor" : "", "winkler-rigid"};
+  const char *labels[NM] = {flex ? "Winkler flex" : "Winkler", cr ? "SRM-CR" : "SRM",
+                            cr ? "SRM-CR r_PT" : "MFRM", cr ? "SRM-CR sCOR" : "", "Winkler rigid"};
   wr_table series[NM];
   analysed an[NM];
   wr_status st[NM];
-  int have[NM] = {1, 1, cr || d->mfrm_c > 0, cr};
+  int have[NM] = {1, 1, cr || d->mfrm_c > 0, cr, flex};
   wr_error err[NM];
   wr_result r;
   memset(&r, 0, sizeof r);
   double rpt_used = NAN;
   if (run_winkler(d, &r, &st[0], &err[0]) != 0) return cli_exit_for(st[0]);
   series[0] = r.series;
+  wr_result rr;
+  memset(&rr, 0, sizeof rr);
   for (int k = 1; k < NM; ++k) {
     wr_table_init(&series[k]);
     st[k] = WR_OK;
     if (!have[k]) continue;
+    if (!strcmp(names[k], "winkler-rigid")) {
+      wr_model_def d2 = *d;
+      d2.flex.modes = 0;
+      if (run_winkler(&d2, &rr, &st[k], &err[k]) != 0) return cli_exit_for(st[k]);
+      series[k] = rr.series;
+      continue;
+    }
     wr_rigid_def rd;
     rigid_model_def(d, names[k], &rd);
     if (!strcmp(names[k], "srm-cr-rpt")) rpt_used = rd.r_pt;
