@@ -26,6 +26,13 @@ find_library(KLU_LIBRARY klu REQUIRED)
 find_path(YAML_INCLUDE_DIR yaml.h REQUIRED)
 find_library(YAML_LIBRARY yaml REQUIRED)
 find_library(MATH_LIBRARY m REQUIRED)
+# measured records and fitting (Debian: libcsv-dev, libmatio-dev, libnlopt-dev)
+find_path(CSV_INCLUDE_DIR csv.h REQUIRED)
+find_library(CSV_LIBRARY csv REQUIRED)
+find_path(MATIO_INCLUDE_DIR matio.h REQUIRED)
+find_library(MATIO_LIBRARY matio REQUIRED)
+find_path(NLOPT_INCLUDE_DIR nlopt.h REQUIRED)
+find_library(NLOPT_LIBRARY nlopt REQUIRED)
 find_library(LAPACK_LIBRARY lapack REQUIRED)
 find_library(BLAS_LIBRARY blas REQUIRED)
 
@@ -33,12 +40,14 @@ file(GLOB WR_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
 add_library(winkrock ${WR_LIB_SOURCES})
 target_include_directories(winkrock
   PUBLIC ${CMAKE_SOURCE_DIR}/include
-  PRIVATE ${CMAKE_SOURCE_DIR}/src ${KLU_INCLUDE_DIR} ${YAML_INCLUDE_DIR})
+  PRIVATE ${CMAKE_SOURCE_DIR}/src ${KLU_INCLUDE_DIR} ${YAML_INCLUDE_DIR}
+          ${CSV_INCLUDE_DIR} ${MATIO_INCLUDE_DIR} ${NLOPT_INCLUDE_DIR})
 target_link_libraries(winkrock PUBLIC
   SUNDIALS::idas_shared SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
   SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared
   SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
-  ${KLU_LIBRARY} ${YAML_LIBRARY} ${LAPACK_LIBRARY} ${BLAS_LIBRARY} ${MATH_LIBRARY})
+  ${KLU_LIBRARY} ${YAML_LIBRARY} ${CSV_LIBRARY} ${MATIO_LIBRARY} ${NLOPT_LIBRARY}
+  ${LAPACK_LIBRARY} ${BLAS_LIBRARY} ${MATH_LIBRARY})
 
 file(GLOB WR_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.c)
 add_executable(winkrock_cli ${WR_CLI_SOURCES})
@@ -57,3 +66,6 @@ foreach(src ${WR_TESTS})
   set_tests_properties(${name} PROPERTIES TIMEOUT 300
     ENVIRONMENT "WR_CLI=$<TARGET_FILE:winkrock_cli>;WR_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endforeach()
+# the diagnose loop runs hundreds of models: release build only (scripts/test.sh
+# skips the label under the sanitizers)
+set_tests_properties(test_diagnose PROPERTIES LABELS slow)

@@ -19,6 +19,11 @@ enum {
 int cli_exit_for(wr_status st);
 void cli_error(const wr_error *err);
 int cli_bench(int argc, char **argv);
+/* measured records (cli/measured.c) */
+int cli_synth(int argc, char **argv);
+int cli_analyze(int argc, char **argv);
+int cli_fit(int argc, char **argv);
+int cli_diagnose(int argc, char **argv);
 /* mkdir -p */
 int cli_mkdirs(const char *path);
 #endif

@@ -22,6 +22,19 @@ static const char *usage_text =
     "  modes CASE    fixed-base bending frequencies and shapes of the column [--modes N]\n"
     "  bench         cost of System 1 at 3%% drift for N = 16 ... 4096 springs\n"
     "\n"
+    "measured records (docs/measured.md):\n"
+    "  analyze DATA --case CASE   impacts, COR, dK, peaks, T/4, base forces (Eq 3-17..3-19),\n"
+    "                s1, s2 and the COR of Eq 3-23, xi (Eq 2-17), neutral axis from LEDs\n"
+    "  fit CASE DATA --free p1[=lo:hi],p2,...   fit parameters (nlopt) [--global N] [--max-runs N]\n"
+    "  diagnose CASE DATA [--free ...]   fit, read the residual, try the catalogue of effects\n"
+    "  synth CASE --out FILE.csv [--set p=v] [--rate HZ] [--noise RAD] [--offset RAD] [--pre S]\n"
+    "                a record sampled from the model (tests, studies) [--seed N] [--top]\n"
+    "  record options: --time/--theta/--top-column/--tendon COL, --no-release, --no-offset,\n"
+    "                --sg-window M, --sg-order P, --no-channels\n"
+    "  parameters: pad.modulus pad.damping_ratio pad.friction pad.inclination pad.left_factor\n"
+    "                pad.right_factor body.cg_x body.rayleigh_alpha tendons.ea tendons.prestress\n"
+    "                flexible.ei_factor flexible.damping sensor.offset sensor.drift release.t0\n"
+    "\n"
     "options (run, compare):\n"
     "  --model M     winkler (default), srm, srm-linear, mfrm, srm-cr, srm-cr-linear,\n"
     "                srm-cr-rpt, srm-cr-scor   [run only]\n"
@@ -853,6 +866,10 @@ int main(int argc, char **argv) {
   if (!strcmp(argv[1], "predict")) return cmd_predict(argc, argv);
   if (!strcmp(argv[1], "modes")) return cmd_modes(argc, argv);
   if (!strcmp(argv[1], "bench")) return cli_bench(argc, argv);
+  if (!strcmp(argv[1], "synth")) return cli_synth(argc, argv);
+  if (!strcmp(argv[1], "analyze")) return cli_analyze(argc, argv);
+  if (!strcmp(argv[1], "fit")) return cli_fit(argc, argv);
+  if (!strcmp(argv[1], "diagnose")) return cli_diagnose(argc, argv);
   fprintf(stderr, "winkrock: unknown command '%s'\n\n%s", argv[1], usage_text);
   return EXIT_USAGE;
 }

@@ -22,4 +22,21 @@ static inline wr_model_def system1_def(double drift, int n_springs) {
   d.initial.drift = drift;
   return d;
 }
+
+#include <stdio.h>
+
+#include "winkrock/case.h"
+
+/* a bundled case with its geometry carried into the definition */
+static inline wr_model_def load_case_def(const char *path) {
+  wr_case c;
+  wr_error e;
+  if (wr_case_load(path, &c, &e) != WR_OK) {
+    printf("FAIL loading %s: %s\n", path, e.message);
+    exit(1);
+  }
+  c.model.has_geometry = c.has_geometry;
+  c.model.geometry = c.geometry;
+  return c.model;
+}
 #endif

@@ -1,0 +1,537 @@
+/* Fitting the model to a record (nlopt), error metrics and synthetic
+ * records.  The objective and metrics are defined in include/winkrock/fit.h;
+ * docs/measured.md has the bounds and the reasoning. */
+#include "winkrock/fit.h"
+
+#include <math.h>
+#include <nlopt.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "winkrock/series.h"
+
+static const wr_param_desc PARAMS[WR_PAR_COUNT] = {
+    [WR_PAR_PAD_MODULUS] = {"pad.modulus", 'S', 1, "pad Young's modulus"},
+    [WR_PAR_PAD_DAMPING] = {"pad.damping_ratio", '1', 1, "pad damping ratio"},
+    [WR_PAR_PAD_FRICTION] = {"pad.friction", '1', 0, "friction coefficient"},
+    [WR_PAR_PAD_INCLINATION] = {"pad.inclination", 'A', 0, "base inclination beta"},
+    [WR_PAR_PAD_LEFT] = {"pad.left_factor", '1', 1, "pad stiffness factor, left half"},
+    [WR_PAR_PAD_RIGHT] = {"pad.right_factor", '1', 1, "pad stiffness factor, right half"},
+    [WR_PAR_CG_X] = {"body.cg_x", 'L', 0, "centre-of-mass offset"},
+    [WR_PAR_RAYLEIGH] = {"body.rayleigh_alpha", 'R', 0, "continuous (mass-proportional) damping"},
+    [WR_PAR_TENDON_EA] = {"tendons.ea", 'F', 1, "tendon axial rigidity EA"},
+    [WR_PAR_TENDON_PRESTRESS] = {"tendons.prestress", 'F', 0, "tendon prestress F_PT"},
+    [WR_PAR_EI_FACTOR] = {"flexible.ei_factor", '1', 1, "column EI factor (flexible mode)"},
+    [WR_PAR_MODE_DAMPING] = {"flexible.damping", '1', 1, "modal damping ratio"},
+    [WR_PAR_OFFSET] = {"sensor.offset", 'A', 0, "sensor offset"},
+    [WR_PAR_DRIFT] = {"sensor.drift", 'V', 0, "sensor drift"},
+    [WR_PAR_T0] = {"release.t0", 'T', 0, "release time"},
+};
+
+const wr_param_desc *wr_param_describe(wr_param_id id) {
+  return (int)id >= 0 && id < WR_PAR_COUNT ? &PARAMS[id] : NULL;
+}
+
+int wr_param_lookup(const char *name) {
+  for (int i = 0; name && i < WR_PAR_COUNT; ++i)
+    if (!strcmp(PARAMS[i].name, name)) return i;
+  return -1;
+}
+
+const char *wr_param_unit(wr_param_id id, const wr_units *u) {
+  switch (PARAMS[id].kind) {
+  case 'S': return u->stress;
+  case 'A': return "rad";
+  case 'L': return u->length;
+  case 'R': return "1/s";
+  case 'F': return u->force;
+  case 'V': return "rad/s";
+  case 'T': return "s";
+  default: return "1";
+  }
+}
+
+/* Column modulus used when a flexible mode is added to a case that has none:
+ * the thesis's concrete, Appendix A.5 (3825 ksi). */
+static double default_column_modulus(const wr_model_def *d) {
+  return d->units.system == WR_UNITS_KIP_IN_S ? 3825.0 : 3825.0 * 6894757.29;
+}
+
+double wr_param_get(const wr_model_def *d, const wr_fit_extra *x, wr_param_id id) {
+  switch (id) {
+  case WR_PAR_PAD_MODULUS: return d->pad.modulus;
+  case WR_PAR_PAD_DAMPING: return d->pad.damping_ratio;
+  case WR_PAR_PAD_FRICTION: return d->pad.friction;
+  case WR_PAR_PAD_INCLINATION: return d->pad.inclination;
+  case WR_PAR_PAD_LEFT: return d->pad.left_factor;
+  case WR_PAR_PAD_RIGHT: return d->pad.right_factor;
+  case WR_PAR_CG_X: return d->body.cg_x;
+  case WR_PAR_RAYLEIGH: return d->body.rayleigh_alpha;
+  case WR_PAR_TENDON_EA: return d->n_tendons ? d->tendons[0].ea : NAN;
+  case WR_PAR_TENDON_PRESTRESS: return d->n_tendons ? d->tendons[0].prestress : NAN;
+  case WR_PAR_EI_FACTOR: return d->flex.modes > 0 ? d->flex.ei_factor : NAN;
+  case WR_PAR_MODE_DAMPING: return d->flex.modes > 0 ? d->flex.damping[0] : NAN;
+  case WR_PAR_OFFSET: return x ? x->offset : 0;
+  case WR_PAR_DRIFT: return x ? x->drift : 0;
+  case WR_PAR_T0: return x ? x->t0 : 0;
+  default: return NAN;
+  }
+}
+
+wr_status wr_param_set(wr_model_def *d, wr_fit_extra *x, wr_param_id id, double v, wr_error *err) {
+  if (!isfinite(v)) return wr_error_set(err, WR_ERR_INPUT, PARAMS[id].name, NAN, "%s: not finite", PARAMS[id].name);
+  switch (id) {
+  case WR_PAR_PAD_MODULUS: d->pad.modulus = v; break;
+  case WR_PAR_PAD_DAMPING: d->pad.damping_ratio = v; d->pad.hc_alpha = 0; break;
+  case WR_PAR_PAD_FRICTION: d->pad.friction = v; break;
+  case WR_PAR_PAD_INCLINATION: d->pad.inclination = v; break;
+  case WR_PAR_PAD_LEFT: d->pad.left_factor = v; break;
+  case WR_PAR_PAD_RIGHT: d->pad.right_factor = v; break;
+  case WR_PAR_CG_X: d->body.cg_x = v; break;
+  case WR_PAR_RAYLEIGH: d->body.rayleigh_alpha = v; break;
+  case WR_PAR_TENDON_EA:
+  case WR_PAR_TENDON_PRESTRESS: {
+    if (d->n_tendons == 0)
+      return wr_error_set(err, WR_ERR_INPUT, PARAMS[id].name, NAN, "%s: the case has no tendons", PARAMS[id].name);
+    double ref = id == WR_PAR_TENDON_EA ? d->tendons[0].ea : d->tendons[0].prestress;
+    for (int j = 0; j < d->n_tendons; ++j) {
+      double *f = id == WR_PAR_TENDON_EA ? &d->tendons[j].ea : &d->tendons[j].prestress;
+      *f = j == 0 || ref == 0 ? v : *f * v / ref;
+    }
+    break;
+  }
+  case WR_PAR_EI_FACTOR:
+  case WR_PAR_MODE_DAMPING:
+    if (!d->has_geometry)
+      return wr_error_set(err, WR_ERR_INPUT, PARAMS[id].name, NAN,
+                          "%s: a flexible column needs the body given by geometry (body.column)", PARAMS[id].name);
+    if (d->flex.modes <= 0) {
+      d->flex.modes = 1;
+      if (!(d->flex.modulus > 0)) d->flex.modulus = default_column_modulus(d);
+      if (d->flex.elements <= 0) d->flex.elements = 20;
+      if (!(d->flex.ei_factor > 0)) d->flex.ei_factor = 1;
+      if (!(d->flex.damping[0] > 0)) d->flex.damping[0] = 0.02;
+    }
+    if (id == WR_PAR_EI_FACTOR) d->flex.ei_factor = v;
+    else for (int k = 0; k < WR_MAX_MODES; ++k) d->flex.damping[k] = v;
+    break;
+  case WR_PAR_OFFSET: if (x) x->offset = v; break;
+  case WR_PAR_DRIFT: if (x) x->drift = v; break;
+  case WR_PAR_T0: if (x) x->t0 = v; break;
+  default: return wr_error_set(err, WR_ERR_INPUT, "", NAN, "unknown parameter %d", (int)id);
+  }
+  return WR_OK;
+}
+
+void wr_param_bounds(const wr_model_def *d, const wr_record *rec, wr_param_id id, double *lo, double *hi) {
+  double v = wr_param_get(d, NULL, id), th0 = rec ? fabs(rec->theta0) : 0.03;
+  double T = rec && rec->n ? rec->t[rec->n - 1] : 5.0, dt = rec && rec->dt > 0 ? rec->dt : 1e-2;
+  double b = d->body.half_width;
+  switch (id) {
+  case WR_PAR_PAD_MODULUS: *lo = v / 10, *hi = v * 10; break;
+  case WR_PAR_PAD_DAMPING: *lo = 0.002, *hi = 1.0; break;
+  case WR_PAR_PAD_FRICTION: *lo = 0.05, *hi = 1.2; break;
+  case WR_PAR_PAD_INCLINATION: *lo = -0.03, *hi = 0.03; break;
+  case WR_PAR_PAD_LEFT:
+  case WR_PAR_PAD_RIGHT: *lo = 0.2, *hi = 3.0; break;
+  case WR_PAR_CG_X: *lo = -0.3 * b, *hi = 0.3 * b; break;
+  case WR_PAR_RAYLEIGH: *lo = 0, *hi = 10; break;
+  case WR_PAR_TENDON_EA: *lo = 0.3 * v, *hi = 2 * v; break;
+  case WR_PAR_TENDON_PRESTRESS: *lo = 0, *hi = 3 * v + d->body.mass * d->units.g; break;
+  case WR_PAR_EI_FACTOR: *lo = 1e-3, *hi = 100; break; /* 100: the mode is gone (rigid limit) */
+  case WR_PAR_MODE_DAMPING: *lo = 0.002, *hi = 0.3; break;
+  case WR_PAR_OFFSET: *lo = -0.1 * th0, *hi = 0.1 * th0; break;
+  case WR_PAR_DRIFT: *lo = -0.05 * th0 / T, *hi = 0.05 * th0 / T; break;
+  case WR_PAR_T0: *lo = -3 * dt, *hi = 3 * dt; break;
+  default: *lo = *hi = NAN;
+  }
+}
+
+/* ---- evaluation -------------------------------------------------------------- */
+/* linear interpolation in a uniformly sampled model column */
+static double interp(const wr_table *s, int col, double t0, double h, double t) {
+  if (t <= t0) return wr_table_at(s, 0, col);
+  double u = (t - t0) / h;
+  size_t i = (size_t)u;
+  if (i + 1 >= s->nrows) return wr_table_at(s, s->nrows - 1, col);
+  double a = u - (double)i;
+  return (1 - a) * wr_table_at(s, i, col) + a * wr_table_at(s, i + 1, col);
+}
+
+static void metrics_nan(wr_fit_metrics *m) {
+  memset(m, 0, sizeof *m);
+  m->objective = 10.0;
+  m->nrms_theta = m->peak_env = m->qp_rms = m->qp_max = NAN;
+  m->rms_led = m->rms_tendon = m->nrms_led = m->nrms_tendon = m->rss_theta = NAN;
+}
+
+wr_status wr_fit_evaluate(const wr_model_def *def_in, const wr_fit_extra *x_in, const wr_record *rec,
+                          int use_channels, wr_fit_metrics *m, wr_table *res, wr_error *err) {
+  wr_fit_extra x = x_in ? *x_in : (wr_fit_extra){0};
+  metrics_nan(m);
+  if (res) wr_table_init(res);
+  if (!def_in || !rec || rec->n < 8) return wr_error_set(err, WR_ERR_INPUT, "", NAN, "nothing to evaluate");
+  wr_model_def d = *def_in;
+  double tend = rec->t[rec->n - 1] - x.t0;
+  d.solver.duration = tend > 0.05 ? tend + 2 * rec->dt : 0.05;
+  if (d.solver.output_rate < 1000) d.solver.output_rate = 1000;
+  wr_model *mod = NULL;
+  wr_result r;
+  memset(&r, 0, sizeof r);
+  wr_status st = wr_model_create(&d, &mod, err);
+  if (st == WR_OK) st = wr_model_run(mod, &r, err);
+  m->run_status = st;
+  wr_model_destroy(mod);
+  const wr_table *s = &r.series;
+  int cth = wr_table_col(s, "theta");
+  if (st != WR_OK || s->nrows < 2 || cth < 0) {
+    wr_result_free(&r);
+    return st == WR_OK ? wr_error_set(err, WR_ERR_SOLVER, "", NAN, "model run gave no series") : st;
+  }
+  double h = wr_table_at(s, 1, 0) - wr_table_at(s, 0, 0), ts0 = wr_table_at(s, 0, 0);
+  int cled[WR_RECORD_MAX_LEDS], nled = 0, ctd = rec->tendon ? wr_table_col(s, "tendon1_force") : -1;
+  for (int l = 0; l < rec->n_leds; ++l) {
+    char nm[40];
+    snprintf(nm, sizeof nm, "%s_dy", rec->led_name[l]);
+    cled[l] = wr_table_col(s, nm);
+    if (cled[l] >= 0) ++nled;
+  }
+  if (res) {
+    wr_table_add_col(res, "t", "s");
+    wr_table_add_col(res, "theta_data", "rad");
+    wr_table_add_col(res, "theta_model", "rad");
+    wr_table_add_col(res, "residual", "rad");
+    if (ctd >= 0) {
+      wr_table_add_col(res, "tendon_data", d.units.force);
+      wr_table_add_col(res, "tendon_model", d.units.force);
+    }
+  }
+  size_t n = rec->n;
+  double *thm = malloc(n * sizeof *thm);
+  if (!thm) {
+    wr_result_free(&r);
+    return wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
+  }
+  double amax = 0, rss = 0, led_ss = 0, led_min = INFINITY, led_max = -INFINITY, td_ss = 0;
+  double td_min = INFINITY, td_max = -INFINITY;
+  size_t nl = 0;
+  for (size_t i = 0; i < n; ++i) {
+    double t = rec->t[i], tm = t - x.t0;
+    double th = tm < 0 ? wr_table_at(s, 0, cth) : interp(s, cth, ts0, h, tm);
+    thm[i] = th + x.offset + x.drift * t;
+    double e = thm[i] - rec->theta[i];
+    rss += e * e;
+    amax = fmax(amax, fabs(rec->theta[i]));
+    for (int l = 0; l < rec->n_leds; ++l) {
+      if (cled[l] < 0) continue;
+      double v = tm < 0 ? wr_table_at(s, 0, cled[l]) : interp(s, cled[l], ts0, h, tm);
+      double dl = v - rec->led_dy[l][i];
+      led_ss += dl * dl, ++nl;
+      led_min = fmin(led_min, rec->led_dy[l][i]), led_max = fmax(led_max, rec->led_dy[l][i]);
+    }
+    double tdm = NAN;
+    if (ctd >= 0) {
+      tdm = tm < 0 ? wr_table_at(s, 0, ctd) : interp(s, ctd, ts0, h, tm);
+      td_ss += (tdm - rec->tendon[i]) * (tdm - rec->tendon[i]);
+      td_min = fmin(td_min, rec->tendon[i]), td_max = fmax(td_max, rec->tendon[i]);
+    }
+    if (res) {
+      double row[6] = {t, rec->theta[i], thm[i], e, ctd >= 0 ? rec->tendon[i] : 0, tdm};
+      if (wr_table_push(res, row) != WR_OK) break;
+    }
+  }
+  m->n = n;
+  m->rss_theta = rss;
+  m->nrms_theta = sqrt(rss / (double)n) / (amax > 0 ? amax : 1);
+  double j2 = m->nrms_theta * m->nrms_theta;
+  int nch = 0;
+  if (nled > 0 && nl > 0) {
+    m->rms_led = sqrt(led_ss / (double)nl);
+    m->nrms_led = m->rms_led / (led_max > led_min ? led_max - led_min : 1);
+    ++nch;
+  }
+  if (ctd >= 0) {
+    m->rms_tendon = sqrt(td_ss / (double)n);
+    m->nrms_tendon = m->rms_tendon / (td_max > td_min ? td_max - td_min : 1);
+    ++nch;
+  }
+  if (use_channels && nch) {
+    double c2 = 0;
+    if (isfinite(m->nrms_led)) c2 += m->nrms_led * m->nrms_led;
+    if (isfinite(m->nrms_tendon)) c2 += m->nrms_tendon * m->nrms_tendon;
+    j2 += c2 / nch;
+  }
+  m->objective = sqrt(j2);
+  /* peaks and quarter periods: the one extraction of series.h on both */
+  wr_series_summary sd, sm;
+  wr_error e2;
+  double floor = fmax(0.01 * fabs(rec->theta0), 4 * rec->noise);
+  if (wr_series_impacts(rec->t, rec->theta, rec->theta_dot, n, 0, floor, &sd, &e2) == WR_OK &&
+      wr_series_impacts(rec->t, thm, NULL, n, 0, floor, &sm, &e2) == WR_OK) {
+    size_t np = sd.n_peaks < sm.n_peaks ? sd.n_peaks : sm.n_peaks;
+    double pe = 0, th0 = fabs(rec->theta0) > 0 ? fabs(rec->theta0) : amax;
+    for (size_t k = 0; k < np; ++k) {
+      double dlt = (fabs(sm.theta_peaks[k]) - fabs(sd.theta_peaks[k])) / th0;
+      pe += dlt * dlt;
+    }
+    m->peak_env = np ? sqrt(pe / (double)np) : NAN;
+    size_t nq = sd.n_half < sm.n_half ? sd.n_half : sm.n_half;
+    if (nq > WR_FIT_MAX_HALF) nq = WR_FIT_MAX_HALF;
+    double q2 = 0, qmax = 0;
+    for (size_t k = 0; k < nq; ++k) {
+      double q = (sm.half[k].quarter_period - sd.half[k].quarter_period) / sd.half[k].quarter_period;
+      m->qp_err[k] = q;
+      q2 += q * q;
+      if (fabs(q) > fabs(qmax)) qmax = q;
+    }
+    m->n_qp = (int)nq;
+    m->qp_rms = nq ? sqrt(q2 / (double)nq) : NAN;
+    m->qp_max = nq ? qmax : NAN;
+  }
+  wr_series_summary_free(&sd);
+  wr_series_summary_free(&sm);
+  free(thm);
+  wr_result_free(&r);
+  return WR_OK;
+}
+
+/* ---- the fit ------------------------------------------------------------------- */
+typedef struct fit_ctx {
+  const wr_model_def *base;
+  wr_fit_extra extra0;
+  const wr_record *rec;
+  const wr_fit_spec *spec;
+  const double *lo, *hi;
+  int runs, failed;
+  double best_j;
+  double best_u[WR_FIT_MAX_PARAMS];
+  wr_error last_err;
+} fit_ctx;
+
+static double from_unit(const fit_ctx *c, int k, double u) {
+  double lo = c->lo[k], hi = c->hi[k];
+  if (PARAMS[c->spec->ids[k]].log_scale && lo > 0) return lo * pow(hi / lo, u);
+  return lo + (hi - lo) * u;
+}
+
+static double to_unit(const fit_ctx *c, int k, double v) {
+  double lo = c->lo[k], hi = c->hi[k], u;
+  if (PARAMS[c->spec->ids[k]].log_scale && lo > 0) u = v > 0 ? log(v / lo) / log(hi / lo) : 0;
+  else u = (v - lo) / (hi - lo);
+  return u < 0 ? 0 : (u > 1 ? 1 : u);
+}
+
+static int apply(const fit_ctx *c, const double *u, wr_model_def *d, wr_fit_extra *x, wr_error *err) {
+  *d = *c->base;
+  *x = c->extra0;
+  for (int k = 0; k < c->spec->np; ++k)
+    if (wr_param_set(d, x, c->spec->ids[k], from_unit(c, k, u[k]), err) != WR_OK) return -1;
+  return 0;
+}
+
+static double objective(unsigned n, const double *u, double *grad, void *data) {
+  (void)n;
+  (void)grad;
+  fit_ctx *c = data;
+  wr_model_def d;
+  wr_fit_extra x;
+  wr_fit_metrics m;
+  c->runs++;
+  if (apply(c, u, &d, &x, &c->last_err) != 0) {
+    c->failed++;
+    return 10.0;
+  }
+  if (wr_fit_evaluate(&d, &x, c->rec, c->spec->use_channels, &m, NULL, &c->last_err) != WR_OK) {
+    c->failed++;
+    return 10.0;
+  }
+  if (m.objective < c->best_j) {
+    c->best_j = m.objective;
+    memcpy(c->best_u, u, (size_t)c->spec->np * sizeof *u);
+  }
+  return m.objective;
+}
+
+static const char *nlopt_name(nlopt_result r) {
+  switch (r) {
+  case NLOPT_SUCCESS: return "success";
+  case NLOPT_STOPVAL_REACHED: return "stopval reached";
+  case NLOPT_FTOL_REACHED: return "ftol reached";
+  case NLOPT_XTOL_REACHED: return "xtol reached";
+  case NLOPT_MAXEVAL_REACHED: return "run budget reached";
+  case NLOPT_MAXTIME_REACHED: return "time budget reached";
+  case NLOPT_FAILURE: return "failure";
+  case NLOPT_INVALID_ARGS: return "invalid arguments";
+  case NLOPT_OUT_OF_MEMORY: return "out of memory";
+  case NLOPT_ROUNDOFF_LIMITED: return "roundoff limited";
+  case NLOPT_FORCED_STOP: return "forced stop";
+  default: return "unknown";
+  }
+}
+
+wr_status wr_fit(const wr_model_def *def, const wr_fit_extra *extra0, const wr_record *rec,
+                 const wr_fit_spec *spec, wr_fit_result *out, wr_error *err) {
+  if (!def || !rec || !spec || !out) return wr_error_set(err, WR_ERR_INPUT, "", NAN, "null argument");
+  memset(out, 0, sizeof *out);
+  if (spec->np < 1 || spec->np > WR_FIT_MAX_PARAMS)
+    return wr_error_set(err, WR_ERR_INPUT, "--free", NAN, "give 1 to %d parameters to fit", WR_FIT_MAX_PARAMS);
+  struct timespec t0, t1;
+  clock_gettime(CLOCK_MONOTONIC, &t0);
+  fit_ctx c = {.base = def, .rec = rec, .spec = spec, .best_j = INFINITY};
+  c.extra0 = extra0 ? *extra0 : (wr_fit_extra){0};
+  out->np = spec->np;
+  for (int k = 0; k < spec->np; ++k) {
+    wr_param_id id = spec->ids[k];
+    for (int j = 0; j < k; ++j)
+      if (spec->ids[j] == id)
+        return wr_error_set(err, WR_ERR_INPUT, PARAMS[id].name, NAN, "%s is given twice", PARAMS[id].name);
+    out->ids[k] = id;
+    double lo, hi;
+    wr_param_bounds(def, rec, id, &lo, &hi);
+    if (isfinite(spec->lo[k])) lo = spec->lo[k];
+    if (isfinite(spec->hi[k])) hi = spec->hi[k];
+    double v = wr_param_get(def, &c.extra0, id);
+    if (id == WR_PAR_EI_FACTOR && !isfinite(v)) v = 1.0;
+    if (id == WR_PAR_MODE_DAMPING && !isfinite(v)) v = 0.02;
+    if (!isfinite(v) || !isfinite(lo) || !isfinite(hi) || !(hi > lo) ||
+        (PARAMS[id].log_scale && !(lo > 0)))
+      return wr_error_set(err, WR_ERR_INPUT, PARAMS[id].name, NAN,
+                          "%s: cannot fit (value %g, bounds [%g, %g])%s", PARAMS[id].name, v, lo, hi,
+                          (id == WR_PAR_TENDON_EA || id == WR_PAR_TENDON_PRESTRESS) && def->n_tendons == 0
+                              ? ": the case has no tendons" : "");
+    out->lo[k] = lo, out->hi[k] = hi;
+    out->start[k] = v < lo ? lo : (v > hi ? hi : v);
+  }
+  c.lo = out->lo, c.hi = out->hi;
+  double u[WR_FIT_MAX_PARAMS];
+  for (int k = 0; k < spec->np; ++k) u[k] = to_unit(&c, k, out->start[k]);
+  /* before: the declared (start) values */
+  wr_model_def d;
+  wr_fit_extra x;
+  if (apply(&c, u, &d, &x, err) != 0) return err ? err->status : WR_ERR_INPUT;
+  wr_fit_evaluate(&d, &x, rec, spec->use_channels, &out->before, NULL, &c.last_err);
+  c.runs = 1;
+  c.best_j = out->before.objective;
+  memcpy(c.best_u, u, sizeof u);
+  double lb[WR_FIT_MAX_PARAMS], ub[WR_FIT_MAX_PARAMS];
+  for (int k = 0; k < spec->np; ++k) lb[k] = 0, ub[k] = 1;
+  nlopt_result rc = NLOPT_SUCCESS;
+  double fmin;
+  if (spec->global_evals > 0) {
+    nlopt_opt g = nlopt_create(NLOPT_GN_DIRECT_L, (unsigned)spec->np);
+    nlopt_set_lower_bounds(g, lb);
+    nlopt_set_upper_bounds(g, ub);
+    nlopt_set_min_objective(g, objective, &c);
+    nlopt_set_maxeval(g, spec->global_evals);
+    double ug[WR_FIT_MAX_PARAMS];
+    memcpy(ug, u, sizeof u);
+    nlopt_optimize(g, ug, &fmin);
+    nlopt_destroy(g);
+    memcpy(u, c.best_u, sizeof u);
+  }
+  nlopt_opt o = nlopt_create(spec->np >= 2 ? NLOPT_LN_BOBYQA : NLOPT_LN_SBPLX, (unsigned)spec->np);
+  nlopt_set_lower_bounds(o, lb);
+  nlopt_set_upper_bounds(o, ub);
+  nlopt_set_min_objective(o, objective, &c);
+  nlopt_set_maxeval(o, spec->max_evals > 0 ? spec->max_evals : 20 + 12 * spec->np);
+  nlopt_set_xtol_abs1(o, spec->xtol > 0 ? spec->xtol : 2e-3);
+  nlopt_set_ftol_rel(o, 1e-5);
+  double step[WR_FIT_MAX_PARAMS];
+  for (int k = 0; k < spec->np; ++k) step[k] = 0.1;
+  nlopt_set_initial_step(o, step);
+  rc = nlopt_optimize(o, u, &fmin);
+  nlopt_destroy(o);
+  out->nlopt_code = (int)rc;
+  out->nlopt_name = nlopt_name(rc);
+  /* the best point seen (nlopt returns it too; keep ours in case of a forced stop) */
+  memcpy(u, c.best_u, sizeof u);
+  for (int k = 0; k < spec->np; ++k) {
+    out->value[k] = from_unit(&c, k, u[k]);
+    out->at_bound[k] = u[k] < 1e-3 || u[k] > 1 - 1e-3;
+  }
+  apply(&c, u, &out->def, &out->extra, err);
+  wr_fit_evaluate(&out->def, &out->extra, rec, spec->use_channels, &out->after, NULL, &c.last_err);
+  out->runs = c.runs + 1;
+  out->failed_runs = c.failed;
+  clock_gettime(CLOCK_MONOTONIC, &t1);
+  out->seconds = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+  if (out->after.run_status != WR_OK && out->before.run_status != WR_OK) {
+    if (err) *err = c.last_err;
+    return WR_ERR_SOLVER;
+  }
+  return WR_OK;
+}
+
+/* ---- synthetic records ---------------------------------------------------------- */
+wr_synth_opts wr_default_synth_opts(void) {
+  wr_synth_opts o = {.rate = 120, .pre_time = 0.25, .seed = 1};
+  return o;
+}
+
+/* Box-Muller with a small xorshift generator (reproducible across libcs) */
+static double gauss(unsigned long long *s) {
+  double u1, u2;
+  do {
+    *s ^= *s << 13, *s ^= *s >> 7, *s ^= *s << 17;
+    u1 = (double)(*s >> 11) / 9007199254740992.0;
+  } while (u1 <= 0);
+  *s ^= *s << 13, *s ^= *s >> 7, *s ^= *s << 17;
+  u2 = (double)(*s >> 11) / 9007199254740992.0;
+  return sqrt(-2 * log(u1)) * cos(2 * M_PI * u2);
+}
+
+wr_status wr_synth_record(const wr_model_def *truth, const wr_synth_opts *oin, wr_table *out, wr_error *err) {
+  wr_synth_opts o = oin ? *oin : wr_default_synth_opts();
+  wr_table_init(out);
+  if (!truth || !(o.rate > 0) || o.pre_time < 0)
+    return wr_error_set(err, WR_ERR_INPUT, "", NAN, "synthetic record: bad options");
+  wr_model_def d = *truth;
+  if (d.solver.output_rate < 1000) d.solver.output_rate = 1000;
+  wr_model *m = NULL;
+  wr_result r;
+  memset(&r, 0, sizeof r);
+  wr_status st = wr_model_create(&d, &m, err);
+  if (st == WR_OK) st = wr_model_run(m, &r, err);
+  wr_model_destroy(m);
+  if (st != WR_OK) {
+    wr_result_free(&r);
+    return st;
+  }
+  const wr_table *s = &r.series;
+  int cth = wr_table_col(s, "theta"), ctop = wr_table_col(s, "top_disp"), ctd = wr_table_col(s, "tendon1_force");
+  double h = wr_table_at(s, 1, 0) - wr_table_at(s, 0, 0);
+  wr_table_add_col(out, "t", "s");
+  wr_table_add_col(out, o.top ? "top" : "theta", o.top ? d.units.length : "rad");
+  int cl[WR_MAX_SENSORS], nl = 0;
+  for (int i = 0; i < d.n_sensors; ++i) {
+    if (!d.sensors[i].bottom) continue;
+    char nm[40];
+    snprintf(nm, sizeof nm, "%s_dy", d.sensors[i].name);
+    cl[nl] = wr_table_col(s, nm);
+    if (cl[nl] >= 0) {
+      wr_table_add_col(out, nm, d.units.length);
+      ++nl;
+    }
+  }
+  if (ctd >= 0) wr_table_add_col(out, "tendon_force", d.units.force);
+  unsigned long long seed = 0x9E3779B97F4A7C15ULL ^ (unsigned long long)(o.seed + 1) * 0x2545F4914F6CDD1DULL;
+  double T = wr_table_at(s, s->nrows - 1, 0);
+  size_t n = (size_t)floor((T + o.pre_time) * o.rate);
+  for (size_t i = 0; i < n && st == WR_OK; ++i) {
+    double t = (double)i / o.rate, tm = t - o.pre_time, row[WR_TABLE_MAX_COLS];
+    int c = 0;
+    row[c++] = t;
+    double th = tm <= 0 ? wr_table_at(s, 0, cth) : interp(s, cth, 0, h, tm);
+    double tp = tm <= 0 ? wr_table_at(s, 0, ctop) : interp(s, ctop, 0, h, tm);
+    double sensor = o.offset + o.drift * t + o.noise * gauss(&seed); /* sensor error [rad] */
+    row[c++] = o.top ? tp - d.body.height * sensor : th + sensor;
+    for (int l = 0; l < nl; ++l)
+      row[c++] = (tm <= 0 ? wr_table_at(s, 0, cl[l]) : interp(s, cl[l], 0, h, tm)) + o.noise_len * gauss(&seed);
+    if (ctd >= 0)
+      row[c++] = (tm <= 0 ? wr_table_at(s, 0, ctd) : interp(s, ctd, 0, h, tm)) + o.noise_force * gauss(&seed);
+    st = wr_table_push(out, row);
+  }
+  wr_result_free(&r);
+  return st;
+}

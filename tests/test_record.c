@@ -1,0 +1,227 @@
+/* Measured records and the data-side analysis (issue 5, parts 1-2).
+ * Independent answers: polynomials (Savitzky-Golay is exact for degree <=
+ * order), the forward rigid-corner relation, the known release instant and
+ * offset of a synthetic record, Newton's law on the SRM's own kinematics
+ * (Eq 3-17, 3-18 at the release), and the linearised SRM whose peaks obey
+ * Eq 2-19 exactly with the COR it was given. */
+#include <matio.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "common.h"
+#include "winkrock/analyze.h"
+#include "winkrock/case.h"
+#include "winkrock/fit.h"
+#include "winkrock/record.h"
+#include "winkrock/rigid.h"
+
+static wr_model_def sys1(void) { return load_case_def("cases/system1_free_3pct.yaml"); }
+
+static void write_file(const char *path, const char *text) {
+  FILE *f = fopen(path, "w");
+  fputs(text, f);
+  fclose(f);
+}
+
+/* the record must fail with a message containing `needle` */
+static void expect_error(const wr_model_def *d, const char *path, const char *needle, const char *what) {
+  wr_record r;
+  wr_error e;
+  wr_error_clear(&e);
+  wr_status st = wr_record_read(path, d, NULL, NULL, &r, &e);
+  int ok = st != WR_OK && strstr(e.message, needle) != NULL;
+  CHECK_TRUE(ok, what);
+  if (!ok) printf("     status %s, message '%s'\n", wr_status_name(st), e.message);
+  wr_record_free(&r);
+}
+
+int main(void) {
+  setvbuf(stdout, NULL, _IOLBF, 0);
+  wr_model_def d = sys1();
+  wr_error e;
+
+  /* 1. Savitzky-Golay: exact derivatives of a cubic with order 3 (centre and
+   * ends), of a quadratic with order 2 */
+  {
+    enum { N = 40 };
+    double y[N], d1[N], d2[N], h = 0.01;
+    for (int i = 0; i < N; ++i) {
+      double t = i * h;
+      y[i] = 1 - 2 * t + 3 * t * t - 4 * t * t * t;
+    }
+    wr_savgol(y, N, h, 3, 3, 1, d1, &e);
+    wr_savgol(y, N, h, 3, 3, 2, d2, &e);
+    double m1 = 0, m2 = 0;
+    for (int i = 0; i < N; ++i) {
+      double t = i * h;
+      m1 = fmax(m1, fabs(d1[i] - (-2 + 6 * t - 12 * t * t)));
+      m2 = fmax(m2, fabs(d2[i] - (6 - 24 * t)));
+    }
+    CHECK_NEAR(m1, 0, 1e-9, "SG order 3: max error of y' of a cubic (ends too)");
+    CHECK_NEAR(m2, 0, 1e-7, "SG order 3: max error of y'' of a cubic");
+    for (int i = 0; i < N; ++i) y[i] = 0.5 * (i * h) * (i * h);
+    wr_savgol(y, N, h, 2, 2, 1, d1, &e);
+    double m3 = 0;
+    for (int i = 0; i < N; ++i) m3 = fmax(m3, fabs(d1[i] - i * h));
+    CHECK_NEAR(m3, 0, 1e-10, "SG order 2: y' of t^2/2 is t");
+    CHECK_TRUE(wr_savgol(y, 4, h, 3, 2, 1, d1, &e) == WR_ERR_INPUT, "SG rejects a record shorter than its window");
+  }
+
+  /* 2. rotation from the top displacement inverts u = -H sin th - sgn(th) b (1 - cos th) */
+  {
+    double H = 66, b = 7, worst = 0;
+    for (double th = -0.2; th <= 0.2; th += 0.0137) {
+      double u = -H * sin(th) - (th >= 0 ? 1 : -1) * b * (1 - cos(th));
+      worst = fmax(worst, fabs(wr_theta_from_top(u, H, b) - th));
+    }
+    CHECK_NEAR(worst, 0, 1e-13, "theta from the top displacement: round trip");
+  }
+
+  /* 3. unit factors */
+  {
+    double f;
+    CHECK_TRUE(wr_unit_factor("mm", 'L', WR_UNITS_KIP_IN_S, &f) && fabs(f - 1 / 25.4) < 1e-15, "1 mm = 1/25.4 in");
+    CHECK_TRUE(wr_unit_factor("kN", 'F', WR_UNITS_KIP_IN_S, &f) && fabs(f - 1000 / 4448.2216152605) < 1e-12,
+               "1 kN = 0.2248 kip");
+    CHECK_TRUE(!wr_unit_factor("kip", 'L', WR_UNITS_KIP_IN_S, &f), "a force unit is not a length");
+  }
+
+  /* 4. bad files: each message names the line or the column */
+  {
+    expect_error(&d, "tests/no-such-record.csv", "cannot open", "unreadable file: cannot open");
+    write_file("build-test-rec1.csv", "t [s],top [in]\n0,0\n0.01,abc\n");
+    expect_error(&d, "build-test-rec1.csv", "line 3, column 'top'", "non-number: line and column named");
+    write_file("build-test-rec2.csv", "t [s],led1_dy [in]\n0,0\n0.01,0\n");
+    expect_error(&d, "build-test-rec2.csv", "missing the rotation", "missing rotation column named");
+    write_file("build-test-rec3.csv", "time [s],theta [rad]\n0,0.03\n0.01,0.03\n0.01,0.03\n");
+    expect_error(&d, "build-test-rec3.csv", "row 3: time", "non-monotonic time: row named");
+    write_file("build-test-rec4.csv", "t [s],theta [rad]\n0,0.03\n0.01,nan\n");
+    expect_error(&d, "build-test-rec4.csv", "column 'theta': not a finite", "NaN: column named");
+    write_file("build-test-rec5.csv", "t [s],theta [furlong]\n0,0.03\n0.01,0.03\n");
+    expect_error(&d, "build-test-rec5.csv", "unit 'furlong'", "unknown unit named");
+    write_file("build-test-rec6.csv", "t [s],theta [rad]\n0,1\n0.01\n");
+    expect_error(&d, "build-test-rec6.csv", "line 3: 1 fields", "short row: line named");
+    /* a gap */
+    FILE *f = fopen("build-test-rec7.csv", "w");
+    fprintf(f, "t [s],theta [rad]\n");
+    for (int i = 0; i < 100; ++i) fprintf(f, "%g,%g\n", (i < 50 ? i : i + 10) / 120.0, 0.03);
+    fclose(f);
+    expect_error(&d, "build-test-rec7.csv", "sampling gap", "a gap in time is named");
+  }
+
+  /* 5. a synthetic record: release found within one sample of the known
+   * 0.3 s of rest, the offset of the quiet tail removed, top -> theta */
+  {
+    wr_model_def t = d;
+    t.pad.n_springs = 8;
+    t.initial.drift = 0.01; /* 1%: comes to rest within the record */
+    t.solver.duration = 6;
+    t.solver.rtol = 1e-5;
+    wr_synth_opts so = wr_default_synth_opts();
+    so.pre_time = 0.3;
+    so.noise = 1e-5;
+    so.offset = 2e-4;
+    so.top = 1;
+    wr_table tab;
+    wr_status st = wr_synth_record(&t, &so, &tab, &e);
+    CHECK_TRUE(st == WR_OK, "synthetic record (System 1, 1%, top displacement)");
+    wr_record r;
+    st = wr_record_from_table(&tab, "synthetic", &t, NULL, NULL, &r, &e);
+    CHECK_TRUE(st == WR_OK, "record prepared");
+    if (st != WR_OK) printf("     %s\n", e.message);
+    CHECK_NEAR(r.t_release_raw, 0.3, 1.0 / 120, "release instant [s] (known: 0.3 s of rest)");
+    CHECK_NEAR(r.offset, 2e-4, 3e-5, "offset from the quiet tail [rad] (known 2e-4)");
+    CHECK_NEAR(r.theta0, 0.01, 1e-4, "theta at release [rad] (1% drift)");
+    CHECK_NEAR(r.noise, 1e-5, 0.5e-5, "noise sigma [rad] (known 1e-5)");
+    CHECK_TRUE(r.from_top && r.n_leds == 4, "theta from the top channel; 4 bottom LEDs");
+    /* the same through a .mat file (libmatio) */
+    {
+      mat_t *mf = Mat_CreateVer("build-test-rec.mat", NULL, MAT_FT_MAT5);
+      for (int c = 0; c < tab.ncols && mf; ++c) {
+        size_t dims[2] = {tab.nrows, 1};
+        double *col = malloc(tab.nrows * sizeof *col);
+        wr_table_column(&tab, c, col);
+        matvar_t *v = Mat_VarCreate(tab.names[c], MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, col, 0);
+        Mat_VarWrite(mf, v, MAT_COMPRESSION_NONE);
+        Mat_VarFree(v);
+        free(col);
+        char un[64];
+        snprintf(un, sizeof un, "%s_unit", tab.names[c]);
+        size_t ud[2] = {1, strlen(tab.units[c])};
+        matvar_t *u = Mat_VarCreate(un, MAT_C_CHAR, MAT_T_UINT8, 2, ud, tab.units[c], 0);
+        Mat_VarWrite(mf, u, MAT_COMPRESSION_NONE);
+        Mat_VarFree(u);
+      }
+      if (mf) Mat_Close(mf);
+      wr_record rm;
+      st = wr_record_read("build-test-rec.mat", &t, NULL, NULL, &rm, &e);
+      CHECK_TRUE(st == WR_OK && rm.n == r.n, ".mat record read (libmatio), same samples");
+      if (st != WR_OK) printf("     %s\n", e.message);
+      double worst = 0;
+      for (size_t i = 0; st == WR_OK && i < r.n; ++i) worst = fmax(worst, fabs(rm.theta[i] - r.theta[i]));
+      CHECK_NEAR(worst, 0, 1e-12, ".mat and CSV give the same theta");
+      wr_record_free(&rm);
+    }
+    wr_record_free(&r);
+    wr_table_free(&tab);
+  }
+
+  /* 6. analysis of the rigid models' own series */
+  {
+    wr_rigid_def rd = wr_model_rigid_def(&d, WR_RIGID_SRM_LINEAR);
+    rd.cor = 0.9;
+    rd.duration = 3;
+    rd.output_dt = 1e-3;
+    wr_table tab;
+    wr_status st = wr_rigid_run(&rd, &tab, &e);
+    CHECK_TRUE(st == WR_OK, "linearised SRM, COR 0.9");
+    wr_record r;
+    wr_record_opts ro = wr_default_record_opts();
+    ro.detect_release = 0; /* the model starts at the release */
+    ro.remove_offset = 0;
+    ro.sg_order = 3;
+    /* the rigid series writes two rows at each impact (theta = 0, before and
+     * after the jump) off the output grid; a record is uniformly sampled:
+     * keep the rows on the 1 ms grid */
+    wr_table clean;
+    wr_table_init(&clean);
+    for (int c = 0; c < tab.ncols; ++c) wr_table_add_col(&clean, tab.names[c], tab.units[c]);
+    for (size_t i = 0; i < tab.nrows; ++i)
+      if (fabs(wr_table_at(&tab, i, 0) / 1e-3 - floor(wr_table_at(&tab, i, 0) / 1e-3 + 0.5)) < 1e-6 &&
+          (i == 0 || wr_table_at(&tab, i, 0) > wr_table_at(&clean, clean.nrows - 1, 0) + 1e-7))
+        wr_table_push(&clean, &tab.data[i * (size_t)tab.ncols]);
+    st = wr_record_from_table(&clean, "srm-linear", &d, NULL, &ro, &r, &e);
+    CHECK_TRUE(st == WR_OK, "rigid series read as a record");
+    if (st != WR_OK) printf("     %s\n", e.message);
+    wr_analysis a;
+    st = wr_analyze(&r, &d, NULL, &a, &e);
+    CHECK_TRUE(st == WR_OK && a.series.nrows > 10, "analyzed");
+    if (st != WR_OK || a.series.nrows <= 10) {
+      printf("     %s\n", e.message);
+      CHECK_DONE();
+    }
+    /* Eq 2-19 holds exactly for the linearised SRM: the COR that reproduces
+     * the decay is the COR it was run with */
+    CHECK_NEAR(a.cor_decay, 0.9, 2e-3, "Eq 2-19 inverted on linearised SRM peaks (COR given: 0.9)");
+    /* Eq 3-18 at the release (theta' = 0): Fv = M (g + R theta'' sin(alpha - theta0)),
+     * theta'' = -p^2 (alpha - theta0) for the linearised model (Eq 3-20) */
+    wr_rigid_props rp = wr_body_rigid_props(&d.body, d.units.g);
+    double th0 = d.initial.drift, acc = -rp.p * rp.p * (rp.alpha - th0);
+    double fv0 = rp.mass * (d.units.g + rp.R * acc * sin(rp.alpha - th0));
+    int cfv = wr_table_col(&a.series, "Fv");
+    CHECK_REL(wr_table_at(&a.series, 3, cfv), fv0, 2e-3, "Fv at the release, Eq 3-18 with Eq 3-20 [kip]");
+    /* equivalent damping Eq 2-17 from its own definition */
+    double xi = log(fabs(a.sum.theta_peaks[0] / a.sum.theta_peaks[a.sum.n_peaks - 1])) / (M_PI * (double)(a.sum.n_peaks - 1));
+    CHECK_NEAR(a.xi, xi, 1e-12, "xi, Eq 2-17");
+    wr_analysis_free(&a);
+    wr_record_free(&r);
+    wr_table_free(&tab);
+    wr_table_free(&clean);
+  }
+  remove("build-test-rec1.csv"), remove("build-test-rec2.csv"), remove("build-test-rec3.csv");
+  remove("build-test-rec4.csv"), remove("build-test-rec5.csv"), remove("build-test-rec6.csv");
+  remove("build-test-rec7.csv"), remove("build-test-rec.mat");
+  CHECK_DONE();
+}
