@@ -20,39 +20,59 @@ static double now(void) {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-static int bench_case(const char *case_path, const char *spacing, int repeat, int quick);
+typedef struct bench_opts {
+  const char *spacing, *integration; /* NULL: the case's */
+  int ns[16], nn;                    /* spring counts (nn = 0: the default list) */
+} bench_opts;
+static int bench_case(const char *case_path, const bench_opts *o, int repeat, int quick);
 static int bench_modes(const char *case_path, int repeat, int quick);
 
 int cli_bench(int argc, char **argv) {
   const char *case_path = NULL;
-  const char *spacing = NULL;
+  bench_opts o = {NULL, NULL, {0}, 0};
   int repeat = 3, quick = 0, modes_only = 0;
   for (int i = 2; i < argc; ++i) {
     if (!strcmp(argv[i], "--quick")) quick = 1;
     else if (!strcmp(argv[i], "--case") && i + 1 < argc) case_path = argv[++i];
     else if (!strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = atoi(argv[++i]);
-    else if (!strcmp(argv[i], "--spacing") && i + 1 < argc) spacing = argv[++i];
-    else if (!strcmp(argv[i], "--modes")) modes_only = 1;
+    else if (!strcmp(argv[i], "--spacing") && i + 1 < argc) o.spacing = argv[++i];
+    else if (!strcmp(argv[i], "--integration") && i + 1 < argc) o.integration = argv[++i];
+    else if (!strcmp(argv[i], "--springs") && i + 1 < argc) {
+      /* comma-separated list, e.g. 16,64 */
+      char *p = argv[++i], *end;
+      o.nn = 0;
+      while (*p && o.nn < 16) {
+        long n = strtol(p, &end, 10);
+        if (end == p || n < 2 || n > 1000000 || (*end && *end != ',')) {
+          fprintf(stderr, "winkrock: --springs needs a list of whole numbers >= 2, e.g. 16,64\n");
+          return EXIT_USAGE;
+        }
+        o.ns[o.nn++] = (int)n;
+        p = *end ? end + 1 : end;
+      }
+    } else if (!strcmp(argv[i], "--modes")) modes_only = 1;
     else {
-      fprintf(stderr, "usage: winkrock bench [--case CASE] [--repeat R] [--spacing S] [--modes] [--quick]\n");
+      fprintf(stderr, "usage: winkrock bench [--case CASE] [--repeat R] [--spacing S] "
+                      "[--integration point|cell] [--springs N1,N2,..] [--modes] [--quick]\n");
       return EXIT_USAGE;
     }
   }
   if (repeat < 1 || repeat > 50) repeat = 3;
   if (quick) repeat = 1;
   if (modes_only) return bench_modes(case_path ? case_path : "cases/system2_free_3pct_flexible.yaml", repeat, quick);
-  if (case_path) return bench_case(case_path, spacing, repeat, quick);
+  if (case_path) return bench_case(case_path, &o, repeat, quick);
   /* the free-rocking case of issue 2 and the controlled-rocking case of issue 3 */
-  int rc = bench_case("cases/system1_free_3pct.yaml", spacing, repeat, quick);
+  int rc = bench_case("cases/system1_free_3pct.yaml", &o, repeat, quick);
   if (rc != EXIT_OK) return rc;
   printf("\n");
-  rc = bench_case("cases/system1_cr_5p5kip_3pct.yaml", spacing, repeat, quick);
+  rc = bench_case("cases/system1_cr_5p5kip_3pct.yaml", &o, repeat, quick);
   if (rc != EXIT_OK) return rc;
   printf("\n");
   return bench_modes("cases/system2_free_3pct_flexible.yaml", repeat, quick);
 }
 
-static int bench_case(const char *case_path, const char *spacing, int repeat, int quick) {
+static int bench_case(const char *case_path, const bench_opts *o, int repeat, int quick) {
+  const char *spacing = o->spacing;
   wr_case c;
   wr_error err;
   if (wr_case_load(case_path, &c, &err) != WR_OK) {
@@ -68,12 +88,23 @@ static int bench_case(const char *case_path, const char *spacing, int repeat, in
       return EXIT_USAGE;
     }
   }
-  const int ns_all[] = {16, 64, 256, 1024, 4096};
-  int nn = quick ? 3 : 5;
+  if (o->integration) {
+    if (!strcmp(o->integration, "point")) c.model.pad.integration = WR_INTEGRATION_POINT;
+    else if (!strcmp(o->integration, "cell")) c.model.pad.integration = WR_INTEGRATION_CELL;
+    else {
+      fprintf(stderr, "winkrock: --integration must be point or cell\n");
+      return EXIT_USAGE;
+    }
+  }
+  const int ns_default[] = {16, 64, 256, 1024, 4096};
+  const int *ns_all = o->nn ? o->ns : ns_default;
+  int nn = o->nn ? o->nn : (quick ? 3 : 5);
   const char *spn[] = {"uniform", "cosine", "power"};
-  printf("winkrock bench: %s, %.3g s, drift %.3g, rtol %.1e, output %g Hz, %s spacing; median of %d\n",
+  printf("winkrock bench: %s, %.3g s, drift %.3g, rtol %.1e, output %g Hz, %s spacing, %s "
+         "integration; median of %d\n",
          c.model.name, c.model.solver.duration, c.model.initial.drift, c.model.solver.rtol,
-         c.model.solver.output_rate, spn[c.model.pad.spacing], repeat);
+         c.model.solver.output_rate, spn[c.model.pad.spacing],
+         c.model.pad.integration == WR_INTEGRATION_CELL ? "cell" : "point", repeat);
   printf("%6s %8s %10s %8s %9s %8s %14s %9s %9s %9s %9s %8s\n", "N", "unknowns", "wall [ms]",
          "steps", "residuals", "Jacobians", "us/step/spring", "a0 [L]", "T/4 [s]", "peak2", "COR1",
          "max bal");

@@ -21,6 +21,7 @@ static const char *usage_text =
     "  predict CASE...  r_PT and T/4 of the Winkler model next to SRM-CR (tendon cases)\n"
     "  modes CASE    fixed-base bending frequencies and shapes of the column [--modes N]\n"
     "  bench         cost of System 1 at 3%% drift for N = 16 ... 4096 springs\n"
+    "                (bench [--springs 16,64] [--integration point|cell] [--repeat R] [--case CASE])\n"
     "\n"
     "options (run, compare):\n"
     "  --model M     winkler (default), srm, srm-linear, mfrm, srm-cr, srm-cr-linear,\n"
@@ -207,8 +208,9 @@ static void print_props(const wr_case *c) {
   double wv = sqrt(kw * B / p.mass);
   const char *law[] = {"none", "Kelvin-Voigt", "Hunt-Crossley"};
   const char *sp[] = {"uniform", "cosine", "power"};
-  printf("pad     k_w = %.5g %s/%s^2, N = %d (%s), dashpot %s zeta = %.3g, mu = %.3g, beta = %.4g rad\n",
-         kw, u->force, u->length, d->pad.n_springs, sp[d->pad.spacing], law[d->pad.law],
+  printf("pad     k_w = %.5g %s/%s^2, N = %d (%s, %s), dashpot %s zeta = %.3g, mu = %.3g, beta = %.4g rad\n",
+         kw, u->force, u->length, d->pad.n_springs, sp[d->pad.spacing],
+         d->pad.integration == WR_INTEGRATION_CELL ? "cells" : "point springs", law[d->pad.law],
          d->pad.damping_ratio, d->pad.friction, d->pad.inclination);
   printf("        vertical pad mode T_v = %.4g ms, static penetration %.3g %s, uplift at %.3g rad\n",
          2000 * M_PI / wv, W / (kw * B), u->length, 2 * W / (kw * B * B));

@@ -244,7 +244,7 @@ static wr_status parse_enum(parser *p, yaml_node_t *map, const char *section, co
 static wr_status parse_pad(parser *p, yaml_node_t *pn) {
   wr_pad_def *pd = &p->c->model.pad;
   static const char *const keys[] = {"modulus", "thickness", "depth", "springs", "spacing",
-                                     "spacing_power", "damping_law", "damping_ratio", "hc_alpha",
+                                     "spacing_power", "integration", "damping_law", "damping_ratio", "hc_alpha",
                                      "tangential_ratio", "tangential_damping_ratio", "friction", "slip_time", "inclination",
                                      "left_factor", "right_factor", "profile", NULL};
   TRY(check_keys(p, pn, "pad", keys));
@@ -257,6 +257,10 @@ static wr_status parse_pad(parser *p, yaml_node_t *pn) {
   TRY(parse_enum(p, pn, "pad", "spacing", sp, &v));
   pd->spacing = (wr_spacing)v;
   TRY(get_num(p, pn, "pad", "spacing_power", &pd->spacing_power, NULL));
+  static const char *const integ[] = {"point", "cell", NULL};
+  v = (int)pd->integration;
+  TRY(parse_enum(p, pn, "pad", "integration", integ, &v));
+  pd->integration = (wr_pad_integration)v;
   static const char *const law[] = {"none", "kelvin-voigt", "hunt-crossley", NULL};
   v = (int)pd->law;
   TRY(parse_enum(p, pn, "pad", "damping_law", law, &v));

@@ -44,7 +44,9 @@ typedef struct wr_foundation {
   double *c;          /* normal dashpot [F s/L] (KV), or Hunt-Crossley c/d_st [F s/L^2] */
   double *kt;         /* tangential stiffness [F/L] */
   double *ct;         /* tangential dashpot [F s/L] */
+  double *sa, *sb;    /* cell of spring i (cell integration): [sa_i, sb_i], width w_i [L] */
   wr_dashpot_law law;
+  int cell;           /* cell integration (else point springs at s_i) */
   int tangential;     /* tangential springs present (per-spring f_t and e unknowns) */
   double mu, tau;     /* friction coefficient, slip relaxation time [s] */
   double k_total;     /* sum of k_i [F/L] */
@@ -115,11 +117,14 @@ void wr_foundation_free(wr_foundation *f);
 void wr_foundation_residual(const wr_model *m, const double *y, const double *yp, double *res);
 void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const double *yp,
                             wr_emitter *e);
-/* normal penetration of spring i and its rate (positive into the pad) */
-void wr_foundation_gap(const wr_model *m, int i, const double *y, double *pen, double *pen_rate,
-                       wr_basepoint *bp);
 double wr_foundation_normal_law(const wr_foundation *f, int i, double pen, double pen_rate,
                                 double *d_pen, double *d_rate);
+/* Static or current normal force of spring i at state y (its velocities are
+ * used): the law at s_i, or the cell's integral.  first_moment: int (s - s_i)
+ * p ds over the cell (0 for a point spring), so the moment about the CG is
+ * rx(s_i) F + cos th first_moment; d_yg: dF/dyg.  Either may be NULL. */
+double wr_foundation_force(const wr_model *m, int i, const double *y, double *first_moment,
+                           double *d_yg);
 typedef struct wr_foundation_energy {
   double spring_n, spring_t;   /* stored elastic energy [F L] */
   double power_pad, power_friction; /* dissipation rates [F L/s] */

@@ -39,7 +39,48 @@
  * Energy: stored 1/2 k d+^2 and 1/2 kt e^2; dissipation rates
  *   pad: (f_n - k d+) d' >= 0 (both laws; clipped force: -k d d' > 0),
  *   tangential (dashpot + slip): -f_t X' - kt e e'; loaded and inside the cap
- *   this is ct g X'^2 + kt e psi/tau >= 0; lifted, kt e^2/tau >= 0. */
+ *   this is ct g X'^2 + kt e psi/tau >= 0; lifted, kt e^2/tau >= 0.
+ *
+ * Cell integration (pad.integration: cell).  Spring i owns the cell
+ * [sa_i, sb_i] of the base: the trapezoid cell around s_i (edges half-way to
+ * the neighbours, the corners closing the first and last), of width w_i, so
+ * the cells tile [-b, b].  Over it the bed has the constant per-length
+ * stiffness k' = k_i / w_i and dashpot c' = c_i / w_i (the same law, per unit
+ * length).  The base is rigid, so along the cell
+ *   d(s) = -(yg + ry(s)),  d'(s) = -(vy + om rx(s)),  rx, ry linear in s,
+ * and the pressure p(s) = phi'(d(s), d'(s)) (phi' = the point law with k', c')
+ * is, between its kinks, a polynomial of degree <= 2 in s.  The kinks are the
+ * roots of linear functions of s: d = 0 (all laws); k' + h' d' = 0
+ * (Hunt-Crossley clip); d = d_st, k' + c' d'/d_st = 0 and k' d + c' d' = 0
+ * (Kelvin-Voigt ramp end and clips).  The cell is split at those roots that
+ * fall inside it, and on each piece a 2-point Gauss rule (exact to degree 3)
+ * integrates exactly
+ *   F_i = int p ds,   Q_i = int (s - s_i) p ds,
+ * so the cell's moment about the CG is int rx(s) p ds = rx(s_i) F_i + cos th Q_i
+ * (rx(s) - rx(s_i) = (s - s_i) cos th).  With uniform k' the cells sum to the
+ * continuous Winkler integral at any N.  F and Q are C1 in the state: p is
+ * continuous in s and y (zero on both sides of every clip), so by Leibniz
+ * the moving piece boundaries add nothing to the derivatives, which are the
+ * piecewise integrals of dp/dy, again exact by the same Gauss rule:
+ *   dF/dyg = -int p_d,  dF/dth = int (-p_d rx + p_r om ry),
+ *   dF/dvy = -int p_r,  dF/dom = -int p_r rx      (p_d, p_r: partials in d, d')
+ * and the same with the weight (s - s_i) for Q.  (A point spring's force is
+ * only C0 in the state; the kink at each touchdown is what made IDA cut its
+ * order and step.)  Unknowns: f_n stays (the cell's resultant); the moment
+ * needs no second unknown, since Q_i(y) is a closed form of the state put
+ * straight into the moment row:
+ *   Rn = f_n - F_i(y)
+ *   R4 -= f_n,   R5 -= rx(s_i) f_n + cos th Q_i(y)
+ * Jacobian: Rn: f_n 1; yg int p_d; th int (p_d rx - p_r om ry); vy int p_r;
+ *               om int p_r rx
+ *           R5: f_n -rx_i; th ry_i f_n + sin th Q + cos th int (s-s_i)(p_d rx - p_r om ry);
+ *               yg cos th int (s-s_i) p_d; vy cos th int (s-s_i) p_r;
+ *               om cos th int (s-s_i) p_r rx
+ * The extra R5 entries fall in the body block (shared slots): nnz per spring
+ * is unchanged.  The tangential spring of the cell sits at its node s_i (X'
+ * and the arm ry are taken there, so its power balance is unchanged), capped
+ * by mu f_n of the cell.  Energy: stored int k' d+^2/2; pad dissipation =
+ * -(power of the pad forces on the body) - int k' d+ d'. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -100,13 +141,15 @@ wr_status wr_foundation_build(wr_model *m, wr_error *err) {
   double B = 2 * b->half_width;
   double depth = p->depth > 0 ? p->depth : b->depth;
   f->n = n;
-  f->s = calloc((size_t)6 * (size_t)n, sizeof(double));
+  f->s = calloc((size_t)8 * (size_t)n, sizeof(double));
   if (!f->s) return wr_error_set(err, WR_ERR_NOMEM, "pad.springs", NAN, "out of memory");
   f->w = f->s + n;
   f->k = f->w + n;
   f->c = f->k + n;
   f->kt = f->c + n;
   f->ct = f->kt + n;
+  f->sa = f->ct + n;
+  f->sb = f->sa + n;
   /* node positions: cell edges of the chosen spacing, corners included */
   for (int j = 0; j < n; ++j) {
     double t = -1.0 + 2.0 * j / (n - 1), s;
@@ -126,6 +169,9 @@ wr_status wr_foundation_build(wr_model *m, wr_error *err) {
     double lo = j > 0 ? f->s[j - 1] : f->s[0];
     double hi = j + 1 < n ? f->s[j + 1] : f->s[n - 1];
     f->w[j] = 0.5 * (hi - lo);
+    /* the cell of spring j (cell integration): half-way to the neighbours */
+    f->sa[j] = 0.5 * (lo + f->s[j]);
+    f->sb[j] = 0.5 * (f->s[j] + hi);
   }
   double kw = p->modulus * depth / p->thickness; /* [F/L^2]: force per length of base per penetration */
   f->k_total = 0;
@@ -138,6 +184,7 @@ wr_status wr_foundation_build(wr_model *m, wr_error *err) {
   f->omega_v = sqrt(f->k_total / b->mass);
   f->d_static = W / f->k_total;
   f->law = p->law;
+  f->cell = p->integration == WR_INTEGRATION_CELL;
   for (int j = 0; j < n; ++j) {
     double c = 2.0 * p->damping_ratio * f->k[j] / f->omega_v;
     f->c[j] = p->law == WR_DASHPOT_HUNT_CROSSLEY
@@ -163,24 +210,18 @@ wr_basepoint wr_body_point(const wr_model *m, double sx, double sy, double theta
   return (wr_basepoint){px * c - py * s, px * s + py * c};
 }
 
-void wr_foundation_gap(const wr_model *m, int i, const double *y, double *pen, double *pen_rate,
-                       wr_basepoint *bp) {
-  wr_basepoint r = wr_body_point(m, m->fnd.s[i], 0.0, y[Y_TH]);
-  *pen = -(y[Y_YG] + r.ry);
-  *pen_rate = -(y[Y_VY] + y[Y_OM] * r.rx);
-  if (bp) *bp = r;
-}
-
-double wr_foundation_normal_law(const wr_foundation *f, int i, double pen, double pen_rate,
-                                double *d_pen, double *d_rate) {
-  double k = f->k[i], c = f->c[i], val, dp, dr;
+/* the normal law for stiffness k and dashpot c (per spring, or per unit
+ * length in a cell) and its partials in d and d' */
+static double law_eval(wr_dashpot_law law, double k, double c, double d_st, double pen,
+                       double pen_rate, double *d_pen, double *d_rate) {
+  double val, dp, dr;
   *d_pen = *d_rate = 0.0;
   if (pen <= 0) return 0.0;
-  switch (f->law) {
+  switch (law) {
   case WR_DASHPOT_KELVIN_VOIGT:
-    if (pen < f->d_static) { /* onset ramp: the dashpot engages over the first d_st */
-      double g = pen / f->d_static;
-      val = k * pen + c * g * pen_rate; dp = k + c * pen_rate / f->d_static; dr = c * g;
+    if (pen < d_st) { /* onset ramp: the dashpot engages over the first d_st */
+      double g = pen / d_st;
+      val = k * pen + c * g * pen_rate; dp = k + c * pen_rate / d_st; dr = c * g;
     } else {
       val = k * pen + c * pen_rate; dp = k; dr = c;
     }
@@ -194,6 +235,11 @@ double wr_foundation_normal_law(const wr_foundation *f, int i, double pen, doubl
   *d_pen = dp;
   *d_rate = dr;
   return val;
+}
+
+double wr_foundation_normal_law(const wr_foundation *f, int i, double pen, double pen_rate,
+                                double *d_pen, double *d_rate) {
+  return law_eval(f->law, f->k[i], f->c[i], f->d_static, pen, pen_rate, d_pen, d_rate);
 }
 
 /* slip excess psi(e, f_n) and its partials */
@@ -253,6 +299,97 @@ static inline wr_basepoint kin_point(const kin *k, double s) {
   return (wr_basepoint){px * k->c - py * k->s, px * k->s + py * k->c};
 }
 
+/* ---- cell integration ---------------------------------------------------- */
+/* Integrals over cell i (weights 1 and s - s_i) of the pressure and of its
+ * partials; see the header comment. */
+typedef struct cell_sums {
+  double F, Q;                       /* int p, int (s - s_i) p */
+  double Fd, Fdx, Fr, Frx, Fry;      /* int p_d, p_d rx, p_r, p_r rx, p_r ry */
+  double Qd, Qdx, Qr, Qrx, Qry;      /* the same with the weight (s - s_i) */
+  double E, P;                       /* int k' d+^2/2, int k' d+ d' */
+} cell_sums;
+
+/* interior root t in (0, 1) of the linear function with end values fa, fb */
+static int lin_root(double fa, double fb, double *t) {
+  if ((fa > 0) == (fb > 0) || fa == fb) return 0;
+  *t = fa / (fa - fb);
+  return *t > 0 && *t < 1;
+}
+
+static void cell_integrate(const wr_foundation *f, const kin *k, int i, const double *y,
+                           int want_jac, cell_sums *o) {
+  memset(o, 0, sizeof *o);
+  double yg = y[Y_YG], vy = y[Y_VY], om = y[Y_OM];
+  double sa = f->sa[i], w = f->sb[i] - sa;
+  wr_basepoint pa = kin_point(k, sa), pb = kin_point(k, f->sb[i]);
+  double da = -(yg + pa.ry), db = -(yg + pb.ry);
+  if (!(da > 0) && !(db > 0)) return; /* lifted cell */
+  double ra = -(vy + om * pa.rx), rb = -(vy + om * pb.rx);
+  double kp = f->k[i] / f->w[i], cp = f->c[i] / f->w[i], dst = f->d_static;
+  /* piece boundaries (local t in [0, 1]): roots of the law's kink functions */
+  double t[6], r;
+  int nt = 0;
+  t[nt++] = 0.0;
+  if (lin_root(da, db, &r)) t[nt++] = r;
+  if (cp > 0 && f->law == WR_DASHPOT_HUNT_CROSSLEY) {
+    if (lin_root(kp + cp * ra, kp + cp * rb, &r)) t[nt++] = r;
+  } else if (cp > 0 && f->law == WR_DASHPOT_KELVIN_VOIGT) {
+    if (lin_root(da - dst, db - dst, &r)) t[nt++] = r;
+    if (lin_root(kp + cp * ra / dst, kp + cp * rb / dst, &r)) t[nt++] = r;
+    if (lin_root(kp * da + cp * ra, kp * db + cp * rb, &r)) t[nt++] = r;
+  }
+  for (int a = 2; a < nt; ++a) /* insertion sort of the interior roots */
+    for (int b = a; b > 1 && t[b] < t[b - 1]; --b) {
+      double tmp = t[b]; t[b] = t[b - 1]; t[b - 1] = tmp;
+    }
+  t[nt++] = 1.0;
+  const double g = 0.5 / sqrt(3.0); /* 2-point Gauss abscissae: mid +- g (v - u) */
+  for (int j = 0; j + 1 < nt; ++j) {
+    double u = t[j], v = t[j + 1];
+    if (!(v > u)) continue;
+    double W = 0.5 * (v - u) * w; /* each point's weight [L] */
+    for (int q = -1; q <= 1; q += 2) {
+      double tg = 0.5 * (u + v) + q * g * (v - u);
+      double pen = da + tg * (db - da);
+      if (!(pen > 0)) continue;
+      double rate = ra + tg * (rb - ra), dp, dr;
+      double val = law_eval(f->law, kp, cp, dst, pen, rate, &dp, &dr);
+      double ds = tg * w + sa - f->s[i];
+      o->F += W * val;
+      o->Q += W * ds * val;
+      o->E += W * 0.5 * kp * pen * pen;
+      o->P += W * kp * pen * rate;
+      if (!want_jac) continue;
+      double rx = pa.rx + tg * (pb.rx - pa.rx), ry = pa.ry + tg * (pb.ry - pa.ry);
+      double a1 = W * dp, a2 = W * dr;
+      o->Fd += a1; o->Fdx += a1 * rx;
+      o->Fr += a2; o->Frx += a2 * rx; o->Fry += a2 * ry;
+      a1 *= ds; a2 *= ds;
+      o->Qd += a1; o->Qdx += a1 * rx;
+      o->Qr += a2; o->Qrx += a2 * rx; o->Qry += a2 * ry;
+    }
+  }
+}
+
+double wr_foundation_force(const wr_model *m, int i, const double *y, double *first_moment,
+                           double *d_yg) {
+  const wr_foundation *f = &m->fnd;
+  kin k = kin_of(m, y);
+  if (f->cell) {
+    cell_sums c;
+    cell_integrate(f, &k, i, y, 1, &c);
+    if (first_moment) *first_moment = c.Q;
+    if (d_yg) *d_yg = -c.Fd;
+    return c.F;
+  }
+  wr_basepoint bp = kin_point(&k, f->s[i]);
+  double dp, dr;
+  double v = wr_foundation_normal_law(f, i, -(y[Y_YG] + bp.ry), -(y[Y_VY] + y[Y_OM] * bp.rx), &dp, &dr);
+  if (first_moment) *first_moment = 0.0;
+  if (d_yg) *d_yg = -dp;
+  return v;
+}
+
 void wr_foundation_residual(const wr_model *m, const double *y, const double *yp, double *res) {
   const wr_foundation *f = &m->fnd;
   kin k = kin_of(m, y);
@@ -264,7 +401,14 @@ void wr_foundation_residual(const wr_model *m, const double *y, const double *yp
     wr_basepoint bp = kin_point(&k, f->s[i]);
     double pen = -(yg + bp.ry), rate = -(vy + om * bp.rx);
     double fn = y[r];
-    res[r] = fn - wr_foundation_normal_law(f, i, pen, rate, &dp, &dr);
+    if (f->cell) {
+      cell_sums cs;
+      cell_integrate(f, &k, i, y, 0, &cs);
+      res[r] = fn - cs.F;
+      mom += k.c * cs.Q;
+    } else {
+      res[r] = fn - wr_foundation_normal_law(f, i, pen, rate, &dp, &dr);
+    }
     sfn += fn;
     mom += bp.rx * fn;
     if (f->tangential) {
@@ -290,16 +434,30 @@ void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const
     double pd, pr;
     wr_basepoint bp = kin_point(&k, f->s[i]);
     double pen = -(yg + bp.ry), rate = -(vy + om * bp.rx);
-    (void)wr_foundation_normal_law(f, i, pen, rate, &pd, &pr);
     double fn = y[r];
+    double th_entry = bp.ry * fn;
     wr_emit(e, r, r, 1.0);
-    wr_emit(e, r, Y_YG, pd);
-    wr_emit(e, r, Y_TH, pd * bp.rx - pr * om * bp.ry);
-    wr_emit(e, r, Y_VY, pr);
-    wr_emit(e, r, Y_OM, pr * bp.rx);
+    if (f->cell) {
+      cell_sums c;
+      cell_integrate(f, &k, i, y, 1, &c);
+      wr_emit(e, r, Y_YG, c.Fd);
+      wr_emit(e, r, Y_TH, c.Fdx - om * c.Fry);
+      wr_emit(e, r, Y_VY, c.Fr);
+      wr_emit(e, r, Y_OM, c.Frx);
+      /* the cell's moment about its node, cos th Q(y), in the moment row */
+      wr_emit(e, Y_OM, Y_YG, k.c * c.Qd);
+      wr_emit(e, Y_OM, Y_VY, k.c * c.Qr);
+      wr_emit(e, Y_OM, Y_OM, k.c * c.Qrx);
+      th_entry += k.s * c.Q + k.c * (c.Qdx - om * c.Qry);
+    } else {
+      (void)wr_foundation_normal_law(f, i, pen, rate, &pd, &pr);
+      wr_emit(e, r, Y_YG, pd);
+      wr_emit(e, r, Y_TH, pd * bp.rx - pr * om * bp.ry);
+      wr_emit(e, r, Y_VY, pr);
+      wr_emit(e, r, Y_OM, pr * bp.rx);
+    }
     wr_emit(e, Y_VY, r, -1.0);
     wr_emit(e, Y_OM, r, -bp.rx);
-    double th_entry = bp.ry * fn;
     if (f->tangential) {
       double ft = y[r + 1], ev = y[r + 2], pe, pf, xd = vx - om * bp.ry;
       double dH, H = tracking(f, i, fn, &dH);
@@ -336,11 +494,19 @@ void wr_foundation_energy_eval(const wr_model *m, const double *y, const double 
     long r = f->off + (long)f->per * i;
     wr_basepoint bp = kin_point(&k, f->s[i]);
     double pen = -(y[Y_YG] + bp.ry), rate = -(y[Y_VY] + y[Y_OM] * bp.rx);
-    double fn = y[r], pp = pen > 0 ? pen : 0.0;
-    out->spring_n += 0.5 * f->k[i] * pp * pp;
-    out->power_pad += (fn - f->k[i] * pp) * rate;
+    double fn = y[r], pp = pen > 0 ? pen : 0.0, q = 0.0;
+    if (f->cell) {
+      cell_sums c;
+      cell_integrate(f, &k, i, y, 0, &c);
+      q = c.Q;
+      out->spring_n += c.E;
+      out->power_pad += fn * rate - y[Y_OM] * k.c * q - c.P;
+    } else {
+      out->spring_n += 0.5 * f->k[i] * pp * pp;
+      out->power_pad += (fn - f->k[i] * pp) * rate;
+    }
     out->fv += fn;
-    fs += fn * f->s[i];
+    fs += fn * f->s[i] + q;
     double ft = 0;
     if (f->tangential) {
       double ev = y[r + 2];
@@ -350,7 +516,7 @@ void wr_foundation_energy_eval(const wr_model *m, const double *y, const double 
       out->fh += ft;
     }
     double dx = bp.rx - c0.rx, dy = bp.ry - c0.ry;
-    out->moment_base += dx * fn - dy * ft;
+    out->moment_base += dx * fn + k.c * q - dy * ft;
   }
   out->cop = out->fv > 0 ? fs / out->fv : NAN;
 }

@@ -74,6 +74,8 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
           "unknown spacing");
   REQUIRE(isfinite(p->spacing_power) && p->spacing_power >= 1, "pad.spacing_power",
           "spacing power must be >= 1, got %g", p->spacing_power);
+  REQUIRE(p->integration == WR_INTEGRATION_POINT || p->integration == WR_INTEGRATION_CELL,
+          "pad.integration", "unknown integration (point or cell)");
   REQUIRE(p->law >= WR_DASHPOT_NONE && p->law <= WR_DASHPOT_HUNT_CROSSLEY, "pad.damping_law",
           "unknown damping law");
   REQUIRE(isfinite(p->damping_ratio) && p->damping_ratio >= 0, "pad.damping_ratio",

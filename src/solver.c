@@ -299,11 +299,8 @@ static int compute_rest(const wr_model *m, rest_state *rest) {
   yr[Y_YG] = m->rest_yg;
   yr[Y_XG] = m->rest_xg;
   wr_foundation_energy fr;
-  for (int i = 0; i < m->fnd.n; ++i) {
-    double pen, rate, dp, dr;
-    wr_foundation_gap(m, i, yr, &pen, &rate, NULL);
-    yr[m->fnd.off + (long)m->fnd.per * i] = wr_foundation_normal_law(&m->fnd, i, pen, 0, &dp, &dr);
-  }
+  for (int i = 0; i < m->fnd.n; ++i)
+    yr[m->fnd.off + (long)m->fnd.per * i] = wr_foundation_force(m, i, yr, NULL, NULL);
   wr_foundation_energy_eval(m, yr, yr, &fr);
   *rest = (rest_state){yr[Y_XG], yr[Y_YG], wr_body_gravity(m, yr), fr.spring_n};
   free(yr);

@@ -14,9 +14,14 @@ static double vertical_residual(const wr_model *m, double th, double xg, double 
                                 int tendons_at_prestress) {
   const wr_foundation *f = &m->fnd;
   double sum = 0;
-  for (int i = 0; i < f->n; ++i) {
-    double pen = -wr_body_point(m, f->s[i], 0.0, th).ry - yg;
-    if (pen > 0) sum += f->k[i] * pen;
+  if (f->cell) {
+    const double yb[WR_NBODY] = {xg, yg, th, 0.0, 0.0, 0.0};
+    for (int i = 0; i < f->n; ++i) sum += wr_foundation_force(m, i, yb, NULL, NULL);
+  } else {
+    for (int i = 0; i < f->n; ++i) {
+      double pen = -wr_body_point(m, f->s[i], 0.0, th).ry - yg;
+      if (pen > 0) sum += f->k[i] * pen;
+    }
   }
   for (int j = 0; j < m->tdn.n; ++j) {
     wr_tendon_geom g = wr_tendon_geometry(m, j, xg, yg, th);
@@ -50,7 +55,19 @@ double wr_static_vertical(const wr_model *m, double theta, double xg, double ext
     else hi = mid;
   }
   double yg = 0.5 * (lo + hi);
-  if (m->tdn.n == 0) {
+  if (m->tdn.n == 0 && f->cell) {
+    /* cells only: Newton on the C1, piecewise quadratic force (to roundoff) */
+    double load = -m->def.body.mass * m->gy + extra;
+    for (int pass = 0; pass < 4; ++pass) {
+      const double yb[WR_NBODY] = {xg, yg, theta, 0.0, 0.0, 0.0};
+      double F = 0, dF = 0, dfi;
+      for (int i = 0; i < f->n; ++i) {
+        F += wr_foundation_force(m, i, yb, NULL, &dfi);
+        dF += dfi;
+      }
+      if (dF < 0) yg -= (F - load) / dF;
+    }
+  } else if (m->tdn.n == 0) {
     /* springs only: exact on the active set (piecewise linear) */
     double load = -m->def.body.mass * m->gy + extra;
     for (int pass = 0; pass < 3; ++pass) {
@@ -125,11 +142,10 @@ wr_status wr_static_initial(const wr_model *m, double theta, double *y, double *
   if (!fn) return wr_error_set(err, WR_ERR_NOMEM, "", 0.0, "out of memory");
   double A = 0, sfn = 0;
   for (int i = 0; i < f->n; ++i) {
-    double pen, rate, dp, dr;
-    wr_basepoint bp;
-    wr_foundation_gap(m, i, y, &pen, &rate, &bp);
-    fn[i] = wr_foundation_normal_law(f, i, pen, 0.0, &dp, &dr);
-    A += bp.rx * fn[i];
+    double q;
+    wr_basepoint bp = wr_body_point(m, f->s[i], 0.0, theta);
+    fn[i] = wr_foundation_force(m, i, y, &q, NULL); /* velocities are 0 here */
+    A += bp.rx * fn[i] + cos(theta) * q;
     sfn += fn[i];
     y[f->off + (long)f->per * i] = fn[i];
   }
@@ -165,9 +181,9 @@ wr_status wr_static_initial(const wr_model *m, double theta, double *y, double *
       y[r + 2] = -ft / f->kt[i];
       sft += ft;
       wr_basepoint bp = wr_body_point(m, f->s[i], 0.0, theta);
-      mom += bp.rx * fn[i] - bp.ry * ft;
+      mom -= bp.ry * ft;
     }
-    mom += tmom;
+    mom += A; /* the pad's normal moment and the tendons' (tmom is in A) */
   } else {
     /* frictionless: held by a couple (and, on an inclined pad or with a
      * leaning tendon, a horizontal force at the CG); at release it slides */
@@ -207,13 +223,12 @@ wr_status wr_model_static_tilt(const wr_model *m, double theta, double extra_loa
   wr_basepoint c0 = wr_body_point(m, 0.0, 0.0, theta);
   double sfn = 0, sfs = 0, mom = 0;
   for (int i = 0; i < f->n; ++i) {
-    double pen, rate, dp, dr;
-    wr_basepoint bp;
-    wr_foundation_gap(m, i, y, &pen, &rate, &bp);
-    double fn = wr_foundation_normal_law(f, i, pen, 0.0, &dp, &dr);
+    double q;
+    wr_basepoint bp = wr_body_point(m, f->s[i], 0.0, theta);
+    double fn = wr_foundation_force(m, i, y, &q, NULL);
     sfn += fn;
-    sfs += fn * f->s[i];
-    mom += (bp.rx - c0.rx) * fn;
+    sfs += fn * f->s[i] + q;
+    mom += (bp.rx - c0.rx) * fn + cos(theta) * q;
   }
   /* contact length from the base line (rigid base: penetration is linear in s) */
   double b = m->def.body.half_width, s0, len;

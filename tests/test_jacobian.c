@@ -1,7 +1,9 @@
 /* The analytic sparse Jacobian dF/dy + cj dF/dy' against central difference
  * quotients of the residual, at states that exercise every branch: springs in
  * and out of contact, Kelvin-Voigt and Hunt-Crossley laws active and clamped,
- * tangential springs sticking and slipping. Independent answer: the
+ * tangential springs sticking and slipping, for point springs and for cell
+ * integrals (with cells partially loaded: the zero crossing of the
+ * penetration, or of a law's clip, inside the cell). Independent answer: the
  * difference quotient of the residual function itself. */
 #include <math.h>
 #include <stdio.h>
@@ -13,9 +15,12 @@
 
 int main(void) {
   const char *law_name[] = {"none", "kelvin-voigt", "hunt-crossley"};
+  const char *integ_name[] = {"point", "cell"};
+  for (int integ = 0; integ <= 1; ++integ)
   for (int law = 0; law <= 2; ++law) {
     for (int tang = 0; tang <= 1; ++tang) {
       wr_model_def d = system1_def(0.01, 12);
+      d.pad.integration = (wr_pad_integration)integ;
       d.pad.law = (wr_dashpot_law)law;
       d.pad.damping_ratio = 0.1;
       d.pad.tangential_ratio = tang ? 0.4 : 0.0;
@@ -28,6 +33,27 @@ int main(void) {
       /* a moving state: rocking back with some bounce and sliding, so that
        * some springs are clamped (separating fast) and some slip */
       perturb_state(m, y, yp);
+      if (integ && law != WR_DASHPOT_NONE) {
+        /* put the dashpot's clip (d' = -k'/h' = -d_st omega_v/(2 zeta), the
+         * same rate for both laws' onset) in the middle of the contact zone,
+         * with a steep d'(s) so that its root lies inside one cell */
+        double a = 0;
+        for (int i = 0; i < m->fnd.n; ++i)
+          if (-(y[Y_YG] + wr_body_point(m, m->fnd.sb[i], 0.0, y[Y_TH]).ry) > 0) a = m->fnd.sb[i] + d.body.half_width;
+        double s_mid = -d.body.half_width + 0.5 * a;
+        double r_clip = -m->fnd.d_static * m->fnd.omega_v / (2 * d.pad.damping_ratio);
+        y[Y_OM] = -0.3;
+        y[Y_VY] = -r_clip - y[Y_OM] * wr_body_point(m, s_mid, 0.0, y[Y_TH]).rx;
+        int clip_inside = 0;
+        for (int i = 0; i < m->fnd.n; ++i) {
+          double ra = -(y[Y_VY] + y[Y_OM] * wr_body_point(m, m->fnd.sa[i], 0.0, y[Y_TH]).rx);
+          double rb = -(y[Y_VY] + y[Y_OM] * wr_body_point(m, m->fnd.sb[i], 0.0, y[Y_TH]).rx);
+          double da = -(y[Y_YG] + wr_body_point(m, m->fnd.sa[i], 0.0, y[Y_TH]).ry);
+          clip_inside += da > 0 && (ra > r_clip) != (rb > r_clip);
+        }
+        printf("     %d loaded cell(s) with the dashpot clip inside\n", clip_inside);
+        CHECK_TRUE(clip_inside >= 1, "the state has a cell clipped in part");
+      }
       /* which branches does this state exercise? (lifted, sticking, slipping) */
       int lifted = 0, stick = 0, slip = 0;
       for (int i = 0; i < m->fnd.n; ++i) {
@@ -37,10 +63,21 @@ int main(void) {
         else ++stick;
       }
       printf("     state: %d lifted, %d loaded within the slip limit, %d beyond it\n", lifted, stick, slip);
+      if (integ) {
+        /* cells whose penetration or law changes branch inside the cell */
+        int partial = 0;
+        for (int i = 0; i < m->fnd.n; ++i) {
+          double da = -(y[Y_YG] + wr_body_point(m, m->fnd.sa[i], 0.0, y[Y_TH]).ry);
+          double db = -(y[Y_YG] + wr_body_point(m, m->fnd.sb[i], 0.0, y[Y_TH]).ry);
+          partial += (da > 0) != (db > 0);
+        }
+        printf("     %d cell(s) partly in contact\n", partial);
+        CHECK_TRUE(partial >= 1, "the state has a partly loaded cell");
+      }
       double scale, err_rel = max_jac_error(m, y, yp, 1e3, &scale);
       char what[96];
-      snprintf(what, sizeof what, "Jacobian vs difference quotient (%s, tangential %d)",
-               law_name[law], tang);
+      snprintf(what, sizeof what, "Jacobian vs difference quotient (%s, %s, tangential %d)",
+               integ_name[integ], law_name[law], tang);
       /* central differences with h ~ 1e-7 relative: truncation + roundoff ~1e-6 */
       CHECK_NEAR(err_rel, 0.0, 1e-5, what);
       free(y); free(yp);

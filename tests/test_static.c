@@ -14,10 +14,11 @@
 #include "common.h"
 #include "dae.h"
 
-static void tilt(wr_spacing sp, int n, double theta, double *a, double *mom, double *W,
-                 double *kw) {
+static void tilt_with(wr_pad_integration integ, wr_spacing sp, int n, double theta, double *a,
+                      double *mom, double *W, double *kw) {
   wr_model_def d = system1_def(0.0, n);
   d.pad.spacing = sp;
+  d.pad.integration = integ;
   wr_model *m;
   wr_error err;
   if (wr_model_create(&d, &m, &err) != WR_OK) abort();
@@ -28,6 +29,11 @@ static void tilt(wr_spacing sp, int n, double theta, double *a, double *mom, dou
   *W = d.body.mass * d.units.g;
   *kw = d.pad.modulus * d.pad.depth / d.pad.thickness;
   wr_model_destroy(m);
+}
+
+static void tilt(wr_spacing sp, int n, double theta, double *a, double *mom, double *W,
+                 double *kw) {
+  tilt_with(WR_INTEGRATION_POINT, sp, n, theta, a, mom, W, kw);
 }
 
 int main(void) {
@@ -66,6 +72,43 @@ int main(void) {
     printf("     contact-length error N=64/256/1024: %.3g %.3g %.3g\n", errs[0], errs[1], errs[2]);
     snprintf(what, sizeof what, "theta=%.3g: error falls as N grows", th);
     CHECK_TRUE(errs[2] < errs[0] || errs[0] < 1e-6, what);
+  }
+  /* Cell integration: each spring is the exact integral of the bed over its
+   * cell and the cells tile the base, so the static tilt is the continuous
+   * bed's at any N (here N = 4, every spacing).  Closed form with the exact
+   * kinematics of the tilted base line (the model's, at finite theta): the
+   * penetration is linear in the body coordinate s with slope sin(theta),
+   * and the arm of a force at s about the base centre is s cos(theta), so
+   *   full contact: moment k_w sin(th) cos(th) B^3/12,
+   *   after uplift: a = sqrt(2W/(k_w sin th)),  moment W cos(th) (b - a/3).
+   * (To first order in theta these are the forms above.)  Where the corner
+   * penetration is large (theta >= 1e-3: 3e-4 in and more) the check is to
+   * 1e-10; below, the penetration d = -(yg + ry) of a few d_st = 3e-6 in
+   * is a difference of O(40 in) numbers, so the round-off floor is
+   * ulp(40)/d_st ~ 2e-9, and the check there is to 1e-8. */
+  {
+    const double th_c[] = {0.5 * th_u, 0.999 * th_u, 4 * th_u, 100 * th_u, 1e-3, 1e-2};
+    const char *spn[] = {"uniform", "cosine", "power"};
+    for (int sp = 0; sp < 3; ++sp)
+      for (int k = 0; k < 6; ++k) {
+        double th = th_c[k], sn = sin(th), cs = cos(th), a_ex, m_ex;
+        if (th <= th_u) {
+          a_ex = B;
+          m_ex = kw * sn * cs * B * B * B / 12;
+        } else {
+          a_ex = sqrt(2 * W / (kw * sn));
+          m_ex = W * cs * (b - a_ex / 3);
+        }
+        double tol = th >= 1e-3 ? 1e-10 : 1e-8, ap, mp;
+        tilt_with(WR_INTEGRATION_CELL, (wr_spacing)sp, 4, th, &a, &mom, &W, &kw);
+        tilt_with(WR_INTEGRATION_POINT, (wr_spacing)sp, 4, th, &ap, &mp, &W, &kw);
+        char what[120];
+        snprintf(what, sizeof what, "cells, N=4 %s, theta=%.3g: contact length", spn[sp], th);
+        CHECK_REL(a, a_ex, tol, what);
+        snprintf(what, sizeof what, "cells, N=4 %s, theta=%.3g: moment", spn[sp], th);
+        CHECK_REL(mom, m_ex, tol, what);
+        printf("     (point springs at N=4: moment error %.2g)\n", fabs(mp - m_ex) / m_ex);
+      }
   }
   /* off-centre CG: at rest the centre of pressure must sit under the CG
    * (moment balance), so the bed tilts until the linear pressure's centroid

@@ -105,6 +105,11 @@ typedef enum wr_spacing {
   WR_SPACING_COSINE = 1,   /* cell edges at -b cos(pi j/N): clustered at corners */
   WR_SPACING_POWER = 2     /* edges b*(1-(1-|t|)^p) sign(t), t uniform: stronger clustering */
 } wr_spacing;
+typedef enum wr_pad_integration {
+  WR_INTEGRATION_POINT = 0, /* spring i is a point spring at s_i (force kinks at touchdown) */
+  WR_INTEGRATION_CELL = 1   /* spring i is the exact integral of the Winkler bed over its cell
+                               (the trapezoid cell around s_i): C1 in the state */
+} wr_pad_integration;
 
 typedef struct wr_pad_def {
   double modulus;        /* E_pad [F/L^2]; k_w = E d / t  [F/L^2 per L of base] */
@@ -113,6 +118,7 @@ typedef struct wr_pad_def {
   int n_springs;         /* N >= 2 */
   wr_spacing spacing;
   double spacing_power;  /* p for WR_SPACING_POWER (default 3) */
+  wr_pad_integration integration; /* point springs or cell integrals (default cell) */
   wr_dashpot_law law;
   double damping_ratio;  /* zeta of the pad's vertical mode (M on k_w B); c_i = 2 zeta k_i/omega_v
                             (Hunt-Crossley: divided by the static penetration d_st) */
