@@ -109,6 +109,8 @@ struct wr_model {
   long *slot;                  /* emitted entry k -> data index */
   /* scratch for tolerance weights */
   double atol_len, atol_angle, atol_vel, atol_om, atol_force;
+  double atol_vel_xy;          /* CG velocity (energy-consistent with atol_len in the pad mode) */
+  double atol_e;               /* tangential deformation (force-consistent with atol_len) */
 };
 
 /* foundation.c */

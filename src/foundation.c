@@ -79,8 +79,12 @@
  * The extra R5 entries fall in the body block (shared slots): nnz per spring
  * is unchanged.  The tangential spring of the cell sits at its node s_i (X'
  * and the arm ry are taken there, so its power balance is unchanged), capped
- * by mu f_n of the cell.  Energy: stored int k' d+^2/2; pad dissipation =
- * -(power of the pad forces on the body) - int k' d+ d'. */
+ * by mu f_n of the cell.  Energy: stored int k' d+^2/2; pad dissipation
+ * int (p - k' d+) d' ds, the law's own viscous power on the state (>= 0, and
+ * exactly 0 without a dashpot).  Unlike a point spring's, the cell's force is
+ * nonlinear in the state, so IDA's Newton leaves f_n - F(y) at its tolerance;
+ * that mismatch (the work of f_n - F) is numerical and shows in the balance
+ * error, not in the dissipation. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -96,6 +100,7 @@ wr_pad_def wr_default_pad_def(void) {
   p.n_springs = 64;
   p.spacing = WR_SPACING_POWER;
   p.spacing_power = 3.0;
+  p.integration = WR_INTEGRATION_CELL;
   p.law = WR_DASHPOT_HUNT_CROSSLEY;
   p.damping_ratio = 0.0;
   p.tangential_ratio = 0.4;
@@ -306,7 +311,7 @@ typedef struct cell_sums {
   double F, Q;                       /* int p, int (s - s_i) p */
   double Fd, Fdx, Fr, Frx, Fry;      /* int p_d, p_d rx, p_r, p_r rx, p_r ry */
   double Qd, Qdx, Qr, Qrx, Qry;      /* the same with the weight (s - s_i) */
-  double E, P;                       /* int k' d+^2/2, int k' d+ d' */
+  double E, D;                       /* int k' d+^2/2, int (p - k' d+) d' */
 } cell_sums;
 
 /* interior root t in (0, 1) of the linear function with end values fa, fb */
@@ -358,7 +363,7 @@ static void cell_integrate(const wr_foundation *f, const kin *k, int i, const do
       o->F += W * val;
       o->Q += W * ds * val;
       o->E += W * 0.5 * kp * pen * pen;
-      o->P += W * kp * pen * rate;
+      o->D += W * (val - kp * pen) * rate;
       if (!want_jac) continue;
       double rx = pa.rx + tg * (pb.rx - pa.rx), ry = pa.ry + tg * (pb.ry - pa.ry);
       double a1 = W * dp, a2 = W * dr;
@@ -500,7 +505,7 @@ void wr_foundation_energy_eval(const wr_model *m, const double *y, const double 
       cell_integrate(f, &k, i, y, 0, &c);
       q = c.Q;
       out->spring_n += c.E;
-      out->power_pad += fn * rate - y[Y_OM] * k.c * q - c.P;
+      out->power_pad += c.D;
     } else {
       out->spring_n += 0.5 * f->k[i] * pp * pp;
       out->power_pad += (fn - f->k[i] * pp) * rate;

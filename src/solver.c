@@ -57,7 +57,7 @@ static int ewt_fn(N_Vector yy, N_Vector ew, void *ud) {
   double rtol = m->def.solver.rtol;
   double body_scale = m->def.solver.body_weighting ? sqrt((double)m->neq / WR_NBODY) : 1.0;
   const double atol_body[WR_NBODY] = {m->atol_len, m->atol_len, m->atol_angle,
-                                      m->atol_vel, m->atol_vel, m->atol_om};
+                                      m->atol_vel_xy, m->atol_vel_xy, m->atol_om};
   for (int i = 0; i < WR_NBODY; ++i) w[i] = body_scale / (rtol * fabs(y[i]) + atol_body[i]);
   const wr_foundation *f = &m->fnd;
   for (int i = 0; i < f->n; ++i) {
@@ -65,7 +65,7 @@ static int ewt_fn(N_Vector yy, N_Vector ew, void *ud) {
     w[r] = 1.0 / (rtol * fabs(y[r]) + m->atol_force);
     if (f->tangential) {
       w[r + 1] = 1.0 / (rtol * fabs(y[r + 1]) + m->atol_force);
-      w[r + 2] = 1.0 / (rtol * fabs(y[r + 2]) + m->atol_len);
+      w[r + 2] = 1.0 / (rtol * fabs(y[r + 2]) + m->atol_e);
     }
   }
   for (int j = 0; j < m->tdn.n; ++j) {
@@ -356,6 +356,15 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
   m->atol_len = fmin(sd->atol_angle * b->half_width, 1e-3 * m->fnd.d_static);
   m->atol_om = sd->atol_angle * rp.p;
   m->atol_vel = m->atol_om * b->half_width;
+  /* energy-consistent velocity tolerance of the CG: a vertical (or sway)
+   * error of atol_len in the pad's mode carries the kinetic energy of a
+   * velocity error atol_len * omega_v (omega_v = sqrt(g/d_st)); the rocking
+   * velocity's atol_vel is 1000x tighter than that and made IDA follow the
+   * pad's ringing after every impact long after it mattered */
+  m->atol_vel_xy = fmax(m->atol_vel, m->atol_len * m->fnd.omega_v);
+  /* tangential deformation: the same force tolerance as the normal spring,
+   * kt atol_e = k atol_len */
+  m->atol_e = m->def.pad.tangential_ratio > 0 ? m->atol_len / m->def.pad.tangential_ratio : m->atol_len;
   m->atol_force = 1e-9 * b->mass * m->def.units.g;
 
   if (SUNContext_Create(NULL, &ctx) != 0) {

@@ -23,12 +23,18 @@ static inline double max_jac_error(wr_model *m, const double *y, const double *y
    * state, or f_n / f_t / e over all springs) so that near-zero variables
    * are not perturbed below the residual's roundoff */
   double cls[3] = {0, 0, 0};
-  for (long j = m->fnd.off; j < n; ++j) {
+  for (long j = m->fnd.off; j < m->fnd.off + (long)m->fnd.per * m->fnd.n; ++j) {
     int c = (int)((j - m->fnd.off) % m->fnd.per);
     cls[c] = fmax(cls[c], fabs(y[j]));
   }
+  long fnd_end = m->fnd.off + (long)m->fnd.per * m->fnd.n;
   for (long j = 0; j < n; ++j) {
-    double floor_j = j < m->fnd.off ? 1e-6 : cls[(j - m->fnd.off) % m->fnd.per];
+    /* tendon and modal unknowns (after the springs) enter through anchor
+     * distances L of O(100) length units: a step below ~1e-7 units is at
+     * the round-off of L (ulp(114) = 1.4e-14, amplified by 1/tau in the
+     * strand's flow row), so their floor is 1 unit (step >= 1e-7) */
+    double floor_j = j < m->fnd.off ? 1e-6
+                     : (j < fnd_end ? cls[(j - m->fnd.off) % m->fnd.per] : 1.0);
     double h = 1e-7 * (fabs(y[j]) + floor_j);
     memcpy(yv, y, (size_t)n * sizeof *yv);
     memcpy(ypv, yp, (size_t)n * sizeof *ypv);
