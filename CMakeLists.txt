@@ -43,7 +43,10 @@ target_link_libraries(winkrock PUBLIC
 file(GLOB WR_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.c)
 add_executable(winkrock_cli ${WR_CLI_SOURCES})
 set_target_properties(winkrock_cli PROPERTIES OUTPUT_NAME winkrock)
-target_include_directories(winkrock_cli PRIVATE ${CMAKE_SOURCE_DIR}/src)
+# --plot runs plots/wrplot of this source tree (a build-time path, not committed)
+set(WR_PLOTS_DIR ${CMAKE_SOURCE_DIR}/plots)
+configure_file(${CMAKE_SOURCE_DIR}/cli/wr_paths.h.in ${CMAKE_BINARY_DIR}/generated/wr_paths.h @ONLY)
+target_include_directories(winkrock_cli PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(winkrock_cli PRIVATE winkrock)
 
 enable_testing()
@@ -57,3 +60,17 @@ foreach(src ${WR_TESTS})
   set_tests_properties(${name} PROPERTIES TIMEOUT 300
     ENVIRONMENT "WR_CLI=$<TARGET_FILE:winkrock_cli>;WR_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endforeach()
+
+# plots (issue 6): every figure script on small outputs, the missing-column
+# messages, --plot; and the gallery's short run, so a broken script cannot land.
+# Both need a Python 3 with matplotlib and numpy (scripts/setup.sh) and fail
+# without one.
+add_test(NAME test_plots COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_plots.sh
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_plots PROPERTIES TIMEOUT 300 ENVIRONMENT "WR_CLI=$<TARGET_FILE:winkrock_cli>")
+if(NOT WR_SANITIZE)  # the gallery runs once, in the release build
+  add_test(NAME gallery_short
+           COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/gallery.sh ${CMAKE_BINARY_DIR}/gallery-short --short
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(gallery_short PROPERTIES TIMEOUT 300 ENVIRONMENT "WR_CLI=$<TARGET_FILE:winkrock_cli>")
+endif()

@@ -13,12 +13,16 @@ enum {
   EXIT_SOLVER = 3,    /* IDA/CVODE failed; the partial series was written */
   EXIT_OVERTURN = 4,  /* the body overturned; the series up to then was written */
   EXIT_IO = 5,
-  EXIT_BALANCE = 6    /* the run finished but its energy balance error exceeds solver.balance_tolerance */
+  EXIT_BALANCE = 6,   /* the run finished but its energy balance error exceeds solver.balance_tolerance */
+  EXIT_PLOT = 7       /* --plot: the outputs were written, the figures were not (Python/matplotlib missing, bad input) */
 };
 
 int cli_exit_for(wr_status st);
 void cli_error(const wr_error *err);
 int cli_bench(int argc, char **argv);
+/* --plot: run plots/wrplot with ARGS (NULL-terminated) after the outputs are
+ * written; 0 when the figures were made, EXIT_PLOT otherwise (after printing) */
+int cli_plot(const char *const *args, const char *outdir);
 /* mkdir -p */
 int cli_mkdirs(const char *path);
 #endif

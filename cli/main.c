@@ -2,12 +2,18 @@
  * arguments, calls it, prints and writes files. */
 #include <errno.h>
 #include <math.h>
+#include <spawn.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "cli.h"
+#include "wr_paths.h"
+
+extern char **environ;
 
 static const char *usage_text =
     "usage: winkrock COMMAND [options]\n"
@@ -17,8 +23,9 @@ static const char *usage_text =
     "  compare CASE  Winkler model and the rigid models side by side (one command)\n"
     "  info CASE     derived body and pad properties (Table 3-1 quantities)\n"
     "  pushover CASE quasi-static drift (jack at the top): moment, neutral axis, tendon, r_PT\n"
-    "                [--max D] [--steps N] [--cyclic] [--out DIR]\n"
+    "                [--max D] [--steps N] [--cyclic] [--out DIR] [--plot]\n"
     "  predict CASE...  r_PT and T/4 of the Winkler model next to SRM-CR (tendon cases)\n"
+    "                [--out DIR] [--plot]\n"
     "  modes CASE    fixed-base bending frequencies and shapes of the column [--modes N]\n"
     "  bench         cost of System 1 at 3%% drift for N = 16 ... 4096 springs\n"
     "\n"
@@ -30,10 +37,13 @@ static const char *usage_text =
     "  --duration S  override solver.duration [s]\n"
     "  --rtol R      override solver.rtol\n"
     "  --quiet       no summary on stdout\n"
+    "  --plot        after writing the CSVs, draw the figures (plots/wrplot: Python 3 with\n"
+    "                matplotlib and numpy) into the output folder [run, compare, pushover, predict]\n"
     "\n"
     "exit status: 0 ok, 1 usage, 2 bad input, 3 solver failure (partial series kept),\n"
     "             4 the body overturned (series up to then kept), 5 file error,\n"
-    "             6 finished, but the energy balance error exceeds solver.balance_tolerance\n";
+    "             6 finished, but the energy balance error exceeds solver.balance_tolerance,\n"
+    "             7 --plot: the outputs were written but the figures were not\n";
 
 int cli_exit_for(wr_status st) {
   switch (st) {
@@ -57,6 +67,46 @@ void cli_error(const wr_error *err) {
   fputc('\n', stderr);
 }
 
+int cli_plot(const char *const *args, const char *outdir) {
+  const char *dir = getenv("WR_PLOTS_DIR");
+  if (!dir || !dir[0]) dir = WR_PLOTS_DIR;
+  char launcher[1200];
+  snprintf(launcher, sizeof launcher, "%s/wrplot", dir);
+  if (access(launcher, R_OK) != 0) {
+    fprintf(stderr, "winkrock: --plot: no plots launcher at '%s' (set WR_PLOTS_DIR to the source "
+                    "tree's plots/ folder); the outputs in %s are written\n", launcher, outdir);
+    return EXIT_PLOT;
+  }
+  /* bash LAUNCHER ARGS...: the arguments go as they are, no shell quoting */
+  const char *argv[16];
+  int n = 0;
+  argv[n++] = "bash";
+  argv[n++] = launcher;
+  for (int i = 0; args[i] && n < 15; ++i) argv[n++] = args[i];
+  argv[n] = NULL;
+  fflush(stdout);
+  fflush(stderr);
+  pid_t pid;
+  int rc = posix_spawnp(&pid, "bash", NULL, NULL, (char *const *)argv, environ);
+  if (rc != 0) {
+    fprintf(stderr, "winkrock: --plot: cannot start bash for %s: %s; the outputs in %s are written\n",
+            launcher, strerror(rc), outdir);
+    return EXIT_PLOT;
+  }
+  int status;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) {
+      fprintf(stderr, "winkrock: --plot: waitpid: %s\n", strerror(errno));
+      return EXIT_PLOT;
+    }
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return 0;
+  /* the launcher said why (status 3: no Python 3 with matplotlib and numpy) */
+  fprintf(stderr, "winkrock: --plot: no figures made (wrplot status %d); the outputs in %s are written\n",
+          WIFEXITED(status) ? WEXITSTATUS(status) : -1, outdir);
+  return EXIT_PLOT;
+}
+
 int cli_mkdirs(const char *path) {
   char buf[1024];
   snprintf(buf, sizeof buf, "%s", path);
@@ -73,7 +123,7 @@ int cli_mkdirs(const char *path) {
 
 typedef struct opts {
   const char *case_path, *model, *out;
-  int springs, quiet;
+  int springs, quiet, plot;
   double duration, rtol;
 } opts;
 
@@ -86,6 +136,7 @@ static int parse_opts(int argc, char **argv, opts *o) {
     const char *a = argv[i];
     const char *v = i + 1 < argc ? argv[i + 1] : NULL;
     if (!strcmp(a, "--quiet")) { o->quiet = 1; continue; }
+    if (!strcmp(a, "--plot")) { o->plot = 1; continue; }
     if (a[0] == '-' && a[1] == '-') {
       if (!v) { fprintf(stderr, "winkrock: option %s needs a value\n", a); return -1; }
       char *end;
@@ -309,6 +360,15 @@ static int rigid_model_def(const wr_model_def *d, const char *name, wr_rigid_def
   return 0;
 }
 
+/* --plot after a command: its exit status unless the run was clean and the
+ * figures failed (EXIT_PLOT).  FIGURE and INPUT are wrplot's arguments. */
+static int with_plot(int code, int plot, const char *figure, const char *input, const char *outdir) {
+  if (!plot) return code;
+  const char *args[] = {figure, input, NULL};
+  int rc = cli_plot(args, outdir);
+  return code != EXIT_OK ? code : rc;
+}
+
 static int cmd_run(int argc, char **argv) {
   opts o;
   if (parse_opts(argc, argv, &o) != 0) return EXIT_USAGE;
@@ -376,9 +436,9 @@ static int cmd_run(int argc, char **argv) {
             "solver.balance_tolerance = %.3g; the numbers are not to be trusted: tighten "
             "solver.rtol\n",
             r.stats.max_balance_error, c.model.solver.balance_tolerance);
-    return EXIT_BALANCE;
+    return with_plot(EXIT_BALANCE, o.plot, "all", dir, dir);
   }
-  return cli_exit_for(st);
+  return with_plot(cli_exit_for(st), o.plot, "all", dir, dir);
 }
 
 static int cmd_info(int argc, char **argv) {
@@ -544,7 +604,7 @@ static int cmd_compare(int argc, char **argv) {
     wr_series_summary_free(&an[k].s);
     wr_table_free(&series[k]);
   }
-  return code;
+  return with_plot(code, o.plot, "all", dir, dir);
 }
 
 /* ---- pushover ----------------------------------------------------------- */
@@ -632,22 +692,24 @@ static int cmd_pushover(int argc, char **argv) {
     }
     printf("wrote %s\n", path);
   }
+  int nrows = t.nrows > 0;
   wr_table_free(&t);
   if (st != WR_OK) cli_error(&err);
-  return cli_exit_for(st);
+  return with_plot(cli_exit_for(st), o.plot && nrows, "pushover", path, dir);
 }
 
 /* ---- predict: r_PT and T/4 of the Winkler model next to SRM-CR ----------- */
 static int cmd_predict(int argc, char **argv) {
   const char *outdir = "out/predict";
-  int ncase = 0;
+  int ncase = 0, plot = 0;
   for (int i = 2; i < argc; ++i) {
     if (!strcmp(argv[i], "--out") && i + 1 < argc) { outdir = argv[++i]; continue; }
+    if (!strcmp(argv[i], "--plot")) { plot = 1; continue; }
     if (argv[i][0] == '-') { fprintf(stderr, "winkrock: unknown option %s\n", argv[i]); return EXIT_USAGE; }
     ++ncase;
   }
   if (!ncase) {
-    fprintf(stderr, "usage: winkrock predict CASE... [--out DIR]   (cases with tendons)\n");
+    fprintf(stderr, "usage: winkrock predict CASE... [--out DIR] [--plot]   (cases with tendons)\n");
     return EXIT_USAGE;
   }
   if (cli_mkdirs(outdir) != 0) {
@@ -667,6 +729,7 @@ static int cmd_predict(int argc, char **argv) {
   int code = EXIT_OK;
   for (int i = 2; i < argc; ++i) {
     if (!strcmp(argv[i], "--out")) { ++i; continue; }
+    if (!strcmp(argv[i], "--plot")) continue;
     wr_case c;
     wr_error err;
     if (wr_case_load(argv[i], &c, &err) != WR_OK) {
@@ -738,14 +801,16 @@ static int cmd_predict(int argc, char **argv) {
   char path[1200];
   snprintf(path, sizeof path, "%s/predict.csv", outdir);
   wr_error werr;
+  int written = 0;
   if (wr_table_write_csv(&t, path, &werr) != WR_OK) {
     cli_error(&werr);
     code = EXIT_IO;
   } else {
     printf("\nwrote %s\n", path);
+    written = t.nrows > 0;
   }
   wr_table_free(&t);
-  return code;
+  return with_plot(code, plot && written, "rpt", path, outdir);
 }
 
 /* ---- modes: fixed-base bending modes of the column ---------------------- */
