@@ -174,15 +174,19 @@ def model_of(table):
     return re.sub(r"_series$|_impacts$|_half_cycles$", "", table.stem)
 
 
-def model_tables(inputs, kind):
+def model_tables(inputs, kind, models=None):
     """Every model's `MODEL_<kind>.csv` in the given folders (or the files
-    given directly), in the legend order.  Returns [(model, label, Table)]."""
+    given directly), in the legend order; MODELS (comma list) keeps those only.
+    Returns [(model, label, Table)]."""
     out = []
+    keep = [m.strip() for m in models.split(",")] if models and models != "all" else None
     for inp in inputs:
         if os.path.isdir(inp):
-            found = [m for m, _, _ in MODELS if os.path.isfile(os.path.join(inp, f"{m}_{kind}.csv"))]
+            found = [m for m, _, _ in MODELS if os.path.isfile(os.path.join(inp, f"{m}_{kind}.csv"))
+                     and (keep is None or m in keep)]
             if not found:
-                raise InputError(f"{inp}: no MODEL_{kind}.csv (winkrock run/compare output) in this folder")
+                raise InputError(f"{inp}: no MODEL_{kind}.csv (winkrock run/compare output) in this folder"
+                                 + (f" for --models {models}" if keep else ""))
             for m in found:
                 out.append((m, os.path.join(inp, f"{m}_{kind}.csv")))
         else:
@@ -287,7 +291,7 @@ def read_measured(path):
 def fig_history(args):
     """Angular displacement time history: Winkler vs the SRM family (and a
     measured record) (thesis Fig 3-9, 3-14, 3-15, 4-17, 4-18)."""
-    runs = model_tables(args.inputs, "series")
+    runs = model_tables(args.inputs, "series", args.models)
     fig, ax = new_figure(SIZE_WIDE)
     ax = ax[0, 0]
     if args.measured:
@@ -310,7 +314,9 @@ def fig_history(args):
 
 def fig_phase(args):
     """Phase diagram: angular velocity vs angular displacement (Fig 3-18..3-20, 4-19)."""
-    runs = model_tables(args.inputs, "series")
+    # all models on one diagram do not read: by default the Winkler model(s)
+    # and the family's rigid model (--models all for every one)
+    runs = model_tables(args.inputs, "series", args.models or "winkler,winkler-rigid,srm,srm-cr")
     fig, ax = new_figure(SIZE_PHASE)
     ax = ax[0, 0]
     if args.measured:
@@ -352,10 +358,16 @@ def fig_neutral_axis(args):
         if push is not None and j == 1:
             a.plot(push.col("theta"), push.col("contact_length"), color="tab:green", lw=1.6, ls="--",
                    label="pushover (static)")
+        # log scale: the depth spans the pad's full 2b at impact down to a few
+        # hundredths of b while rocking on a corner
+        a.set_yscale("log")
+        cl = t.col("contact_length")[k]
+        cl = cl[np.isfinite(cl) & (cl > 0)]
+        a.set_ylim(0.5 * cl.min() if cl.size else 1e-3 * b, 3.0 * b)
+        a.axhline(2 * b, color="0.4", lw=0.7, ls=":", label="full base, 2b")
         a.set_ylabel(label(t, "contact_length"))
         a.set_xlabel(xl)
-        a.set_ylim(0, 2.08 * b)
-        a.legend(loc="upper right")
+        a.legend(loc="upper right", fontsize=7)
         a = ax[1, j]
         for name, lab, st in pos:
             if t.has(name):
@@ -364,15 +376,13 @@ def fig_neutral_axis(args):
             a.plot(push.col("theta"), push.col("na_edge"), color="tab:green", lw=1.6, ls="--",
                    label="pushover neutral-axis edge")
         for s in (-b, b):
-            a.axhline(s, color="0.4", lw=0.7, ls=":")
+            a.axhline(s, color="0.4", lw=0.7, ls=":", label="base corners, $\\pm b$" if s > 0 else None)
         a.set_ylim(-1.6 * b, 1.6 * b)
         a.set_ylabel(f"position along the base $s$ [{fmt_unit(t.unit('na_edge'))}]")
         a.set_xlabel(xl)
         a.legend(loc="upper right", fontsize=7)
     ax[0, 0].set_title("vs time")
     ax[0, 1].set_title(r"vs $\theta$")
-    ax[1, 0].text(0.01, 0.02, "dotted: base corners $s = \\pm b$; rotation centre blank beyond 10 b",
-                  transform=ax[1, 0].transAxes, fontsize=7, color="0.3")
     title(fig, args, f"Neutral axis and rotation centre — {case_title(inp)}")
     return save(fig, args, out_dir_of(inp), "neutral_axis")
 
@@ -471,7 +481,7 @@ def fig_rpt(args):
 
 def fig_quarter_period(args):
     """Quarter period vs amplitude (Fig 3-11, 4-14)."""
-    runs = model_tables(args.inputs, "half_cycles")
+    runs = model_tables(args.inputs, "half_cycles", args.models)
     fig, ax = new_figure(SIZE_WIDE)
     ax = ax[0, 0]
     for model, lab, t in runs:
@@ -490,7 +500,7 @@ def fig_quarter_period(args):
 
 def fig_impacts(args):
     """COR and energy loss dK vs approach velocity (Fig 3-26, 4-21)."""
-    runs = model_tables(args.inputs, "impacts")
+    runs = model_tables(args.inputs, "impacts", args.models)
     fig, ax = new_figure(SIZE_WIDE, 1, 2)
     for model, lab, t in runs:
         t.require(("theta_dot_approach", "rad/s"), ("cor", "1"), "dK")
@@ -742,6 +752,8 @@ def parser():
         s.add_argument("--measured-label", default="measured")
         s.add_argument("--pushover", help="pushover.csv to overlay (neutral-axis, tendon)")
         s.add_argument("--labels", help="comma-separated legend names, one per input (rpt)")
+        s.add_argument("--models", help="comma-separated models (file stems: winkler, srm, mfrm, srm-cr, "
+                                        "srm-cr-rpt, ...) or 'all' (history, phase, quarter-period, impacts)")
     return p
 
 

@@ -79,22 +79,22 @@ for s in system1_free_3pct system2_free_3pct system3_free_3pct; do
   figure "${s}_history" "$s: angular displacement, Winkler model vs SRM and MFRM (cf. Fig 3-9, 3-14, 3-15)" -- history "$runs/$s"
 done
 s=system1_free_3pct
-figure "${s}_phase" "$s: phase diagram (cf. Fig 3-18..3-20)" -- phase "$runs/$s"
+figure "${s}_phase" "$s: phase diagram, first 3 s, Winkler model vs SRM (cf. Fig 3-18..3-20)" -- phase "$runs/$s" --tmax 3
 figure "${s}_quarter_period" "$s: quarter period vs amplitude (cf. Fig 3-11)" -- quarter-period "$runs/$s"
 figure "${s}_impacts" "$s: COR and energy loss per impact vs approach velocity (cf. Fig 3-26)" -- impacts "$runs/$s"
 figure "${s}_energy" "$s: energy content and dissipation channels (cf. Fig 3-21..3-24)" -- energy "$runs/$s"
-figure "${s}_neutral_axis" "$s: neutral-axis depth, neutral axis and rotation centre vs time and theta (cf. Fig 3-37)" -- neutral-axis "$runs/$s"
+figure "${s}_neutral_axis" "$s: neutral-axis depth, neutral axis and rotation centre vs time and theta (cf. Fig 3-37)" -- neutral-axis "$runs/$s" --tmax 1.5
 
 section "Controlled rocking, System 1 with F_PT = 5.5 kip at 3% drift (Chapter 4)"
 s=system1_cr_5p5kip_3pct
 compare "$s"
 wr pushover "cases/$s.yaml" --cyclic --out "$runs/${s}_pushover" "${push[@]}" --quiet
 figure "${s}_history" "$s: angular displacement, Winkler model vs SRM-CR, SRM-CR with r_PT, simplified COR (cf. Fig 4-17, 4-18)" -- history "$runs/$s"
-figure "${s}_phase" "$s: phase diagram (cf. Fig 4-19)" -- phase "$runs/$s"
+figure "${s}_phase" "$s: phase diagram, first 2 s, Winkler model vs SRM-CR (cf. Fig 4-19)" -- phase "$runs/$s" --tmax 2
 figure "${s}_quarter_period" "$s: quarter period vs amplitude (cf. Fig 4-14)" -- quarter-period "$runs/$s"
 figure "${s}_impacts" "$s: COR and energy loss per impact (cf. Fig 4-21)" -- impacts "$runs/$s"
 figure "${s}_tendon" "$s: tendon force and elongation vs theta, dynamic and static (cf. Fig 4-13)" -- tendon "$runs/$s" --pushover "$runs/${s}_pushover/pushover.csv"
-figure "${s}_neutral_axis" "$s: neutral axis and rotation centre, dynamic and static (cf. Fig 4-11)" -- neutral-axis "$runs/$s" --pushover "$runs/${s}_pushover/pushover.csv"
+figure "${s}_neutral_axis" "$s: neutral axis and rotation centre, dynamic and static (cf. Fig 4-11)" -- neutral-axis "$runs/$s" --pushover "$runs/${s}_pushover/pushover.csv" --tmax 1
 figure "${s}_energy" "$s: energy content, with the tendon's strain energy, and dissipation (cf. Fig A-8)" -- energy "$runs/$s"
 figure "${s}_pushover" "$s: cyclic pushover (static, jack at the top): base moment, contact length, neutral axis, r_PT" -- pushover "$runs/${s}_pushover"
 

@@ -9,4 +9,7 @@ if ! py="$(plots/wrplot --which-python)"; then
   echo "test_plots: FAIL: no Python 3 with matplotlib and numpy (see above)" >&2
   exit 1
 fi
+# the launcher found it through PATH / /usr/bin/python3 above; the test's many
+# launcher calls reuse it rather than probe again
+export WR_PYTHON="$py"
 exec "$py" tests/test_plots.py
