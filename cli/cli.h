@@ -13,7 +13,8 @@ enum {
   EXIT_SOLVER = 3,    /* IDA/CVODE failed; the partial series was written */
   EXIT_OVERTURN = 4,  /* the body overturned; the series up to then was written */
   EXIT_IO = 5,
-  EXIT_BALANCE = 6    /* the run finished but its energy balance error exceeds solver.balance_tolerance */
+  EXIT_BALANCE = 6,   /* the run finished but its energy balance error exceeds solver.balance_tolerance */
+  EXIT_PLOT = 7       /* --plot: the outputs were written, the figures were not (Python/matplotlib missing, bad input) */
 };
 
 int cli_exit_for(wr_status st);
@@ -24,6 +25,9 @@ int cli_synth(int argc, char **argv);
 int cli_analyze(int argc, char **argv);
 int cli_fit(int argc, char **argv);
 int cli_diagnose(int argc, char **argv);
+/* --plot: run plots/wrplot with ARGS (NULL-terminated) after the outputs are
+ * written; 0 when the figures were made, EXIT_PLOT otherwise (after printing) */
+int cli_plot(const char *const *args, const char *outdir);
 /* mkdir -p */
 int cli_mkdirs(const char *path);
 #endif
