@@ -671,6 +671,7 @@ def fig_diagnose(args):
 # ---- `all`: every figure that a folder's files allow ----------------------------
 
 def fig_all(args):
+    """Every figure that each output folder's files allow (what `winkrock ... --plot` runs)."""
     made = []
     for inp in args.inputs:
         if not os.path.isdir(inp):
@@ -737,10 +738,13 @@ class Parser(argparse.ArgumentParser):
 
 
 def parser():
-    p = Parser(prog="wrplot", description="winkrock figures (PNG, PDF with --pdf)")
+    p = Parser(prog="wrplot", description="winkrock figures from its CSV/JSON outputs (PNG; PDF with --pdf)",
+               epilog="wrplot batch JOBFILE: one figure's arguments per line, in one process. "
+                      "Exit status: 0 ok, 1 usage, 2 bad input (names the file and column).")
     sub = p.add_subparsers(dest="figure", metavar="FIGURE", required=True)
     for name, fn in FIGURES.items():
-        s = sub.add_parser(name, help=(fn.__doc__ or "").split("\n")[0])
+        doc = " ".join((fn.__doc__ or "").split("\n\n")[0].split())
+        s = sub.add_parser(name, help=doc, description=doc)
         s.add_argument("inputs", nargs="*" if name == "tendon" else "+", help=INPUTS_HELP[name])
         s.add_argument("--out", help="PNG file, or folder (default: the input's folder)")
         s.add_argument("--pdf", action="store_true", help="also write a PDF beside the PNG")
