@@ -100,7 +100,7 @@ static void split_header(const char *s, size_t len, char *name, char *unit) {
   }
   size_t nl = strlen(p);
   while (nl > 0 && isspace((unsigned char)p[nl - 1])) p[--nl] = '\0';
-  snprintf(name, WR_NAME_LEN, "%s", p);
+  snprintf(name, WR_NAME_LEN, "%.47s", p);
 }
 
 static void csv_field_cb(void *s, size_t len, void *data) {
