@@ -270,6 +270,13 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
   wr_diagnose_opts o = oin ? *oin : wr_default_diagnose_opts();
   if (o.bic_threshold >= 0) o.bic_threshold = -10;
   double t_start = now_s();
+  /* a record that ends still rocking has an unknown sensor offset: a
+   * nuisance of the declared fit, not an effect to discover */
+  if (!rec->offset_removed && o.n_base < WR_FIT_MAX_PARAMS) {
+    int has = 0;
+    for (int k = 0; k < o.n_base; ++k) has |= o.base[k] == WR_PAR_OFFSET;
+    if (!has) o.base[o.n_base++] = WR_PAR_OFFSET;
+  }
   /* 1. the declared model */
   wr_fit_spec spec;
   memset(&spec, 0, sizeof spec);
@@ -323,13 +330,33 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
       /* one-parameter effects are often multimodal through the phase (an
        * inclination and an offset both shift half cycles): a DIRECT-L pass
        * over the bounds first */
-      es.global_evals = tr->np == 1 && e != WR_EFF_FLEX_MODE ? 9 : 0;
+      es.global_evals = tr->np == 1 ? 7 : 0;
       for (int k = 0; k < tr->np; ++k) es.ids[k] = tr->ids[k], es.lo[k] = es.hi[k] = NAN;
       wr_model_def start = cur.def;
-      if (e == WR_EFF_FLEX_MODE) { /* start at the residual's spectral peak */
+      if (e == WR_EFF_FLEX_MODE) {
+        /* the mode's stiffness first, alone (its damping at the default):
+         * a 1-D DIRECT-L scan from the EI whose fixed-base mode sits at the
+         * residual's spectral peak up to 100x it (the rocking column's
+         * coupled frequency is below its fixed-base one); then both */
         double ei = ei_for_frequency(def, out->features.spec_freq);
         wr_error e2;
-        if (isfinite(ei) && ei > 1e-3 && ei < 100) wr_param_set(&start, NULL, WR_PAR_EI_FACTOR, ei, &e2);
+        if (!(isfinite(ei) && ei > 1e-3 && ei < 100)) ei = 1;
+        wr_param_set(&start, NULL, WR_PAR_EI_FACTOR, ei, &e2);
+        wr_fit_spec s1;
+        memset(&s1, 0, sizeof s1);
+        s1.np = 1;
+        s1.ids[0] = WR_PAR_EI_FACTOR;
+        s1.lo[0] = fmax(1e-3, ei / 3), s1.hi[0] = fmin(100, ei * 100);
+        s1.global_evals = 10;
+        s1.max_evals = 8;
+        s1.use_channels = o.use_channels;
+        wr_fit_result f1;
+        if (wr_fit(&start, &cur.extra, rec, &s1, &f1, &e2) == WR_OK) {
+          out->runs += f1.runs;
+          tr->runs += f1.runs;
+          start = f1.def;
+        }
+        es.global_evals = 0;
       }
       wr_fit_result fr;
       wr_error e2;
@@ -356,8 +383,8 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
     /* the three best screened candidates get a joint refit with the base
      * parameters (and the kept ones) from the declared values: the declared
      * fit may have bent the base parameters to mimic the missing effect */
-    int cands[3], nc = 0;
-    for (int pass = 0; pass < 3; ++pass) {
+    int cands[2], nc = 0;
+    for (int pass = 0; pass < 2; ++pass) {
       int pick = -1;
       for (int t = first_trial; t < out->n_trials; ++t) {
         int taken = 0;
@@ -384,9 +411,33 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
         wr_param_set(&start, &xs, tr->ids[k], tr->value[k], &e2);
         js.ids[js.np] = tr->ids[k], js.lo[js.np] = js.hi[js.np] = NAN, js.np++;
       }
-      js.max_evals = 10 + 6 * js.np;
+      js.max_evals = 10 + 5 * js.np;
       wr_fit_result jr;
       wr_error e2;
+      /* stage A: the effect (and the kept ones) with the nuisances, the
+       * physical base parameters at their declared values -- the declared
+       * fit bent them to mimic the effect, and from the bent values the
+       * joint search stalls in the valleys they make (soft pad + high
+       * damping mimic an impact loss); stage B: everything */
+      {
+        wr_fit_spec as = js;
+        as.np = 0;
+        for (int k = 0; k < js.np; ++k) {
+          int physical_base = 0;
+          for (int b = 0; b < spec.np; ++b)
+            physical_base |= js.ids[k] == spec.ids[b] && js.ids[k] != WR_PAR_T0 && js.ids[k] != WR_PAR_OFFSET &&
+                             js.ids[k] != WR_PAR_DRIFT;
+          if (!physical_base) as.ids[as.np] = js.ids[k], as.lo[as.np] = as.hi[as.np] = NAN, as.np++;
+        }
+        as.max_evals = 8 + 6 * as.np;
+        wr_fit_result ar;
+        if (as.np > 0 && as.np < js.np && wr_fit(&start, &xs, rec, &as, &ar, &e2) == WR_OK) {
+          out->runs += ar.runs;
+          tr->runs += ar.runs;
+          start = ar.def;
+          xs = ar.extra;
+        }
+      }
       if (wr_fit(&start, &xs, rec, &js, &jr, &e2) != WR_OK) continue;
       out->runs += jr.runs;
       tr->runs += jr.runs;
@@ -419,6 +470,30 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
       out->runs += best_fit.runs;
       /* carry the base and kept parameter list for the final table */
     }
+    /* polish the winner: a second joint fit from where the first stopped */
+    {
+      wr_fit_spec ps;
+      memset(&ps, 0, sizeof ps);
+      ps.np = best_fit.np;
+      for (int k = 0; k < ps.np; ++k) ps.ids[k] = best_fit.ids[k], ps.lo[k] = best_fit.lo[k], ps.hi[k] = best_fit.hi[k];
+      ps.max_evals = 10 + 5 * ps.np;
+      ps.use_channels = o.use_channels;
+      wr_fit_result pr;
+      wr_error e2;
+      if (wr_fit(&best_fit.def, &best_fit.extra, rec, &ps, &pr, &e2) == WR_OK) {
+        out->runs += pr.runs;
+        if (pr.after.objective < best_fit.after.objective) {
+          /* keep the declared starting values in the record of the fit */
+          for (int k = 0; k < ps.np; ++k) pr.start[k] = best_fit.start[k];
+          best_fit = pr;
+          wr_effect_trial *tr = &out->trials[best];
+          tr->j_after = pr.after.objective;
+          tr->error_after = pr.after.nrms_theta;
+          for (int k = 0; k < tr->np; ++k) tr->value[k] = wr_param_get(&pr.def, &pr.extra, tr->ids[k]);
+          tr->dbic = dbic(tr->j_after, tr->j_before, out->sigma_j, n, tr->np);
+        }
+      }
+    }
     best_dbic = out->trials[best].dbic;
     wr_effect_trial *bt = &out->trials[best];
     bt->kept = 1;
@@ -440,6 +515,50 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
     wr_fit_evaluate(&cur.def, &cur.extra, rec, o.use_channels, &m, &res, err);
     features(rec, &res, &m, &out->features);
     wr_table_free(&res);
+  }
+  /* final check (backward): an effect kept in a later round may only be
+   * making up for an earlier joint fit that had not converged.  Refit
+   * without it, from the final values, and drop it unless it still beats
+   * the criterion. */
+  for (int q = out->n_kept - 1; q >= 1; --q) {
+    wr_effect_id e = out->kept[q];
+    int ti = -1;
+    for (int t = 0; t < out->n_trials; ++t)
+      if (out->trials[t].kept && out->trials[t].effect == e) ti = t;
+    if (ti < 0) continue;
+    wr_effect_trial *tr = &out->trials[ti];
+    wr_fit_spec ws = spec;
+    wr_model_def start = cur.def;
+    wr_fit_extra xs = cur.extra;
+    for (int k = 0; k < tr->np; ++k) {
+      wr_error e2;
+      if (tr->ids[k] == WR_PAR_EI_FACTOR || tr->ids[k] == WR_PAR_MODE_DAMPING) start.flex = def->flex;
+      else wr_param_set(&start, &xs, tr->ids[k], wr_param_get(def, NULL, tr->ids[k]), &e2);
+    }
+    for (int k = 0; k < kept_ids_n && ws.np < WR_FIT_MAX_PARAMS; ++k) {
+      int mine = 0;
+      for (int j = 0; j < tr->np; ++j) mine |= kept_ids[k] == tr->ids[j];
+      if (!mine) ws.ids[ws.np] = kept_ids[k], ws.lo[ws.np] = ws.hi[ws.np] = NAN, ws.np++;
+    }
+    ws.max_evals = 10 + 5 * ws.np;
+    wr_fit_result wr;
+    wr_error e2;
+    if (wr_fit(&start, &xs, rec, &ws, &wr, &e2) != WR_OK) continue;
+    out->runs += wr.runs;
+    tr->dbic_final = dbic(cur.after.objective, wr.after.objective, out->sigma_j, n, tr->np);
+    if (tr->dbic_final < o.bic_threshold) continue; /* still needed */
+    tr->kept = 0;
+    tr->dropped = 1;
+    for (int j = q; j + 1 < out->n_kept; ++j) out->kept[j] = out->kept[j + 1];
+    out->n_kept--;
+    int nk = 0;
+    for (int k = 0; k < kept_ids_n; ++k) {
+      int mine = 0;
+      for (int j = 0; j < tr->np; ++j) mine |= kept_ids[k] == tr->ids[j];
+      if (!mine) kept_ids[nk++] = kept_ids[k];
+    }
+    kept_ids_n = nk;
+    cur = wr;
   }
   out->final = cur;
   /* 5. verdict */
@@ -523,7 +642,8 @@ void wr_diagnosis_write_markdown(const wr_diagnosis *d, const wr_model_def *def,
     char v[200];
     fmt_values(tr, def, v, sizeof v);
     fprintf(f, "| %d | %s | %s | %.4f | %.4f | %.1f | %s | %s |\n", tr->round, wr_effect_name(tr->effect), tr->evidence,
-            tr->error_before, tr->error_after, tr->dbic, v, tr->kept ? "**yes**" : "no");
+            tr->error_before, tr->error_after, tr->dbic, v,
+            tr->kept ? "**yes**" : (tr->dropped ? "dropped: not needed once the others were refitted" : "no"));
   }
   if (d->ambiguity[0]) fprintf(f, "\nNot distinguishable by this record: %s.\n", d->ambiguity);
   fprintf(f, "\n## Final\n\n| parameter | value | unit |\n|---|---:|---|\n");
@@ -562,7 +682,8 @@ void wr_diagnosis_write_json(const wr_diagnosis *d, const wr_model_def *def, con
       fputs(": ", f);
       wr_json_num(f, tr->value[k]);
     }
-    fprintf(f, "}, \"runs\": %d, \"kept\": %s}", tr->runs, tr->kept ? "true" : "false");
+    fprintf(f, "}, \"runs\": %d, \"kept\": %s, \"dropped\": %s}", tr->runs, tr->kept ? "true" : "false",
+            tr->dropped ? "true" : "false");
   }
   fputs("], \"final_parameters\": {", f);
   for (int k = 0; k < d->final.np; ++k) {

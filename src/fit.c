@@ -159,6 +159,53 @@ static double interp(const wr_table *s, int col, double t0, double h, double t) 
   return (1 - a) * wr_table_at(s, i, col) + a * wr_table_at(s, i + 1, col);
 }
 
+/* ---- profiled nuisances ----------------------------------------------------------- */
+typedef struct prof_ctx {
+  const wr_record *rec;
+  const wr_table *s;
+  int cth, ctop;
+  double ys, b, ts0, h;
+  wr_fit_extra x;
+  double *raw;
+  double best, best_t0, best_a, best_b;
+} prof_ctx;
+
+/* RSS of theta after the least-squares offset / drift, model shifted by t0 */
+static double profile_rss(prof_ctx *p, double t0) {
+  const wr_record *rec = p->rec;
+  size_t n = rec->n;
+  for (size_t i = 0; i < n; ++i) {
+    double tm = rec->t[i] - t0;
+    p->raw[i] = p->ctop >= 0 ? wr_theta_from_top(tm < 0 ? wr_table_at(p->s, 0, p->ctop) : interp(p->s, p->ctop, p->ts0, p->h, tm),
+                                                 p->ys, p->b)
+                             : (tm < 0 ? wr_table_at(p->s, 0, p->cth) : interp(p->s, p->cth, p->ts0, p->h, tm));
+  }
+  /* r = data - model = a + b t + e */
+  double sr = 0, st = 0, stt = 0, srt = 0, dn = (double)n;
+  for (size_t i = 0; i < n; ++i) {
+    double rr = rec->theta[i] - p->raw[i], t = rec->t[i];
+    sr += rr, st += t, stt += t * t, srt += rr * t;
+  }
+  double a = p->x.offset, b = p->x.drift;
+  unsigned po = p->x.profile & WR_PROFILE_OFFSET, pd = p->x.profile & WR_PROFILE_DRIFT;
+  if (po && pd) {
+    double den = dn * stt - st * st;
+    b = den > 0 ? (dn * srt - st * sr) / den : 0;
+    a = (sr - b * st) / dn;
+  } else if (po) {
+    a = (sr - b * st) / dn;
+  } else if (pd) {
+    b = stt > 0 ? (srt - a * st) / stt : 0;
+  }
+  double rss = 0;
+  for (size_t i = 0; i < n; ++i) {
+    double e = rec->theta[i] - p->raw[i] - a - b * rec->t[i];
+    rss += e * e;
+  }
+  if (rss < p->best) p->best = rss, p->best_t0 = t0, p->best_a = a, p->best_b = b;
+  return rss;
+}
+
 static void metrics_nan(wr_fit_metrics *m) {
   memset(m, 0, sizeof *m);
   m->objective = 10.0;
@@ -176,6 +223,34 @@ wr_status wr_fit_evaluate(const wr_model_def *def_in, const wr_fit_extra *x_in, 
   double tend = rec->t[rec->n - 1] - x.t0;
   d.solver.duration = tend > 0.05 ? tend + 2 * rec->dt : 0.05;
   if (d.solver.output_rate < 1000) d.solver.output_rate = 1000;
+  /* released from the measured drift (the sensor offset taken off), not the
+   * nominal one of the case */
+  double ys = d.body.height;
+  for (int q = 0; q < d.n_sensors; ++q)
+    if (strcmp(d.sensors[q].name, "top") == 0) ys = d.sensors[q].y;
+  if (rec->theta0 != 0 && isfinite(rec->theta0)) {
+    d.initial.drift = rec->theta0 - x.offset;
+    if (rec->from_top) {
+      /* the held column's bending and pad compression show in the top
+       * reading: a one-step run gives them for this definition, and the
+       * release is moved so that the model's top-derived theta starts where
+       * the record's does */
+      wr_model_def d1 = d;
+      d1.solver.duration = 2.0 / d.solver.output_rate;
+      wr_model *m1 = NULL;
+      wr_result r1;
+      memset(&r1, 0, sizeof r1);
+      wr_error e1;
+      if (wr_model_create(&d1, &m1, &e1) == WR_OK && wr_model_run(m1, &r1, &e1) == WR_OK && r1.series.nrows > 0) {
+        int c1 = wr_table_col(&r1.series, "top_disp"), c2 = wr_table_col(&r1.series, "theta");
+        if (c1 >= 0 && c2 >= 0)
+          x.top_bias = wr_theta_from_top(wr_table_at(&r1.series, 0, c1), ys, d.body.half_width) - wr_table_at(&r1.series, 0, c2);
+      }
+      wr_model_destroy(m1);
+      wr_result_free(&r1);
+      d.initial.drift -= x.top_bias;
+    }
+  }
   wr_model *mod = NULL;
   wr_result r;
   memset(&r, 0, sizeof r);
@@ -185,6 +260,10 @@ wr_status wr_fit_evaluate(const wr_model_def *def_in, const wr_fit_extra *x_in, 
   wr_model_destroy(mod);
   const wr_table *s = &r.series;
   int cth = wr_table_col(s, "theta");
+  /* a record whose rotation came from the top displacement is compared with
+   * the model's top displacement read the same way (it then carries the
+   * column's bending and the pad's compression as the measurement did) */
+  int ctop = rec->from_top ? wr_table_col(s, "top_disp") : -1;
   if (st != WR_OK || s->nrows < 2 || cth < 0) {
     wr_result_free(&r);
     return st == WR_OK ? wr_error_set(err, WR_ERR_SOLVER, "", NAN, "model run gave no series") : st;
@@ -208,6 +287,33 @@ wr_status wr_fit_evaluate(const wr_model_def *def_in, const wr_fit_extra *x_in, 
     }
   }
   size_t n = rec->n;
+  /* profiled nuisances: the model's theta at the record's times for a trial
+   * t0 (golden section over [t0_lo, t0_hi]), then the offset / drift by
+   * linear least squares on the residual */
+  if (x.profile) {
+    prof_ctx pc = {.rec = rec, .s = s, .cth = cth, .ctop = ctop, .ys = ys, .b = d.body.half_width, .ts0 = ts0,
+                   .h = h, .x = x};
+    pc.raw = malloc(n * sizeof *pc.raw);
+    if (!pc.raw) {
+      wr_result_free(&r);
+      return wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
+    }
+    pc.best = INFINITY;
+    profile_rss(&pc, x.t0);
+    double lo = x.t0_lo, hi = x.t0_hi;
+    if ((x.profile & WR_PROFILE_T0) && hi > lo) {
+      const double gr = 0.5 * (sqrt(5.0) - 1);
+      double a0 = lo, b0 = hi, c = b0 - gr * (b0 - a0), e = a0 + gr * (b0 - a0);
+      double fc = profile_rss(&pc, c), fe = profile_rss(&pc, e);
+      for (int it = 0; it < 40 && b0 - a0 > 1e-7; ++it) {
+        if (fc < fe) b0 = e, e = c, fe = fc, c = b0 - gr * (b0 - a0), fc = profile_rss(&pc, c);
+        else a0 = c, c = e, fc = fe, e = a0 + gr * (b0 - a0), fe = profile_rss(&pc, e);
+      }
+    }
+    free(pc.raw);
+    x.t0 = pc.best_t0, x.offset = pc.best_a, x.drift = pc.best_b;
+  }
+  m->used = x;
   double *thm = malloc(n * sizeof *thm);
   if (!thm) {
     wr_result_free(&r);
@@ -218,9 +324,13 @@ wr_status wr_fit_evaluate(const wr_model_def *def_in, const wr_fit_extra *x_in, 
   size_t nl = 0;
   for (size_t i = 0; i < n; ++i) {
     double t = rec->t[i], tm = t - x.t0;
-    double th = tm < 0 ? wr_table_at(s, 0, cth) : interp(s, cth, ts0, h, tm);
+    double th;
+    if (ctop >= 0)
+      th = wr_theta_from_top(tm < 0 ? wr_table_at(s, 0, ctop) : interp(s, ctop, ts0, h, tm), ys, d.body.half_width);
+    else
+      th = tm < 0 ? wr_table_at(s, 0, cth) : interp(s, cth, ts0, h, tm);
     thm[i] = th + x.offset + x.drift * t;
-    double e = thm[i] - rec->theta[i];
+    double e = rec->theta[i] - thm[i]; /* residual: data - model */
     rss += e * e;
     amax = fmax(amax, fabs(rec->theta[i]));
     for (int l = 0; l < rec->n_leds; ++l) {
@@ -306,6 +416,7 @@ typedef struct fit_ctx {
   int runs, failed;
   double best_j;
   double best_u[WR_FIT_MAX_PARAMS];
+  wr_fit_extra best_x; /* the profiled nuisances at the best point */
   wr_error last_err;
 } fit_ctx;
 
@@ -348,6 +459,9 @@ static double objective(unsigned n, const double *u, double *grad, void *data) {
   }
   if (m.objective < c->best_j) {
     c->best_j = m.objective;
+    c->best_x = m.used;
+    c->extra0.offset = m.used.offset; /* the next runs start from this release drift */
+    c->extra0.top_bias = m.used.top_bias;
     memcpy(c->best_u, u, (size_t)c->spec->np * sizeof *u);
   }
   return m.objective;
@@ -378,8 +492,8 @@ wr_status wr_fit(const wr_model_def *def, const wr_fit_extra *extra0, const wr_r
     return wr_error_set(err, WR_ERR_INPUT, "--free", NAN, "give 1 to %d parameters to fit", WR_FIT_MAX_PARAMS);
   struct timespec t0, t1;
   clock_gettime(CLOCK_MONOTONIC, &t0);
-  fit_ctx c = {.base = def, .rec = rec, .spec = spec, .best_j = INFINITY};
-  c.extra0 = extra0 ? *extra0 : (wr_fit_extra){0};
+  wr_fit_extra x0 = extra0 ? *extra0 : (wr_fit_extra){0};
+  x0.profile = 0;
   out->np = spec->np;
   for (int k = 0; k < spec->np; ++k) {
     wr_param_id id = spec->ids[k];
@@ -391,7 +505,7 @@ wr_status wr_fit(const wr_model_def *def, const wr_fit_extra *extra0, const wr_r
     wr_param_bounds(def, rec, id, &lo, &hi);
     if (isfinite(spec->lo[k])) lo = spec->lo[k];
     if (isfinite(spec->hi[k])) hi = spec->hi[k];
-    double v = wr_param_get(def, &c.extra0, id);
+    double v = wr_param_get(def, &x0, id);
     if (id == WR_PAR_EI_FACTOR && !isfinite(v)) v = 1.0;
     if (id == WR_PAR_MODE_DAMPING && !isfinite(v)) v = 0.02;
     if (!isfinite(v) || !isfinite(lo) || !isfinite(hi) || !(hi > lo) ||
@@ -403,55 +517,90 @@ wr_status wr_fit(const wr_model_def *def, const wr_fit_extra *extra0, const wr_r
     out->lo[k] = lo, out->hi[k] = hi;
     out->start[k] = v < lo ? lo : (v > hi ? hi : v);
   }
-  c.lo = out->lo, c.hi = out->hi;
+  /* nuisances are profiled inside each evaluation; nlopt sees the rest */
+  wr_fit_spec os = *spec;
+  double olo[WR_FIT_MAX_PARAMS], ohi[WR_FIT_MAX_PARAMS];
+  int omap[WR_FIT_MAX_PARAMS];
+  os.np = 0;
+  for (int k = 0; k < spec->np; ++k) {
+    wr_param_id id = spec->ids[k];
+    if (id == WR_PAR_T0) x0.profile |= WR_PROFILE_T0, x0.t0_lo = out->lo[k], x0.t0_hi = out->hi[k];
+    else if (id == WR_PAR_OFFSET) x0.profile |= WR_PROFILE_OFFSET;
+    else if (id == WR_PAR_DRIFT) x0.profile |= WR_PROFILE_DRIFT;
+    else {
+      os.ids[os.np] = id, olo[os.np] = out->lo[k], ohi[os.np] = out->hi[k], omap[os.np] = k;
+      os.np++;
+    }
+  }
+  fit_ctx c = {.base = def, .rec = rec, .spec = &os, .best_j = INFINITY, .extra0 = x0};
+  c.lo = olo, c.hi = ohi;
   double u[WR_FIT_MAX_PARAMS];
-  for (int k = 0; k < spec->np; ++k) u[k] = to_unit(&c, k, out->start[k]);
-  /* before: the declared (start) values */
+  for (int k = 0; k < os.np; ++k) u[k] = to_unit(&c, k, out->start[omap[k]]);
+  /* before: the declared values (the nuisances at their best for them) */
   wr_model_def d;
   wr_fit_extra x;
   if (apply(&c, u, &d, &x, err) != 0) return err ? err->status : WR_ERR_INPUT;
   wr_fit_evaluate(&d, &x, rec, spec->use_channels, &out->before, NULL, &c.last_err);
   c.runs = 1;
-  c.best_j = out->before.objective;
-  memcpy(c.best_u, u, sizeof u);
-  double lb[WR_FIT_MAX_PARAMS], ub[WR_FIT_MAX_PARAMS];
-  for (int k = 0; k < spec->np; ++k) lb[k] = 0, ub[k] = 1;
-  nlopt_result rc = NLOPT_SUCCESS;
-  double fmin;
-  if (spec->global_evals > 0) {
-    nlopt_opt g = nlopt_create(NLOPT_GN_DIRECT_L, (unsigned)spec->np);
-    nlopt_set_lower_bounds(g, lb);
-    nlopt_set_upper_bounds(g, ub);
-    nlopt_set_min_objective(g, objective, &c);
-    nlopt_set_maxeval(g, spec->global_evals);
-    double ug[WR_FIT_MAX_PARAMS];
-    memcpy(ug, u, sizeof u);
-    nlopt_optimize(g, ug, &fmin);
-    nlopt_destroy(g);
-    memcpy(u, c.best_u, sizeof u);
+  if (rec->from_top || (x0.profile & WR_PROFILE_OFFSET)) { /* again, released from the corrected drift */
+    x.offset = out->before.used.offset, x.top_bias = out->before.used.top_bias;
+    wr_fit_evaluate(&d, &x, rec, spec->use_channels, &out->before, NULL, &c.last_err);
+    c.runs = 2;
   }
-  nlopt_opt o = nlopt_create(spec->np >= 2 ? NLOPT_LN_BOBYQA : NLOPT_LN_SBPLX, (unsigned)spec->np);
-  nlopt_set_lower_bounds(o, lb);
-  nlopt_set_upper_bounds(o, ub);
-  nlopt_set_min_objective(o, objective, &c);
-  nlopt_set_maxeval(o, spec->max_evals > 0 ? spec->max_evals : 20 + 12 * spec->np);
-  nlopt_set_xtol_abs1(o, spec->xtol > 0 ? spec->xtol : 2e-3);
-  nlopt_set_ftol_rel(o, 1e-5);
-  double step[WR_FIT_MAX_PARAMS];
-  for (int k = 0; k < spec->np; ++k) step[k] = 0.1;
-  nlopt_set_initial_step(o, step);
-  rc = nlopt_optimize(o, u, &fmin);
-  nlopt_destroy(o);
+  c.best_j = out->before.objective;
+  c.best_x = out->before.used;
+  memcpy(c.best_u, u, sizeof u);
+  c.extra0.offset = out->before.used.offset; /* the release drift follows the offset estimate */
+  c.extra0.top_bias = out->before.used.top_bias;
+  nlopt_result rc = NLOPT_SUCCESS;
+  if (os.np > 0) {
+    double lb[WR_FIT_MAX_PARAMS], ub[WR_FIT_MAX_PARAMS], fmin;
+    for (int k = 0; k < os.np; ++k) lb[k] = 0, ub[k] = 1;
+    if (spec->global_evals > 0) {
+      nlopt_opt g = nlopt_create(NLOPT_GN_DIRECT_L, (unsigned)os.np);
+      nlopt_set_lower_bounds(g, lb);
+      nlopt_set_upper_bounds(g, ub);
+      nlopt_set_min_objective(g, objective, &c);
+      nlopt_set_maxeval(g, spec->global_evals);
+      double ug[WR_FIT_MAX_PARAMS];
+      memcpy(ug, u, sizeof u);
+      nlopt_optimize(g, ug, &fmin);
+      nlopt_destroy(g);
+      memcpy(u, c.best_u, sizeof u);
+    }
+    nlopt_opt o = nlopt_create(os.np >= 2 ? NLOPT_LN_BOBYQA : NLOPT_LN_SBPLX, (unsigned)os.np);
+    nlopt_set_lower_bounds(o, lb);
+    nlopt_set_upper_bounds(o, ub);
+    nlopt_set_min_objective(o, objective, &c);
+    nlopt_set_maxeval(o, spec->max_evals > 0 ? spec->max_evals : 20 + 12 * os.np);
+    nlopt_set_xtol_abs1(o, spec->xtol > 0 ? spec->xtol : 2e-3);
+    nlopt_set_ftol_rel(o, 1e-5);
+    double step[WR_FIT_MAX_PARAMS];
+    for (int k = 0; k < os.np; ++k) step[k] = 0.1;
+    nlopt_set_initial_step(o, step);
+    rc = nlopt_optimize(o, u, &fmin);
+    nlopt_destroy(o);
+  }
   out->nlopt_code = (int)rc;
-  out->nlopt_name = nlopt_name(rc);
+  out->nlopt_name = os.np > 0 ? nlopt_name(rc) : "profiled only";
   /* the best point seen (nlopt returns it too; keep ours in case of a forced stop) */
   memcpy(u, c.best_u, sizeof u);
-  for (int k = 0; k < spec->np; ++k) {
-    out->value[k] = from_unit(&c, k, u[k]);
-    out->at_bound[k] = u[k] < 1e-3 || u[k] > 1 - 1e-3;
+  for (int k = 0; k < os.np; ++k) {
+    out->value[omap[k]] = from_unit(&c, k, u[k]);
+    out->at_bound[omap[k]] = u[k] < 1e-3 || u[k] > 1 - 1e-3;
   }
+  c.extra0.offset = c.best_x.offset;
+  c.extra0.top_bias = c.best_x.top_bias;
   apply(&c, u, &out->def, &out->extra, err);
   wr_fit_evaluate(&out->def, &out->extra, rec, spec->use_channels, &out->after, NULL, &c.last_err);
+  out->extra = out->after.used;
+  out->extra.profile = 0;
+  for (int k = 0; k < spec->np; ++k) {
+    wr_param_id id = spec->ids[k];
+    if (id != WR_PAR_T0 && id != WR_PAR_OFFSET && id != WR_PAR_DRIFT) continue;
+    out->value[k] = wr_param_get(&out->def, &out->extra, id);
+    out->at_bound[k] = id == WR_PAR_T0 && (out->value[k] <= out->lo[k] + 1e-9 || out->value[k] >= out->hi[k] - 1e-9);
+  }
   out->runs = c.runs + 1;
   out->failed_runs = c.failed;
   clock_gettime(CLOCK_MONOTONIC, &t1);

@@ -535,7 +535,10 @@ wr_status wr_record_from_table(const wr_table *tab, const char *label, const wr_
     mean /= (double)nt;
     for (size_t i = i_end - nt; i < i_end; ++i) var += (th[i] - mean) * (th[i] - mean);
     var /= (double)nt;
-    if (sqrt(var) < 0.02 * fabs(out->theta0) && fabs(mean) < 0.2 * fabs(out->theta0)) out->offset = mean;
+    if (sqrt(var) < 0.02 * fabs(out->theta0) && fabs(mean) < 0.2 * fabs(out->theta0)) {
+      out->offset = mean;
+      out->offset_removed = 1;
+    }
   }
   size_t nn = st == WR_OK ? i_end - i0 : 0;
   if (st == WR_OK) {

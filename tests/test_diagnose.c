@@ -1,47 +1,57 @@
 /* The diagnose loop on records with an undeclared effect (issue 5, part 5).
  *
- * Records are generated from the model with an effect the case does not
- * declare, sampled at 120 Hz as the thesis's LEDs were, with Gaussian sensor
- * noise sigma = 2e-5 rad (about 1.3e-3 in at the 66 in top: the LED
- * resolution order), an unknown release after 0.3 s of rest, and, for the
- * control, no hidden effect.  System 1 at 3% drift, 2.5 s, N = 8 springs
- * (the truth and the fitted model share the discretisation, so the fitted
- * model can reach the noise floor).
+ * Each record is generated from the model with an effect the case does not
+ * declare and sampled like the thesis's LED records: 120 Hz, Gaussian sensor
+ * noise sigma = 2e-5 rad on theta (about 1.3e-3 in at the 66 in top, the
+ * order of the LED resolution), a sensor offset of 3e-4 rad, and an unknown
+ * release after 0.3 s of rest.  2.5 s of record, N = 8 springs: the truth and
+ * the fitted model share the discretisation, so a correct model reaches the
+ * noise floor.  The record ends still rocking, so its offset is unknown to
+ * the preparation and is fitted (profiled) with the release time.
  *
  * Tolerances, and why:
- *  - the control must add nothing: the declared model reaches the noise
- *    level (NRMS <= 2 sigma / theta0), so no effect beats dBIC < -10;
- *  - beta = 0.01 rad must be named first, recovered within 10% and the error
- *    cut at least 10-fold.  The noise alone would allow a far tighter
- *    estimate (sigma / sqrt(n) over ~300 samples); what limits it is the
- *    optimiser's convergence with the base parameters refitted jointly
- *    (pad modulus and release time trade off against beta) -- measured here
- *    at 4%, so 10% leaves margin without hiding a wrong answer (a CG offset
- *    or offset-only explanation gives beta = 0, and an error cut of < 3x). */
+ *  - control (no hidden effect): nothing added, and the declared fit at the
+ *    noise floor, NRMS <= 2 sigma / theta0 (white noise gives sigma/theta0;
+ *    the factor 2 leaves room for the model's numerical noise and a
+ *    non-converged last digit of the optimiser);
+ *  - a hidden effect must be the first one kept, its value recovered within
+ *    the stated tolerance, the error cut by the stated factor.  The noise
+ *    alone would allow a far tighter estimate (sigma / sqrt(n) over ~300
+ *    samples); what limits the recovery is the optimiser's convergence with
+ *    the base parameters refitted jointly (pad modulus and damping trade off
+ *    against the effect).  Measured: beta 0.6% off, the EI factor of the
+ *    flexible mode 5% off (2.5% in frequency), tendon EA 0.1% off; the
+ *    tolerances (5%, 15%, 5%) leave margin without admitting a wrong answer
+ *    (a CG offset, an offset-only or a pad-factor explanation leaves the
+ *    parameter at its declared value, 100% off).
+ *  - error cut: at least 10x for beta and the tendon, 5x for the flexible
+ *    mode (measured 45x, 17x, 25x). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "check.h"
 #include "common.h"
-#include "winkrock/case.h"
 #include "winkrock/diagnose.h"
 
-static wr_model_def declared(void) {
-  wr_model_def d = load_case_def("cases/system1_free_3pct.yaml");
+static int run(const char *label, const char *case_path, wr_param_id hidden, double value, int top,
+               wr_diagnosis *dg, wr_model_def *declared) {
+  wr_model_def d = load_case_def(case_path);
   d.pad.n_springs = 8;
   d.solver.duration = 2.5;
-  return d;
-}
-
-static int run(const char *label, wr_param_id hidden, double value, wr_diagnosis *dg) {
-  wr_model_def d = declared(), truth = d;
+  wr_model_def truth = d;
   wr_error e;
-  if (hidden < WR_PAR_COUNT) wr_param_set(&truth, NULL, hidden, value, &e);
+  if (hidden < WR_PAR_COUNT && wr_param_set(&truth, NULL, hidden, value, &e) != WR_OK) {
+    printf("FAIL %s: %s\n", label, e.message);
+    return -1;
+  }
   wr_synth_opts so = wr_default_synth_opts();
   so.noise = 2e-5;
+  so.offset = 3e-4;
   so.pre_time = 0.3;
   so.seed = 3;
+  so.top = top;
+  so.noise_force = 0.01; /* kip, the tendon channel */
   wr_table tab;
   if (wr_synth_record(&truth, &so, &tab, &e) != WR_OK) {
     printf("FAIL %s: synthetic record: %s\n", label, e.message);
@@ -50,41 +60,61 @@ static int run(const char *label, wr_param_id hidden, double value, wr_diagnosis
   wr_record rec;
   wr_record_opts ro = wr_default_record_opts();
   ro.duration = 2.5;
-  if (wr_record_from_table(&tab, label, &d, NULL, &ro, &rec, &e) != WR_OK) {
+  wr_status st = wr_record_from_table(&tab, label, &d, NULL, &ro, &rec, &e);
+  wr_table_free(&tab);
+  if (st != WR_OK) {
     printf("FAIL %s: record: %s\n", label, e.message);
-    wr_table_free(&tab);
     return -1;
   }
-  wr_status st = wr_diagnose(&d, &rec, NULL, dg, &e);
-  printf("%s: %s (%d runs, %.1f s)\n", label, dg->verdict, dg->runs, dg->seconds);
-  wr_diagnosis_write_markdown(dg, &d, "cases/system1_free_3pct.yaml", label, stdout);
+  st = wr_diagnose(&d, &rec, NULL, dg, &e);
+  printf("\n== %s: %s (%d runs, %.1f s)\n", label, dg->verdict, dg->runs, dg->seconds);
+  wr_diagnosis_write_markdown(dg, &d, case_path, label, stdout);
   wr_record_free(&rec);
-  wr_table_free(&tab);
+  *declared = d;
   return st == WR_OK ? 0 : -1;
+}
+
+static void hidden_case(const char *label, const char *case_path, wr_param_id p, double value, int top,
+                        wr_effect_id want, double rel_tol, double cut) {
+  wr_diagnosis dg;
+  wr_model_def d;
+  char what[160];
+  if (run(label, case_path, p, value, top, &dg, &d) != 0) {
+    snprintf(what, sizeof what, "%s: diagnose ran", label);
+    CHECK_TRUE(0, what);
+    wr_diagnosis_free(&dg);
+    return;
+  }
+  snprintf(what, sizeof what, "%s: '%s' named first", label, wr_effect_name(want));
+  CHECK_TRUE(dg.n_kept >= 1 && dg.kept[0] == want, what);
+  snprintf(what, sizeof what, "%s: %s recovered (true %g)", label, wr_param_describe(p)->name, value);
+  CHECK_REL(wr_param_get(&dg.final.def, &dg.final.extra, p), value, rel_tol, what);
+  snprintf(what, sizeof what, "%s: error cut >= %gx (NRMS %.4f -> %.4f)", label, cut, dg.declared.after.nrms_theta,
+           dg.final.after.nrms_theta);
+  CHECK_TRUE(dg.final.after.nrms_theta * cut <= dg.declared.after.nrms_theta, what);
+  wr_diagnosis_free(&dg);
 }
 
 int main(void) {
   setvbuf(stdout, NULL, _IOLBF, 0);
   wr_diagnosis dg;
+  wr_model_def d;
   /* control: no hidden effect */
-  if (run("control", WR_PAR_COUNT, 0, &dg) == 0) {
+  if (run("control", "cases/system1_free_3pct.yaml", WR_PAR_COUNT, 0, 0, &dg, &d) == 0) {
     CHECK_TRUE(dg.n_kept == 0, "control record: nothing added");
-    CHECK_TRUE(strstr(dg.verdict, "noise level") != NULL, "control record: verdict says the noise level is reached");
+    CHECK_TRUE(strstr(dg.verdict, "noise level") != NULL, "control record: the verdict says the noise level is reached");
     CHECK_NEAR(dg.final.after.nrms_theta, 0, 2 * 2e-5 / 0.03, "control: NRMS within 2 sigma/theta0");
+    CHECK_REL(wr_param_get(&dg.final.def, &dg.final.extra, WR_PAR_OFFSET), 3e-4, 0.1, "control: the sensor offset (3e-4 rad)");
   } else {
     CHECK_TRUE(0, "control diagnose ran");
   }
   wr_diagnosis_free(&dg);
-  /* hidden base inclination beta = 0.01 rad (the grout pads of Fig 3-11) */
-  if (run("beta", WR_PAR_PAD_INCLINATION, 0.01, &dg) == 0) {
-    CHECK_TRUE(dg.n_kept >= 1 && dg.kept[0] == WR_EFF_INCLINATION, "hidden beta: base inclination named first");
-    double beta = wr_param_get(&dg.final.def, NULL, WR_PAR_PAD_INCLINATION);
-    CHECK_REL(beta, 0.01, 0.10, "hidden beta: recovered [rad] (true 0.01)");
-    CHECK_TRUE(dg.final.after.nrms_theta * 10 <= dg.declared.after.nrms_theta, "hidden beta: error cut >= 10x");
-    printf("     NRMS %.4f -> %.4f\n", dg.declared.after.nrms_theta, dg.final.after.nrms_theta);
-  } else {
-    CHECK_TRUE(0, "beta diagnose ran");
-  }
-  wr_diagnosis_free(&dg);
+  /* the grout-pad inclination of Fig 3-11, beta = 0.01 rad */
+  hidden_case("beta", "cases/system1_free_3pct.yaml", WR_PAR_PAD_INCLINATION, 0.01, 0, WR_EFF_INCLINATION, 0.05, 10);
+  /* a 10 Hz fixed-base first mode on System 2 (EI factor 0.186 of the gross
+   * section, E = 3825 ksi), measured as the top displacement */
+  hidden_case("flexible mode", "cases/system2_free_3pct.yaml", WR_PAR_EI_FACTOR, 0.186, 1, WR_EFF_FLEX_MODE, 0.15, 5);
+  /* controlled rocking: the strand's EA 30% below nominal (6293 -> 4405 kip) */
+  hidden_case("tendon EA", "cases/system1_cr_5p5kip_3pct.yaml", WR_PAR_TENDON_EA, 4405, 0, WR_EFF_TENDON_EA, 0.05, 10);
   CHECK_DONE();
 }

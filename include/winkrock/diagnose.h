@@ -30,6 +30,10 @@
  *    may have bent the base parameters to mimic the missing effect.
  *    Effects whose dBIC is within 10 of the kept one's are reported as not
  *    distinguishable from it by this record.
+ *    A final backward check refits without each effect kept after the first
+ *    (from the final values) and drops it unless it still beats the
+ *    criterion: a later effect may only make up for an earlier joint fit
+ *    that had not converged.
  * 5. When nothing is kept, say whether the residual is at the noise level
  *    (nothing to explain) or not (no catalogued effect explains it). */
 #ifndef WINKROCK_DIAGNOSE_H
@@ -86,6 +90,8 @@ typedef struct wr_effect_trial {
   double value[2];
   int kept;
   int joint;  /* the values and error after come from the joint refit */
+  int dropped;      /* kept, then dropped by the final backward check */
+  double dbic_final; /* keeping it vs refitting without it, at the end */
   int round;
   int runs;
 } wr_effect_trial;

@@ -63,10 +63,27 @@ int wr_param_lookup(const char *name);
 const char *wr_param_unit(wr_param_id id, const wr_units *u);
 
 /* Record-side nuisance values */
+#define WR_PROFILE_T0 1u     /* release.t0 profiled (golden section on the run's series) */
+#define WR_PROFILE_OFFSET 2u /* sensor.offset profiled (linear least squares) */
+#define WR_PROFILE_DRIFT 4u  /* sensor.drift profiled (linear least squares) */
+
 typedef struct wr_fit_extra {
   double offset; /* [rad] */
   double drift;  /* [rad/s] */
   double t0;     /* [s] */
+  /* Nuisances may be profiled out (variable projection): for each model run
+   * wr_fit_evaluate finds the t0 in [t0_lo, t0_hi] and the offset/drift that
+   * minimise the theta residual, without further runs.  wr_fit profiles
+   * every nuisance it is asked to fit, so nlopt only sees the physics (the
+   * offset otherwise mimics a base inclination and traps the search). */
+  unsigned profile; /* WR_PROFILE_* bits */
+  double t0_lo, t0_hi;
+  /* A record whose theta came from the top displacement carries the static
+   * bending and pad compression of the held column in its release value;
+   * wr_fit_evaluate finds this top_bias (top-derived minus body rotation at
+   * release) by a one-step run of the same definition and releases the
+   * model at the matching body rotation (output only). */
+  double top_bias;
 } wr_fit_extra;
 
 double wr_param_get(const wr_model_def *d, const wr_fit_extra *x, wr_param_id id);
@@ -90,6 +107,7 @@ typedef struct wr_fit_metrics {
   double rms_tendon;    /* [F]; NaN without a tendon channel */
   double nrms_led, nrms_tendon;
   wr_status run_status; /* of the model run */
+  wr_fit_extra used;    /* the nuisance values used (profiled ones as found) */
 } wr_fit_metrics;
 
 typedef struct wr_fit_spec {
@@ -118,7 +136,7 @@ typedef struct wr_fit_result {
 } wr_fit_result;
 
 /* Evaluate one definition against a record.  residual (may be NULL) gets
- * t, theta_data, theta_model, residual [, led / tendon model and data]. */
+ * t, theta_data, theta_model, residual (= data - model) [, tendon data and model]. */
 wr_status wr_fit_evaluate(const wr_model_def *def, const wr_fit_extra *x, const wr_record *rec,
                           int use_channels, wr_fit_metrics *m, wr_table *residual, wr_error *err);
 

@@ -80,6 +80,7 @@ typedef struct wr_record {
   /* what preparation found */
   double t_release_raw;  /* release instant on the file's clock [s] */
   double offset;         /* subtracted from theta [rad] */
+  int offset_removed;    /* the quiet tail gave the offset (else it is unknown: 0 was used) */
   double noise;          /* sigma of theta's sample noise [rad] */
   double theta0;         /* theta at release [rad] */
   double dt;             /* median sampling interval [s] */
