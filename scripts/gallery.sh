@@ -109,10 +109,17 @@ compare "$s"
 figure "${s}_history" "$s: the flexible and the rigid-column Winkler models vs SRM" -- history "$runs/$s"
 figure "${s}_energy" "$s: energy, with the column's modal energy and damping" -- energy "$runs/$s"
 
-section "Diagnose report (synthetic sample)"
-echo "The \`diagnose\` command is not written yet; this is the figure for its output format, drawn from the synthetic sample in \`tests/data/diagnose_sample/\`." >>"$md"
+section "Diagnose: a record with an undeclared base inclination"
+# a record sampled from the model with beta = 0.01 rad (the grout pads of
+# Fig 3-11), 120 Hz, noise 2e-5 rad, an offset and 0.3 s of rest before the
+# release; diagnosed on the level case as declared
+if [ "$short" = 1 ]; then dg=(--springs 4 --duration 2); else dg=(--springs 8 --duration 4); fi
+wr synth cases/system1_free_3pct.yaml "${dg[@]}" --set pad.inclination=0.01 --noise 2e-5 --offset 3e-4 --pre 0.3 \
+  --out "$runs/beta_record.csv" --quiet
+wr diagnose cases/system1_free_3pct.yaml "$runs/beta_record.csv" "${dg[@]}" --out "$runs/diagnose_beta" --quiet
+sed -n '/^Error before/,$p' "$runs/diagnose_beta/diagnose.md" >>"$md"
 echo >>"$md"
-figure "diagnose_sample" "diagnose: data, the fitted declared model, the residuals, and the model with the found effects; the steps' fit errors" -- diagnose tests/data/diagnose_sample
+figure "diagnose_beta" "diagnose: the record, the fitted declared (level) model, the residuals, and the model with the effects found; each step's fit error" -- diagnose "$runs/diagnose_beta"
 
 plots/wrplot batch "$jobs" >/dev/null
 n=$(ls "$img"/*.png | wc -l)

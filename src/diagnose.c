@@ -303,8 +303,25 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
   features(rec, &res, &m, &out->features);
   wr_table_free(&res);
   /* 3-4. the catalogue, greedy by BIC */
+  /* screening runs on the first half of the record (at least 2 s): it only
+   * ranks the effects; each screened value is then scored on the whole
+   * record, and the joint refits use the whole record */
+  wr_record shortrec = *rec;
+  {
+    size_t ns = n / 2;
+    while (ns < n && rec->t[ns] - rec->t[0] < 2.0) ++ns;
+    shortrec.n = ns;
+  }
+  const wr_record *srec = shortrec.n < n ? &shortrec : rec;
+  unsigned base_profile = 0;
+  double t0_lo = NAN, t0_hi = NAN;
+  for (int k = 0; k < spec.np; ++k) {
+    if (spec.ids[k] == WR_PAR_T0) base_profile |= WR_PROFILE_T0, wr_param_bounds(def, rec, WR_PAR_T0, &t0_lo, &t0_hi);
+    if (spec.ids[k] == WR_PAR_OFFSET) base_profile |= WR_PROFILE_OFFSET;
+    if (spec.ids[k] == WR_PAR_DRIFT) base_profile |= WR_PROFILE_DRIFT;
+  }
   int used[WR_EFF_COUNT] = {0};
-  double cand[WR_EFF_COUNT];
+  double cand[WR_EFF_COUNT], cand_best = 0;
   for (int e = 0; e < WR_EFF_COUNT; ++e) cand[e] = NAN;
   int kept_ids_n = 0;
   wr_param_id kept_ids[WR_FIT_MAX_PARAMS];
@@ -314,7 +331,10 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
     int first_trial = out->n_trials;
     for (int e = 0; e < WR_EFF_COUNT && out->n_trials < WR_DIAG_MAX_TRIALS; ++e) {
       if (used[e] || !applicable((wr_effect_id)e, def, &o)) continue;
-      if (round > 1 && !(cand[e] < o.bic_threshold)) continue; /* later rounds: round-1 candidates only */
+      /* later rounds: only the first round's candidates that explained at
+       * least 2% of what the best one did (a weak screening gain against a
+       * misfit that large is the effect bending the phase, not evidence) */
+      if (round > 1 && !(cand[e] < o.bic_threshold && cand[e] < 0.02 * cand_best)) continue;
       wr_effect_trial *tr = &out->trials[out->n_trials];
       memset(tr, 0, sizeof *tr);
       tr->effect = (wr_effect_id)e;
@@ -326,7 +346,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
       memset(&es, 0, sizeof es);
       es.np = tr->np;
       es.use_channels = o.use_channels;
-      es.max_evals = o.max_evals > 0 ? o.max_evals : 4 + 8 * tr->np;
+      es.max_evals = o.max_evals > 0 ? o.max_evals : 4 + 6 * tr->np;
       /* one-parameter effects are often multimodal through the phase (an
        * inclination and an offset both shift half cycles): a DIRECT-L pass
        * over the bounds first */
@@ -351,7 +371,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
         s1.max_evals = 8;
         s1.use_channels = o.use_channels;
         wr_fit_result f1;
-        if (wr_fit(&start, &cur.extra, rec, &s1, &f1, &e2) == WR_OK) {
+        if (wr_fit(&start, &cur.extra, srec, &s1, &f1, &e2) == WR_OK) {
           out->runs += f1.runs;
           tr->runs += f1.runs;
           start = f1.def;
@@ -362,7 +382,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
       wr_error e2;
       tr->j_before = cur.after.objective;
       tr->error_before = cur.after.nrms_theta;
-      if (wr_fit(&start, &cur.extra, rec, &es, &fr, &e2) != WR_OK) {
+      if (wr_fit(&start, &cur.extra, srec, &es, &fr, &e2) != WR_OK) {
         snprintf(tr->evidence + strlen(tr->evidence), sizeof tr->evidence - strlen(tr->evidence),
                  "; refit failed: %.80s", e2.message);
         tr->j_after = tr->j_before, tr->error_after = tr->error_before, tr->dbic = 0;
@@ -370,12 +390,30 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
         continue;
       }
       out->runs += fr.runs;
-      tr->runs = fr.runs;
+      tr->runs += fr.runs;
       tr->j_after = fr.after.objective;
       tr->error_after = fr.after.nrms_theta;
       for (int k = 0; k < tr->np; ++k) tr->value[k] = fr.value[k];
+      if (srec != rec) { /* the screened values on the whole record */
+        wr_fit_extra xx = fr.extra;
+        xx.profile = base_profile;
+        xx.t0_lo = t0_lo, xx.t0_hi = t0_hi;
+        for (int k = 0; k < tr->np; ++k) {
+          if (tr->ids[k] == WR_PAR_OFFSET) xx.profile |= WR_PROFILE_OFFSET;
+          if (tr->ids[k] == WR_PAR_DRIFT) xx.profile |= WR_PROFILE_DRIFT;
+        }
+        wr_fit_metrics mf;
+        if (wr_fit_evaluate(&fr.def, &xx, rec, o.use_channels, &mf, NULL, &e2) == WR_OK) {
+          tr->j_after = mf.objective;
+          tr->error_after = mf.nrms_theta;
+          for (int k = 0; k < tr->np; ++k) tr->value[k] = wr_param_get(&fr.def, &mf.used, tr->ids[k]);
+        } else {
+          tr->j_after = tr->j_before, tr->error_after = tr->error_before;
+        }
+        out->runs++, tr->runs++;
+      }
       tr->dbic = dbic(tr->j_after, tr->j_before, out->sigma_j, n, tr->np);
-      if (round == 1) cand[e] = tr->dbic;
+      if (round == 1) cand[e] = tr->dbic, cand_best = fmin(cand_best, tr->dbic);
       if (tr->dbic < best_dbic) best_dbic = tr->dbic, best = out->n_trials;
       out->n_trials++;
     }
@@ -392,7 +430,8 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
         if (taken || !(out->trials[t].dbic < o.bic_threshold)) continue;
         if (pick < 0 || out->trials[t].dbic < out->trials[pick].dbic) pick = t;
       }
-      if (pick >= 0) cands[nc++] = pick;
+      /* a second joint refit only for a runner-up with at least half the best screening gain */
+      if (pick >= 0 && (nc == 0 || out->trials[pick].dbic < 0.5 * out->trials[cands[0]].dbic)) cands[nc++] = pick;
     }
     best = -1;
     wr_fit_result best_fit;

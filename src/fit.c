@@ -229,7 +229,8 @@ wr_status wr_fit_evaluate(const wr_model_def *def_in, const wr_fit_extra *x_in, 
   for (int q = 0; q < d.n_sensors; ++q)
     if (strcmp(d.sensors[q].name, "top") == 0) ys = d.sensors[q].y;
   if (rec->theta0 != 0 && isfinite(rec->theta0)) {
-    d.initial.drift = rec->theta0 - x.offset;
+    if (!isfinite(x.release_offset)) x.release_offset = x.offset;
+    d.initial.drift = rec->theta0 - x.release_offset;
     if (rec->from_top) {
       /* the held column's bending and pad compression show in the top
        * reading: a one-step run gives them for this definition, and the
@@ -416,7 +417,8 @@ typedef struct fit_ctx {
   int runs, failed;
   double best_j;
   double best_u[WR_FIT_MAX_PARAMS];
-  wr_fit_extra best_x; /* the profiled nuisances at the best point */
+  wr_fit_extra best_x;  /* the profiled nuisances at the best point */
+  wr_fit_extra best_in; /* what the best evaluation was given (its release drift) */
   wr_error last_err;
 } fit_ctx;
 
@@ -460,8 +462,8 @@ static double objective(unsigned n, const double *u, double *grad, void *data) {
   if (m.objective < c->best_j) {
     c->best_j = m.objective;
     c->best_x = m.used;
-    c->extra0.offset = m.used.offset; /* the next runs start from this release drift */
-    c->extra0.top_bias = m.used.top_bias;
+    c->best_in = x;
+    if (c->extra0.profile & WR_PROFILE_OFFSET) c->extra0.offset = m.used.offset; /* the next runs' release */
     memcpy(c->best_u, u, (size_t)c->spec->np * sizeof *u);
   }
   return m.objective;
@@ -492,7 +494,7 @@ wr_status wr_fit(const wr_model_def *def, const wr_fit_extra *extra0, const wr_r
     return wr_error_set(err, WR_ERR_INPUT, "--free", NAN, "give 1 to %d parameters to fit", WR_FIT_MAX_PARAMS);
   struct timespec t0, t1;
   clock_gettime(CLOCK_MONOTONIC, &t0);
-  wr_fit_extra x0 = extra0 ? *extra0 : (wr_fit_extra){0};
+  wr_fit_extra x0 = extra0 ? *extra0 : (wr_fit_extra){.release_offset = NAN};
   x0.profile = 0;
   out->np = spec->np;
   for (int k = 0; k < spec->np; ++k) {
@@ -542,16 +544,14 @@ wr_status wr_fit(const wr_model_def *def, const wr_fit_extra *extra0, const wr_r
   if (apply(&c, u, &d, &x, err) != 0) return err ? err->status : WR_ERR_INPUT;
   wr_fit_evaluate(&d, &x, rec, spec->use_channels, &out->before, NULL, &c.last_err);
   c.runs = 1;
-  if (rec->from_top || (x0.profile & WR_PROFILE_OFFSET)) { /* again, released from the corrected drift */
-    x.offset = out->before.used.offset, x.top_bias = out->before.used.top_bias;
-    wr_fit_evaluate(&d, &x, rec, spec->use_channels, &out->before, NULL, &c.last_err);
-    c.runs = 2;
-  }
   c.best_j = out->before.objective;
   c.best_x = out->before.used;
+  c.best_in = x;
   memcpy(c.best_u, u, sizeof u);
-  c.extra0.offset = out->before.used.offset; /* the release drift follows the offset estimate */
-  c.extra0.top_bias = out->before.used.top_bias;
+  if (x0.profile & WR_PROFILE_OFFSET) { /* the release follows the best offset from here on */
+    c.extra0.release_offset = NAN;
+    c.extra0.offset = out->before.used.offset;
+  }
   nlopt_result rc = NLOPT_SUCCESS;
   if (os.np > 0) {
     double lb[WR_FIT_MAX_PARAMS], ub[WR_FIT_MAX_PARAMS], fmin;
@@ -589,8 +589,9 @@ wr_status wr_fit(const wr_model_def *def, const wr_fit_extra *extra0, const wr_r
     out->value[omap[k]] = from_unit(&c, k, u[k]);
     out->at_bound[omap[k]] = u[k] < 1e-3 || u[k] > 1 - 1e-3;
   }
-  c.extra0.offset = c.best_x.offset;
-  c.extra0.top_bias = c.best_x.top_bias;
+  /* the best evaluation again, with exactly its inputs (the release drift
+   * follows the offset it was given) */
+  c.extra0 = c.best_in;
   apply(&c, u, &out->def, &out->extra, err);
   wr_fit_evaluate(&out->def, &out->extra, rec, spec->use_channels, &out->after, NULL, &c.last_err);
   out->extra = out->after.used;

@@ -19,13 +19,13 @@
  *    alone would allow a far tighter estimate (sigma / sqrt(n) over ~300
  *    samples); what limits the recovery is the optimiser's convergence with
  *    the base parameters refitted jointly (pad modulus and damping trade off
- *    against the effect).  Measured: beta 0.6% off, the EI factor of the
- *    flexible mode 5% off (2.5% in frequency), tendon EA 0.1% off; the
+ *    against the effect).  Measured: beta 0.5% off, the EI factor of the
+ *    flexible mode 2.3% off (1.2% in frequency), tendon EA 0.1% off; the
  *    tolerances (5%, 15%, 5%) leave margin without admitting a wrong answer
  *    (a CG offset, an offset-only or a pad-factor explanation leaves the
  *    parameter at its declared value, 100% off).
  *  - error cut: at least 10x for beta and the tendon, 5x for the flexible
- *    mode (measured 45x, 17x, 25x). */
+ *    mode (measured 33x, 42x, 78x; 86 s for the four records on one core). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>

@@ -84,6 +84,11 @@ typedef struct wr_fit_extra {
    * release) by a one-step run of the same definition and releases the
    * model at the matching body rotation (output only). */
   double top_bias;
+  /* The model is released at the record's theta0 less the offset; while a
+   * fit profiles the offset, the release follows the best offset so far.
+   * release_offset (when finite) is the offset the release used, so that a
+   * fitted state evaluates again to the same numbers (NaN: use offset). */
+  double release_offset;
 } wr_fit_extra;
 
 double wr_param_get(const wr_model_def *d, const wr_fit_extra *x, wr_param_id id);
