@@ -31,7 +31,7 @@ static const char *usage_text =
     "                (bench [--springs 16,64] [--integration point|cell] [--repeat R] [--case CASE])\n"
     "\n"
     "measured records (docs/measured.md):\n"
-    "  analyze DATA --case CASE   impacts, COR, dK, peaks, T/4, base forces (Eq 3-17..3-19),\n"
+    "  analyze DATA [--case CASE] impacts, COR, dK, peaks, T/4, base forces (Eq 3-17..3-19),\n"
     "                s1, s2 and the COR of Eq 3-23, xi (Eq 2-17), neutral axis from LEDs\n"
     "  fit CASE DATA --free p1[=lo:hi],p2,...   fit parameters (nlopt) [--global N] [--max-runs N]\n"
     "  diagnose CASE DATA [--free ...]   fit, read the residual, try the catalogue of effects\n"

@@ -12,7 +12,7 @@
 #include "json.h"
 
 typedef struct mopts {
-  const char *case_path, *data_path, *out;
+  const char *case_path, *data_path, *out, *units;
   wr_record_map map;
   wr_record_opts rec;
   int springs, quiet, global_evals, max_runs, no_channels, max_effects;
@@ -99,6 +99,7 @@ static int parse_mopts(int argc, char **argv, int npos, mopts *o) {
       ++i;
       if (!strcmp(a, "--case")) o->case_path = v;
       else if (!strcmp(a, "--out")) o->out = v;
+      else if (!strcmp(a, "--units")) o->units = v;
       else if (!strcmp(a, "--time")) o->map.time = v;
       else if (!strcmp(a, "--theta")) o->map.theta = v;
       else if (!strcmp(a, "--top-column")) o->map.top = v;
@@ -255,13 +256,22 @@ static void print_record(const wr_record *r, const wr_units *u) {
 int cli_analyze(int argc, char **argv) {
   mopts o;
   if (parse_mopts(argc, argv, 1, &o) != 0) return EXIT_USAGE;
-  if (!o.case_path) {
-    fprintf(stderr, "winkrock: analyze needs --case CASE (the specimen: geometry, units, LED positions)\n");
-    return EXIT_USAGE;
-  }
   wr_model_def d;
-  int rc = load_model(&o, &d);
-  if (rc) return rc;
+  int rc = 0;
+  if (o.case_path) {
+    if ((rc = load_model(&o, &d))) return rc;
+  } else {
+    /* no specimen: impacts, COR, peaks, T/4 and the decay only, in the
+     * units the record's header names (--units, default kip-in-s) */
+    d = wr_default_model_def();
+    wr_unit_system us = WR_UNITS_KIP_IN_S;
+    if (o.units && wr_units_parse(o.units, &us) != 0) {
+      fprintf(stderr, "winkrock: --units: '%s' is not kip-in-s or N-m-s\n", o.units);
+      return EXIT_USAGE;
+    }
+    d.units = wr_units_get(us);
+    d.body.mass = 0; /* unknown: no base forces, no dK */
+  }
   wr_record rec;
   if ((rc = load_record(&o, &d, &rec))) return rc;
   wr_analysis a;
@@ -283,8 +293,11 @@ int cli_analyze(int argc, char **argv) {
   const wr_units *u = &d.units;
   if (!o.quiet) {
     print_record(&rec, u);
-    printf("body     I_o %.5g %s, R %.4g %s, alpha %.5f rad (from the case)\n", a.I_o, u->inertia, a.R,
-           u->length, a.alpha);
+    if (o.case_path)
+      printf("body     I_o %.5g %s, R %.4g %s, alpha %.5f rad (from the case)\n", a.I_o, u->inertia, a.R,
+             u->length, a.alpha);
+    else
+      printf("body     not given (no --case): no base forces, dK, s1, s2 or Eq 2-19\n");
     printf("\n half  t_peak [s]  theta_peak [rad]  T/4 [s]  xi [1]  |  impact  t [s]  approach [rad/s]  "
            "COR    dK [%s]  Ft [%s]  r Eq3-23\n", u->energy, u->force);
     size_t nr = a.half.nrows > a.impacts.nrows ? a.half.nrows : a.impacts.nrows;

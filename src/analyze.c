@@ -42,12 +42,15 @@ wr_status wr_analyze(const wr_record *rec, const wr_model_def *def, const wr_ana
   const wr_units *u = &def->units;
   double g = u->g;
   wr_rigid_props rp = wr_body_rigid_props(&def->body, g);
+  int body = def->body.mass > 0 && isfinite(rp.I_o) && rp.I_o > 0;
+  if (!body) rp.I_o = rp.R = rp.alpha = rp.mass = rp.p = NAN; /* no specimen given */
   a->I_o = rp.I_o, a->R = rp.R, a->alpha = rp.alpha, a->mass = rp.mass;
   a->s1 = a->s2 = a->xi = a->cor_decay = a->cor_mean = NAN;
   size_t n = rec->n;
   a->theta_floor = o.theta_floor > 0 ? o.theta_floor : fmax(0.01 * fabs(rec->theta0), 4 * rec->noise);
-  wr_status st = wr_series_impacts(rec->t, rec->theta, rec->theta_dot, n, rp.I_o, a->theta_floor, &a->sum, err);
+  wr_status st = wr_series_impacts(rec->t, rec->theta, rec->theta_dot, n, body ? rp.I_o : 0, a->theta_floor, &a->sum, err);
   if (st != WR_OK) return st;
+  for (size_t k = 0; !body && k < a->sum.n_impacts; ++k) a->sum.impacts[k].dK = NAN;
 
   /* series with base forces (Eq 3-17..3-19) and the LED neutral axis */
   wr_table *s = &a->series;
@@ -112,10 +115,10 @@ wr_status wr_analyze(const wr_record *rec, const wr_model_def *def, const wr_ana
     size_t from = iv > 0 ? iv - 1 : 0, to = ic + 1 < n ? ic + 1 : n - 1;
     double fmx = 0;
     for (size_t i = from; i <= to; ++i) fmx = fmax(fmx, ft[i]);
-    fimp[k] = fmx;
+    fimp[k] = body ? fmx : NAN;
     thb[k] = thpk;
     if (isfinite(im->cor)) cor_sum += im->cor, ++ncor;
-    if (fabs(thpk) > o.slope_theta_min) {
+    if (body && fabs(thpk) > o.slope_theta_min) {
       double v = fabs(im->theta_dot_approach);
       sxy1 += fmx * v, sxx1 += v * v;
       sxy2 += im->dK * fmx, sxx2 += fmx * fmx;

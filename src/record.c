@@ -483,6 +483,12 @@ wr_status wr_record_from_table(const wr_table *tab, const char *label, const wr_
   }
   wr_status st = WR_OK;
   double ys = def->body.height, bw = def->body.half_width;
+  if (cth < 0 && !(ys > 0 && bw >= 0)) {
+    free(t), free(th);
+    return wr_error_set(err, WR_ERR_DATA, tab->names[ctop], NAN,
+                        "%s: the rotation from the top displacement '%s' needs the specimen's height and "
+                        "width: give the case (--case CASE)", label, tab->names[ctop]);
+  }
   for (int s = 0; s < def->n_sensors; ++s)
     if (strcmp(def->sensors[s].name, "top") == 0) ys = def->sensors[s].y;
   for (size_t i = 0; i < n && st == WR_OK; ++i) {

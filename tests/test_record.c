@@ -215,10 +215,24 @@ int main(void) {
     /* equivalent damping Eq 2-17 from its own definition */
     double xi = log(fabs(a.sum.theta_peaks[0] / a.sum.theta_peaks[a.sum.n_peaks - 1])) / (M_PI * (double)(a.sum.n_peaks - 1));
     CHECK_NEAR(a.xi, xi, 1e-12, "xi, Eq 2-17");
+    /* without a specimen (analyze with no --case): the same impacts and
+     * decay, no energies or forces */
+    wr_model_def nobody = wr_default_model_def();
+    nobody.body.mass = 0;
+    wr_analysis a2;
+    st = wr_analyze(&r, &nobody, NULL, &a2, &e);
+    CHECK_TRUE(st == WR_OK && a2.sum.n_impacts == a.sum.n_impacts && fabs(a2.cor_mean - a.cor_mean) < 1e-15 &&
+                   isnan(a2.sum.impacts[0].dK) && isnan(wr_table_at(&a2.series, 3, cfv)),
+               "no specimen: the same impacts and CORs; dK and forces NaN");
+    wr_analysis_free(&a2);
     wr_analysis_free(&a);
     wr_record_free(&r);
     wr_table_free(&tab);
     wr_table_free(&clean);
+    /* a top displacement without the specimen's geometry is refused */
+    write_file("build-test-rec8.csv", "t [s],top [in]\n0,1\n0.01,1\n");
+    expect_error(&nobody, "build-test-rec8.csv", "needs the specimen", "top displacement without the case: refused");
+    remove("build-test-rec8.csv");
   }
   remove("build-test-rec1.csv"), remove("build-test-rec2.csv"), remove("build-test-rec3.csv");
   remove("build-test-rec4.csv"), remove("build-test-rec5.csv"), remove("build-test-rec6.csv");
