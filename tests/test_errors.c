@@ -206,6 +206,26 @@ int main(void) {
   snprintf(args, sizeof args, "run %s/bad.yaml --springs 1", dir);
   code = run_cli(args, msg, sizeof msg);
   CHECK_TRUE(code == 1 && strstr(msg, "--springs"), "CLI: --springs 1 -> usage error naming it");
+  /* measured records through the CLI (issue 5): bad records and parameters */
+  snprintf(path, sizeof path, "%s/rec.csv", dir);
+  write_file(path, "t [s],led1_dy [in]\n0,0\n0.01,0\n");
+  snprintf(args, sizeof args, "fit cases/system1_free_3pct.yaml %s --free pad.modulus --out %s/f", path, dir);
+  code = run_cli(args, msg, sizeof msg);
+  CHECK_TRUE(code == 2 && strstr(msg, "missing the rotation"), "CLI fit: record without a rotation column -> exit 2 naming it");
+  snprintf(args, sizeof args, "fit cases/system1_free_3pct.yaml %s --free pad.stiffness", path);
+  code = run_cli(args, msg, sizeof msg);
+  CHECK_TRUE(code == 1 && strstr(msg, "unknown parameter 'pad.stiffness'"), "CLI fit: unknown parameter -> exit 1 naming it");
+  snprintf(args, sizeof args, "fit cases/system1_free_3pct.yaml %s", path);
+  code = run_cli(args, msg, sizeof msg);
+  CHECK_TRUE(code == 1 && strstr(msg, "--free"), "CLI fit: no --free -> exit 1 saying so");
+  snprintf(args, sizeof args, "analyze %s/none.csv --case cases/system1_free_3pct.yaml", dir);
+  code = run_cli(args, msg, sizeof msg);
+  CHECK_TRUE(code == 5 && strstr(msg, "cannot open record"), "CLI analyze: unreadable record -> exit 5");
+  snprintf(path, sizeof path, "%s/rec2.csv", dir);
+  write_file(path, "t [s],theta [rad]\n0,0.03\n0.01,0.03\n0.02,x\n");
+  snprintf(args, sizeof args, "diagnose cases/system1_free_3pct.yaml %s", path);
+  code = run_cli(args, msg, sizeof msg);
+  CHECK_TRUE(code == 2 && strstr(msg, "line 4, column 'theta'"), "CLI diagnose: a non-number -> exit 2 naming line and column");
   char cmd[600];
   snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
   if (system(cmd) != 0) printf("note: could not remove %s\n", dir);
