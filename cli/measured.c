@@ -15,7 +15,7 @@ typedef struct mopts {
   const char *case_path, *data_path, *out, *units;
   wr_record_map map;
   wr_record_opts rec;
-  int springs, quiet, global_evals, max_runs, no_channels, max_effects;
+  int springs, quiet, global_evals, max_runs, no_channels, max_effects, plot;
   double duration, rtol;
   int nfree;
   char free_names[WR_FIT_MAX_PARAMS][48];
@@ -94,6 +94,7 @@ static int parse_mopts(int argc, char **argv, int npos, mopts *o) {
     if (!strcmp(a, "--no-offset")) { o->rec.remove_offset = 0; continue; }
     if (!strcmp(a, "--no-channels")) { o->no_channels = 1; continue; }
     if (!strcmp(a, "--top")) { o->syn.top = 1; continue; }
+    if (!strcmp(a, "--plot")) { o->plot = 1; continue; }
     if (a[0] == '-' && a[1] == '-') {
       if (!need_val(a, v)) return -1;
       ++i;
@@ -480,6 +481,10 @@ int cli_diagnose(int argc, char **argv) {
     putchar('\n');
     wr_diagnosis_write_markdown(&dg, &d, o.case_path, o.data_path, stdout);
     printf("\nwrote %s/diagnose.md, diagnose.json, diagnose_series.csv\n", dir);
+  }
+  if (o.plot && rc == 0) { /* the diagnose report figure (plots/wrplot diagnose DIR) */
+    const char *args[] = {"diagnose", dir, NULL};
+    rc = cli_plot(args, dir);
   }
   wr_diagnosis_free(&dg);
   wr_record_free(&rec);
