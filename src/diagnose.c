@@ -167,6 +167,16 @@ static void features(const wr_record *rec, const wr_table *res, const wr_fit_met
   free(r), free(thm);
 }
 
+/* the features of a fit's residual (one model run) */
+static void residual_features(const wr_fit_result *fit, const wr_record *rec, int use_channels,
+                              wr_residual_features *f, wr_error *err) {
+  wr_table res;
+  wr_fit_metrics m;
+  wr_fit_evaluate(&fit->def, &fit->extra, rec, use_channels, &m, &res, err);
+  features(rec, &res, &m, f);
+  wr_table_free(&res);
+}
+
 static void evidence_text(wr_effect_id e, const wr_residual_features *f, char *buf, size_t n) {
   switch (e) {
   case WR_EFF_INCLINATION:
@@ -297,11 +307,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
   if (!(sig > 0)) sig = 1e-6 * thmax;
   out->sigma_j = sig / thmax;
   /* 2. residual features */
-  wr_table res;
-  wr_fit_metrics m;
-  wr_fit_evaluate(&cur.def, &cur.extra, rec, o.use_channels, &m, &res, err);
-  features(rec, &res, &m, &out->features);
-  wr_table_free(&res);
+  residual_features(&cur, rec, o.use_channels, &out->features, err);
   /* 3-4. the catalogue, greedy by BIC */
   /* screening runs on the first half of the record (at least 2 s): it only
    * ranks the effects; each screened value is then scored on the whole
@@ -316,9 +322,8 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
   unsigned base_profile = 0;
   double t0_lo = NAN, t0_hi = NAN;
   for (int k = 0; k < spec.np; ++k) {
-    if (spec.ids[k] == WR_PAR_T0) base_profile |= WR_PROFILE_T0, wr_param_bounds(def, rec, WR_PAR_T0, &t0_lo, &t0_hi);
-    if (spec.ids[k] == WR_PAR_OFFSET) base_profile |= WR_PROFILE_OFFSET;
-    if (spec.ids[k] == WR_PAR_DRIFT) base_profile |= WR_PROFILE_DRIFT;
+    base_profile |= wr_param_profile_bit(spec.ids[k]);
+    if (spec.ids[k] == WR_PAR_T0) wr_param_bounds(def, rec, WR_PAR_T0, &t0_lo, &t0_hi);
   }
   int used[WR_EFF_COUNT] = {0};
   double cand[WR_EFF_COUNT], cand_best = 0;
@@ -398,10 +403,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
         wr_fit_extra xx = fr.extra;
         xx.profile = base_profile;
         xx.t0_lo = t0_lo, xx.t0_hi = t0_hi;
-        for (int k = 0; k < tr->np; ++k) {
-          if (tr->ids[k] == WR_PAR_OFFSET) xx.profile |= WR_PROFILE_OFFSET;
-          if (tr->ids[k] == WR_PAR_DRIFT) xx.profile |= WR_PROFILE_DRIFT;
-        }
+        for (int k = 0; k < tr->np; ++k) xx.profile |= wr_param_profile_bit(tr->ids[k]);
         wr_fit_metrics mf;
         if (wr_fit_evaluate(&fr.def, &xx, rec, o.use_channels, &mf, NULL, &e2) == WR_OK) {
           tr->j_after = mf.objective;
@@ -464,8 +466,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
         for (int k = 0; k < js.np; ++k) {
           int physical_base = 0;
           for (int b = 0; b < spec.np; ++b)
-            physical_base |= js.ids[k] == spec.ids[b] && js.ids[k] != WR_PAR_T0 && js.ids[k] != WR_PAR_OFFSET &&
-                             js.ids[k] != WR_PAR_DRIFT;
+            physical_base |= js.ids[k] == spec.ids[b] && !wr_param_profile_bit(js.ids[k]);
           if (!physical_base) as.ids[as.np] = js.ids[k], as.lo[as.np] = as.hi[as.np] = NAN, as.np++;
         }
         as.max_evals = 8 + 6 * as.np;
@@ -551,9 +552,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
       }
     }
     /* the evidence for the next round comes from the new residual */
-    wr_fit_evaluate(&cur.def, &cur.extra, rec, o.use_channels, &m, &res, err);
-    features(rec, &res, &m, &out->features);
-    wr_table_free(&res);
+    residual_features(&cur, rec, o.use_channels, &out->features, err);
   }
   /* final check (backward): an effect kept in a later round may only be
    * making up for an earlier joint fit that had not converged.  Refit

@@ -58,6 +58,15 @@ static double default_column_modulus(const wr_model_def *d) {
   return d->units.system == WR_UNITS_KIP_IN_S ? 3825.0 : 3825.0 * 6894757.29;
 }
 
+unsigned wr_param_profile_bit(wr_param_id id) {
+  switch (id) {
+  case WR_PAR_T0: return WR_PROFILE_T0;
+  case WR_PAR_OFFSET: return WR_PROFILE_OFFSET;
+  case WR_PAR_DRIFT: return WR_PROFILE_DRIFT;
+  default: return 0;
+  }
+}
+
 double wr_param_get(const wr_model_def *d, const wr_fit_extra *x, wr_param_id id) {
   switch (id) {
   case WR_PAR_PAD_MODULUS: return d->pad.modulus;
@@ -149,7 +158,8 @@ void wr_param_bounds(const wr_model_def *d, const wr_record *rec, wr_param_id id
 }
 
 /* ---- evaluation -------------------------------------------------------------- */
-/* linear interpolation in a uniformly sampled model column */
+/* linear interpolation in a uniformly sampled model column (its first row
+ * before the series starts: the model is at rest at the drift until t0) */
 static double interp(const wr_table *s, int col, double t0, double h, double t) {
   if (t <= t0) return wr_table_at(s, 0, col);
   double u = (t - t0) / h;
@@ -157,6 +167,13 @@ static double interp(const wr_table *s, int col, double t0, double h, double t) 
   if (i + 1 >= s->nrows) return wr_table_at(s, s->nrows - 1, col);
   double a = u - (double)i;
   return (1 - a) * wr_table_at(s, i, col) + a * wr_table_at(s, i + 1, col);
+}
+
+/* the model's theta at time tm: its rotation, or for a record read from the
+ * top displacement, that displacement read the same way (rigid corner) */
+static double model_theta(const wr_table *s, int cth, int ctop, double ts0, double h, double ys, double b,
+                          double tm) {
+  return ctop >= 0 ? wr_theta_from_top(interp(s, ctop, ts0, h, tm), ys, b) : interp(s, cth, ts0, h, tm);
 }
 
 /* ---- profiled nuisances ----------------------------------------------------------- */
@@ -176,9 +193,7 @@ static double profile_rss(prof_ctx *p, double t0) {
   size_t n = rec->n;
   for (size_t i = 0; i < n; ++i) {
     double tm = rec->t[i] - t0;
-    p->raw[i] = p->ctop >= 0 ? wr_theta_from_top(tm < 0 ? wr_table_at(p->s, 0, p->ctop) : interp(p->s, p->ctop, p->ts0, p->h, tm),
-                                                 p->ys, p->b)
-                             : (tm < 0 ? wr_table_at(p->s, 0, p->cth) : interp(p->s, p->cth, p->ts0, p->h, tm));
+    p->raw[i] = model_theta(p->s, p->cth, p->ctop, p->ts0, p->h, p->ys, p->b, tm);
   }
   /* r = data - model = a + b t + e */
   double sr = 0, st = 0, stt = 0, srt = 0, dn = (double)n;
@@ -325,25 +340,20 @@ wr_status wr_fit_evaluate(const wr_model_def *def_in, const wr_fit_extra *x_in, 
   size_t nl = 0;
   for (size_t i = 0; i < n; ++i) {
     double t = rec->t[i], tm = t - x.t0;
-    double th;
-    if (ctop >= 0)
-      th = wr_theta_from_top(tm < 0 ? wr_table_at(s, 0, ctop) : interp(s, ctop, ts0, h, tm), ys, d.body.half_width);
-    else
-      th = tm < 0 ? wr_table_at(s, 0, cth) : interp(s, cth, ts0, h, tm);
-    thm[i] = th + x.offset + x.drift * t;
+    thm[i] = model_theta(s, cth, ctop, ts0, h, ys, d.body.half_width, tm) + x.offset + x.drift * t;
     double e = rec->theta[i] - thm[i]; /* residual: data - model */
     rss += e * e;
     amax = fmax(amax, fabs(rec->theta[i]));
     for (int l = 0; l < rec->n_leds; ++l) {
       if (cled[l] < 0) continue;
-      double v = tm < 0 ? wr_table_at(s, 0, cled[l]) : interp(s, cled[l], ts0, h, tm);
+      double v = interp(s, cled[l], ts0, h, tm);
       double dl = v - rec->led_dy[l][i];
       led_ss += dl * dl, ++nl;
       led_min = fmin(led_min, rec->led_dy[l][i]), led_max = fmax(led_max, rec->led_dy[l][i]);
     }
     double tdm = NAN;
     if (ctd >= 0) {
-      tdm = tm < 0 ? wr_table_at(s, 0, ctd) : interp(s, ctd, ts0, h, tm);
+      tdm = interp(s, ctd, ts0, h, tm);
       td_ss += (tdm - rec->tendon[i]) * (tdm - rec->tendon[i]);
       td_min = fmin(td_min, rec->tendon[i]), td_max = fmax(td_max, rec->tendon[i]);
     }
@@ -417,7 +427,6 @@ typedef struct fit_ctx {
   int runs, failed;
   double best_j;
   double best_u[WR_FIT_MAX_PARAMS];
-  wr_fit_extra best_x;  /* the profiled nuisances at the best point */
   wr_fit_extra best_in; /* what the best evaluation was given (its release drift) */
   wr_error last_err;
 } fit_ctx;
@@ -461,7 +470,6 @@ static double objective(unsigned n, const double *u, double *grad, void *data) {
   }
   if (m.objective < c->best_j) {
     c->best_j = m.objective;
-    c->best_x = m.used;
     c->best_in = x;
     if (c->extra0.profile & WR_PROFILE_OFFSET) c->extra0.offset = m.used.offset; /* the next runs' release */
     memcpy(c->best_u, u, (size_t)c->spec->np * sizeof *u);
@@ -526,10 +534,10 @@ wr_status wr_fit(const wr_model_def *def, const wr_fit_extra *extra0, const wr_r
   os.np = 0;
   for (int k = 0; k < spec->np; ++k) {
     wr_param_id id = spec->ids[k];
-    if (id == WR_PAR_T0) x0.profile |= WR_PROFILE_T0, x0.t0_lo = out->lo[k], x0.t0_hi = out->hi[k];
-    else if (id == WR_PAR_OFFSET) x0.profile |= WR_PROFILE_OFFSET;
-    else if (id == WR_PAR_DRIFT) x0.profile |= WR_PROFILE_DRIFT;
-    else {
+    unsigned bit = wr_param_profile_bit(id);
+    x0.profile |= bit;
+    if (bit == WR_PROFILE_T0) x0.t0_lo = out->lo[k], x0.t0_hi = out->hi[k];
+    if (!bit) {
       os.ids[os.np] = id, olo[os.np] = out->lo[k], ohi[os.np] = out->hi[k], omap[os.np] = k;
       os.np++;
     }
@@ -545,7 +553,6 @@ wr_status wr_fit(const wr_model_def *def, const wr_fit_extra *extra0, const wr_r
   wr_fit_evaluate(&d, &x, rec, spec->use_channels, &out->before, NULL, &c.last_err);
   c.runs = 1;
   c.best_j = out->before.objective;
-  c.best_x = out->before.used;
   c.best_in = x;
   memcpy(c.best_u, u, sizeof u);
   if (x0.profile & WR_PROFILE_OFFSET) { /* the release follows the best offset from here on */
@@ -598,7 +605,7 @@ wr_status wr_fit(const wr_model_def *def, const wr_fit_extra *extra0, const wr_r
   out->extra.profile = 0;
   for (int k = 0; k < spec->np; ++k) {
     wr_param_id id = spec->ids[k];
-    if (id != WR_PAR_T0 && id != WR_PAR_OFFSET && id != WR_PAR_DRIFT) continue;
+    if (!wr_param_profile_bit(id)) continue;
     out->value[k] = wr_param_get(&out->def, &out->extra, id);
     out->at_bound[k] = id == WR_PAR_T0 && (out->value[k] <= out->lo[k] + 1e-9 || out->value[k] >= out->hi[k] - 1e-9);
   }
@@ -672,14 +679,14 @@ wr_status wr_synth_record(const wr_model_def *truth, const wr_synth_opts *oin, w
     double t = (double)i / o.rate, tm = t - o.pre_time, row[WR_TABLE_MAX_COLS];
     int c = 0;
     row[c++] = t;
-    double th = tm <= 0 ? wr_table_at(s, 0, cth) : interp(s, cth, 0, h, tm);
-    double tp = tm <= 0 ? wr_table_at(s, 0, ctop) : interp(s, ctop, 0, h, tm);
+    double th = interp(s, cth, 0, h, tm);
+    double tp = interp(s, ctop, 0, h, tm);
     double sensor = o.offset + o.drift * t + o.noise * gauss(&seed); /* sensor error [rad] */
     row[c++] = o.top ? tp - d.body.height * sensor : th + sensor;
     for (int l = 0; l < nl; ++l)
-      row[c++] = (tm <= 0 ? wr_table_at(s, 0, cl[l]) : interp(s, cl[l], 0, h, tm)) + o.noise_len * gauss(&seed);
+      row[c++] = interp(s, cl[l], 0, h, tm) + o.noise_len * gauss(&seed);
     if (ctd >= 0)
-      row[c++] = (tm <= 0 ? wr_table_at(s, 0, ctd) : interp(s, ctd, 0, h, tm)) + o.noise_force * gauss(&seed);
+      row[c++] = interp(s, ctd, 0, h, tm) + o.noise_force * gauss(&seed);
     st = wr_table_push(out, row);
   }
   wr_result_free(&r);

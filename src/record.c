@@ -465,7 +465,8 @@ wr_status wr_record_from_table(const wr_table *tab, const char *label, const wr_
     if (!def->sensors[s].bottom) continue;
     char want[40];
     snprintf(want, sizeof want, "%s_dy", def->sensors[s].name);
-    int c = find_col(tab, want, t_names);
+    static const char *const none[] = {NULL};
+    int c = find_col(tab, want, none);
     if (c < 0) continue;
     if (!wr_unit_factor(tab->units[c], 'L', sys, &fled[out->n_leds]))
       return wr_error_set(err, WR_ERR_DATA, tab->names[c], NAN, "%s: column '%s': unit '%s' is not a length",

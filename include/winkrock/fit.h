@@ -91,6 +91,9 @@ typedef struct wr_fit_extra {
   double release_offset;
 } wr_fit_extra;
 
+/* WR_PROFILE_T0 / _OFFSET / _DRIFT for the nuisances wr_fit profiles, 0 for the rest */
+unsigned wr_param_profile_bit(wr_param_id id);
+
 double wr_param_get(const wr_model_def *d, const wr_fit_extra *x, wr_param_id id);
 wr_status wr_param_set(wr_model_def *d, wr_fit_extra *x, wr_param_id id, double v, wr_error *err);
 /* Default search bounds around the declared value (see docs/measured.md). */
