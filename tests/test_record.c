@@ -212,9 +212,12 @@ int main(void) {
     double fv0 = rp.mass * (d.units.g + rp.R * acc * sin(rp.alpha - th0));
     int cfv = wr_table_col(&a.series, "Fv");
     CHECK_REL(wr_table_at(&a.series, 3, cfv), fv0, 2e-3, "Fv at the release, Eq 3-18 with Eq 3-20 [kip]");
-    /* equivalent damping Eq 2-17 from its own definition */
-    double xi = log(fabs(a.sum.theta_peaks[0] / a.sum.theta_peaks[a.sum.n_peaks - 1])) / (M_PI * (double)(a.sum.n_peaks - 1));
-    CHECK_NEAR(a.xi, xi, 1e-12, "xi, Eq 2-17");
+    /* equivalent damping Eq 2-17 against the closed-form decay: the
+     * linearised SRM's n-th peak is Eq 2-19 with the COR it was given */
+    double nh = (double)(a.sum.n_peaks - 1), r0 = th0 / rp.alpha;
+    double thn = rp.alpha * (1 - sqrt(1 - pow(0.9, nh) * (1 - (1 - r0) * (1 - r0))));
+    double xi = log(th0 / thn) / (M_PI * nh);
+    CHECK_REL(a.xi, xi, 5e-3, "xi, Eq 2-17 with the Eq 2-19 peaks of COR 0.9");
     /* without a specimen (analyze with no --case): the same impacts and
      * decay, no energies or forces */
     wr_model_def nobody = wr_default_model_def();
