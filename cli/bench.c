@@ -23,14 +23,16 @@ static double now(void) {
 typedef struct bench_opts {
   const char *spacing, *integration; /* NULL: the case's */
   int ns[16], nn;                    /* spring counts (nn = 0: the default list) */
+  double rtol;                       /* > 0: overrides the case's solver.rtol */
 } bench_opts;
 static int bench_case(const char *case_path, const bench_opts *o, int repeat, int quick);
+static int bench_anatomy(const char *case_path, const bench_opts *o);
 static int bench_modes(const char *case_path, int repeat, int quick);
 
 int cli_bench(int argc, char **argv) {
   const char *case_path = NULL;
-  bench_opts o = {NULL, NULL, {0}, 0};
-  int repeat = 3, quick = 0, modes_only = 0;
+  bench_opts o = {NULL, NULL, {0}, 0, 0.0};
+  int repeat = 3, quick = 0, modes_only = 0, anatomy = 0;
   for (int i = 2; i < argc; ++i) {
     if (!strcmp(argv[i], "--quick")) quick = 1;
     else if (!strcmp(argv[i], "--case") && i + 1 < argc) case_path = argv[++i];
@@ -51,12 +53,22 @@ int cli_bench(int argc, char **argv) {
         p = *end ? end + 1 : end;
       }
     } else if (!strcmp(argv[i], "--modes")) modes_only = 1;
-    else {
+    else if (!strcmp(argv[i], "--anatomy")) anatomy = 1;
+    else if (!strcmp(argv[i], "--rtol") && i + 1 < argc) {
+      char *end;
+      o.rtol = strtod(argv[++i], &end);
+      if (*end || !(o.rtol > 0 && o.rtol < 1)) {
+        fprintf(stderr, "winkrock: --rtol needs a number between 0 and 1, e.g. 1e-4\n");
+        return EXIT_USAGE;
+      }
+    } else {
       fprintf(stderr, "usage: winkrock bench [--case CASE] [--repeat R] [--spacing S] "
-                      "[--integration point|cell] [--springs N1,N2,..] [--modes] [--quick]\n");
+                      "[--integration point|cell] [--springs N1,N2,..] [--rtol R] [--modes] "
+                      "[--anatomy] [--quick]\n");
       return EXIT_USAGE;
     }
   }
+  if (anatomy) return bench_anatomy(case_path ? case_path : "cases/system1_free_3pct.yaml", &o);
   if (repeat < 1 || repeat > 50) repeat = 3;
   if (quick) repeat = 1;
   if (modes_only) return bench_modes(case_path ? case_path : "cases/system2_free_3pct_flexible.yaml", repeat, quick);
@@ -71,7 +83,8 @@ int cli_bench(int argc, char **argv) {
   return bench_modes("cases/system2_free_3pct_flexible.yaml", repeat, quick);
 }
 
-static int bench_case(const char *case_path, const bench_opts *o, int repeat, int quick) {
+/* the case with the bench's overrides (spacing, integration, rtol) */
+static int load_bench_case(const char *case_path, const bench_opts *o, wr_case *cp) {
   const char *spacing = o->spacing;
   wr_case c;
   wr_error err;
@@ -79,6 +92,7 @@ static int bench_case(const char *case_path, const bench_opts *o, int repeat, in
     cli_error(&err);
     return cli_exit_for(err.status);
   }
+  if (o->rtol > 0) c.model.solver.rtol = o->rtol;
   if (spacing) {
     if (!strcmp(spacing, "uniform")) c.model.pad.spacing = WR_SPACING_UNIFORM;
     else if (!strcmp(spacing, "cosine")) c.model.pad.spacing = WR_SPACING_COSINE;
@@ -96,6 +110,41 @@ static int bench_case(const char *case_path, const bench_opts *o, int repeat, in
       return EXIT_USAGE;
     }
   }
+  *cp = c;
+  return EXIT_OK;
+}
+
+/* impacts of a model run's series (wr_series_impacts_fitted, the case's
+ * windows, noise floor 1% of the release drift) */
+static wr_status run_impacts(const wr_model_def *d, const wr_table *t, wr_series_summary *s,
+                             wr_error *err) {
+  size_t n = t->nrows;
+  memset(s, 0, sizeof *s);
+  double *tt = malloc(n * sizeof *tt), *th = malloc(n * sizeof *th), *om = malloc(n * sizeof *om);
+  wr_status st;
+  if (!tt || !th || !om) {
+    st = wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
+  } else {
+    wr_table_column(t, 0, tt);
+    wr_table_column(t, wr_table_col(t, "theta"), th);
+    wr_table_column(t, wr_table_col(t, "theta_dot"), om);
+    wr_rigid_props p = wr_body_rigid_props(&d->body, d->units.g);
+    double guard, window;
+    wr_model_impact_windows(d, &guard, &window);
+    st = wr_series_impacts_fitted(tt, th, om, n, p.I_o, 0.01 * fabs(d->initial.drift), guard,
+                                  window, s, err);
+  }
+  free(tt);
+  free(th);
+  free(om);
+  return st;
+}
+
+static int bench_case(const char *case_path, const bench_opts *o, int repeat, int quick) {
+  wr_case c;
+  wr_error err;
+  int lrc = load_bench_case(case_path, o, &c);
+  if (lrc != EXIT_OK) return lrc;
   const int ns_default[] = {16, 64, 256, 1024, 4096};
   const int *ns_all = o->nn ? o->ns : ns_default;
   int nn = o->nn ? o->nn : (quick ? 3 : 5);
@@ -135,26 +184,15 @@ static int bench_case(const char *case_path, const bench_opts *o, int repeat, in
     /* the outputs whose convergence in N is reported: contact length at
      * release, first quarter period, second peak, first-impact COR */
     const wr_table *t = &r.series;
-    size_t n = t->nrows;
-    double *tt = malloc(n * sizeof *tt), *th = malloc(n * sizeof *th), *om = malloc(n * sizeof *om);
     double peak2 = NAN, cor1 = NAN;
-    if (tt && th && om) {
-      wr_table_column(t, 0, tt);
-      wr_table_column(t, wr_table_col(t, "theta"), th);
-      wr_table_column(t, wr_table_col(t, "theta_dot"), om);
-      wr_series_summary s;
-      wr_error e2;
-      wr_rigid_props p = wr_body_rigid_props(&d.body, d.units.g);
-      if (wr_series_impacts(tt, th, om, n, p.I_o, 0.01 * fabs(d.initial.drift), &s, &e2) == WR_OK) {
-        if (s.n_half > 0) t4 = s.half[0].quarter_period;
-        if (s.n_half > 1) peak2 = s.half[1].theta_peak;
-        if (s.n_impacts > 0) cor1 = s.impacts[0].cor;
-        wr_series_summary_free(&s);
-      }
+    wr_series_summary s;
+    wr_error e2;
+    if (run_impacts(&d, t, &s, &e2) == WR_OK) {
+      if (s.n_half > 0) t4 = s.half[0].quarter_period;
+      if (s.n_half > 1) peak2 = s.half[1].theta_peak;
+      if (s.n_impacts > 0) cor1 = s.impacts[0].cor;
     }
-    free(tt);
-    free(th);
-    free(om);
+    wr_series_summary_free(&s);
     qsort(w, (size_t)repeat, sizeof *w, cmp_d);
     double med = w[repeat / 2];
     printf("%6d %8ld %10.1f %8ld %9ld %8ld %14.4f %9.5f %9.6f %9.6f %9.5f %8.2g\n", ns_all[k],
@@ -236,5 +274,127 @@ static int bench_modes(const char *case_path, int repeat, int quick) {
       fflush(stdout);
       wr_result_free(&r);
     }
+  return EXIT_OK;
+}
+
+/* ---- where the steps go ---------------------------------------------------
+ * One run of the case (the first --springs N, default 64) written at 20 kHz
+ * (IDA steps past the output times and interpolates, so the rate does not
+ * change the steps), and the solver log read around each impact: steps in
+ * the approach (10 ms to 0.5 ms before the crossing: the contact front
+ * sweeping in), the pulse (+-0.5 ms: the impact force on the pad) and after
+ * it (0.5 to 10 ms: ringing, the front sweeping out), with the pulse's peak
+ * force and its width at half the peak.  docs/performance.md reads it. */
+typedef struct log_reader {
+  const wr_table *log;
+  int c_steps, c_cf, c_ef;
+} log_reader;
+
+/* cumulative value of column `col` at the last output time <= t */
+static double log_at(const log_reader *L, int col, double t) {
+  const wr_table *g = L->log;
+  size_t lo = 0, hi = g->nrows;
+  while (hi - lo > 1) {
+    size_t mid = (lo + hi) / 2;
+    if (wr_table_at(g, mid, 0) <= t) lo = mid;
+    else hi = mid;
+  }
+  return wr_table_at(g, lo, col);
+}
+
+static int cmp_l(const void *a, const void *b) {
+  long x = *(const long *)a, y = *(const long *)b;
+  return (x > y) - (x < y);
+}
+
+static int bench_anatomy(const char *case_path, const bench_opts *o) {
+  wr_case c;
+  wr_error err;
+  int lrc = load_bench_case(case_path, o, &c);
+  if (lrc != EXIT_OK) return lrc;
+  wr_model_def d = c.model;
+  if (o->nn) d.pad.n_springs = o->ns[0];
+  d.solver.output_rate = 20000;
+  wr_model *m;
+  if (wr_model_create(&d, &m, &err) != WR_OK) {
+    cli_error(&err);
+    return cli_exit_for(err.status);
+  }
+  wr_result r;
+  memset(&r, 0, sizeof r);
+  double t0 = now();
+  wr_status st = wr_model_run(m, &r, &err);
+  double wall = now() - t0;
+  wr_model_destroy(m);
+  if (st != WR_OK) {
+    cli_error(&err);
+    wr_result_free(&r);
+    return cli_exit_for(st);
+  }
+  const wr_table *t = &r.series;
+  size_t n = t->nrows;
+  wr_series_summary s;
+  double *tt = malloc(n * sizeof *tt), *fv = malloc(n * sizeof *fv);
+  st = run_impacts(&d, t, &s, &err);
+  if (st == WR_OK && (!tt || !fv)) st = wr_error_set(&err, WR_ERR_NOMEM, "", NAN, "out of memory");
+  if (st != WR_OK) {
+    cli_error(&err);
+    free(tt), free(fv);
+    wr_series_summary_free(&s);
+    wr_result_free(&r);
+    return cli_exit_for(st);
+  }
+  wr_table_column(t, 0, tt);
+  wr_table_column(t, wr_table_col(t, "Fv"), fv);
+  log_reader L = {&r.solver_log, wr_table_col(&r.solver_log, "steps"),
+                  wr_table_col(&r.solver_log, "conv_fails"), wr_table_col(&r.solver_log, "err_test_fails")};
+  double W = d.body.mass * d.units.g;
+  printf("winkrock bench --anatomy: %s, N = %d, rtol %.1e, %.3g s: %ld steps, %ld residuals, "
+         "%ld Jacobians (%.0f ms with the 20 kHz output)\n",
+         d.name, d.pad.n_springs, d.solver.rtol, d.solver.duration, r.stats.steps, r.stats.res_evals,
+         r.stats.jac_evals, 1e3 * wall);
+  printf("steps around each impact (approach -10..-0.5 ms, pulse +-0.5 ms, after +0.5..+10 ms);\n"
+         "pulse: peak vertical base force / weight and its width at half the peak (50 us samples)\n");
+  printf("%6s %9s %9s %7s %7s %7s %8s %11s %10s\n", "impact", "t [s]", "approach", "pulse",
+         "after", "total", "conv/err", "peak Fv/W", "width [us]");
+  long *per = malloc((s.n_impacts + 1) * sizeof *per);
+  long near = 0;
+  double prev_end = 0;
+  for (size_t i = 0; i < s.n_impacts && per; ++i) {
+    double ti = s.impacts[i].t;
+    double a0 = fmax(ti - 10e-3, prev_end), a1 = ti - 0.5e-3, b1 = ti + 0.5e-3, c1 = ti + 10e-3;
+    if (i + 1 < s.n_impacts) c1 = fmin(c1, 0.5 * (ti + s.impacts[i + 1].t));
+    prev_end = c1;
+    long sa = (long)(log_at(&L, L.c_steps, a1) - log_at(&L, L.c_steps, a0));
+    long sp = (long)(log_at(&L, L.c_steps, b1) - log_at(&L, L.c_steps, a1));
+    long sf = (long)(log_at(&L, L.c_steps, c1) - log_at(&L, L.c_steps, b1));
+    long cf = (long)(log_at(&L, L.c_cf, c1) - log_at(&L, L.c_cf, a0));
+    long ef = (long)(log_at(&L, L.c_ef, c1) - log_at(&L, L.c_ef, a0));
+    /* the pulse: peak of Fv within +-0.5 ms and the time it stays above half of it */
+    double pk = 0, above = 0;
+    for (size_t k = 1; k < n; ++k)
+      if (fabs(tt[k] - ti) <= 0.5e-3) pk = fmax(pk, fv[k]);
+    for (size_t k = 1; k < n; ++k)
+      if (fabs(tt[k] - ti) <= 0.5e-3 && fv[k] >= 0.5 * pk) above += tt[k] - tt[k - 1];
+    per[i] = sa + sp + sf;
+    near += per[i];
+    if (i < 6 || i + 1 == s.n_impacts)
+      printf("%6zu %9.4f %9ld %7ld %7ld %7ld %4ld/%-3ld %11.1f %10.0f\n", i + 1, ti, sa, sp, sf,
+             per[i], cf, ef, pk / W, 1e6 * above);
+    else if (i == 6)
+      printf("%6s\n", "...");
+  }
+  if (per && s.n_impacts > 0) {
+    qsort(per, s.n_impacts, sizeof *per, cmp_l);
+    printf("%zu impacts: %ld of the %ld steps (%.0f%%) lie within 10 ms of one; median %ld per "
+           "impact; the other %.2f s of the run took %ld\n",
+           s.n_impacts, near, r.stats.steps, 100.0 * near / (double)r.stats.steps,
+           per[s.n_impacts / 2], d.solver.duration - 20e-3 * (double)s.n_impacts,
+           r.stats.steps - near);
+  }
+  free(per);
+  free(tt), free(fv);
+  wr_series_summary_free(&s);
+  wr_result_free(&r);
   return EXIT_OK;
 }

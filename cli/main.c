@@ -28,7 +28,8 @@ static const char *usage_text =
     "                [--out DIR] [--plot]\n"
     "  modes CASE    fixed-base bending frequencies and shapes of the column [--modes N]\n"
     "  bench         cost of System 1 at 3% drift for N = 16 ... 4096 springs\n"
-    "                (bench [--springs 16,64] [--integration point|cell] [--repeat R] [--case CASE])\n"
+    "                (bench [--springs 16,64] [--integration point|cell] [--repeat R] [--case CASE]\n"
+    "                [--rtol R]; bench --anatomy: where the steps go, around each impact)\n"
     "\n"
     "measured records (docs/measured.md):\n"
     "  analyze DATA [--case CASE] [--units U]  impacts, COR, dK, peaks, T/4, base forces (Eq 3-17..3-19),\n"
@@ -200,7 +201,10 @@ typedef struct analysed {
   int ok;
 } analysed;
 
-static analysed analyse(const wr_table *t, double I_o, double theta0, wr_error *err) {
+/* impacts of a model's output: velocities extrapolated from outside the
+ * impact (wr_series_impacts_fitted, windows from the case's pad) */
+static analysed analyse(const wr_table *t, const wr_model_def *d, double I_o, double theta0,
+                        wr_error *err) {
   analysed a;
   memset(&a, 0, sizeof a);
   int ct = wr_table_col(t, "theta"), cw = wr_table_col(t, "theta_dot");
@@ -212,7 +216,11 @@ static analysed analyse(const wr_table *t, double I_o, double theta0, wr_error *
     wr_table_column(t, ct, th);
     if (cw >= 0) wr_table_column(t, cw, om);
     /* noise gate: half cycles below 1% of the release drift are bounce ripples */
-    a.ok = wr_series_impacts(tt, th, cw >= 0 ? om : NULL, n, I_o, 0.01 * fabs(theta0), &a.s, err) ==
+    double guard, window;
+    wr_model_impact_windows(d, &guard, &window);
+    a.ok = (cw >= 0 ? wr_series_impacts_fitted(tt, th, om, n, I_o, 0.01 * fabs(theta0), guard,
+                                               window, &a.s, err)
+                    : wr_series_impacts(tt, th, NULL, n, I_o, 0.01 * fabs(theta0), &a.s, err)) ==
            WR_OK;
   }
   free(tt);
@@ -326,7 +334,7 @@ static void print_summary(const wr_case *c, const wr_result *r, const analysed *
     }
     printf(" (%zu half cycles, %zu impacts in all)\n", a->s.n_half, a->s.n_impacts);
   }
-  printf("\nwrote %s/winkler_series.csv, winkler_impacts.csv, winkler_half_cycles.csv\n", dir);
+  printf("\nwrote %s/winkler_series.csv, winkler_impacts.csv, winkler_half_cycles.csv, winkler_solver.csv\n", dir);
 }
 
 /* Create and run the Winkler model.  Returns -1 (after printing) when the
@@ -423,8 +431,20 @@ static int cmd_run(int argc, char **argv) {
     wr_table_free(&series);
     return EXIT_IO;
   }
+  if (!strcmp(o.model, "winkler")) {
+    /* IDA's counters at each output time: where the run spent its steps */
+    char lpath[1200];
+    snprintf(lpath, sizeof lpath, "%s/winkler_solver.csv", dir);
+    wr_status lst = wr_table_write_csv(&r.solver_log, lpath, &werr);
+    wr_table_free(&r.solver_log);
+    if (lst != WR_OK) {
+      cli_error(&werr);
+      wr_table_free(&series);
+      return EXIT_IO;
+    }
+  }
   wr_error aerr;
-  analysed a = analyse(&series, p.I_o, c.model.initial.drift, &aerr);
+  analysed a = analyse(&series, &c.model, p.I_o, c.model.initial.drift, &aerr);
   if (a.ok && write_analysis(&a, dir, mname, &c.model.units, &werr) != 0) {
     cli_error(&werr);
     return EXIT_IO;
@@ -501,6 +521,7 @@ static int cmd_compare(int argc, char **argv) {
   double rpt_used = NAN;
   if (run_winkler(d, &r, &st[0], &err[0]) != 0) return cli_exit_for(st[0]);
   series[0] = r.series;
+  wr_table_free(&r.solver_log);
   wr_result rr;
   memset(&rr, 0, sizeof rr);
   for (int k = 1; k < NM; ++k) {
@@ -512,6 +533,7 @@ static int cmd_compare(int argc, char **argv) {
       d2.flex.modes = 0;
       if (run_winkler(&d2, &rr, &st[k], &err[k]) != 0) return cli_exit_for(st[k]);
       series[k] = rr.series;
+      wr_table_free(&rr.solver_log);
       continue;
     }
     wr_rigid_def rd;
@@ -528,7 +550,7 @@ static int cmd_compare(int argc, char **argv) {
       cli_error(&werr);
       return EXIT_IO;
     }
-    an[k] = analyse(&series[k], p.I_o, d->initial.drift, &werr);
+    an[k] = analyse(&series[k], d, p.I_o, d->initial.drift, &werr);
     if (an[k].ok) write_analysis(&an[k], dir, names[k], &d->units, &werr);
   }
   print_props(&c);

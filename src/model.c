@@ -238,4 +238,15 @@ long wr_model_neq(const wr_model *m) { return m ? m->neq : 0; }
 void wr_result_free(wr_result *r) {
   if (!r) return;
   wr_table_free(&r->series);
+  wr_table_free(&r->solver_log);
+}
+
+void wr_model_impact_windows(const wr_model_def *d, double *guard, double *window) {
+  wr_rigid_props p = wr_body_rigid_props(&d->body, d->units.g);
+  double depth = d->pad.depth > 0 ? d->pad.depth : d->body.depth;
+  double kwB = d->pad.modulus * depth / d->pad.thickness * 2 * d->body.half_width;
+  double Tv = kwB > 0 && p.mass > 0 ? 2 * M_PI * sqrt(p.mass / kwB) : 0.0;
+  if (!(Tv > 0) || !isfinite(Tv)) Tv = 1e-3; /* no pad (rigid models alone): 1 ms */
+  *guard = 4 * Tv;
+  *window = 20 * Tv;
 }

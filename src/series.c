@@ -253,3 +253,96 @@ cleanup:
   if (st != WR_OK) wr_series_summary_free(out);
   return st;
 }
+
+/* least-squares polynomial of degree `deg` (1 or 2) in x = t - tc through
+ * (t, v) over [a, b]: coefficients c[0..deg]; 0 when the window holds fewer
+ * than deg + 2 samples or the system is singular */
+static int fit_poly(const double *t, const double *v, size_t n, double a, double b, double tc,
+                    int deg, double *c) {
+  size_t lo = 0, hi = n;
+  while (lo < hi) { /* first sample with t >= a */
+    size_t mid = (lo + hi) / 2;
+    if (t[mid] < a) lo = mid + 1;
+    else hi = mid;
+  }
+  double h = 0.5 * (b - a); /* x scaled to O(1) for the normal equations */
+  double S[5] = {0, 0, 0, 0, 0}, R[3] = {0, 0, 0};
+  size_t m = 0;
+  for (size_t j = lo; j < n && t[j] <= b; ++j, ++m) {
+    double x = (t[j] - tc) / h, p = 1;
+    for (int q = 0; q < 5; ++q) {
+      if (q < 3) R[q] += p * v[j];
+      S[q] += p;
+      p *= x;
+    }
+  }
+  if (m < (size_t)deg + 2) return 0;
+  if (deg == 1) {
+    double det = S[0] * S[2] - S[1] * S[1];
+    if (!(fabs(det) > 0)) return 0;
+    c[0] = (S[2] * R[0] - S[1] * R[1]) / det;
+    c[1] = (S[0] * R[1] - S[1] * R[0]) / det / h;
+    return 1;
+  }
+  /* normal equations A c = R with A_ij = S[i + j], by Cramer's rule */
+  double A[3][3] = {{S[0], S[1], S[2]}, {S[1], S[2], S[3]}, {S[2], S[3], S[4]}};
+  double det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
+               A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
+               A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+  if (!(fabs(det) > 0)) return 0;
+  for (int k = 0; k < 3; ++k) {
+    double M[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) M[i][j] = j == k ? R[i] : A[i][j];
+    double dk = M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) -
+                M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
+                M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0]);
+    c[k] = dk / det / (k == 0 ? 1.0 : (k == 1 ? h : h * h));
+  }
+  return 1;
+}
+
+wr_status wr_series_impacts_fitted(const double *t, const double *theta,
+                                   const double *theta_dot, size_t n, double I_o,
+                                   double theta_floor, double guard, double window,
+                                   wr_series_summary *out, wr_error *err) {
+  if (!theta_dot || !(guard >= 0) || !isfinite(guard) || !(window > 0) || !isfinite(window)) {
+    if (out) memset(out, 0, sizeof *out);
+    return wr_error_set(err, WR_ERR_INPUT, !theta_dot ? "theta_dot" : "window", NAN,
+                        "impact velocity fit needs theta_dot, guard >= 0 and window > 0 [s]");
+  }
+  wr_status st = wr_series_impacts(t, theta, theta_dot, n, I_o, theta_floor, out, err);
+  if (st != WR_OK) return st;
+  for (size_t i = 0; i < out->n_impacts; ++i) {
+    wr_impact *im = &out->impacts[i];
+    double tc = im->t, tp = out->half[i].t_peak, tn = t[n - 1];
+    for (size_t k = 0; k < out->n_peaks; ++k)
+      if (out->t_peaks[k] > tc) {
+        tn = out->t_peaks[k];
+        break;
+      }
+    double sa = tc - tp, sd = tn - tc, c[3];
+    double ga = fmin(guard, 0.1 * sa), wa = fmin(window, 0.5 * sa);
+    double gd = fmin(guard, 0.1 * sd), wd = fmin(window, 0.5 * sd);
+    /* the crossing of the approach branch: theta's quadratic over the
+     * approach window continued to zero (two Newton steps from the sampled
+     * crossing), not the chord across the velocity jump between samples */
+    if (fit_poly(t, theta, n, tc - ga - wa, tc - ga, tc, 2, c)) {
+      double x = 0;
+      for (int it = 0; it < 3; ++it) {
+        double f = c[0] + x * (c[1] + x * c[2]), df = c[1] + 2 * x * c[2];
+        if (!(fabs(df) > 0)) break;
+        x -= f / df;
+      }
+      if (fabs(x) < fmax(ga, 0.5 * (t[1] - t[0])) && isfinite(x)) tc += x;
+    }
+    im->t = tc;
+    /* velocities: lines through theta_dot (robust to the ringing) at the crossing */
+    if (fit_poly(t, theta_dot, n, tc - ga - wa, tc - ga, tc, 1, c)) im->theta_dot_approach = c[0];
+    if (fit_poly(t, theta_dot, n, tc + gd, tc + gd + wd, tc, 1, c)) im->theta_dot_depart = c[0];
+    double ap = im->theta_dot_approach, dp = im->theta_dot_depart;
+    im->cor = ap != 0.0 ? (dp / ap) * (dp / ap) : NAN;
+    im->dK = 0.5 * I_o * (ap * ap - dp * dp);
+  }
+  return WR_OK;
+}

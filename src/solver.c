@@ -119,6 +119,36 @@ enum {
   C_DYLD, C_DMOD, C_TOPF, C_RELROT, C_ETOT, C_BAL, C_NFIXED
 };
 
+/* the solver log: IDA's counters at each output time, cumulative from t = 0 */
+enum { L_T, L_STEPS, L_RES, L_JAC, L_NEWTON, L_CONV_FAIL, L_ERR_FAIL, L_H, L_ORDER, L_NCOLS };
+static void setup_log_columns(wr_table *t) {
+  static const char *const names[L_NCOLS] = {"t", "steps", "residuals", "jacobians", "newton_iters",
+                                             "conv_fails", "err_test_fails", "h_last", "order"};
+  wr_table_init(t);
+  for (int j = 0; j < L_NCOLS; ++j) wr_table_add_col(t, names[j], j == L_T || j == L_H ? "s" : "1");
+}
+
+static wr_status push_log_row(void *mem, double t, wr_table *log) {
+  double row[L_NCOLS] = {t, 0, 0, 0, 0, 0, 0, 0, 0};
+  if (mem) {
+    long v[6] = {0, 0, 0, 0, 0, 0};
+    realtype h = 0;
+    int q = 0;
+    IDAGetNumSteps(mem, &v[0]);
+    IDAGetNumResEvals(mem, &v[1]);
+    IDAGetNumJacEvals(mem, &v[2]);
+    IDAGetNumNonlinSolvIters(mem, &v[3]);
+    IDAGetNumNonlinSolvConvFails(mem, &v[4]);
+    IDAGetNumErrTestFails(mem, &v[5]);
+    IDAGetLastStep(mem, &h);
+    IDAGetLastOrder(mem, &q);
+    for (int j = 0; j < 6; ++j) row[L_STEPS + j] = (double)v[j];
+    row[L_H] = h;
+    row[L_ORDER] = q;
+  }
+  return wr_table_push(log, row);
+}
+
 static void setup_columns(const wr_model *m, wr_table *t) {
   const wr_units *u = &m->def.units;
   char fl[WR_NAME_LEN];
@@ -337,6 +367,7 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
   if (!m || !r) return wr_error_set(err, WR_ERR_INPUT, "", NAN, "null argument");
   memset(r, 0, sizeof *r);
   setup_columns(m, &r->series);
+  setup_log_columns(&r->solver_log);
   const wr_solver_def *sd = &m->def.solver;
   const wr_body_def *b = &m->def.body;
   wr_status st = WR_OK;
@@ -403,7 +434,7 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
   double E0 = row[C_ETOT];
   r->stats.energy_ref = E0 > 0 ? E0 : fabs(E0) + 1e-300;
   row[C_BAL] = 0.0;
-  if (wr_table_push(&r->series, row) != WR_OK) {
+  if (wr_table_push(&r->series, row) != WR_OK || push_log_row(NULL, 0.0, &r->solver_log) != WR_OK) {
     st = wr_error_set(err, WR_ERR_NOMEM, "", 0.0, "out of memory");
     goto cleanup;
   }
@@ -473,7 +504,7 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
     }
     fill_row(m, &rest, tret, y, ypd, qv, E0, row);
     maxbal = fmax(maxbal, fabs(row[C_BAL]) / r->stats.energy_ref);
-    if (wr_table_push(&r->series, row) != WR_OK) {
+    if (wr_table_push(&r->series, row) != WR_OK || push_log_row(mem, tret, &r->solver_log) != WR_OK) {
       st = wr_error_set(err, WR_ERR_NOMEM, "", tret, "out of memory at t = %g s", tret);
       break;
     }

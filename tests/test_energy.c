@@ -32,6 +32,18 @@ static double run(wr_model_def d, double *dissipated, double *max_abs_theta_end,
   *max_abs_theta_end = thend;
   printf("     steps %ld, wall %.2f s, E_ref %.5g, max |balance| %.3g\n", r.stats.steps,
          r.stats.wall_seconds, r.stats.energy_ref, worst);
+  /* the solver log: a row per output row, counters never falling, and its
+   * last row IDA's own totals for the run (r.stats) */
+  const wr_table *g = &r.solver_log;
+  int ls = wr_table_col(g, "steps"), lr = wr_table_col(g, "residuals"), lj = wr_table_col(g, "jacobians");
+  int mono = ls >= 0 && lr >= 0 && lj >= 0 && g->nrows == r.series.nrows;
+  for (size_t i = 1; mono && i < g->nrows; ++i)
+    mono = wr_table_at(g, i, ls) >= wr_table_at(g, i - 1, ls) &&
+           wr_table_at(g, i, 0) == wr_table_at(&r.series, i, 0);
+  CHECK_TRUE(mono && wr_table_at(g, g->nrows - 1, ls) == (double)r.stats.steps &&
+                 wr_table_at(g, g->nrows - 1, lr) == (double)r.stats.res_evals &&
+                 wr_table_at(g, g->nrows - 1, lj) == (double)r.stats.jac_evals,
+             "solver log: one row per output time, steps non-decreasing, last row = the run's totals");
   double rel = worst / r.stats.energy_ref;
   wr_result_free(&r);
   wr_model_destroy(m);

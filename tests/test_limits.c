@@ -55,6 +55,7 @@ static wr_table run(wr_model_def d) {
   wr_result r;
   if (wr_model_run(m, &r, &err) != WR_OK) { printf("run: %s\n", err.message); exit(1); }
   wr_model_destroy(m);
+  wr_table_free(&r.solver_log);
   return r.series;
 }
 

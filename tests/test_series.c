@@ -335,7 +335,107 @@ static void test_bad_input(void) {
   wr_series_summary_free(&s);
 }
 
+/* ---- a finite-duration impact with ringing (the Winkler pad's) ----------
+ * theta is the analytic linearised SRM above (crossings at t_imp exactly);
+ * theta_dot goes from the pre-impact branch (its cosh continued past the
+ * crossing) to the post-impact branch (continued before it) through a smooth
+ * step 0.5 (1 + tanh((t - t_imp)/tau_p)) of tau_p = 0.1 ms, with a ringing
+ * A exp(-(t - t_imp)/T_r) sin(2 pi f_r (t - t_imp)) after it (T_r = 2 ms,
+ * f_r = 1.8 kHz: System 1's pad).  The rigid-body answer is the SRM's:
+ * approach w1, departure w2 = sqrt(r) w1 at t_imp, COR = r.
+ * - Without ringing, wr_series_impacts_fitted must return r at any sample
+ *   rate to the error of a line fitted to the sinh-shaped rate: the LS line
+ *   through c x^2 over [g, g + w] misses c (g (g + w) + w^2/6) at x = 0;
+ *   with c = |d3 theta/dt3| / 2 = p^2 w1 / 2 that is 5.6e-5 rad/s, 2e-4 of
+ *   the rate, on each side, so |COR - r| <= 2 (2e-4 + 2e-4) = 8e-4 at worst
+ *   (the sides' biases partly cancel; asserted 4e-4).  The crossing is the
+ *   approach branch's quadratic continued to zero: within 2 us of t_imp,
+ *   where the chord between samples is off by up to dt (w1 - w2) / (4 w2)
+ *   = 27 us at 500 Hz.  The window maxima of wr_series_impacts read
+ *   whichever sample falls in the pulse (printed, ~1e-2 off).
+ * - With a ringing of 2% of the approach rate (100x System 1's, 4e-5 of
+ *   0.26 rad/s), sampled at >= 5 kHz, the 11 ms window spans 20 ringing
+ *   periods starting 2.2 ms = 1.1 T_r after the crossing: the line's
+ *   intercept moves by at most about the ringing left there over the
+ *   number of periods, 2% e^-1.1 / 20 ~ 3e-4 of w2, so COR within 1e-3.
+ *   (Below 5 kHz the ringing aliases into a slow wave the window cannot
+ *   average: printed, not asserted.) */
+static void pulse_eval(const srm_truth *s, double ring, double t, double *th, double *w) {
+  srm_eval(s, t, th, w);
+  int k = 0; /* the impact nearest to t */
+  for (int j = 1; j < NHALF - 1; ++j)
+    if (fabs(t - s->t_imp[j]) < fabs(t - s->t_imp[k])) k = j;
+  double S = (k % 2) ? -1.0 : 1.0, dt = t - s->t_imp[k];
+  /* pre-impact branch of half k and post-impact branch of half k + 1 */
+  double dpre = s->alpha - s->A[k], dpost = s->alpha - s->A[k + 1];
+  double wpre = -S * dpre * s->p * sinh(s->p * (t - s->t_pk[k]));
+  double wpost = S * dpost * s->p * sinh(s->p * (t - s->t_pk[k + 1]));
+  double st = 0.5 * (1.0 + tanh(dt / 1e-4));
+  *w = wpre * (1.0 - st) + wpost * st;
+  if (dt > 0) *w += ring * s->w1[k] * exp(-dt / 2e-3) * sin(2 * PI * 1800.0 * dt);
+}
+
+/* worst |COR - r| over the first 3 impacts, fitted and window maxima */
+static void pulse_case(const srm_truth *s, double ring, double fs, double *wf, double *wm,
+                       double *wt) {
+  double t_end = s->t_imp[3] + 0.5 * tau(s, s->A[4]);
+  size_t n = (size_t)floor(t_end * fs) + 1;
+  double *t = malloc(n * sizeof *t), *th = malloc(n * sizeof *th), *w = malloc(n * sizeof *w);
+  *wf = *wm = *wt = INFINITY;
+  if (!t || !th || !w) goto done;
+  for (size_t i = 0; i < n; ++i) {
+    t[i] = (i + 0.37) / fs; /* samples not aligned with the crossings */
+    pulse_eval(s, ring, t[i], &th[i], &w[i]);
+  }
+  wr_series_summary fit, mx;
+  wr_error err;
+  wr_status a = wr_series_impacts_fitted(t, th, w, n, 1.0, 0.0, 2.2e-3, 11e-3, &fit, &err);
+  wr_status b = wr_series_impacts(t, th, w, n, 1.0, 0.0, &mx, &err);
+  if (a == WR_OK && b == WR_OK && fit.n_impacts >= 3 && mx.n_impacts >= 3) {
+    *wf = *wm = *wt = 0;
+    for (size_t k = 0; k < 3; ++k) {
+      *wt = fmax(*wt, fabs(fit.impacts[k].t - s->t_imp[k]));
+      *wf = fmax(*wf, fabs(fit.impacts[k].cor - s->r));
+      *wm = fmax(*wm, fabs(mx.impacts[k].cor - s->r));
+    }
+  }
+  wr_series_summary_free(&fit);
+  wr_series_summary_free(&mx);
+done:
+  free(t), free(th), free(w);
+}
+
+static void test_fitted_pulse(void) {
+  srm_truth s;
+  srm_build(&s, 2.8569, 0.17604, 0.9, 0.03);
+  const double rates[5] = {500, 1000, 2000, 5000, 20000};
+  double pf = 0, pm = 0, rf = 0, pt = 0;
+  for (int q = 0; q < 5; ++q) {
+    double wf, wm, wt, rfq, rmq, rtq;
+    pulse_case(&s, 0.0, rates[q], &wf, &wm, &wt);
+    pulse_case(&s, 0.02, rates[q], &rfq, &rmq, &rtq);
+    printf("  pulse %5g Hz: |COR - 0.9| fitted %.1e (ringing 2%%: %.1e), window maxima %.1e; "
+           "|t - t_imp| %.1e s\n", rates[q], wf, rfq, wm, wt);
+    pf = fmax(pf, wf), pm = fmax(pm, wm), pt = fmax(pt, wt);
+    if (rates[q] >= 5000) rf = fmax(rf, rfq);
+  }
+  CHECK_NEAR(pf, 0.0, 4e-4, "pulse without ringing, 0.5-20 kHz: fitted COR = 0.9 within 4e-4");
+  CHECK_NEAR(pt, 0.0, 2e-6, "pulse without ringing: impact time = t_imp within 2 us");
+  CHECK_NEAR(rf, 0.0, 1e-3, "pulse with 2% ringing, 5-20 kHz: fitted COR = 0.9 within 1e-3");
+  /* bad input */
+  double t3[3] = {0, 1, 2}, z3[3] = {1, -1, 1};
+  wr_series_summary x;
+  wr_error err;
+  CHECK_TRUE(wr_series_impacts_fitted(t3, z3, NULL, 3, 1.0, 0.0, 1e-3, 1e-2, &x, &err) == WR_ERR_INPUT &&
+                 strcmp(err.field, "theta_dot") == 0,
+             "fitted without theta_dot -> WR_ERR_INPUT naming theta_dot");
+  CHECK_TRUE(wr_series_impacts_fitted(t3, z3, z3, 3, 1.0, 0.0, 1e-3, 0.0, &x, &err) == WR_ERR_INPUT,
+             "fitted with window 0 -> WR_ERR_INPUT");
+  wr_series_summary_free(&x);
+}
+
 int main(void) {
+  test_fitted_pulse();
   test_srm_series(120.0, 1);
   test_srm_series(1e4, 1);
   test_srm_series(1e4, 0);

@@ -228,10 +228,22 @@ typedef struct wr_stats {
 typedef struct wr_result {
   wr_status status;  /* WR_OK, WR_OVERTURNED or the error that stopped the run */
   wr_table series;   /* one row per output time (see docs/outputs.md) */
+  wr_table solver_log; /* one row per output time: IDA's cumulative counters (steps,
+                          residuals, Jacobians, Newton iterations, convergence and
+                          error-test failures) and its last step size and order,
+                          to see where a run spends its steps (docs/performance.md) */
   wr_stats stats;
   double t_end;      /* last time reached */
 } wr_result;
 void wr_result_free(wr_result *r);
+
+/* Windows for wr_series_impacts_fitted on this model's output (and on the
+ * rigid models' run from the same case, so that compare reads both alike):
+ * guard = 4 T_v, window = 20 T_v [s], T_v = 2 pi sqrt(M / (k_w B)) the
+ * period of the pad's vertical mode (System 1 on grout: 2.2 and 11 ms).
+ * The impact pulse lasts well under T_v; the ringing it leaves is averaged
+ * over ~20 periods by the line fit. */
+void wr_model_impact_windows(const wr_model_def *d, double *guard, double *window);
 
 /* Integrate from the static equilibrium at the initial drift.  On failure the
  * rows computed so far stay in r->series and r->status/err say what stopped

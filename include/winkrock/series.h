@@ -83,6 +83,27 @@ wr_status wr_series_impacts(const double *t, const double *theta,
                             double theta_floor, wr_series_summary *out,
                             wr_error *err);
 
+/* The same analysis for a finely sampled series with a finite-duration
+ * impact (model output: the Winkler pad's impact lasts ~0.1-1 ms and rings
+ * after): the approach (departure) velocity is the value at the crossing of
+ * the least-squares line through theta_dot over
+ *   [t_c - guard - window, t_c - guard]   ([t_c + guard, t_c + guard + window]),
+ * the rigid-body velocity extrapolated from outside the impact, so that it
+ * does not depend on where the samples fall within the pulse (the window
+ * maxima of wr_series_impacts do: COR 0.93 to 0.99 for one Winkler run
+ * written at 1 to 20 kHz).  The impact time is the approach branch's
+ * crossing: a quadratic through theta over the approach window continued to
+ * zero (not the chord between the samples across the velocity jump).  Each
+ * side is clipped to its half cycle (guard
+ * <= 10%, window <= 50% of the time from the peak to the crossing, or from
+ * the crossing to the next peak); a side whose window holds fewer than 3
+ * samples keeps the window maximum.  theta_dot is required; guard >= 0 and
+ * window > 0 [s].  Everything else as wr_series_impacts. */
+wr_status wr_series_impacts_fitted(const double *t, const double *theta,
+                                   const double *theta_dot, size_t n, double I_o,
+                                   double theta_floor, double guard, double window,
+                                   wr_series_summary *out, wr_error *err);
+
 /* Free the arrays and zero the counts (safe on a zeroed or freed summary). */
 void wr_series_summary_free(wr_series_summary *s);
 
