@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "dae.h"
+#include "winkrock/modes.h"
 
 wr_solver_def wr_default_solver_def(void) {
   wr_solver_def s;
@@ -249,4 +250,14 @@ void wr_model_impact_windows(const wr_model_def *d, double *guard, double *windo
   if (!(Tv > 0) || !isfinite(Tv)) Tv = 1e-3; /* no pad (rigid models alone): 1 ms */
   *guard = 4 * Tv;
   *window = 20 * Tv;
+  /* a flexible column vibrates in its first mode after every impact, lightly
+   * damped, over the whole half cycle: the fit then spans two of its periods */
+  if (d->flex.modes > 0 && d->has_geometry && d->flex.modulus > 0) {
+    wr_modes md;
+    wr_error e;
+    if (wr_column_modes(&d->geometry, &d->flex, 1, &md, &e) == WR_OK) {
+      if (md.omega[0] > 0) *window = fmax(*window, 2 * (2 * M_PI / md.omega[0]));
+      wr_modes_free(&md);
+    }
+  }
 }

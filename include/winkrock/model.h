@@ -242,7 +242,10 @@ void wr_result_free(wr_result *r);
  * guard = 4 T_v, window = 20 T_v [s], T_v = 2 pi sqrt(M / (k_w B)) the
  * period of the pad's vertical mode (System 1 on grout: 2.2 and 11 ms).
  * The impact pulse lasts well under T_v; the ringing it leaves is averaged
- * over ~20 periods by the line fit. */
+ * over ~20 periods by the line fit.  With flexible-column modes the window
+ * is at least two periods of the first mode, whose lightly damped vibration
+ * rides on theta_dot for the whole half cycle (System 2: 86 ms; the SRM's
+ * COR then reads back 6e-4 low, the curvature of its rate over that span). */
 void wr_model_impact_windows(const wr_model_def *d, double *guard, double *window);
 
 /* Integrate from the static equilibrium at the initial drift.  On failure the
