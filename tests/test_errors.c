@@ -61,19 +61,20 @@ static void expect_case_error(const char *text, const char *field, const char *l
   CHECK_TRUE(st < 0 && named, what);
 }
 
-/* run the CLI; return its exit status and capture stderr */
-static int run_cli(const char *args, char *errbuf, size_t n) {
+/* run the CLI; return its exit status and capture its stderr (or stdout) */
+static int run_cli_stream(const char *args, char *buf, size_t n, int want_stdout) {
   const char *cli = getenv("WR_CLI");
   if (!cli) cli = "./winkrock";
   char cmd[2048];
-  snprintf(cmd, sizeof cmd, "%s %s 2>&1 >/dev/null", cli, args);
+  snprintf(cmd, sizeof cmd, "%s %s %s", cli, args, want_stdout ? "2>/dev/null" : "2>&1 >/dev/null");
   FILE *p = popen(cmd, "r");
   if (!p) return -1;
-  size_t got = fread(errbuf, 1, n - 1, p);
-  errbuf[got] = '\0';
+  size_t got = fread(buf, 1, n - 1, p);
+  buf[got] = '\0';
   int st = pclose(p);
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
+static int run_cli(const char *args, char *errbuf, size_t n) { return run_cli_stream(args, errbuf, n, 0); }
 
 static void write_file(const char *path, const char *text) {
   FILE *f = fopen(path, "w");
@@ -198,6 +199,17 @@ int main(void) {
   CHECK_TRUE(code == 4 && strstr(msg, "overturned at t ="), "CLI: overturning -> exit 4 with the time");
   snprintf(path, sizeof path, "%s/over/winkler_series.csv", dir);
   CHECK_TRUE(access(path, R_OK) == 0, "CLI: the series up to the overturn was written");
+  snprintf(path, sizeof path, "%s/over/winkler_solver.csv", dir);
+  CHECK_TRUE(access(path, R_OK) == 0, "CLI: the solver log up to the overturn was written");
+  /* bench: a bad --rtol is a usage error; --anatomy reads a short run's impacts */
+  code = run_cli("bench --rtol 2", msg, sizeof msg);
+  CHECK_TRUE(code == 1 && strstr(msg, "--rtol"), "CLI bench: --rtol 2 -> usage error naming it");
+  snprintf(path, sizeof path, "%s/good.yaml", dir);
+  write_file(path, subst("6000", "0.03"));
+  snprintf(args, sizeof args, "bench --anatomy --springs 8 --case %s", path);
+  code = run_cli_stream(args, msg, sizeof msg, 1);
+  CHECK_TRUE(code == 0 && strstr(msg, "impacts:") && strstr(msg, "steps around each impact"),
+             "CLI bench --anatomy on a 1 s case: exit 0, the per-impact table and its summary");
   snprintf(args, sizeof args, "run %s/none.yaml", dir);
   code = run_cli(args, msg, sizeof msg);
   CHECK_TRUE(code == 5 && strstr(msg, "cannot open"), "CLI: missing case file -> exit 5");
