@@ -62,9 +62,14 @@ static int ewt_fn(N_Vector yy, N_Vector ew, void *ud) {
   const wr_foundation *f = &m->fnd;
   for (int i = 0; i < f->n; ++i) {
     long r = f->off + (long)f->per * i;
-    w[r] = 1.0 / (rtol * fabs(y[r]) + m->atol_force);
+    /* a spring's forces to the force its own position tolerance makes,
+     * k_i atol_len (= kt_i atol_e), as the tangential deformation already is:
+     * the forces are algebraic (out of the error test) and this only says
+     * when Newton has converged them */
+    double af = fmax(m->atol_force, f->k[i] * m->atol_len);
+    w[r] = 1.0 / (rtol * fabs(y[r]) + af);
     if (f->tangential) {
-      w[r + 1] = 1.0 / (rtol * fabs(y[r + 1]) + m->atol_force);
+      w[r + 1] = 1.0 / (rtol * fabs(y[r + 1]) + af);
       w[r + 2] = 1.0 / (rtol * fabs(y[r + 2]) + m->atol_e);
     }
   }
