@@ -27,7 +27,7 @@ typedef struct bench_opts {
 } bench_opts;
 static int bench_case(const char *case_path, const bench_opts *o, int repeat, int quick);
 static int bench_anatomy(const char *case_path, const bench_opts *o);
-static int bench_modes(const char *case_path, int repeat, int quick);
+static int bench_modes(const char *case_path, const bench_opts *o, int repeat, int quick);
 
 int cli_bench(int argc, char **argv) {
   const char *case_path = NULL;
@@ -71,7 +71,8 @@ int cli_bench(int argc, char **argv) {
   if (anatomy) return bench_anatomy(case_path ? case_path : "cases/system1_free_3pct.yaml", &o);
   if (repeat < 1 || repeat > 50) repeat = 3;
   if (quick) repeat = 1;
-  if (modes_only) return bench_modes(case_path ? case_path : "cases/system2_free_3pct_flexible.yaml", repeat, quick);
+  if (modes_only)
+    return bench_modes(case_path ? case_path : "cases/system2_free_3pct_flexible.yaml", &o, repeat, quick);
   if (case_path) return bench_case(case_path, &o, repeat, quick);
   /* the free-rocking case of issue 2 and the controlled-rocking case of issue 3 */
   int rc = bench_case("cases/system1_free_3pct.yaml", &o, repeat, quick);
@@ -80,7 +81,7 @@ int cli_bench(int argc, char **argv) {
   rc = bench_case("cases/system1_cr_5p5kip_3pct.yaml", &o, repeat, quick);
   if (rc != EXIT_OK) return rc;
   printf("\n");
-  return bench_modes("cases/system2_free_3pct_flexible.yaml", repeat, quick);
+  return bench_modes("cases/system2_free_3pct_flexible.yaml", &o, repeat, quick);
 }
 
 /* the case with the bench's overrides (spacing, integration, rtol) */
@@ -222,14 +223,13 @@ static int bench_case(const char *case_path, const bench_opts *o, int repeat, in
 }
 
 /* System 2 with 0, 1 and 3 bending modes: the modes must keep the cost linear in N */
-static int bench_modes(const char *case_path, int repeat, int quick) {
+static int bench_modes(const char *case_path, const bench_opts *o, int repeat, int quick) {
   wr_case c;
   wr_error err;
-  if (wr_case_load(case_path, &c, &err) != WR_OK) {
-    cli_error(&err);
-    return cli_exit_for(err.status);
-  }
-  printf("winkrock bench: %s with 0, 1, 3 column modes; median of %d\n", c.model.name, repeat);
+  int lrc = load_bench_case(case_path, o, &c);
+  if (lrc != EXIT_OK) return lrc;
+  printf("winkrock bench: %s with 0, 1, 3 column modes; rtol %.1e; median of %d\n", c.model.name,
+         c.model.solver.rtol, repeat);
   printf("%6s %6s %8s %10s %8s %14s %9s %10s\n", "modes", "N", "unknowns", "wall [ms]", "steps",
          "us/step/spring", "T/4 [s]", "max bal");
   const int modes[3] = {0, 1, 3}, ns[2] = {64, 1024};
@@ -359,12 +359,17 @@ static int bench_anatomy(const char *case_path, const bench_opts *o) {
          "after", "total", "conv/err", "peak Fv/W", "width [us]");
   long *per = malloc((s.n_impacts + 1) * sizeof *per);
   long near = 0;
-  double prev_end = 0;
+  double prev_end = 0, span = 0; /* the time the windows cover */
   for (size_t i = 0; i < s.n_impacts && per; ++i) {
     double ti = s.impacts[i].t;
-    double a0 = fmax(ti - 10e-3, prev_end), a1 = ti - 0.5e-3, b1 = ti + 0.5e-3, c1 = ti + 10e-3;
+    /* windows clipped at t = 0 and half-way to the neighbouring impacts,
+     * each boundary no earlier than the one before it */
+    double c1 = ti + 10e-3;
     if (i + 1 < s.n_impacts) c1 = fmin(c1, 0.5 * (ti + s.impacts[i + 1].t));
+    double a0 = fmax(ti - 10e-3, prev_end);
+    double a1 = fmin(fmax(ti - 0.5e-3, a0), c1), b1 = fmin(fmax(ti + 0.5e-3, a1), c1);
     prev_end = c1;
+    span += c1 - a0;
     long sa = (long)(log_at(&L, L.c_steps, a1) - log_at(&L, L.c_steps, a0));
     long sp = (long)(log_at(&L, L.c_steps, b1) - log_at(&L, L.c_steps, a1));
     long sf = (long)(log_at(&L, L.c_steps, c1) - log_at(&L, L.c_steps, b1));
@@ -389,8 +394,7 @@ static int bench_anatomy(const char *case_path, const bench_opts *o) {
     printf("%zu impacts: %ld of the %ld steps (%.0f%%) lie within 10 ms of one; median %ld per "
            "impact; the other %.2f s of the run took %ld\n",
            s.n_impacts, near, r.stats.steps, 100.0 * near / (double)r.stats.steps,
-           per[s.n_impacts / 2], d.solver.duration - 20e-3 * (double)s.n_impacts,
-           r.stats.steps - near);
+           per[s.n_impacts / 2], r.t_end - span, r.stats.steps - near);
   }
   free(per);
   free(tt), free(fv);

@@ -429,6 +429,7 @@ static int cmd_run(int argc, char **argv) {
   if (wr_table_write_csv(&series, path, &werr) != WR_OK) {
     cli_error(&werr);
     wr_table_free(&series);
+    wr_table_free(&r.solver_log);
     return EXIT_IO;
   }
   if (!strcmp(o.model, "winkler")) {

@@ -313,6 +313,7 @@ wr_status wr_series_impacts_fitted(const double *t, const double *theta,
   }
   wr_status st = wr_series_impacts(t, theta, theta_dot, n, I_o, theta_floor, out, err);
   if (st != WR_OK) return st;
+  double dt_mean = (t[n - 1] - t[0]) / (double)(n - 1);
   for (size_t i = 0; i < out->n_impacts; ++i) {
     wr_impact *im = &out->impacts[i];
     double tc = im->t, tp = out->half[i].t_peak, tn = t[n - 1];
@@ -324,22 +325,35 @@ wr_status wr_series_impacts_fitted(const double *t, const double *theta,
     double sa = tc - tp, sd = tn - tc, c[3];
     double ga = fmin(guard, 0.1 * sa), wa = fmin(window, 0.5 * sa);
     double gd = fmin(guard, 0.1 * sd), wd = fmin(window, 0.5 * sd);
-    /* the crossing of the approach branch: theta's quadratic over the
-     * approach window continued to zero (two Newton steps from the sampled
-     * crossing), not the chord across the velocity jump between samples */
-    if (fit_poly(t, theta, n, tc - ga - wa, tc - ga, tc, 2, c)) {
+    /* the crossing of the approach branch: theta's quadratic over the last
+     * 5 guards of the approach window (short: over a long window, a flexible
+     * column's 86 ms, the quadratic misses theta's curvature by ~40 us at
+     * the crossing) continued to zero by Newton steps from the sampled
+     * crossing; kept when it moves the crossing by less than a sample
+     * spacing (the chord across the velocity jump is off by at most
+     * dt (w1 - w2) / (4 w2)) */
+    double tcf = tc, wq = fmin(wa, 5 * ga);
+    if (fit_poly(t, theta, n, tc - ga - wq, tc - ga, tc, 2, c)) {
       double x = 0;
       for (int it = 0; it < 3; ++it) {
         double f = c[0] + x * (c[1] + x * c[2]), df = c[1] + 2 * x * c[2];
         if (!(fabs(df) > 0)) break;
         x -= f / df;
       }
-      if (fabs(x) < fmax(ga, 0.5 * (t[1] - t[0])) && isfinite(x)) tc += x;
+      if (isfinite(x) && fabs(x) <= dt_mean) tcf = tc + x;
     }
-    im->t = tc;
-    /* velocities: lines through theta_dot (robust to the ringing) at the crossing */
-    if (fit_poly(t, theta_dot, n, tc - ga - wa, tc - ga, tc, 1, c)) im->theta_dot_approach = c[0];
-    if (fit_poly(t, theta_dot, n, tc + gd, tc + gd + wd, tc, 1, c)) im->theta_dot_depart = c[0];
+    /* velocities: lines through theta_dot (robust to the ringing) at the
+     * crossing; both sides or neither (a side with too few samples would
+     * put a window maximum over a fit) */
+    double ca[3], cd[3];
+    if (fit_poly(t, theta_dot, n, tcf - ga - wa, tcf - ga, tcf, 1, ca) &&
+        fit_poly(t, theta_dot, n, tcf + gd, tcf + gd + wd, tcf, 1, cd)) {
+      im->t = tcf;
+      im->theta_dot_approach = ca[0];
+      im->theta_dot_depart = cd[0];
+      out->half[i].t_zero = tcf; /* the half cycle ends at the same crossing */
+      out->half[i].quarter_period = tcf - tp;
+    }
     double ap = im->theta_dot_approach, dp = im->theta_dot_depart;
     im->cor = ap != 0.0 ? (dp / ap) * (dp / ap) : NAN;
     im->dK = 0.5 * I_o * (ap * ap - dp * dp);

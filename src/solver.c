@@ -64,8 +64,9 @@ static int ewt_fn(N_Vector yy, N_Vector ew, void *ud) {
     long r = f->off + (long)f->per * i;
     /* a spring's forces to the force its own position tolerance makes,
      * k_i atol_len (= kt_i atol_e), as the tangential deformation already is:
-     * the forces are algebraic (out of the error test) and this only says
-     * when Newton has converged them */
+     * the forces are algebraic, out of the error test with the default
+     * solver.suppress_alg, so this only says when Newton has converged them
+     * (with suppress_alg off they enter the error test at this tolerance) */
     double af = fmax(m->atol_force, f->k[i] * m->atol_len);
     w[r] = 1.0 / (rtol * fabs(y[r]) + af);
     if (f->tangential) {

@@ -32,8 +32,8 @@ static double run(wr_model_def d, double *dissipated, double *max_abs_theta_end,
   *max_abs_theta_end = thend;
   printf("     steps %ld, wall %.2f s, E_ref %.5g, max |balance| %.3g\n", r.stats.steps,
          r.stats.wall_seconds, r.stats.energy_ref, worst);
-  /* the solver log: a row per output row, counters never falling, and its
-   * last row IDA's own totals for the run (r.stats) */
+  /* the solver log: a row per output row at the same times, steps never
+   * falling, and its last row IDA's own totals for the run (r.stats) */
   const wr_table *g = &r.solver_log;
   int ls = wr_table_col(g, "steps"), lr = wr_table_col(g, "residuals"), lj = wr_table_col(g, "jacobians");
   int mono = ls >= 0 && lr >= 0 && lj >= 0 && g->nrows == r.series.nrows;

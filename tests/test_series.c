@@ -376,8 +376,8 @@ static void pulse_eval(const srm_truth *s, double ring, double t, double *th, do
 }
 
 /* worst |COR - r| over the first 3 impacts, fitted and window maxima */
-static void pulse_case(const srm_truth *s, double ring, double fs, double *wf, double *wm,
-                       double *wt) {
+static void pulse_case(const srm_truth *s, double ring, double fs, double window, double *wf,
+                       double *wm, double *wt) {
   double t_end = s->t_imp[3] + 0.5 * tau(s, s->A[4]);
   size_t n = (size_t)floor(t_end * fs) + 1;
   double *t = malloc(n * sizeof *t), *th = malloc(n * sizeof *th), *w = malloc(n * sizeof *w);
@@ -389,7 +389,7 @@ static void pulse_case(const srm_truth *s, double ring, double fs, double *wf, d
   }
   wr_series_summary fit, mx;
   wr_error err;
-  wr_status a = wr_series_impacts_fitted(t, th, w, n, 1.0, 0.0, 2.2e-3, 11e-3, &fit, &err);
+  wr_status a = wr_series_impacts_fitted(t, th, w, n, 1.0, 0.0, 2.2e-3, window, &fit, &err);
   wr_status b = wr_series_impacts(t, th, w, n, 1.0, 0.0, &mx, &err);
   if (a == WR_OK && b == WR_OK && fit.n_impacts >= 3 && mx.n_impacts >= 3) {
     *wf = *wm = *wt = 0;
@@ -412,8 +412,8 @@ static void test_fitted_pulse(void) {
   double pf = 0, pm = 0, rf = 0, pt = 0;
   for (int q = 0; q < 5; ++q) {
     double wf, wm, wt, rfq, rmq, rtq;
-    pulse_case(&s, 0.0, rates[q], &wf, &wm, &wt);
-    pulse_case(&s, 0.02, rates[q], &rfq, &rmq, &rtq);
+    pulse_case(&s, 0.0, rates[q], 11e-3, &wf, &wm, &wt);
+    pulse_case(&s, 0.02, rates[q], 11e-3, &rfq, &rmq, &rtq);
     printf("  pulse %5g Hz: |COR - 0.9| fitted %.1e (ringing 2%%: %.1e), window maxima %.1e; "
            "|t - t_imp| %.1e s\n", rates[q], wf, rfq, wm, wt);
     pf = fmax(pf, wf), pm = fmax(pm, wm), pt = fmax(pt, wt);
@@ -422,6 +422,51 @@ static void test_fitted_pulse(void) {
   CHECK_NEAR(pf, 0.0, 4e-4, "pulse without ringing, 0.5-20 kHz: fitted COR = 0.9 within 4e-4");
   CHECK_NEAR(pt, 0.0, 2e-6, "pulse without ringing: impact time = t_imp within 2 us");
   CHECK_NEAR(rf, 0.0, 1e-3, "pulse with 2% ringing, 5-20 kHz: fitted COR = 0.9 within 1e-3");
+  /* the flexible column's long window (86 ms): each side's line misses the
+   * rate by b = (p^2/2)(g (g + w) + w^2/6) = 0.58% of it (the rate is
+   * d p sinh(p (t - t_pk)), relative curvature p^2 on both sides), and the
+   * biases cancel in the ratio up to how differently the two windows are
+   * sampled, a relative 2 dt/w on each side: |COR - r| <= 2 b (4 dt/w)
+   * + 2e-4 (second- and third-order terms), asserted as worst/bound <= 1
+   * (1.3e-3 at 500 Hz, 2.3e-4 at 20 kHz).  The crossing comes from a
+   * quadratic over the last 11 ms only (over 86 ms it would miss theta's
+   * curvature by ~40 us). */
+  double lw = 0, lt = 0;
+  for (int q = 0; q < 5; ++q) {
+    double wf, wm, wt, W = 86e-3, g = 2.2e-3, dt = 1.0 / rates[q];
+    double b = 0.5 * s.p * s.p * (g * (g + W) + W * W / 6.0);
+    double bound = 2.0 * b * 4.0 * dt / W + 2e-4;
+    pulse_case(&s, 0.0, rates[q], W, &wf, &wm, &wt);
+    printf("  pulse, 86 ms window, %5g Hz: |COR - 0.9| %.1e (bound %.1e), |t - t_imp| %.1e s\n",
+           rates[q], wf, bound, wt);
+    lw = fmax(lw, wf / bound), lt = fmax(lt, wt);
+  }
+  CHECK_NEAR(lw, 0.0, 1.0, "pulse, 86 ms window, 0.5-20 kHz: fitted COR within the sampling bound (worst/bound)");
+  CHECK_NEAR(lt, 0.0, 2e-6, "pulse, 86 ms window: impact time = t_imp within 2 us");
+  /* too few samples for a fit (150 Hz: under 3 per 11 ms window): the
+   * impacts are wr_series_impacts' own, on both sides */
+  {
+    double fs = 150, t_end = s.t_imp[3] + 0.5 * tau(&s, s.A[4]);
+    size_t n = (size_t)floor(t_end * fs) + 1;
+    double *t = malloc(n * sizeof *t), *th = malloc(n * sizeof *th), *w = malloc(n * sizeof *w);
+    wr_series_summary fit, mx;
+    wr_error e1;
+    int same = t && th && w;
+    for (size_t i = 0; same && i < n; ++i) {
+      t[i] = (i + 0.37) / fs;
+      pulse_eval(&s, 0.0, t[i], &th[i], &w[i]);
+    }
+    same = same && wr_series_impacts_fitted(t, th, w, n, 1.0, 0.0, 2.2e-3, 11e-3, &fit, &e1) == WR_OK &&
+           wr_series_impacts(t, th, w, n, 1.0, 0.0, &mx, &e1) == WR_OK && fit.n_impacts == mx.n_impacts &&
+           fit.n_impacts >= 3;
+    for (size_t k = 0; same && k < fit.n_impacts; ++k)
+      same = fit.impacts[k].t == mx.impacts[k].t && fit.impacts[k].cor == mx.impacts[k].cor &&
+             fit.half[k].quarter_period == mx.half[k].quarter_period;
+    CHECK_TRUE(same, "pulse at 150 Hz (windows too short to fit): the window-maximum impacts, both sides");
+    wr_series_summary_free(&fit);
+    wr_series_summary_free(&mx);
+    free(t), free(th), free(w);
+  }
   /* bad input */
   double t3[3] = {0, 1, 2}, z3[3] = {1, -1, 1};
   wr_series_summary x;

@@ -245,7 +245,7 @@ void wr_result_free(wr_result *r);
  * over ~20 periods by the line fit.  With flexible-column modes the window
  * is at least two periods of the first mode, whose lightly damped vibration
  * rides on theta_dot for the whole half cycle (System 2: 86 ms; the SRM's
- * COR then reads back 6e-4 low, the curvature of its rate over that span). */
+ * own COR 0.9376 still reads back to four digits). */
 void wr_model_impact_windows(const wr_model_def *d, double *guard, double *window);
 
 /* Integrate from the static equilibrium at the initial drift.  On failure the

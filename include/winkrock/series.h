@@ -91,14 +91,17 @@ wr_status wr_series_impacts(const double *t, const double *theta,
  * the rigid-body velocity extrapolated from outside the impact, so that it
  * does not depend on where the samples fall within the pulse (the window
  * maxima of wr_series_impacts do: COR 0.93 to 0.99 for one Winkler run
- * written at 1 to 20 kHz).  The impact time is the approach branch's
- * crossing: a quadratic through theta over the approach window continued to
- * zero (not the chord between the samples across the velocity jump).  Each
- * side is clipped to its half cycle (guard
- * <= 10%, window <= 50% of the time from the peak to the crossing, or from
- * the crossing to the next peak); a side whose window holds fewer than 3
- * samples keeps the window maximum.  theta_dot is required; guard >= 0 and
- * window > 0 [s].  Everything else as wr_series_impacts. */
+ * written at 1 to 20 kHz).  The impact time (and the end of the half
+ * cycle before it, so its quarter period) is the approach branch's
+ * crossing: a quadratic through theta over the last 5 guards of the
+ * approach window continued to zero (not the chord between the samples
+ * across the velocity jump), kept when within a sample spacing of the
+ * chord.  Each side is clipped to its half cycle (guard <= 10%, window
+ * <= 50% of the time from the peak to the crossing, or from the crossing to
+ * the next peak); where either side's window holds fewer than 3 samples the
+ * impact keeps wr_series_impacts' values (window maxima, chord crossing) on
+ * both sides.  theta_dot is required; guard >= 0 and window > 0 [s].
+ * Everything else as wr_series_impacts. */
 wr_status wr_series_impacts_fitted(const double *t, const double *theta,
                                    const double *theta_dot, size_t n, double I_o,
                                    double theta_floor, double guard, double window,
