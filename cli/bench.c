@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include "cli.h"
+#include "search.h"
 
 static int cmp_d(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
@@ -141,6 +142,34 @@ static wr_status run_impacts(const wr_model_def *d, const wr_table *t, wr_series
   return st;
 }
 
+/* run d `repeat` times: the last run's result in r (free with wr_result_free)
+ * and the median wall time [s]; an exit status (after printing) on failure */
+static int timed_runs(const wr_model_def *d, int repeat, wr_result *r, double *median) {
+  double w[50];
+  wr_error err;
+  memset(r, 0, sizeof *r);
+  for (int rep = 0; rep < repeat; ++rep) {
+    wr_model *m;
+    double t0 = now();
+    if (wr_model_create(d, &m, &err) != WR_OK) {
+      cli_error(&err);
+      return cli_exit_for(err.status);
+    }
+    if (rep) wr_result_free(r);
+    wr_status st = wr_model_run(m, r, &err);
+    wr_model_destroy(m);
+    w[rep] = now() - t0;
+    if (st != WR_OK) {
+      cli_error(&err);
+      wr_result_free(r);
+      return cli_exit_for(st);
+    }
+  }
+  qsort(w, (size_t)repeat, sizeof *w, cmp_d);
+  *median = w[repeat / 2];
+  return EXIT_OK;
+}
+
 static int bench_case(const char *case_path, const bench_opts *o, int repeat, int quick) {
   wr_case c;
   wr_error err;
@@ -161,27 +190,10 @@ static int bench_case(const char *case_path, const bench_opts *o, int repeat, in
   for (int k = 0; k < nn; ++k) {
     wr_model_def d = c.model;
     d.pad.n_springs = ns_all[k];
-    double w[50];
     wr_result r;
-    memset(&r, 0, sizeof r);
-    double t4 = NAN;
-    for (int rep = 0; rep < repeat; ++rep) {
-      wr_model *m;
-      double t0 = now();
-      if (wr_model_create(&d, &m, &err) != WR_OK) {
-        cli_error(&err);
-        return cli_exit_for(err.status);
-      }
-      if (rep) wr_result_free(&r);
-      wr_status st = wr_model_run(m, &r, &err);
-      wr_model_destroy(m);
-      w[rep] = now() - t0;
-      if (st != WR_OK) {
-        cli_error(&err);
-        wr_result_free(&r);
-        return cli_exit_for(st);
-      }
-    }
+    double med, t4 = NAN;
+    int rc = timed_runs(&d, repeat, &r, &med);
+    if (rc != EXIT_OK) return rc;
     /* the outputs whose convergence in N is reported: contact length at
      * release, first quarter period, second peak, first-impact COR */
     const wr_table *t = &r.series;
@@ -194,8 +206,6 @@ static int bench_case(const char *case_path, const bench_opts *o, int repeat, in
       if (s.n_impacts > 0) cor1 = s.impacts[0].cor;
     }
     wr_series_summary_free(&s);
-    qsort(w, (size_t)repeat, sizeof *w, cmp_d);
-    double med = w[repeat / 2];
     printf("%6d %8ld %10.1f %8ld %9ld %8ld %14.4f %9.5f %9.6f %9.6f %9.5f %8.2g\n", ns_all[k],
            r.stats.neq, 1e3 * med, r.stats.steps, r.stats.res_evals, r.stats.jac_evals,
            1e6 * med / ((double)r.stats.steps * ns_all[k]),
@@ -225,7 +235,6 @@ static int bench_case(const char *case_path, const bench_opts *o, int repeat, in
 /* System 2 with 0, 1 and 3 bending modes: the modes must keep the cost linear in N */
 static int bench_modes(const char *case_path, const bench_opts *o, int repeat, int quick) {
   wr_case c;
-  wr_error err;
   int lrc = load_bench_case(case_path, o, &c);
   if (lrc != EXIT_OK) return lrc;
   printf("winkrock bench: %s with 0, 1, 3 column modes; rtol %.1e; median of %d\n", c.model.name,
@@ -238,28 +247,10 @@ static int bench_modes(const char *case_path, const bench_opts *o, int repeat, i
       wr_model_def d = c.model;
       d.flex.modes = modes[a];
       d.pad.n_springs = ns[bi];
-      double w[50];
       wr_result r;
-      memset(&r, 0, sizeof r);
-      for (int rep = 0; rep < repeat; ++rep) {
-        wr_model *m;
-        double t0 = now();
-        if (wr_model_create(&d, &m, &err) != WR_OK) {
-          cli_error(&err);
-          return cli_exit_for(err.status);
-        }
-        if (rep) wr_result_free(&r);
-        wr_status st = wr_model_run(m, &r, &err);
-        wr_model_destroy(m);
-        w[rep] = now() - t0;
-        if (st != WR_OK) {
-          cli_error(&err);
-          wr_result_free(&r);
-          return cli_exit_for(st);
-        }
-      }
-      qsort(w, (size_t)repeat, sizeof *w, cmp_d);
-      double med = w[repeat / 2], t4 = NAN;
+      double med, t4 = NAN;
+      int rc = timed_runs(&d, repeat, &r, &med);
+      if (rc != EXIT_OK) return rc;
       int ct = wr_table_col(&r.series, "theta");
       for (size_t i = 1; i < r.series.nrows && isnan(t4); ++i) {
         double x0 = wr_table_at(&r.series, i - 1, ct), x1 = wr_table_at(&r.series, i, ct);
@@ -287,19 +278,14 @@ static int bench_modes(const char *case_path, const bench_opts *o, int repeat, i
  * force and its width at half the peak.  docs/performance.md reads it. */
 typedef struct log_reader {
   const wr_table *log;
+  const double *t; /* its times: the series' output times */
   int c_steps, c_cf, c_ef;
 } log_reader;
 
 /* cumulative value of column `col` at the last output time <= t */
 static double log_at(const log_reader *L, int col, double t) {
-  const wr_table *g = L->log;
-  size_t lo = 0, hi = g->nrows;
-  while (hi - lo > 1) {
-    size_t mid = (lo + hi) / 2;
-    if (wr_table_at(g, mid, 0) <= t) lo = mid;
-    else hi = mid;
-  }
-  return wr_table_at(g, lo, col);
+  size_t i = wr_first_after(L->t, L->log->nrows, t);
+  return wr_table_at(L->log, i > 0 ? i - 1 : 0, col);
 }
 
 static int cmp_l(const void *a, const void *b) {
@@ -315,27 +301,15 @@ static int bench_anatomy(const char *case_path, const bench_opts *o) {
   wr_model_def d = c.model;
   if (o->nn) d.pad.n_springs = o->ns[0];
   d.solver.output_rate = 20000;
-  wr_model *m;
-  if (wr_model_create(&d, &m, &err) != WR_OK) {
-    cli_error(&err);
-    return cli_exit_for(err.status);
-  }
   wr_result r;
-  memset(&r, 0, sizeof r);
-  double t0 = now();
-  wr_status st = wr_model_run(m, &r, &err);
-  double wall = now() - t0;
-  wr_model_destroy(m);
-  if (st != WR_OK) {
-    cli_error(&err);
-    wr_result_free(&r);
-    return cli_exit_for(st);
-  }
+  double wall;
+  int rc = timed_runs(&d, 1, &r, &wall);
+  if (rc != EXIT_OK) return rc;
   const wr_table *t = &r.series;
   size_t n = t->nrows;
   wr_series_summary s;
   double *tt = malloc(n * sizeof *tt), *fv = malloc(n * sizeof *fv);
-  st = run_impacts(&d, t, &s, &err);
+  wr_status st = run_impacts(&d, t, &s, &err);
   if (st == WR_OK && (!tt || !fv)) st = wr_error_set(&err, WR_ERR_NOMEM, "", NAN, "out of memory");
   if (st != WR_OK) {
     cli_error(&err);
@@ -346,7 +320,7 @@ static int bench_anatomy(const char *case_path, const bench_opts *o) {
   }
   wr_table_column(t, 0, tt);
   wr_table_column(t, wr_table_col(t, "Fv"), fv);
-  log_reader L = {&r.solver_log, wr_table_col(&r.solver_log, "steps"),
+  log_reader L = {&r.solver_log, tt, wr_table_col(&r.solver_log, "steps"),
                   wr_table_col(&r.solver_log, "conv_fails"), wr_table_col(&r.solver_log, "err_test_fails")};
   double W = d.body.mass * d.units.g;
   printf("winkrock bench --anatomy: %s, N = %d, rtol %.1e, %.3g s: %ld steps, %ld residuals, "
@@ -377,10 +351,11 @@ static int bench_anatomy(const char *case_path, const bench_opts *o) {
     long ef = (long)(log_at(&L, L.c_ef, c1) - log_at(&L, L.c_ef, a0));
     /* the pulse: peak of Fv within +-0.5 ms and the time it stays above half of it */
     double pk = 0, above = 0;
-    for (size_t k = 1; k < n; ++k)
-      if (fabs(tt[k] - ti) <= 0.5e-3) pk = fmax(pk, fv[k]);
-    for (size_t k = 1; k < n; ++k)
-      if (fabs(tt[k] - ti) <= 0.5e-3 && fv[k] >= 0.5 * pk) above += tt[k] - tt[k - 1];
+    size_t k0 = wr_first_at_or_after(tt, n, ti - 0.5e-3), k1 = wr_first_after(tt, n, ti + 0.5e-3);
+    if (k0 < 1) k0 = 1;
+    for (size_t k = k0; k < k1; ++k) pk = fmax(pk, fv[k]);
+    for (size_t k = k0; k < k1; ++k)
+      if (fv[k] >= 0.5 * pk) above += tt[k] - tt[k - 1];
     per[i] = sa + sp + sf;
     near += per[i];
     if (i < 6 || i + 1 == s.n_impacts)

@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "search.h"
+
 wr_analyze_opts wr_default_analyze_opts(void) {
   wr_analyze_opts o = {.slope_theta_min = 0.005, .theta_floor = 0};
   return o;
@@ -18,17 +20,6 @@ void wr_analysis_free(wr_analysis *a) {
   wr_table_free(&a->impacts);
   wr_table_free(&a->half);
   memset(a, 0, sizeof *a);
-}
-
-/* index of the first sample at or after time tt (n if none) */
-static size_t index_at(const double *t, size_t n, double tt) {
-  size_t lo = 0, hi = n;
-  while (lo < hi) {
-    size_t mid = (lo + hi) / 2;
-    if (t[mid] < tt) lo = mid + 1;
-    else hi = mid;
-  }
-  return lo;
 }
 
 wr_status wr_analyze(const wr_record *rec, const wr_model_def *def, const wr_analyze_opts *opts_in,
@@ -107,9 +98,9 @@ wr_status wr_analyze(const wr_record *rec, const wr_model_def *def, const wr_ana
     double tpk = rec->t[0], thpk = rec->theta0;
     for (size_t h = 0; h < a->sum.n_half; ++h)
       if (fabs(a->sum.half[h].t_zero - im->t) < 1e-12) tpk = a->sum.half[h].t_peak, thpk = a->sum.half[h].theta_peak;
-    size_t ic = index_at(rec->t, n, im->t);
+    size_t ic = wr_first_at_or_after(rec->t, n, im->t);
     /* first phase: from the approach-velocity sample to the crossing, +-1 sample */
-    size_t lo = index_at(rec->t, n, tpk), iv = lo;
+    size_t lo = wr_first_at_or_after(rec->t, n, tpk), iv = lo;
     for (size_t i = lo; i < ic && i < n; ++i)
       if (fabs(rec->theta_dot[i]) > fabs(rec->theta_dot[iv])) iv = i;
     size_t from = iv > 0 ? iv - 1 : 0, to = ic + 1 < n ? ic + 1 : n - 1;

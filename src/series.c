@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "search.h"
+
 /* A maximal run of samples whose non-zero values share one sign. */
 typedef struct seg {
   int sign;
@@ -254,17 +256,18 @@ cleanup:
   return st;
 }
 
+static double det3(const double M[3][3]) {
+  return M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) -
+         M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
+         M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0]);
+}
+
 /* least-squares polynomial of degree `deg` (1 or 2) in x = t - tc through
  * (t, v) over [a, b]: coefficients c[0..deg]; 0 when the window holds fewer
  * than deg + 2 samples or the system is singular */
 static int fit_poly(const double *t, const double *v, size_t n, double a, double b, double tc,
                     int deg, double *c) {
-  size_t lo = 0, hi = n;
-  while (lo < hi) { /* first sample with t >= a */
-    size_t mid = (lo + hi) / 2;
-    if (t[mid] < a) lo = mid + 1;
-    else hi = mid;
-  }
+  size_t lo = wr_first_at_or_after(t, n, a);
   double h = 0.5 * (b - a); /* x scaled to O(1) for the normal equations */
   double S[5] = {0, 0, 0, 0, 0}, R[3] = {0, 0, 0};
   size_t m = 0;
@@ -285,19 +288,14 @@ static int fit_poly(const double *t, const double *v, size_t n, double a, double
     return 1;
   }
   /* normal equations A c = R with A_ij = S[i + j], by Cramer's rule */
-  double A[3][3] = {{S[0], S[1], S[2]}, {S[1], S[2], S[3]}, {S[2], S[3], S[4]}};
-  double det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
-               A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
-               A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+  const double A[3][3] = {{S[0], S[1], S[2]}, {S[1], S[2], S[3]}, {S[2], S[3], S[4]}};
+  double det = det3(A);
   if (!(fabs(det) > 0)) return 0;
   for (int k = 0; k < 3; ++k) {
     double M[3][3];
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) M[i][j] = j == k ? R[i] : A[i][j];
-    double dk = M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) -
-                M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
-                M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0]);
-    c[k] = dk / det / (k == 0 ? 1.0 : (k == 1 ? h : h * h));
+    c[k] = det3(M) / det / (k == 0 ? 1.0 : (k == 1 ? h : h * h));
   }
   return 1;
 }

@@ -375,18 +375,33 @@ static void pulse_eval(const srm_truth *s, double ring, double t, double *th, do
   if (dt > 0) *w += ring * s->w1[k] * exp(-dt / 2e-3) * sin(2 * PI * 1800.0 * dt);
 }
 
+/* the pulse series sampled at fs over the first four impacts, off the
+ * crossings (t = (i + 0.37)/fs); returns the sample count, 0 when out of
+ * memory (the arrays are then freed) */
+static size_t pulse_sample(const srm_truth *s, double ring, double fs, double **t, double **th,
+                           double **w) {
+  double t_end = s->t_imp[3] + 0.5 * tau(s, s->A[4]);
+  size_t n = (size_t)floor(t_end * fs) + 1;
+  *t = malloc(n * sizeof **t), *th = malloc(n * sizeof **th), *w = malloc(n * sizeof **w);
+  if (!*t || !*th || !*w) {
+    free(*t), free(*th), free(*w);
+    *t = *th = *w = NULL;
+    return 0;
+  }
+  for (size_t i = 0; i < n; ++i) {
+    (*t)[i] = (i + 0.37) / fs;
+    pulse_eval(s, ring, (*t)[i], &(*th)[i], &(*w)[i]);
+  }
+  return n;
+}
+
 /* worst |COR - r| over the first 3 impacts, fitted and window maxima */
 static void pulse_case(const srm_truth *s, double ring, double fs, double window, double *wf,
                        double *wm, double *wt) {
-  double t_end = s->t_imp[3] + 0.5 * tau(s, s->A[4]);
-  size_t n = (size_t)floor(t_end * fs) + 1;
-  double *t = malloc(n * sizeof *t), *th = malloc(n * sizeof *th), *w = malloc(n * sizeof *w);
+  double *t, *th, *w;
+  size_t n = pulse_sample(s, ring, fs, &t, &th, &w);
   *wf = *wm = *wt = INFINITY;
-  if (!t || !th || !w) goto done;
-  for (size_t i = 0; i < n; ++i) {
-    t[i] = (i + 0.37) / fs; /* samples not aligned with the crossings */
-    pulse_eval(s, ring, t[i], &th[i], &w[i]);
-  }
+  if (!n) return;
   wr_series_summary fit, mx;
   wr_error err;
   wr_status a = wr_series_impacts_fitted(t, th, w, n, 1.0, 0.0, 2.2e-3, window, &fit, &err);
@@ -401,7 +416,6 @@ static void pulse_case(const srm_truth *s, double ring, double fs, double window
   }
   wr_series_summary_free(&fit);
   wr_series_summary_free(&mx);
-done:
   free(t), free(th), free(w);
 }
 
@@ -446,17 +460,12 @@ static void test_fitted_pulse(void) {
   /* too few samples for a fit (150 Hz: under 3 per 11 ms window): the
    * impacts are wr_series_impacts' own, on both sides */
   {
-    double fs = 150, t_end = s.t_imp[3] + 0.5 * tau(&s, s.A[4]);
-    size_t n = (size_t)floor(t_end * fs) + 1;
-    double *t = malloc(n * sizeof *t), *th = malloc(n * sizeof *th), *w = malloc(n * sizeof *w);
+    double *t, *th, *w;
+    size_t n = pulse_sample(&s, 0.0, 150, &t, &th, &w);
     wr_series_summary fit, mx;
+    memset(&fit, 0, sizeof fit), memset(&mx, 0, sizeof mx);
     wr_error e1;
-    int same = t && th && w;
-    for (size_t i = 0; same && i < n; ++i) {
-      t[i] = (i + 0.37) / fs;
-      pulse_eval(&s, 0.0, t[i], &th[i], &w[i]);
-    }
-    same = same && wr_series_impacts_fitted(t, th, w, n, 1.0, 0.0, 2.2e-3, 11e-3, &fit, &e1) == WR_OK &&
+    int same = n > 0 && wr_series_impacts_fitted(t, th, w, n, 1.0, 0.0, 2.2e-3, 11e-3, &fit, &e1) == WR_OK &&
            wr_series_impacts(t, th, w, n, 1.0, 0.0, &mx, &e1) == WR_OK && fit.n_impacts == mx.n_impacts &&
            fit.n_impacts >= 3;
     for (size_t k = 0; same && k < fit.n_impacts; ++k)
