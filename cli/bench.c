@@ -302,7 +302,7 @@ static int bench_anatomy(const char *case_path, const bench_opts *o) {
   if (o->nn) d.pad.n_springs = o->ns[0];
   d.solver.output_rate = 20000;
   wr_result r;
-  double wall;
+  double wall = 0.0;
   int rc = timed_runs(&d, 1, &r, &wall);
   if (rc != EXIT_OK) return rc;
   const wr_table *t = &r.series;
