@@ -96,9 +96,11 @@ static wr_status get_int(parser *p, yaml_node_t *map, const char *section, const
   int present;
   wr_status st = get_num(p, map, section, key, &v, &present);
   if (st != WR_OK || !present) return st;
-  if (v != floor(v) || fabs(v) > 2e9)
-    return wr_error_set(p->err, WR_ERR_CASE, key, NAN, "'%s.%s' must be a whole number, got %g",
-                        section, key, v);
+  if (v != floor(v) || fabs(v) > 2e9) {
+    char f[96];
+    snprintf(f, sizeof f, "%s.%s", section, key);
+    return wr_error_set(p->err, WR_ERR_CASE, f, NAN, "'%s' must be a whole number, got %g", f, v);
+  }
   *out = (int)v;
   return WR_OK;
 }
@@ -110,9 +112,11 @@ static wr_status get_bool(parser *p, yaml_node_t *map, const char *section, cons
   const char *s = scalar(n);
   if (s && (!strcasecmp(s, "true") || !strcasecmp(s, "yes") || !strcmp(s, "1"))) *out = 1;
   else if (s && (!strcasecmp(s, "false") || !strcasecmp(s, "no") || !strcmp(s, "0"))) *out = 0;
-  else
-    return wr_error_set(p->err, WR_ERR_CASE, key, NAN, "'%s.%s' must be true or false", section,
-                        key);
+  else {
+    char f[96];
+    snprintf(f, sizeof f, "%s.%s", section, key);
+    return wr_error_set(p->err, WR_ERR_CASE, f, NAN, "'%s' must be true or false", f);
+  }
   return WR_OK;
 }
 
@@ -143,9 +147,12 @@ static wr_status parse_body(parser *p, yaml_node_t *bn) {
   wr_case *c = p->c;
   wr_model_def *d = &c->model;
   double g = d->units.g;
-  static const char *const keys[] = {"column", "blocks", "rigid", "rayleigh_alpha", NULL};
+  static const char *const keys[] = {"column", "blocks", "rigid", "rayleigh_alpha",
+                                     "falling_damping", "falling_gate", NULL};
   TRY(check_keys(p, bn, "body", keys));
   TRY(get_num(p, bn, "body", "rayleigh_alpha", &d->body.rayleigh_alpha, NULL));
+  TRY(get_num(p, bn, "body", "falling_damping", &d->body.falling_damping, NULL));
+  TRY(get_num(p, bn, "body", "falling_gate", &d->body.falling_gate, NULL));
   yaml_node_t *col = map_get(p, bn, "column"), *rig = map_get(p, bn, "rigid");
   if ((col != NULL) == (rig != NULL))
     return wr_error_set(p->err, WR_ERR_CASE, "body", NAN,
@@ -182,9 +189,12 @@ static wr_status parse_body(parser *p, yaml_node_t *bn) {
         ge->n_blocks++;
       }
     }
-    double alpha = d->body.rayleigh_alpha;
+    double alpha = d->body.rayleigh_alpha, fc = d->body.falling_damping,
+           fg = d->body.falling_gate;
     TRY(wr_body_from_geometry(ge, &d->body, p->err));
     d->body.rayleigh_alpha = alpha;
+    d->body.falling_damping = fc;
+    d->body.falling_gate = fg;
     c->has_geometry = 1;
     d->has_geometry = 1;
     d->geometry = *ge;
@@ -324,6 +334,31 @@ static wr_status parse_solver(parser *p, yaml_node_t *sn) {
   return WR_OK;
 }
 
+/* attached: a mass on a flexible connection, from a block of body.blocks
+ * (1-based) or given by mass (or weight), x, y; frequency required.  Which
+ * combinations are allowed is checked at the door (model.c). */
+static wr_status parse_attached(parser *p, yaml_node_t *an) {
+  wr_attached_def *a = &p->c->model.attached;
+  static const char *const keys[] = {"block", "mass", "weight", "x", "y", "frequency", "damping",
+                                     NULL};
+  TRY(check_keys(p, an, "attached", keys));
+  a->enabled = 1;
+  TRY(get_int(p, an, "attached", "block", &a->block));
+  int pm, pw;
+  double w = NAN;
+  TRY(get_num(p, an, "attached", "mass", &a->mass, &pm));
+  TRY(get_num(p, an, "attached", "weight", &w, &pw));
+  if (pm && pw)
+    return wr_error_set(p->err, WR_ERR_CASE, "attached.mass", NAN,
+                        "'attached': give mass or weight, not both");
+  if (pw) a->mass = w / p->c->model.units.g;
+  TRY(get_num(p, an, "attached", "x", &a->x, NULL));
+  TRY(get_num(p, an, "attached", "y", &a->y, NULL));
+  TRY(get_req(p, an, "attached", "frequency", &a->frequency));
+  TRY(get_num(p, an, "attached", "damping", &a->damping, NULL));
+  return WR_OK;
+}
+
 /* tendons: a list; EA given as ea [F] or area [L^2] x modulus [F/L^2]; the
  * yield force as yield_force [F] or yield_stress [F/L^2] x area */
 static wr_status parse_tendons(parser *p, yaml_node_t *tn) {
@@ -394,7 +429,8 @@ static wr_status parse_doc(parser *p) {
   if (!root || root->type != YAML_MAPPING_NODE)
     return wr_error_set(p->err, WR_ERR_CASE, "", NAN, "the case file must be a YAML mapping");
   static const char *const keys[] = {"units", "name", "source", "body", "pad", "initial",
-                                     "solver", "sensors", "rigid", "tendons", "flexible", NULL};
+                                     "solver", "sensors", "rigid", "tendons", "flexible", "attached",
+                                     NULL};
   TRY(check_keys(p, root, "", keys));
   const char *u = scalar(map_get(p, root, "units"));
   wr_unit_system us;
@@ -464,6 +500,8 @@ static wr_status parse_doc(parser *p) {
   }
   yaml_node_t *tn = map_get(p, root, "tendons");
   if (tn) TRY(parse_tendons(p, tn));
+  yaml_node_t *an = map_get(p, root, "attached");
+  if (an) TRY(parse_attached(p, an));
   yaml_node_t *se = map_get(p, root, "sensors");
   if (se) {
     if (se->type != YAML_SEQUENCE_NODE)

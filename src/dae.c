@@ -31,6 +31,8 @@ int wr_dae_residual(const wr_model *m, const double *y, const double *yp, double
   wr_foundation_residual(m, y, yp, res);
   wr_tendons_residual(m, y, yp, res);
   wr_flex_residual(m, y, yp, res);
+  wr_attached_residual(m, y, yp, res);
+  wr_falling_residual(m, y, res);
   return 0;
 }
 
@@ -40,6 +42,71 @@ void wr_dae_jacobian(const wr_model *m, double cj, const double *y, const double
   wr_foundation_jacobian(m, cj, y, yp, e);
   wr_tendons_jacobian(m, cj, y, yp, e);
   wr_flex_jacobian(m, cj, y, yp, e);
+  wr_attached_jacobian(m, cj, y, yp, e);
+  wr_falling_jacobian(m, y, e);
+}
+
+wr_status wr_dae_accelerations(const wr_model *m, const double *y, double *yp, wr_error *err) {
+  /* the accelerated unknowns: body rates, modal rates, the attached mass's rate */
+  enum { NMAX = 3 + WR_MAX_MODES + 1 };
+  long idx[NMAX];
+  int n = 0;
+  idx[n++] = Y_VX;
+  idx[n++] = Y_VY;
+  idx[n++] = Y_OM;
+  for (int j = 0; j < m->flx.n; ++j) idx[n++] = m->flx.off + 2 * j + 1;
+  if (m->att.on) idx[n++] = m->att.off + 1;
+  /* the residual is linear in these y': A a = -R(y, y' with them set to 0) */
+  double *res0 = calloc((size_t)m->neq, sizeof *res0), *res1 = calloc((size_t)m->neq, sizeof *res1);
+  double A[NMAX * NMAX], b[NMAX];
+  wr_status st = WR_OK;
+  if (!res0 || !res1) {
+    st = wr_error_set(err, WR_ERR_NOMEM, "", 0.0, "out of memory");
+    goto cleanup;
+  }
+  for (int i = 0; i < n; ++i) yp[idx[i]] = 0.0;
+  wr_dae_residual(m, y, yp, res0);
+  for (int c = 0; c < n; ++c) {
+    yp[idx[c]] = 1.0;
+    wr_dae_residual(m, y, yp, res1);
+    yp[idx[c]] = 0.0;
+    for (int r = 0; r < n; ++r) A[r * n + c] = res1[idx[r]] - res0[idx[r]];
+  }
+  for (int r = 0; r < n; ++r) b[r] = -res0[idx[r]];
+  /* Gaussian elimination with partial pivoting (the coupled mass matrix is SPD) */
+  for (int c = 0; c < n; ++c) {
+    int p = c;
+    for (int r = c + 1; r < n; ++r)
+      if (fabs(A[r * n + c]) > fabs(A[p * n + c])) p = r;
+    if (A[p * n + c] == 0.0) {
+      st = wr_error_set(err, WR_ERR_STATIC, "", 0.0, "singular coupled mass matrix");
+      goto cleanup;
+    }
+    if (p != c) {
+      for (int k = 0; k < n; ++k) {
+        double t = A[c * n + k];
+        A[c * n + k] = A[p * n + k];
+        A[p * n + k] = t;
+      }
+      double t = b[c];
+      b[c] = b[p];
+      b[p] = t;
+    }
+    for (int r = c + 1; r < n; ++r) {
+      double fct = A[r * n + c] / A[c * n + c];
+      for (int k = c; k < n; ++k) A[r * n + k] -= fct * A[c * n + k];
+      b[r] -= fct * b[c];
+    }
+  }
+  for (int r = n - 1; r >= 0; --r) {
+    double s = b[r];
+    for (int k = r + 1; k < n; ++k) s -= A[r * n + k] * yp[idx[k]];
+    yp[idx[r]] = s / A[r * n + r];
+  }
+cleanup:
+  free(res0);
+  free(res1);
+  return st;
 }
 
 /* sort key: column-major */

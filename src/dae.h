@@ -93,6 +93,23 @@ typedef struct wr_flex {
   double *height, *shape;      /* node shapes for the sensors (owned) */
 } wr_flex;
 
+/* ---- attached mass on a flexible connection (src/attached.c) ------------- */
+typedef struct wr_attached {
+  int on;
+  long off;                    /* index of u (then its rate r = u') */
+  double m;                    /* m_a [M] */
+  double px, py;               /* its rest position from the body's reference point G0 (the
+                                  total CG at u = 0), body frame [L] */
+  double k, c, omega;          /* k_a [F/L], c_a [F s/L], 2 pi f_a [rad/s] */
+  double carrier_mass, carrier_cg_x, carrier_cg_y, carrier_inertia; /* body without it */
+} wr_attached;
+
+/* ---- dissipation while falling (src/falling.c) --------------------------- */
+typedef struct wr_falling {
+  double c;                    /* rotational dashpot [F L s]; 0 = off */
+  double theta_s;              /* gate width [rad] */
+} wr_falling;
+
 struct wr_model {
   wr_model_def def;
   double gx, gy;               /* gravity components in the foundation frame [L/s^2] */
@@ -100,6 +117,8 @@ struct wr_model {
   wr_foundation fnd;
   wr_tendons tdn;
   wr_flex flx;
+  wr_attached att;
+  wr_falling fall;
   double rest_xg, rest_yg;     /* upright rest pose on the springs (tendons at F_PT) */
   long neq;
   /* CSC pattern built once from the elements' connectivity */
@@ -177,6 +196,29 @@ double wr_flex_deflection(const wr_model *m, const double *y, double h);
  * then consistent accelerations of the coupled body and modes */
 wr_status wr_flex_initial(const wr_model *m, double jack, double *y, double *yp, wr_error *err);
 
+/* attached.c */
+wr_status wr_attached_build(wr_model *m, wr_error *err);
+void wr_attached_residual(const wr_model *m, const double *y, const double *yp, double *res);
+void wr_attached_jacobian(const wr_model *m, double cj, const double *y, const double *yp,
+                          wr_emitter *e);
+typedef struct wr_attached_energy {
+  double kinetic;   /* kinetic energy beyond the rigid body's 1/2 M v^2 + 1/2 I om^2 [F L] */
+  double gravity;   /* -m_a u (g . e): gravity potential of the offset [F L] */
+  double spring;    /* 1/2 k_a u^2 [F L] */
+  double power;     /* c_a u'^2 [F L/s] */
+} wr_attached_energy;
+void wr_attached_energy_eval(const wr_model *m, const double *y, wr_attached_energy *out);
+/* static offset on the connection with the body held at rotation theta:
+ * k_a u = m_a (g . e); and the moment of the offset mass's weight about G0 */
+double wr_attached_static_offset(const wr_model *m, double theta, double *moment);
+
+/* falling.c */
+wr_status wr_falling_build(wr_model *m, wr_error *err);
+void wr_falling_residual(const wr_model *m, const double *y, double *res);
+void wr_falling_jacobian(const wr_model *m, const double *y, wr_emitter *e);
+double wr_falling_power(const wr_model *m, const double *y);   /* c g om^2 >= 0 */
+double wr_falling_gate(const wr_model *m, double theta, double om);
+
 /* body.c */
 void wr_body_residual(const wr_model *m, const double *y, const double *yp, double *res);
 void wr_body_jacobian(const wr_model *m, double cj, const double *y, wr_emitter *e);
@@ -189,6 +231,10 @@ int wr_dae_residual(const wr_model *m, const double *y, const double *yp, double
 void wr_dae_jacobian(const wr_model *m, double cj, const double *y, const double *yp,
                      wr_emitter *e);
 wr_status wr_dae_build_pattern(wr_model *m, wr_error *err);
+/* Consistent rates at a state whose velocities are set: the residual is
+ * linear in the accelerations (vx', vy', om', the modal and attached rates'
+ * derivatives); solve the coupled mass matrix for them, the other y' kept. */
+wr_status wr_dae_accelerations(const wr_model *m, const double *y, double *yp, wr_error *err);
 
 /* static.c */
 typedef struct wr_static_solution {

@@ -204,59 +204,6 @@ wr_status wr_flex_initial(const wr_model *m, double jack, double *y, double *yp,
     y[q] = Q / f->kk[j];
     y[q + 1] = 0.0;
   }
-  /* consistent accelerations, jack removed: the residual is linear in
-   * (vx', vy', om', r_k'); solve A a = -R(y, yp with those set to 0) */
-  int n = 3 + f->n;
-  long idx[3 + WR_MAX_MODES];
-  idx[0] = Y_VX;
-  idx[1] = Y_VY;
-  idx[2] = Y_OM;
-  for (int j = 0; j < f->n; ++j) idx[3 + j] = f->off + 2 * j + 1;
-  double *res0 = calloc((size_t)m->neq, sizeof *res0), *res1 = calloc((size_t)m->neq, sizeof *res1);
-  double A[(3 + WR_MAX_MODES) * (3 + WR_MAX_MODES)], b[3 + WR_MAX_MODES];
-  if (!res0 || !res1) {
-    free(res0);
-    free(res1);
-    return wr_error_set(err, WR_ERR_NOMEM, "", 0.0, "out of memory");
-  }
-  for (int i = 0; i < n; ++i) yp[idx[i]] = 0.0;
-  wr_dae_residual(m, y, yp, res0);
-  for (int c = 0; c < n; ++c) {
-    yp[idx[c]] = 1.0;
-    wr_dae_residual(m, y, yp, res1);
-    yp[idx[c]] = 0.0;
-    for (int r = 0; r < n; ++r) A[r * n + c] = res1[idx[r]] - res0[idx[r]];
-  }
-  for (int r = 0; r < n; ++r) b[r] = -res0[idx[r]];
-  free(res0);
-  free(res1);
-  /* Gaussian elimination with partial pivoting (the coupled mass matrix is SPD) */
-  for (int c = 0; c < n; ++c) {
-    int p = c;
-    for (int r = c + 1; r < n; ++r)
-      if (fabs(A[r * n + c]) > fabs(A[p * n + c])) p = r;
-    if (A[p * n + c] == 0.0)
-      return wr_error_set(err, WR_ERR_STATIC, "flexible", 0.0, "singular coupled mass matrix");
-    if (p != c) {
-      for (int k = 0; k < n; ++k) {
-        double t = A[c * n + k];
-        A[c * n + k] = A[p * n + k];
-        A[p * n + k] = t;
-      }
-      double t = b[c];
-      b[c] = b[p];
-      b[p] = t;
-    }
-    for (int r = c + 1; r < n; ++r) {
-      double fct = A[r * n + c] / A[c * n + c];
-      for (int k = c; k < n; ++k) A[r * n + k] -= fct * A[c * n + k];
-      b[r] -= fct * b[c];
-    }
-  }
-  for (int r = n - 1; r >= 0; --r) {
-    double s = b[r];
-    for (int k = r + 1; k < n; ++k) s -= A[r * n + k] * yp[idx[k]];
-    yp[idx[r]] = s / A[r * n + r];
-  }
-  return WR_OK;
+  /* consistent accelerations of the coupled body and modes, jack removed */
+  return wr_dae_accelerations(m, y, yp, err);
 }

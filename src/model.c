@@ -33,6 +33,7 @@ wr_model_def wr_default_model_def(void) {
   d.flex.ei_factor = 1.0;
   d.flex.elements = 40;
   for (int k = 0; k < WR_MAX_MODES; ++k) d.flex.damping[k] = 0.02;
+  d.attached = wr_default_attached_def();
   d.initial.drift = 0.0;
   d.cor_rigid = 0.0;
   d.mfrm_r = 0.0;
@@ -62,6 +63,11 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
           b->height);
   REQUIRE(isfinite(b->rayleigh_alpha) && b->rayleigh_alpha >= 0, "body.rayleigh_alpha",
           "Rayleigh ALPHA must be >= 0, got %g", b->rayleigh_alpha);
+  REQUIRE(isfinite(b->falling_damping) && b->falling_damping >= 0, "body.falling_damping",
+          "falling damping c must be >= 0, got %g", b->falling_damping);
+  REQUIRE(isfinite(b->falling_gate) && b->falling_gate >= 0, "body.falling_gate",
+          "falling gate theta_s must be >= 0 (0: the pad's uplift rotation), got %g",
+          b->falling_gate);
   double depth = p->depth > 0 ? p->depth : b->depth;
   REQUIRE(isfinite(depth) && depth > 0, "pad.depth",
           "pad depth must be positive (give pad.depth or the column depth), got %g", depth);
@@ -150,6 +156,34 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
       REQUIRE(isfinite(d->flex.damping[k]) && d->flex.damping[k] >= 0, "flexible.damping",
               "modal damping ratio %d must be >= 0", k + 1);
   }
+  if (d->attached.enabled) {
+    const wr_attached_def *a = &d->attached;
+    int given = isfinite(a->mass) || isfinite(a->x) || isfinite(a->y);
+    REQUIRE(d->flex.modes == 0, "attached",
+            "an attached mass cannot be combined with flexible.modes: the block's mass is in the "
+            "column's fixed-base modes, and a mass riding on the deflection is not modelled");
+    if (a->block != 0) {
+      REQUIRE(d->has_geometry, "attached.block",
+              "attached.block needs the body by geometry (body.column and blocks); with a rigid "
+              "body give attached.mass, x and y");
+      REQUIRE(a->block >= 1 && a->block <= d->geometry.n_blocks, "attached.block",
+              "unknown block %d: body.blocks has %d (counted from 1)", a->block,
+              d->geometry.n_blocks);
+      REQUIRE(!given, "attached.block", "give attached.block or mass, x and y, not both");
+    } else {
+      REQUIRE(isfinite(a->mass), "attached.mass",
+              "attached needs mass (or weight), x and y, or a block of body.blocks");
+      REQUIRE(isfinite(a->x), "attached.x", "attached.x (body-frame position [L]) is missing");
+      REQUIRE(isfinite(a->y), "attached.y", "attached.y (body-frame position [L]) is missing");
+    }
+    double ma = a->block != 0 ? d->geometry.blocks[a->block - 1].mass : a->mass;
+    REQUIRE(ma > 0 && ma < b->mass, "attached.mass",
+            "the attached mass must be positive and below the body's mass %g, got %g", b->mass, ma);
+    REQUIRE(isfinite(a->frequency) && a->frequency > 0, "attached.frequency",
+            "attached.frequency f_a must be positive [Hz], got %g", a->frequency);
+    REQUIRE(isfinite(a->damping) && a->damping >= 0, "attached.damping",
+            "attached.damping zeta_a must be >= 0, got %g", a->damping);
+  }
   REQUIRE(d->n_tendons >= 0 && d->n_tendons <= WR_MAX_TENDONS, "tendons", "at most %d tendons",
           WR_MAX_TENDONS);
   for (int j = 0; j < d->n_tendons; ++j) {
@@ -208,7 +242,12 @@ wr_status wr_model_create(const wr_model_def *def, wr_model **out, wr_error *err
   st = wr_flex_build(m, err);
   if (st != WR_OK) goto fail;
   m->flx.off = WR_NBODY + (long)m->fnd.per * m->fnd.n + (long)m->tdn.per * m->tdn.n;
-  m->neq = m->flx.off + 2L * m->flx.n;
+  st = wr_attached_build(m, err);
+  if (st != WR_OK) goto fail;
+  m->att.off = m->flx.off + 2L * m->flx.n;
+  st = wr_falling_build(m, err);
+  if (st != WR_OK) goto fail;
+  m->neq = m->att.off + (m->att.on ? 2 : 0);
   st = wr_dae_build_pattern(m, err);
   if (st != WR_OK) goto fail;
   /* overturning: well past the tipping angle about either corner */

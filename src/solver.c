@@ -20,7 +20,8 @@
 #include "dae.h"
 #include "winkrock/series.h"
 
-enum { Q_PAD = 0, Q_FRICTION = 1, Q_BODY = 2, Q_YIELD = 3, Q_MODAL = 4, NQ = 5 };
+enum { Q_PAD = 0, Q_FRICTION = 1, Q_BODY = 2, Q_YIELD = 3, Q_MODAL = 4, Q_ATTACHED = 5,
+       Q_FALLING = 6, NQ = 7 };
 
 typedef struct run_ctx {
   const wr_model *m;
@@ -84,6 +85,13 @@ static int ewt_fn(N_Vector yy, N_Vector ew, void *ud) {
     w[r] = body_scale / (rtol * fabs(y[r]) + m->atol_len);
     w[r + 1] = body_scale / (rtol * fabs(y[r + 1]) + m->atol_vel);
   }
+  if (m->att.on) {
+    /* the attached mass: its offset at atol_len, its rate energy-consistent
+     * with that in its own mode (atol_len omega_a), as the CG velocities */
+    long r = m->att.off;
+    w[r] = body_scale / (rtol * fabs(y[r]) + m->atol_len);
+    w[r + 1] = body_scale / (rtol * fabs(y[r + 1]) + fmax(m->atol_vel, m->atol_len * m->att.omega));
+  }
   return 0;
 }
 
@@ -110,6 +118,10 @@ static int quad_fn(realtype t, N_Vector yy, N_Vector yp, N_Vector rq, void *ud) 
   wr_flex_energy fl;
   wr_flex_energy_eval(c->m, y, &fl);
   q[Q_MODAL] = fl.power;
+  wr_attached_energy ae;
+  wr_attached_energy_eval(c->m, y, &ae);
+  q[Q_ATTACHED] = ae.power;
+  q[Q_FALLING] = wr_falling_power(c->m, y);
   return 0;
 }
 
@@ -122,7 +134,7 @@ static void err_fn(int code, const char *module, const char *function, char *msg
 enum {
   C_T, C_TH, C_OM, C_TOP, C_DRIFT, C_BX, C_BY, C_CL, C_NA, C_NALED, C_COP, C_ROT,
   C_FH, C_FV, C_FT, C_MB, C_EK, C_EG, C_ESN, C_EST, C_ETD, C_EMOD, C_DPAD, C_DFR, C_DBODY,
-  C_DYLD, C_DMOD, C_TOPF, C_RELROT, C_ETOT, C_BAL, C_NFIXED
+  C_DYLD, C_DMOD, C_EATT, C_DATT, C_DFALL, C_TOPF, C_RELROT, C_ETOT, C_BAL, C_NFIXED
 };
 
 /* the solver log: IDA's counters at each output time, cumulative from t = 0 */
@@ -187,6 +199,9 @@ static void setup_columns(const wr_model *m, wr_table *t) {
   wr_table_add_col(t, "D_body", fl);
   wr_table_add_col(t, "D_yield", fl);
   wr_table_add_col(t, "D_modal", fl);
+  wr_table_add_col(t, "E_attached", fl);
+  wr_table_add_col(t, "D_attached", fl);
+  wr_table_add_col(t, "D_falling", fl);
   wr_table_add_col(t, "top_flex", u->length);
   wr_table_add_col(t, "rel_rotation", "rad");
   wr_table_add_col(t, "E_total", fl);
@@ -211,6 +226,12 @@ static void setup_columns(const wr_model *m, wr_table *t) {
     wr_table_add_col(t, nm, u->length);
     snprintf(nm, sizeof nm, "tendon%d_rpt", j + 1);
     wr_table_add_col(t, nm, "1");
+  }
+  if (m->att.on) {
+    char vel[WR_NAME_LEN];
+    snprintf(vel, sizeof vel, "%s/s", u->length);
+    wr_table_add_col(t, "att_u", u->length);
+    wr_table_add_col(t, "att_v", vel);
   }
 }
 
@@ -297,6 +318,13 @@ static void fill_row(const wr_model *m, const rest_state *rest, double t, const 
   row[C_EMOD] = fx.modal;
   row[C_EG] += fx.gravity;
   row[C_DMOD] = q[Q_MODAL];
+  wr_attached_energy ae;
+  wr_attached_energy_eval(m, y, &ae);
+  row[C_EK] += ae.kinetic;
+  row[C_EG] += ae.gravity;
+  row[C_EATT] = ae.spring;
+  row[C_DATT] = q[Q_ATTACHED];
+  row[C_DFALL] = q[Q_FALLING];
   row[C_TOPF] = u_top * cos(th);
   {
     double rr = 0;
@@ -307,8 +335,11 @@ static void fill_row(const wr_model *m, const rest_state *rest, double t, const 
   row[C_DFR] = q[Q_FRICTION];
   row[C_DBODY] = q[Q_BODY];
   row[C_DYLD] = q[Q_YIELD];
-  row[C_ETOT] = row[C_EK] + row[C_EG] + row[C_ESN] + row[C_EST] + row[C_ETD] + row[C_EMOD];
-  row[C_BAL] = row[C_ETOT] + q[Q_PAD] + q[Q_FRICTION] + q[Q_BODY] + q[Q_YIELD] + q[Q_MODAL] - E0;
+  row[C_ETOT] =
+      row[C_EK] + row[C_EG] + row[C_ESN] + row[C_EST] + row[C_ETD] + row[C_EMOD] + row[C_EATT];
+  double dissipated = 0;
+  for (int j = 0; j < NQ; ++j) dissipated += q[j];
+  row[C_BAL] = row[C_ETOT] + dissipated - E0;
   for (int j = 0; j < m->flx.n; ++j) row[C_NFIXED + 2 * m->def.n_sensors + j] = y[m->flx.off + 2 * j];
   /* tendons: base forces include them; r_PT = elongation / (b theta) (Eq 4-16) */
   int base = C_NFIXED + 2 * m->def.n_sensors + m->flx.n;
@@ -318,6 +349,10 @@ static void fill_row(const wr_model *m, const rest_state *rest, double t, const 
     row[base + 3 * j] = y[m->tdn.off + (long)m->tdn.per * j];
     row[base + 3 * j + 1] = dl;
     row[base + 3 * j + 2] = fabs(th) > 1e-6 ? dl / (hb * fabs(th)) : NAN;
+  }
+  if (m->att.on) {
+    row[base + 3 * m->tdn.n] = y[m->att.off];
+    row[base + 3 * m->tdn.n + 1] = y[m->att.off + 1];
   }
   for (int i = 0; i < m->def.n_sensors; ++i) {
     const wr_sensor_def *s = &m->def.sensors[i];
@@ -435,7 +470,7 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
                       "(%.4f rad): it overturns at t = 0",
                       y[Y_TH], y[Y_TH] > 0 ? m->theta_over_pos : -m->theta_over_neg);
   }
-  double q0[NQ] = {0, 0, 0, 0, 0};
+  double q0[NQ] = {0};
   fill_row(m, &rest, 0.0, y, ypd, q0, 0.0, row);
   double E0 = row[C_ETOT];
   r->stats.energy_ref = E0 > 0 ? E0 : fabs(E0) + 1e-300;
@@ -583,7 +618,7 @@ wr_status wr_model_pushover(const wr_model *m, const double *drifts, int n, wr_t
     st = wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
     goto cleanup;
   }
-  double q0[NQ] = {0, 0, 0, 0, 0};
+  double q0[NQ] = {0};
   double hb = m->def.body.half_width, prev_m = NAN, prev_p = NAN;
   for (int k = 0; k < n; ++k) {
     if (!isfinite(drifts[k]) || drifts[k] >= m->theta_over_pos || drifts[k] <= -m->theta_over_neg) {

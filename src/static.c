@@ -150,6 +150,14 @@ wr_status wr_static_initial(const wr_model *m, double theta, double *y, double *
     y[f->off + (long)f->per * i] = fn[i];
   }
   A += tmom;
+  if (m->att.on) {
+    /* the attached mass rests at its static offset on the connection; the
+     * moment of its weight about G0 is held by the jack like the rest */
+    double am;
+    y[m->att.off] = wr_attached_static_offset(m, theta, &am);
+    y[m->att.off + 1] = 0.0;
+    A += am;
+  }
   double sft = 0, mom = A;
   wr_status st = WR_OK;
   if (f->tangential) {
@@ -196,6 +204,8 @@ wr_status wr_static_initial(const wr_model *m, double theta, double *y, double *
   yp[Y_VX] = (b->mass * m->gx + sft + tfx) / b->mass;
   yp[Y_VY] = (b->mass * m->gy + sfn + tfy) / b->mass;
   yp[Y_OM] = mom / b->inertia_cg;
+  /* an attached mass couples the accelerations through its inertia */
+  if (m->att.on) st = wr_dae_accelerations(m, y, yp, err);
 cleanup:
   free(fn);
   return st;

@@ -82,6 +82,10 @@ typedef struct wr_body_def {
   double height;      /* H, top of the column [L]: drift = top displacement / H */
   double depth;       /* out-of-plane depth of the base [L] (pad depth default) */
   double rayleigh_alpha; /* mass-proportional damping ALPHA [1/s] (Table 4-2); 0 = off */
+  double falling_damping; /* MFRM-form rotational dashpot c [F L s] acting while the body falls
+                             toward the upright (theta theta_dot < 0), Eq 3-24; 0 = off */
+  double falling_gate;    /* theta_s [rad], width of the smooth falling/rising gate;
+                             <= 0: the pad's uplift rotation theta_u = 2W/(k_w B^2) */
 } wr_body_def;
 wr_body_def wr_default_body_def(void);
 /* Mass, CG and inertia of a column with blocks (parallel-axis sums). */
@@ -162,6 +166,22 @@ typedef struct wr_flex_def {
   double damping[WR_MAX_MODES]; /* modal damping ratios (default 0.02) */
 } wr_flex_def;
 
+/* ---- attached mass on a flexible connection (src/attached.c) ----------- */
+/* A point mass that belongs to the body but moves relative to it along the
+ * body's x axis by u (body frame: (x + u, y)) on a spring-dashpot.  The
+ * body's mass, CG and inertia (wr_body_def) are the totals with u = 0; the
+ * carrier is the body without the point mass. */
+typedef struct wr_attached_def {
+  int enabled;        /* 0: no attached mass (default) */
+  int block;          /* 1-based index into the geometry's blocks (its mass and centre);
+                         0: mass, x, y given */
+  double mass;        /* m_a [M] (NaN: not given) */
+  double x, y;        /* body-frame position of the mass at u = 0 [L] (NaN: not given) */
+  double frequency;   /* f_a [Hz] with the body held fixed: k_a = m_a (2 pi f_a)^2 (required) */
+  double damping;     /* zeta_a: c_a = 2 zeta_a m_a 2 pi f_a (default 0.02) */
+} wr_attached_def;
+wr_attached_def wr_default_attached_def(void);
+
 /* ---- sensors, initial state, solver ------------------------------------ */
 typedef struct wr_sensor_def {
   char name[24];
@@ -198,6 +218,7 @@ typedef struct wr_model_def {
   int n_tendons;
   wr_tendon_def tendons[WR_MAX_TENDONS];
   wr_flex_def flex;      /* column flexibility: modes > 0 couples bending modes to the rocking */
+  wr_attached_def attached; /* a mass on a flexible connection (enabled = 1) */
   int has_geometry;      /* the body was given by geometry (needed for the modes) */
   wr_geometry_def geometry;
   double cor_rigid;      /* COR for the rigid models; <= 0: Housner Eq 2-15 */
