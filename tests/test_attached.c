@@ -120,7 +120,7 @@ static void expect_error(const char *attached_yaml, int rigid_body, int modes, c
     st = wr_model_create(&c.model, &m, &err);
     wr_model_destroy(m);
   }
-  char what[600];
+  char what[1024];
   snprintf(what, sizeof what, "%s -> '%s' (%s)", label, field, st < 0 ? err.message : "accepted");
   CHECK_TRUE(st < 0 && strcmp(err.field, field) == 0, what);
 }
