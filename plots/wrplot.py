@@ -522,10 +522,13 @@ def fig_impacts(args):
 
 ENERGY_TERMS = [("E_kinetic", "kinetic"), ("E_gravity", "gravity potential"),
                 ("E_spring_n", "pad springs, normal"), ("E_spring_t", "pad springs, tangential"),
-                ("E_tendon", "tendon strain"), ("E_modal", "column bending (modal)")]
+                ("E_tendon", "tendon strain"), ("E_modal", "column bending (modal)"),
+                ("E_attached", "attached mass's connection")]
 DISSIPATION = [("D_pad", "pad dashpots", "tab:blue"), ("D_friction", "friction and tangential dashpots", "tab:orange"),
                ("D_body", "body (Rayleigh)", "tab:green"), ("D_yield", "tendon yielding", "tab:red"),
-               ("D_modal", "modal damping", "tab:purple")]
+               ("D_modal", "modal damping", "tab:purple"),
+               ("D_attached", "attached mass's connection", "tab:brown"),
+               ("D_falling", "falling damping (MFRM form)", "tab:gray")]
 
 
 def fig_energy(args):
@@ -541,7 +544,7 @@ def fig_energy(args):
 
     fig, ax = new_figure(SIZE_ENERGY, 2, 1, sharex=True)
     a = ax[0, 0]
-    cols = ["tab:blue", "tab:red", "tab:green", "tab:olive", "tab:purple", "tab:brown"]
+    cols = ["tab:blue", "tab:red", "tab:green", "tab:olive", "tab:purple", "tab:brown", "tab:cyan"]
     for (name, lab), c in zip(ENERGY_TERMS, cols):
         if live(name):
             a.plot(tt[k], t.col(name)[k], color=c, lw=0.9, label=lab)
