@@ -35,8 +35,9 @@ find_path(NLOPT_INCLUDE_DIR nlopt.h REQUIRED)
 find_library(NLOPT_LIBRARY nlopt REQUIRED)
 find_library(LAPACK_LIBRARY lapack REQUIRED)
 find_library(BLAS_LIBRARY blas REQUIRED)
+find_package(Threads REQUIRED) # diagnose screens the catalogue on the machine's cores
 
-file(GLOB WR_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
+file(GLOB WR_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c ${CMAKE_SOURCE_DIR}/src/effects/*.c)
 add_library(winkrock ${WR_LIB_SOURCES})
 target_include_directories(winkrock
   PUBLIC ${CMAKE_SOURCE_DIR}/include
@@ -47,7 +48,7 @@ target_link_libraries(winkrock PUBLIC
   SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared
   SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
   ${KLU_LIBRARY} ${YAML_LIBRARY} ${CSV_LIBRARY} ${MATIO_LIBRARY} ${NLOPT_LIBRARY}
-  ${LAPACK_LIBRARY} ${BLAS_LIBRARY} ${MATH_LIBRARY})
+  ${LAPACK_LIBRARY} ${BLAS_LIBRARY} ${MATH_LIBRARY} Threads::Threads)
 
 file(GLOB WR_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.c)
 add_executable(winkrock_cli ${WR_CLI_SOURCES})
@@ -71,7 +72,7 @@ foreach(src ${WR_TESTS})
 endforeach()
 # the diagnose loop runs hundreds of models: release build only (scripts/test.sh
 # skips the label under the sanitizers)
-set_tests_properties(test_diagnose PROPERTIES LABELS slow)
+set_tests_properties(test_diagnose PROPERTIES LABELS slow TIMEOUT 1200)
 
 # plots (issue 6): every figure script on small outputs, the missing-column
 # messages, --plot; and the gallery's short run, so a broken script cannot land.

@@ -436,6 +436,11 @@ int cli_fit(int argc, char **argv) {
 }
 
 /* ---- diagnose ------------------------------------------------------------------------------------------ */
+static void diagnose_progress(void *ctx, const char *line) {
+  (void)ctx;
+  fprintf(stderr, "diagnose: %s\n", line);
+}
+
 int cli_diagnose(int argc, char **argv) {
   mopts o;
   if (parse_mopts(argc, argv, 2, &o) != 0) return EXIT_USAGE;
@@ -452,6 +457,8 @@ int cli_diagnose(int argc, char **argv) {
   dopt.max_effects = o.max_effects;
   if (o.max_runs > 0) dopt.max_evals = o.max_runs;
   dopt.use_channels = !o.no_channels;
+  if (o.springs) dopt.springs_auto = 0; /* --springs N: that N, no choice */
+  if (!o.quiet) dopt.progress = diagnose_progress;
   wr_diagnosis dg;
   wr_error err;
   wr_status st = wr_diagnose(&d, &rec, &dopt, &dg, &err);

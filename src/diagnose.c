@@ -4,46 +4,16 @@
 #include "winkrock/diagnose.h"
 
 #include <math.h>
+#include <pthread.h>
+#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
-#include "winkrock/modes.h"
+#include "effect.h"
 #include "json.h"
 #include "winkrock/series.h"
-
-static const char *const EFFECT_NAMES[WR_EFF_COUNT] = {
-    [WR_EFF_INCLINATION] = "base inclination",
-    [WR_EFF_CG_OFFSET] = "centre-of-mass offset",
-    [WR_EFF_PAD_LEFT] = "left pad stiffness",
-    [WR_EFF_PAD_RIGHT] = "right pad stiffness",
-    [WR_EFF_FLEX_MODE] = "flexible column mode",
-    [WR_EFF_VISCOUS] = "continuous viscous dissipation",
-    [WR_EFF_FRICTION] = "friction / sliding",
-    [WR_EFF_TENDON_EA] = "tendon stiffness EA",
-    [WR_EFF_TENDON_PRESTRESS] = "tendon prestress",
-    [WR_EFF_SENSOR] = "sensor offset",
-    [WR_EFF_SENSOR_DRIFT] = "sensor drift",
-};
-
-const char *wr_effect_name(wr_effect_id e) { return (int)e >= 0 && e < WR_EFF_COUNT ? EFFECT_NAMES[e] : "?"; }
-
-static int effect_params(wr_effect_id e, wr_param_id *ids) {
-  switch (e) {
-  case WR_EFF_INCLINATION: ids[0] = WR_PAR_PAD_INCLINATION; return 1;
-  case WR_EFF_CG_OFFSET: ids[0] = WR_PAR_CG_X; return 1;
-  case WR_EFF_PAD_LEFT: ids[0] = WR_PAR_PAD_LEFT; return 1;
-  case WR_EFF_PAD_RIGHT: ids[0] = WR_PAR_PAD_RIGHT; return 1;
-  case WR_EFF_FLEX_MODE: ids[0] = WR_PAR_EI_FACTOR, ids[1] = WR_PAR_MODE_DAMPING; return 2;
-  case WR_EFF_VISCOUS: ids[0] = WR_PAR_RAYLEIGH; return 1;
-  case WR_EFF_FRICTION: ids[0] = WR_PAR_PAD_FRICTION; return 1;
-  case WR_EFF_TENDON_EA: ids[0] = WR_PAR_TENDON_EA; return 1;
-  case WR_EFF_TENDON_PRESTRESS: ids[0] = WR_PAR_TENDON_PRESTRESS; return 1;
-  case WR_EFF_SENSOR: ids[0] = WR_PAR_OFFSET; return 1;
-  case WR_EFF_SENSOR_DRIFT: ids[0] = WR_PAR_DRIFT; return 1;
-  default: return 0;
-  }
-}
 
 wr_diagnose_opts wr_default_diagnose_opts(void) {
   wr_diagnose_opts o;
@@ -55,6 +25,11 @@ wr_diagnose_opts wr_default_diagnose_opts(void) {
   o.max_effects = 3;
   o.bic_threshold = -10;
   o.use_channels = 1;
+  o.try_laws = 1;
+  o.springs_auto = 1;
+  o.holdout_gain = 0.8;
+  long nc = sysconf(_SC_NPROCESSORS_ONLN);
+  o.threads = nc > 0 ? (int)nc : 1;
   return o;
 }
 
@@ -105,6 +80,23 @@ static void features(const wr_record *rec, const wr_table *res, const wr_fit_met
       double mp = dq_pos / np, mn = dq_neg / nn;
       f->data_asym_qp = (mp - mn) / (0.5 * (mp + mn));
     }
+    double amp = 0;
+    for (size_t k = 0; k < sd.n_half; ++k) amp += fabs(sd.half[k].theta_peak);
+    f->amp_mean = sd.n_half ? amp / (double)sd.n_half : th0;
+    /* growth of ln(|peak_model| / |peak_data|) in time: a least-squares slope */
+    {
+      size_t np2 = sd.n_peaks < sm.n_peaks ? sd.n_peaks : sm.n_peaks;
+      double ax = 0, ay = 0, axx = 0, axy = 0;
+      int cnt = 0;
+      for (size_t k = 0; k < np2; ++k) {
+        double pd = fabs(sd.theta_peaks[k]), pm = fabs(sm.theta_peaks[k]), tk = sd.t_peaks[k];
+        if (!(pd > floor && pm > floor)) continue;
+        double y = log(pm / pd);
+        ax += tk, ay += y, axx += tk * tk, axy += tk * y, ++cnt;
+      }
+      double dd = cnt * axx - ax * ax;
+      f->decay_rate = cnt >= 3 && dd > 0 ? (cnt * axy - ax * ay) / dd : 0;
+    }
     int kq = (int)nh;
     if (kq >= 3 && kq * sxx - sx * sx > 0) f->qp_trend = (kq * sxy - sx * sy) / (kq * sxx - sx * sx);
     size_t npk = sd.n_peaks < sm.n_peaks ? sd.n_peaks : sm.n_peaks, third = npk / 3;
@@ -129,6 +121,31 @@ static void features(const wr_record *rec, const wr_table *res, const wr_fit_met
   f->trend_resid = den > 0 ? ((double)n * str - st * sr) / den : 0;
   f->noise_ratio = rec->noise > 0 ? sqrt(rss / (double)n) / rec->noise : INFINITY;
   f->nrms_tendon = m->nrms_tendon;
+  f->tendon_swing_ratio = f->tendon_release_diff = NAN;
+  int ctd = wr_table_col(res, "tendon_data"), ctm = wr_table_col(res, "tendon_model");
+  if (ctd >= 0 && ctm >= 0 && n > 0) {
+    double dmin = INFINITY, dmax = -INFINITY, mmin = INFINITY, mmax = -INFINITY;
+    for (size_t i = 0; i < n; ++i) {
+      double a = wr_table_at(res, i, ctd), b = wr_table_at(res, i, ctm);
+      dmin = fmin(dmin, a), dmax = fmax(dmax, a), mmin = fmin(mmin, b), mmax = fmax(mmax, b);
+    }
+    if (mmax > mmin) f->tendon_swing_ratio = (dmax - dmin) / (mmax - mmin);
+    f->tendon_release_diff = wr_table_at(res, 0, ctd) - wr_table_at(res, 0, ctm);
+  }
+  /* the residual's correlation time: the first zero of its autocorrelation */
+  {
+    double r0 = 0, mean = 0;
+    for (size_t i = 0; i < n; ++i) mean += r[i];
+    mean /= (double)n;
+    for (size_t i = 0; i < n; ++i) r0 += (r[i] - mean) * (r[i] - mean);
+    size_t lag = 1;
+    for (; lag < n / 2; ++lag) {
+      double c = 0;
+      for (size_t i = 0; i + lag < n; ++i) c += (r[i] - mean) * (r[i + lag] - mean);
+      if (!(c > 0)) break;
+    }
+    f->resid_corr_time = r0 > 0 ? (double)lag * rec->dt : 0;
+  }
   /* residual spectrum above the rocking band: periodogram on the record's
    * Fourier grid from 4x the mean rocking frequency to Nyquist */
   double T = rec->t[n - 1] - rec->t[0], qp_mean = 0;
@@ -177,71 +194,6 @@ static void residual_features(const wr_fit_result *fit, const wr_record *rec, in
   wr_table_free(&res);
 }
 
-static void evidence_text(wr_effect_id e, const wr_residual_features *f, char *buf, size_t n) {
-  switch (e) {
-  case WR_EFF_INCLINATION:
-  case WR_EFF_CG_OFFSET:
-  case WR_EFF_PAD_LEFT:
-  case WR_EFF_PAD_RIGHT:
-    snprintf(buf, n, "half-cycle asymmetry (pos - neg): T/4 error %+.2f%%, peak error %+.2f%% (record's own T/4 asymmetry %+.2f%%)%s",
-             100 * f->asym_qp, 100 * f->asym_peak, 100 * f->data_asym_qp,
-             fabs(f->asym_qp) > 0.01 || fabs(f->asym_peak) > 0.01 ? ": points to it" : ": weak");
-    break;
-  case WR_EFF_FLEX_MODE:
-    snprintf(buf, n, "residual spectral peak at %.3g Hz, %.3g x the median power above the rocking band%s",
-             f->spec_freq, f->spec_ratio, f->spec_ratio > 30 ? ": points to it" : ": weak");
-    break;
-  case WR_EFF_VISCOUS:
-    snprintf(buf, n, "peak error at small amplitudes %+.2f%% vs large %+.2f%% of theta0%s", 100 * f->decay_small,
-             100 * f->decay_large, f->decay_small - f->decay_large > 0.005 ? ": model decays too slowly when small: points to it" : ": weak");
-    break;
-  case WR_EFF_FRICTION:
-    snprintf(buf, n, "peak error at large amplitudes %+.2f%% of theta0%s", 100 * f->decay_large,
-             fabs(f->decay_large) > 0.005 ? ": points to it" : ": weak");
-    break;
-  case WR_EFF_TENDON_EA:
-  case WR_EFF_TENDON_PRESTRESS:
-    snprintf(buf, n, "tendon channel NRMS %.3g; T/4 error vs amplitude slope %+.3g /rad%s", f->nrms_tendon, f->qp_trend,
-             (isfinite(f->nrms_tendon) && f->nrms_tendon > 0.05) || fabs(f->qp_trend) > 1 ? ": points to it" : ": weak");
-    break;
-  case WR_EFF_SENSOR:
-  case WR_EFF_SENSOR_DRIFT:
-    snprintf(buf, n, "residual mean over the last third %+.3g rad, trend %+.3g rad/s", f->mean_resid, f->trend_resid);
-    break;
-  default: snprintf(buf, n, "-");
-  }
-}
-
-/* the EI factor whose first fixed-base mode is at f_hz (EI scales omega^2) */
-static double ei_for_frequency(const wr_model_def *d, double f_hz) {
-  if (!d->has_geometry || !(f_hz > 0)) return NAN;
-  wr_flex_def fx = d->flex;
-  if (!(fx.modulus > 0)) fx.modulus = d->units.system == WR_UNITS_KIP_IN_S ? 3825.0 : 3825.0 * 6894757.29;
-  if (fx.elements <= 0) fx.elements = 20;
-  fx.ei_factor = 1;
-  wr_modes m;
-  wr_error e;
-  memset(&m, 0, sizeof m);
-  double ei = NAN;
-  if (wr_column_modes(&d->geometry, &fx, 1, &m, &e) == WR_OK && m.n_modes >= 1) {
-    double f1 = m.omega[0] / (2 * M_PI);
-    ei = (f_hz / f1) * (f_hz / f1);
-  }
-  wr_modes_free(&m);
-  return ei;
-}
-
-static int applicable(wr_effect_id e, const wr_model_def *d, const wr_diagnose_opts *o) {
-  wr_param_id ids[2];
-  int k = effect_params(e, ids);
-  for (int j = 0; j < k; ++j)
-    for (int b = 0; b < o->n_base; ++b)
-      if (o->base[b] == ids[j]) return 0; /* already fitted */
-  if ((e == WR_EFF_TENDON_EA || e == WR_EFF_TENDON_PRESTRESS) && d->n_tendons == 0) return 0;
-  if (e == WR_EFF_FLEX_MODE && (!d->has_geometry || d->flex.modes > 0)) return 0;
-  return 1;
-}
-
 /* BIC change for Gaussian errors of known level sigma_j (in units of J):
  * -2 ln L = n J^2 / sigma_j^2 + const, so dBIC = n (J_a^2 - J_b^2) / sigma_j^2 + k ln n */
 static double dbic(double j_after, double j_before, double sigma_j, size_t n, int k) {
@@ -250,15 +202,15 @@ static double dbic(double j_after, double j_before, double sigma_j, size_t n, in
 
 /* RMS difference of theta between the definition at its tolerance and at a
  * tenth of it: the model's own numerical noise at the record's samples */
-static double numerical_noise(const wr_model_def *d, const wr_fit_extra *x, const wr_record *rec) {
-  wr_model_def fine = *d;
-  fine.solver.rtol = d->solver.rtol / 10;
-  fine.solver.atol_angle = d->solver.atol_angle / 10;
+/* RMS difference of the model's theta at the record's samples between two
+ * definitions (same nuisances) */
+static double theta_rms_diff(const wr_model_def *a_def, const wr_model_def *b_def, const wr_fit_extra *x,
+                             const wr_record *rec) {
   wr_table a, b;
   wr_fit_metrics m;
   wr_error e;
   double out = NAN;
-  if (wr_fit_evaluate(d, x, rec, 0, &m, &a, &e) == WR_OK && wr_fit_evaluate(&fine, x, rec, 0, &m, &b, &e) == WR_OK) {
+  if (wr_fit_evaluate(a_def, x, rec, 0, &m, &a, &e) == WR_OK && wr_fit_evaluate(b_def, x, rec, 0, &m, &b, &e) == WR_OK) {
     double ss = 0;
     int c = wr_table_col(&a, "theta_model");
     for (size_t i = 0; i < a.nrows && i < b.nrows; ++i) {
@@ -272,300 +224,466 @@ static double numerical_noise(const wr_model_def *d, const wr_fit_extra *x, cons
   return out;
 }
 
+/* the model's own numerical noise: theta at its tolerances vs a tenth of them */
+static double numerical_noise(const wr_model_def *d, const wr_fit_extra *x, const wr_record *rec) {
+  wr_model_def fine = *d;
+  fine.solver.rtol = d->solver.rtol / 10;
+  fine.solver.atol_angle = d->solver.atol_angle / 10;
+  return theta_rms_diff(d, &fine, x, rec);
+}
+
+/* ---- the loop's state ------------------------------------------------------------------- */
+typedef struct diag {
+  const wr_model_def *def0; /* the case as declared */
+  const wr_record *rec;
+  wr_diagnose_opts o;
+  wr_diagnosis *out;
+  wr_fit_spec base;         /* the declared fit's parameters, bounds from the declared case */
+  unsigned base_profile;    /* the nuisances profiled in every fit */
+  double t0_lo, t0_hi;
+  unsigned char *mask[2];   /* the two folds of the held-out check */
+  wr_record fold[2];
+  pthread_mutex_t lock;     /* progress lines and the screening queue */
+} diag;
+
+static void say(diag *g, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void say(diag *g, const char *fmt, ...) {
+  if (!g->o.progress) return;
+  char line[400];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(line, sizeof line, fmt, ap);
+  va_end(ap);
+  pthread_mutex_lock(&g->lock);
+  g->o.progress(g->o.progress_ctx, line);
+  pthread_mutex_unlock(&g->lock);
+}
+
+/* bounds of a parameter: always around the declared case's value, so that
+ * a fit started from a fitted definition searches the same box */
+static void spec_add(diag *g, wr_fit_spec *s, wr_param_id id) {
+  for (int k = 0; k < s->np; ++k)
+    if (s->ids[k] == id) return;
+  if (s->np >= WR_FIT_MAX_PARAMS) return;
+  double lo, hi;
+  wr_param_bounds(g->def0, g->rec, id, &lo, &hi);
+  s->ids[s->np] = id, s->lo[s->np] = lo, s->hi[s->np] = hi;
+  s->np++;
+}
+
+static int spec_index(const wr_fit_spec *s, wr_param_id id) {
+  for (int k = 0; k < s->np; ++k)
+    if (s->ids[k] == id) return k;
+  return -1;
+}
+
+static void spec_starts_nan(wr_fit_spec *s) {
+  for (int q = 0; q < WR_FIT_MAX_STARTS; ++q)
+    for (int k = 0; k < WR_FIT_MAX_PARAMS; ++k) s->starts[q][k] = NAN;
+  s->n_starts = 0;
+}
+
+static wr_status fit_counted(diag *g, const wr_model_def *d, const wr_fit_extra *x, const wr_record *rec,
+                             const wr_fit_spec *s, wr_fit_result *r, int *runs, wr_error *err) {
+  wr_status st = wr_fit(d, x, rec, s, r, err);
+  if (st == WR_OK) {
+    __atomic_fetch_add(&g->out->runs, r->runs, __ATOMIC_RELAXED); /* screening runs in threads */
+    if (runs) *runs += r->runs;
+  }
+  return st;
+}
+
+/* ---- 1. the declared model ---------------------------------------------------------------- */
+/* The declared model's parameters (`base`, by default the pad's modulus and
+ * damping and the release time, plus the sensor offset when the record ends
+ * still rocking), fitted with each pad damping law (a test does not know the
+ * pad's law, and the level may be several times critical), from the declared
+ * values and from a ten times softer pad and a heavily damped one; the better
+ * law is kept.  Then the spring count: doubled from 16 while the model's
+ * theta moves by more than the sensor noise from N to 2N springs. */
+static wr_status declared_fit(diag *g, wr_error *err) {
+  wr_diagnosis *out = g->out;
+  double t_start = now_s();
+  int r0 = out->runs;
+  wr_model_def d = *g->def0;
+  if (g->o.springs_auto) d.pad.n_springs = 16;
+  wr_fit_spec s = g->base;
+  spec_starts_nan(&s);
+  int km = spec_index(&s, WR_PAR_PAD_MODULUS), kz = spec_index(&s, WR_PAR_PAD_DAMPING);
+  if (km >= 0) s.starts[s.n_starts++][km] = g->def0->pad.modulus / 10;
+  if (kz >= 0) s.starts[s.n_starts++][kz] = 0.5;
+  if (km >= 0 && kz >= 0) {
+    s.starts[s.n_starts][km] = g->def0->pad.modulus / 10;
+    s.starts[s.n_starts++][kz] = 0.5;
+  }
+  s.n_local = 2; /* from the declared values and from the best other start */
+  const wr_dashpot_law laws[2] = {WR_DASHPOT_HUNT_CROSSLEY, WR_DASHPOT_KELVIN_VOIGT};
+  int nlaws = g->o.try_laws && g->def0->pad.law != WR_DASHPOT_NONE ? 2 : 1;
+  int have = 0;
+  for (int l = 0; l < 3; ++l) out->law_j[l] = NAN;
+  for (int l = 0; l < nlaws; ++l) {
+    wr_model_def dl = d;
+    if (nlaws == 2) dl.pad.law = laws[l], dl.pad.hc_alpha = 0;
+    wr_fit_result r;
+    wr_error e2;
+    wr_status st = fit_counted(g, &dl, NULL, g->rec, &s, &r, NULL, have ? &e2 : err);
+    if (st != WR_OK) {
+      if (!have && l + 1 == nlaws) return st;
+      continue;
+    }
+    out->law_j[dl.pad.law] = r.after.objective;
+    say(g, "declared fit, %s pad: NRMS %.4f (%d runs)", dl.pad.law == WR_DASHPOT_KELVIN_VOIGT ? "Kelvin-Voigt" : "Hunt-Crossley",
+        r.after.nrms_theta, r.runs);
+    if (!have || r.after.objective < out->declared.after.objective) out->declared = r, have = 1;
+  }
+  if (!have) return wr_error_set(err, WR_ERR_SOLVER, "", NAN, "the declared fit failed");
+  out->law = out->declared.def.pad.law;
+  /* the spring count: doubled while theta moves by more than the sensor
+   * noise from N to 2N, and by clearly more than the model's own
+   * numerical noise (the change at a tenth of the tolerances): beyond that
+   * the difference is the chaotic sensitivity of the impacts, not the
+   * discretisation */
+  out->springs = out->declared.def.pad.n_springs;
+  out->discretisation_noise = NAN;
+  out->numerical_noise = numerical_noise(&out->declared.def, &out->declared.extra, g->rec);
+  out->runs += 2;
+  double prev = INFINITY;
+  for (;;) {
+    wr_model_def fine = out->declared.def;
+    fine.pad.n_springs = 2 * out->springs;
+    double diff = theta_rms_diff(&out->declared.def, &fine, &out->declared.extra, g->rec);
+    out->runs += 2;
+    out->discretisation_noise = diff;
+    double floor_n = fmax(g->rec->noise, 1.5 * (isfinite(out->numerical_noise) ? out->numerical_noise : 0));
+    if (!g->o.springs_auto || !(diff > floor_n) || !(diff < 0.7 * prev) || out->springs >= 64) break;
+    prev = diff;
+    out->springs *= 2;
+    say(g, "N = %d springs: theta moves by %.2g rad at 2N (sensor noise %.2g): N = %d", out->springs / 2, diff,
+        g->rec->noise, out->springs);
+    wr_model_def dn = out->declared.def;
+    dn.pad.n_springs = out->springs;
+    wr_fit_spec sn = g->base;
+    sn.max_evals = 10 + 4 * sn.np;
+    wr_fit_result r;
+    wr_error e3;
+    if (fit_counted(g, &dn, &out->declared.extra, g->rec, &sn, &r, NULL, &e3) != WR_OK) break;
+    for (int k = 0; k < r.np; ++k) r.start[k] = out->declared.start[k];
+    r.before = out->declared.before;
+    out->declared = r;
+  }
+  out->base_runs = out->runs - r0;
+  out->base_seconds = now_s() - t_start;
+  return WR_OK;
+}
+
+/* ---- 3. one catalogue entry, screened --------------------------------------------------------- */
+/* The entry's parameters with the physical base parameters and the kept
+ * effects, fitted jointly on the whole record (the nuisances profiled),
+ * from the entry's evidence starts, each with the base at the current fit's
+ * values and at the declared case's (the declared fit may have bent them to
+ * mimic the missing effect), then a local search from the best. */
+static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur, const wr_param_id *kept_ids,
+                   int nkept, int round, wr_fit_result *fit_out) {
+  wr_diagnosis *out = g->out;
+  const wr_effect_entry *en = wr_effect_entry_get(e);
+  memset(tr, 0, sizeof *tr);
+  tr->effect = e;
+  tr->applicable = 1;
+  tr->round = round;
+  en->evidence(&out->features, tr->evidence, sizeof tr->evidence);
+  tr->np = en->np;
+  for (int k = 0; k < en->np; ++k) tr->ids[k] = en->ids[k];
+  wr_fit_spec s;
+  memset(&s, 0, sizeof s);
+  s.use_channels = g->o.use_channels;
+  for (int k = 0; k < g->base.np; ++k) spec_add(g, &s, g->base.ids[k]);
+  for (int k = 0; k < nkept; ++k) spec_add(g, &s, kept_ids[k]);
+  wr_effect_start es;
+  wr_effect_start_nan(&es, en->np);
+  if (en->start) en->start(g->def0, g->rec, &out->features, &es);
+  for (int k = 0; k < en->np; ++k) {
+    spec_add(g, &s, en->ids[k]);
+    int q = spec_index(&s, en->ids[k]);
+    if (q >= 0 && isfinite(es.lo[k])) s.lo[q] = es.lo[k];
+    if (q >= 0 && isfinite(es.hi[k])) s.hi[q] = es.hi[k];
+  }
+  spec_starts_nan(&s);
+  int nphys = 0;
+  for (int k = 0; k < g->base.np; ++k) nphys += !wr_param_profile_bit(g->base.ids[k]);
+  for (int p = 0; p < es.n && s.n_starts + 3 <= WR_FIT_MAX_STARTS; ++p) {
+    for (int base_at = 0; base_at < (nphys ? 2 : 1); ++base_at) {
+      double *x = s.starts[s.n_starts++];
+      for (int k = 0; k < en->np; ++k) x[spec_index(&s, en->ids[k])] = es.x[p][k];
+      if (base_at)
+        for (int k = 0; k < g->base.np; ++k)
+          if (!wr_param_profile_bit(g->base.ids[k])) x[spec_index(&s, g->base.ids[k])] = wr_param_get(g->def0, NULL, g->base.ids[k]);
+    }
+  }
+  if (nphys && s.n_starts < WR_FIT_MAX_STARTS) {
+    /* where a plain fit with this effect free starts: the declared base, the
+     * effect at its declared value, so that screening is never worse than it */
+    double *x = s.starts[s.n_starts++];
+    for (int k = 0; k < g->base.np; ++k)
+      if (!wr_param_profile_bit(g->base.ids[k])) x[spec_index(&s, g->base.ids[k])] = wr_param_get(g->def0, NULL, g->base.ids[k]);
+  }
+  int nsearch = 0;
+  for (int k = 0; k < s.np; ++k) nsearch += !wr_param_profile_bit(s.ids[k]);
+  s.n_local = en->np > 1 ? 3 : 2; /* a frequency and its damping: more basins */
+  s.max_evals = g->o.max_evals > 0 ? g->o.max_evals : 6 + 4 * nsearch;
+  tr->j_before = cur->after.objective;
+  tr->error_before = cur->after.nrms_theta;
+  wr_error e2;
+  if (fit_counted(g, &cur->def, &cur->extra, g->rec, &s, fit_out, &tr->runs, &e2) != WR_OK) {
+    size_t l = strlen(tr->evidence);
+    snprintf(tr->evidence + l, sizeof tr->evidence - l, "; refit failed: %.80s", e2.message);
+    tr->j_after = tr->j_before, tr->error_after = tr->error_before, tr->dbic = 0;
+    tr->applicable = 0;
+    return;
+  }
+  tr->j_after = fit_out->after.objective;
+  tr->error_after = fit_out->after.nrms_theta;
+  for (int k = 0; k < tr->np; ++k) tr->value[k] = wr_param_get(&fit_out->def, &fit_out->extra, tr->ids[k]);
+  tr->joint = 1;
+  tr->dbic = dbic(tr->j_after, tr->j_before, out->sigma_j, g->rec->n, tr->np);
+  say(g, "round %d: %-38s NRMS %.4f -> %.4f, dBIC %.1f (%d runs)", round, en->name, tr->error_before, tr->error_after,
+      tr->dbic, tr->runs);
+}
+
+/* the screening of one round, on the machine's cores (each model run owns
+ * its SUNDIALS context, KLU and nlopt objects; the library has no mutable
+ * globals) */
+typedef struct screen_job {
+  diag *g;
+  int n, next;
+  int e[64], t[64];
+  const wr_fit_result *cur;
+  const wr_param_id *kept_ids;
+  int nkept, round;
+  wr_fit_result *fits;
+} screen_job;
+
+static void *screen_worker(void *arg) {
+  screen_job *j = arg;
+  for (;;) {
+    pthread_mutex_lock(&j->g->lock);
+    int q = j->next < j->n ? j->next++ : -1;
+    pthread_mutex_unlock(&j->g->lock);
+    if (q < 0) return NULL;
+    screen(j->g, j->e[q], &j->g->out->trials[j->t[q]], j->cur, j->kept_ids, j->nkept, j->round, &j->fits[j->e[q]]);
+  }
+}
+
+static void screen_all(screen_job *j, int threads) {
+  pthread_t th[16];
+  int nt = threads < 1 ? 1 : (threads > 16 ? 16 : threads), started = 0;
+  if (nt > j->n) nt = j->n;
+  for (int k = 1; k < nt; ++k)
+    if (pthread_create(&th[started], NULL, screen_worker, j) == 0) ++started;
+  screen_worker(j);
+  for (int k = 0; k < started; ++k) pthread_join(th[k], NULL);
+}
+
+/* ---- held-out check ----------------------------------------------------------------------- */
+/* Two folds: the record's first and second halves in time.  The fit is
+ * refitted (from its whole-record values) on each fold and scored on the
+ * other; the sum of the two held-out mean squares of J is the score.  An
+ * effect that only soaks up model-form error improves the part it was fitted
+ * on, not the other. */
+static double holdout(diag *g, const wr_fit_result *fit, int *runs) {
+  double cv = 0;
+  for (int f = 0; f < 2; ++f) {
+    wr_fit_spec s;
+    memset(&s, 0, sizeof s);
+    s.use_channels = g->o.use_channels;
+    for (int k = 0; k < fit->np; ++k) spec_add(g, &s, fit->ids[k]);
+    int nsearch = 0;
+    for (int k = 0; k < s.np; ++k) nsearch += !wr_param_profile_bit(s.ids[k]);
+    s.max_evals = 6 + 4 * nsearch;
+    wr_fit_result r;
+    wr_error e2;
+    if (fit_counted(g, &fit->def, &fit->extra, &g->fold[f], &s, &r, runs, &e2) != WR_OK) return NAN;
+    wr_fit_metrics m;
+    wr_fit_extra x = r.extra;
+    x.profile = 0; /* the nuisances as fitted on the other fold */
+    if (wr_fit_evaluate(&r.def, &x, &g->fold[1 - f], g->o.use_channels, &m, NULL, &e2) != WR_OK) return NAN;
+    g->out->runs++;
+    if (runs) ++*runs;
+    cv += m.objective * m.objective;
+  }
+  return cv;
+}
+
+static int applicable(diag *g, int e) {
+  const wr_effect_entry *en = wr_effect_entry_get(e);
+  for (int j = 0; j < en->np; ++j)
+    if (spec_index(&g->base, en->ids[j]) >= 0) return 0; /* already fitted */
+  return !en->applicable || en->applicable(g->def0);
+}
+
+static void make_folds(diag *g) {
+  size_t n = g->rec->n;
+  double tmid = 0.5 * (g->rec->t[0] + g->rec->t[n - 1]);
+  for (int f = 0; f < 2; ++f) {
+    g->mask[f] = malloc(n);
+    if (!g->mask[f]) continue;
+    for (size_t i = 0; i < n; ++i) g->mask[f][i] = (unsigned char)((g->rec->t[i] < tmid) == (f == 0));
+    g->fold[f] = wr_record_fold(g->rec, g->mask[f]);
+  }
+}
+
 wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_diagnose_opts *oin,
                       wr_diagnosis *out, wr_error *err) {
   if (!def || !rec || !out) return wr_error_set(err, WR_ERR_INPUT, "", NAN, "null argument");
   memset(out, 0, sizeof *out);
   wr_table_init(&out->series);
-  wr_diagnose_opts o = oin ? *oin : wr_default_diagnose_opts();
-  if (o.bic_threshold >= 0) o.bic_threshold = -10;
+  if (rec->n < 16) return wr_error_set(err, WR_ERR_DATA, "", NAN, "the record has too few samples (%zu) to diagnose", rec->n);
+  diag g = {.def0 = def, .rec = rec, .out = out};
+  g.o = oin ? *oin : wr_default_diagnose_opts();
+  if (g.o.bic_threshold >= 0) g.o.bic_threshold = -10;
+  if (!(g.o.holdout_gain > 0 && g.o.holdout_gain <= 1)) g.o.holdout_gain = 0.8;
   double t_start = now_s();
-  /* a record that ends still rocking has an unknown sensor offset: a
-   * nuisance of the declared fit, not an effect to discover */
-  if (!rec->offset_removed && o.n_base < WR_FIT_MAX_PARAMS) {
-    int has = 0;
-    for (int k = 0; k < o.n_base; ++k) has |= o.base[k] == WR_PAR_OFFSET;
-    if (!has) o.base[o.n_base++] = WR_PAR_OFFSET;
+  make_folds(&g);
+  if (!g.mask[0] || !g.mask[1]) {
+    free(g.mask[0]), free(g.mask[1]);
+    return wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
   }
+  pthread_mutex_init(&g.lock, NULL);
+  /* the declared fit's parameters; a record that ends still rocking has an
+   * unknown sensor offset: a nuisance of the declared fit, not an effect */
+  memset(&g.base, 0, sizeof g.base);
+  g.base.use_channels = g.o.use_channels;
+  for (int k = 0; k < g.o.n_base; ++k) spec_add(&g, &g.base, g.o.base[k]);
+  if (!rec->offset_removed) spec_add(&g, &g.base, WR_PAR_OFFSET);
+  for (int k = 0; k < g.base.np; ++k) g.base_profile |= wr_param_profile_bit(g.base.ids[k]);
   /* 1. the declared model */
-  wr_fit_spec spec;
-  memset(&spec, 0, sizeof spec);
-  spec.np = o.n_base;
-  for (int k = 0; k < o.n_base; ++k) spec.ids[k] = o.base[k], spec.lo[k] = spec.hi[k] = NAN;
-  spec.use_channels = o.use_channels;
-  wr_status st = wr_fit(def, NULL, rec, &spec, &out->declared, err);
-  if (st != WR_OK) return st;
-  out->runs += out->declared.runs;
+  wr_status st = declared_fit(&g, err);
+  if (st != WR_OK) {
+    free(g.mask[0]), free(g.mask[1]);
+    pthread_mutex_destroy(&g.lock);
+    return st;
+  }
   wr_fit_result cur = out->declared;
   size_t n = rec->n;
-  /* the noise an effect has to beat: sensor noise and the model's numerical noise */
+  /* the noise an effect has to beat: sensor noise, the model's numerical
+   * noise and its discretisation error */
   double thmax = 0;
   for (size_t i = 0; i < n; ++i) thmax = fmax(thmax, fabs(rec->theta[i]));
-  out->numerical_noise = numerical_noise(&cur.def, &cur.extra, rec);
-  out->runs += 2;
-  double sig = sqrt(rec->noise * rec->noise + (isfinite(out->numerical_noise) ? out->numerical_noise * out->numerical_noise : 0));
+  double sig2 = rec->noise * rec->noise;
+  if (isfinite(out->numerical_noise)) sig2 += out->numerical_noise * out->numerical_noise;
+  if (isfinite(out->discretisation_noise)) sig2 += out->discretisation_noise * out->discretisation_noise;
+  double sig = sqrt(sig2);
   if (!(sig > 0)) sig = 1e-6 * thmax;
   out->sigma_j = sig / thmax;
-  /* 2. residual features */
-  residual_features(&cur, rec, o.use_channels, &out->features, err);
-  /* 3-4. the catalogue, greedy by BIC */
-  /* screening runs on the first half of the record (at least 2 s): it only
-   * ranks the effects; each screened value is then scored on the whole
-   * record, and the joint refits use the whole record */
-  wr_record shortrec = *rec;
-  {
-    size_t ns = n / 2;
-    while (ns < n && rec->t[ns] - rec->t[0] < 2.0) ++ns;
-    shortrec.n = ns;
-  }
-  const wr_record *srec = shortrec.n < n ? &shortrec : rec;
-  unsigned base_profile = 0;
-  double t0_lo = NAN, t0_hi = NAN;
-  for (int k = 0; k < spec.np; ++k) {
-    base_profile |= wr_param_profile_bit(spec.ids[k]);
-    if (spec.ids[k] == WR_PAR_T0) wr_param_bounds(def, rec, WR_PAR_T0, &t0_lo, &t0_hi);
-  }
-  int used[WR_EFF_COUNT] = {0};
-  double cand[WR_EFF_COUNT], cand_best = 0;
-  for (int e = 0; e < WR_EFF_COUNT; ++e) cand[e] = NAN;
-  int kept_ids_n = 0;
+  /* 2. the residual */
+  residual_features(&cur, rec, g.o.use_channels, &out->features, err);
+  /* 3-4. the catalogue, one effect a round */
+  int ne = wr_effect_count();
+  int used[64] = {0};
+  double cand[64];
+  for (int e = 0; e < 64; ++e) cand[e] = NAN;
+  int nkept_ids = 0;
   wr_param_id kept_ids[WR_FIT_MAX_PARAMS];
-  for (int round = 1; round <= o.max_effects; ++round) {
-    int best = -1;
-    double best_dbic = 0;
-    int first_trial = out->n_trials;
-    for (int e = 0; e < WR_EFF_COUNT && out->n_trials < WR_DIAG_MAX_TRIALS; ++e) {
-      if (used[e] || !applicable((wr_effect_id)e, def, &o)) continue;
-      /* later rounds: only the first round's candidates that explained at
-       * least 2% of what the best one did (a weak screening gain against a
-       * misfit that large is the effect bending the phase, not evidence) */
-      if (round > 1 && !(cand[e] < o.bic_threshold && cand[e] < 0.02 * cand_best)) continue;
-      wr_effect_trial *tr = &out->trials[out->n_trials];
-      memset(tr, 0, sizeof *tr);
-      tr->effect = (wr_effect_id)e;
-      tr->applicable = 1;
-      tr->round = round;
-      evidence_text((wr_effect_id)e, &out->features, tr->evidence, sizeof tr->evidence);
-      tr->np = effect_params((wr_effect_id)e, tr->ids);
-      wr_fit_spec es;
-      memset(&es, 0, sizeof es);
-      es.np = tr->np;
-      es.use_channels = o.use_channels;
-      es.max_evals = o.max_evals > 0 ? o.max_evals : 4 + 6 * tr->np;
-      /* one-parameter effects are often multimodal through the phase (an
-       * inclination and an offset both shift half cycles): a DIRECT-L pass
-       * over the bounds first */
-      es.global_evals = tr->np == 1 ? 7 : 0;
-      for (int k = 0; k < tr->np; ++k) es.ids[k] = tr->ids[k], es.lo[k] = es.hi[k] = NAN;
-      wr_model_def start = cur.def;
-      if (e == WR_EFF_FLEX_MODE) {
-        /* the mode's stiffness first, alone (its damping at the default):
-         * a 1-D DIRECT-L scan from the EI whose fixed-base mode sits at the
-         * residual's spectral peak up to 100x it (the rocking column's
-         * coupled frequency is below its fixed-base one); then both */
-        double ei = ei_for_frequency(def, out->features.spec_freq);
-        wr_error e2;
-        if (!(isfinite(ei) && ei > 1e-3 && ei < 100)) ei = 1;
-        wr_param_set(&start, NULL, WR_PAR_EI_FACTOR, ei, &e2);
-        wr_fit_spec s1;
-        memset(&s1, 0, sizeof s1);
-        s1.np = 1;
-        s1.ids[0] = WR_PAR_EI_FACTOR;
-        s1.lo[0] = fmax(1e-3, ei / 3), s1.hi[0] = fmin(100, ei * 100);
-        s1.global_evals = 10;
-        s1.max_evals = 8;
-        s1.use_channels = o.use_channels;
-        wr_fit_result f1;
-        if (wr_fit(&start, &cur.extra, srec, &s1, &f1, &e2) == WR_OK) {
-          out->runs += f1.runs;
-          tr->runs += f1.runs;
-          start = f1.def;
-        }
-        es.global_evals = 0;
-      }
-      wr_fit_result fr;
-      wr_error e2;
-      tr->j_before = cur.after.objective;
-      tr->error_before = cur.after.nrms_theta;
-      if (wr_fit(&start, &cur.extra, srec, &es, &fr, &e2) != WR_OK) {
-        snprintf(tr->evidence + strlen(tr->evidence), sizeof tr->evidence - strlen(tr->evidence),
-                 "; refit failed: %.80s", e2.message);
-        tr->j_after = tr->j_before, tr->error_after = tr->error_before, tr->dbic = 0;
-        out->n_trials++;
-        continue;
-      }
-      out->runs += fr.runs;
-      tr->runs += fr.runs;
-      tr->j_after = fr.after.objective;
-      tr->error_after = fr.after.nrms_theta;
-      for (int k = 0; k < tr->np; ++k) tr->value[k] = fr.value[k];
-      if (srec != rec) { /* the screened values on the whole record */
-        wr_fit_extra xx = fr.extra;
-        xx.profile = base_profile;
-        xx.t0_lo = t0_lo, xx.t0_hi = t0_hi;
-        for (int k = 0; k < tr->np; ++k) xx.profile |= wr_param_profile_bit(tr->ids[k]);
-        wr_fit_metrics mf;
-        if (wr_fit_evaluate(&fr.def, &xx, rec, o.use_channels, &mf, NULL, &e2) == WR_OK) {
-          tr->j_after = mf.objective;
-          tr->error_after = mf.nrms_theta;
-          for (int k = 0; k < tr->np; ++k) tr->value[k] = wr_param_get(&fr.def, &mf.used, tr->ids[k]);
-        } else {
-          tr->j_after = tr->j_before, tr->error_after = tr->error_before;
-        }
-        out->runs++, tr->runs++;
-      }
-      tr->dbic = dbic(tr->j_after, tr->j_before, out->sigma_j, n, tr->np);
-      if (round == 1) cand[e] = tr->dbic, cand_best = fmin(cand_best, tr->dbic);
-      if (tr->dbic < best_dbic) best_dbic = tr->dbic, best = out->n_trials;
-      out->n_trials++;
+  double cv_cur = NAN;
+  for (int round = 1; round <= g.o.max_effects && out->n_kept < WR_DIAG_MAX_KEPT; ++round) {
+    int first = out->n_trials;
+    wr_fit_result *fits = calloc(64, sizeof *fits);
+    if (!fits) break;
+    int trial_of[64];
+    screen_job job = {.g = &g, .cur = &cur, .kept_ids = kept_ids, .nkept = nkept_ids, .round = round, .fits = fits};
+    for (int e = 0; e < ne && e < 64; ++e) {
+      trial_of[e] = -1;
+      if (used[e] || !applicable(&g, e) || out->n_trials >= WR_DIAG_MAX_TRIALS) continue;
+      /* later rounds: the first round's candidates that beat the criterion */
+      if (round > 1 && !(cand[e] < g.o.bic_threshold)) continue;
+      trial_of[e] = out->n_trials++;
+      job.e[job.n] = e, job.t[job.n] = trial_of[e], job.n++;
     }
-    if (best < 0 || best_dbic >= o.bic_threshold) break;
-    /* the three best screened candidates get a joint refit with the base
-     * parameters (and the kept ones) from the declared values: the declared
-     * fit may have bent the base parameters to mimic the missing effect */
-    int cands[2], nc = 0;
-    for (int pass = 0; pass < 2; ++pass) {
-      int pick = -1;
-      for (int t = first_trial; t < out->n_trials; ++t) {
-        int taken = 0;
-        for (int q = 0; q < nc; ++q) taken |= cands[q] == t;
-        if (taken || !(out->trials[t].dbic < o.bic_threshold)) continue;
-        if (pick < 0 || out->trials[t].dbic < out->trials[pick].dbic) pick = t;
-      }
-      /* a second joint refit only for a runner-up with at least half the best screening gain */
-      if (pick >= 0 && (nc == 0 || out->trials[pick].dbic < 0.5 * out->trials[cands[0]].dbic)) cands[nc++] = pick;
+    screen_all(&job, g.o.threads);
+    for (int e = 0; e < ne && e < 64; ++e) {
+      if (trial_of[e] < 0) continue;
+      if (!out->trials[trial_of[e]].applicable) trial_of[e] = -1; /* its fit failed */
+      else if (round == 1) cand[e] = out->trials[trial_of[e]].dbic;
     }
-    best = -1;
-    wr_fit_result best_fit;
-    for (int q = 0; q < nc; ++q) {
-      wr_effect_trial *tr = &out->trials[cands[q]];
-      wr_fit_spec js = spec;
-      wr_model_def start = *def;
-      wr_fit_extra xs = {0};
-      for (int k = 0; k < kept_ids_n; ++k) { /* kept effects at their fitted values */
-        wr_error e2;
-        wr_param_set(&start, &xs, kept_ids[k], wr_param_get(&cur.def, &cur.extra, kept_ids[k]), &e2);
-        js.ids[js.np] = kept_ids[k], js.lo[js.np] = js.hi[js.np] = NAN, js.np++;
+    /* the best by the criterion that also holds on held-out data */
+    int kept = -1;
+    for (int attempt = 0; attempt < 3 && kept < 0; ++attempt) {
+      int best = -1;
+      for (int e = 0; e < ne && e < 64; ++e) {
+        int t = trial_of[e];
+        if (t < 0 || out->trials[t].cv_done || !(out->trials[t].dbic < g.o.bic_threshold)) continue;
+        if (best < 0 || out->trials[t].dbic < out->trials[trial_of[best]].dbic) best = e;
       }
-      for (int k = 0; k < tr->np && js.np < WR_FIT_MAX_PARAMS; ++k) {
-        wr_error e2;
-        wr_param_set(&start, &xs, tr->ids[k], tr->value[k], &e2);
-        js.ids[js.np] = tr->ids[k], js.lo[js.np] = js.hi[js.np] = NAN, js.np++;
-      }
-      js.max_evals = 10 + 5 * js.np;
-      wr_fit_result jr;
-      wr_error e2;
-      /* stage A: the effect (and the kept ones) with the nuisances, the
-       * physical base parameters at their declared values -- the declared
-       * fit bent them to mimic the effect, and from the bent values the
-       * joint search stalls in the valleys they make (soft pad + high
-       * damping mimic an impact loss); stage B: everything */
-      {
-        wr_fit_spec as = js;
-        as.np = 0;
-        for (int k = 0; k < js.np; ++k) {
-          int physical_base = 0;
-          for (int b = 0; b < spec.np; ++b)
-            physical_base |= js.ids[k] == spec.ids[b] && !wr_param_profile_bit(js.ids[k]);
-          if (!physical_base) as.ids[as.np] = js.ids[k], as.lo[as.np] = as.hi[as.np] = NAN, as.np++;
-        }
-        as.max_evals = 8 + 6 * as.np;
-        wr_fit_result ar;
-        if (as.np > 0 && as.np < js.np && wr_fit(&start, &xs, rec, &as, &ar, &e2) == WR_OK) {
-          out->runs += ar.runs;
-          tr->runs += ar.runs;
-          start = ar.def;
-          xs = ar.extra;
-        }
-      }
-      if (wr_fit(&start, &xs, rec, &js, &jr, &e2) != WR_OK) continue;
-      out->runs += jr.runs;
-      tr->runs += jr.runs;
-      if (jr.after.objective < tr->j_after) { /* the joint fit is the trial's result */
-        tr->j_after = jr.after.objective;
-        tr->error_after = jr.after.nrms_theta;
-        for (int k = 0; k < tr->np; ++k) tr->value[k] = wr_param_get(&jr.def, &jr.extra, tr->ids[k]);
-        tr->dbic = dbic(tr->j_after, tr->j_before, out->sigma_j, n, tr->np);
-        tr->joint = 1;
-      } else {
-        continue;
-      }
-      if (best < 0 || tr->dbic < out->trials[best].dbic) best = cands[q], best_fit = jr;
+      if (best < 0) break;
+      wr_effect_trial *tr = &out->trials[trial_of[best]];
+      if (!isfinite(cv_cur)) cv_cur = holdout(&g, &cur, NULL);
+      tr->cv_before = cv_cur;
+      tr->cv_after = holdout(&g, &fits[best], &tr->runs);
+      tr->cv_done = 1;
+      tr->cv_pass = isfinite(tr->cv_after) && isfinite(cv_cur) && tr->cv_after < g.o.holdout_gain * cv_cur;
+      say(&g, "round %d: %s on held-out halves: J^2 %.3g -> %.3g: %s", round,
+          wr_effect_name(best), cv_cur, tr->cv_after, tr->cv_pass ? "kept" : "not kept");
+      if (tr->cv_pass) kept = best;
     }
-    if (best < 0 || !(out->trials[best].dbic < o.bic_threshold)) {
-      /* no joint fit improved: keep the best screened one with its own fit */
-      best = cands[0];
-      wr_effect_trial *tr = &out->trials[best];
-      wr_fit_spec es;
-      memset(&es, 0, sizeof es);
-      es.np = tr->np;
-      for (int k = 0; k < tr->np; ++k) es.ids[k] = tr->ids[k], es.lo[k] = es.hi[k] = NAN;
-      es.max_evals = 1;
-      es.use_channels = o.use_channels;
-      wr_model_def st2 = cur.def;
-      wr_fit_extra xs = cur.extra;
-      wr_error e2;
-      for (int k = 0; k < tr->np; ++k) wr_param_set(&st2, &xs, tr->ids[k], tr->value[k], &e2);
-      if (wr_fit(&st2, &xs, rec, &es, &best_fit, &e2) != WR_OK) break;
-      out->runs += best_fit.runs;
-      /* carry the base and kept parameter list for the final table */
+    if (kept < 0) {
+      free(fits);
+      break;
     }
-    /* polish the winner: a second joint fit from where the first stopped */
+    wr_effect_trial *bt = &out->trials[trial_of[kept]];
+    bt->kept = 1;
+    used[kept] = 1;
+    out->kept[out->n_kept++] = kept;
+    for (int k = 0; k < bt->np && nkept_ids < WR_FIT_MAX_PARAMS; ++k) kept_ids[nkept_ids++] = bt->ids[k];
+    cur = fits[kept];
+    cv_cur = bt->cv_after;
+    /* polish the kept fit (a local search from where the screening's short
+     * one stopped), so that the next round does not find gains that are
+     * only this fit's unfinished convergence */
     {
       wr_fit_spec ps;
       memset(&ps, 0, sizeof ps);
-      ps.np = best_fit.np;
-      for (int k = 0; k < ps.np; ++k) ps.ids[k] = best_fit.ids[k], ps.lo[k] = best_fit.lo[k], ps.hi[k] = best_fit.hi[k];
+      ps.use_channels = g.o.use_channels;
+      for (int k = 0; k < cur.np; ++k) spec_add(&g, &ps, cur.ids[k]);
       ps.max_evals = 10 + 5 * ps.np;
-      ps.use_channels = o.use_channels;
       wr_fit_result pr;
       wr_error e2;
-      if (wr_fit(&best_fit.def, &best_fit.extra, rec, &ps, &pr, &e2) == WR_OK) {
-        out->runs += pr.runs;
-        if (pr.after.objective < best_fit.after.objective) {
-          /* keep the declared starting values in the record of the fit */
-          for (int k = 0; k < ps.np; ++k) pr.start[k] = best_fit.start[k];
-          best_fit = pr;
-          wr_effect_trial *tr = &out->trials[best];
-          tr->j_after = pr.after.objective;
-          tr->error_after = pr.after.nrms_theta;
-          for (int k = 0; k < tr->np; ++k) tr->value[k] = wr_param_get(&pr.def, &pr.extra, tr->ids[k]);
-          tr->dbic = dbic(tr->j_after, tr->j_before, out->sigma_j, n, tr->np);
-        }
+      if (fit_counted(&g, &cur.def, &cur.extra, rec, &ps, &pr, &bt->runs, &e2) == WR_OK &&
+          pr.after.objective < cur.after.objective) {
+        for (int k = 0; k < pr.np; ++k) pr.start[k] = cur.start[k];
+        pr.before = cur.before;
+        cur = pr;
+        bt->j_after = pr.after.objective;
+        bt->error_after = pr.after.nrms_theta;
+        for (int k = 0; k < bt->np; ++k) bt->value[k] = wr_param_get(&pr.def, &pr.extra, bt->ids[k]);
+        bt->dbic = dbic(bt->j_after, bt->j_before, out->sigma_j, n, bt->np);
+        say(&g, "round %d: %s polished: NRMS %.4f", round, wr_effect_name(kept), bt->error_after);
       }
     }
-    best_dbic = out->trials[best].dbic;
-    wr_effect_trial *bt = &out->trials[best];
-    bt->kept = 1;
-    used[bt->effect] = 1;
-    out->kept[out->n_kept++] = bt->effect;
-    for (int k = 0; k < bt->np && kept_ids_n < WR_FIT_MAX_PARAMS; ++k) kept_ids[kept_ids_n++] = bt->ids[k];
-    cur = best_fit;
     /* effects this record cannot tell apart from the kept one */
-    for (int t = first_trial; t < out->n_trials; ++t) {
-      if (t == best || !(out->trials[t].dbic < o.bic_threshold)) continue;
-      if (out->trials[t].dbic - best_dbic < 10 && strlen(out->ambiguity) < 150) {
+    for (int t = first; t < out->n_trials; ++t) {
+      const wr_effect_trial *ot = &out->trials[t];
+      if (ot == bt || !(ot->dbic < g.o.bic_threshold) || (ot->cv_done && !ot->cv_pass)) continue;
+      if (ot->j_after < 1.1 * bt->j_after && strlen(out->ambiguity) < 150) {
         size_t l = strlen(out->ambiguity);
-        snprintf(out->ambiguity + l, sizeof out->ambiguity - l, "%s%s explains the record about as well as %s (dBIC %.1f vs %.1f)",
-                 l ? "; " : "", wr_effect_name(out->trials[t].effect), wr_effect_name(bt->effect),
-                 out->trials[t].dbic, best_dbic);
+        snprintf(out->ambiguity + l, sizeof out->ambiguity - l, "%s%s explains the record about as well as %s (NRMS %.4f vs %.4f)",
+                 l ? "; " : "", wr_effect_name(ot->effect), wr_effect_name(bt->effect), ot->error_after, bt->error_after);
       }
     }
-    /* the evidence for the next round comes from the new residual */
-    residual_features(&cur, rec, o.use_channels, &out->features, err);
+    free(fits);
+    residual_features(&cur, rec, g.o.use_channels, &out->features, err);
   }
-  /* final check (backward): an effect kept in a later round may only be
-   * making up for an earlier joint fit that had not converged.  Refit
-   * without it, from the final values, and drop it unless it still beats
-   * the criterion. */
+  /* final check (backward): an effect kept after the first may only be
+   * making up for a joint fit that had not converged; refit without it from
+   * the final values and drop it unless it still beats the criterion */
   for (int q = out->n_kept - 1; q >= 1; --q) {
-    wr_effect_id e = out->kept[q];
     int ti = -1;
     for (int t = 0; t < out->n_trials; ++t)
-      if (out->trials[t].kept && out->trials[t].effect == e) ti = t;
+      if (out->trials[t].kept && out->trials[t].effect == out->kept[q]) ti = t;
     if (ti < 0) continue;
     wr_effect_trial *tr = &out->trials[ti];
-    wr_fit_spec ws = spec;
+    wr_fit_spec ws;
+    memset(&ws, 0, sizeof ws);
+    ws.use_channels = g.o.use_channels;
+    for (int k = 0; k < g.base.np; ++k) spec_add(&g, &ws, g.base.ids[k]);
     wr_model_def start = cur.def;
     wr_fit_extra xs = cur.extra;
     for (int k = 0; k < tr->np; ++k) {
@@ -573,59 +691,61 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
       if (tr->ids[k] == WR_PAR_EI_FACTOR || tr->ids[k] == WR_PAR_MODE_DAMPING) start.flex = def->flex;
       else wr_param_set(&start, &xs, tr->ids[k], wr_param_get(def, NULL, tr->ids[k]), &e2);
     }
-    for (int k = 0; k < kept_ids_n && ws.np < WR_FIT_MAX_PARAMS; ++k) {
+    for (int k = 0; k < nkept_ids; ++k) {
       int mine = 0;
       for (int j = 0; j < tr->np; ++j) mine |= kept_ids[k] == tr->ids[j];
-      if (!mine) ws.ids[ws.np] = kept_ids[k], ws.lo[ws.np] = ws.hi[ws.np] = NAN, ws.np++;
+      if (!mine) spec_add(&g, &ws, kept_ids[k]);
     }
     ws.max_evals = 10 + 5 * ws.np;
     wr_fit_result wr;
     wr_error e2;
-    if (wr_fit(&start, &xs, rec, &ws, &wr, &e2) != WR_OK) continue;
-    out->runs += wr.runs;
+    if (fit_counted(&g, &start, &xs, rec, &ws, &wr, NULL, &e2) != WR_OK) continue;
     tr->dbic_final = dbic(cur.after.objective, wr.after.objective, out->sigma_j, n, tr->np);
-    if (tr->dbic_final < o.bic_threshold) continue; /* still needed */
+    if (tr->dbic_final < g.o.bic_threshold) continue; /* still needed */
     tr->kept = 0;
     tr->dropped = 1;
     for (int j = q; j + 1 < out->n_kept; ++j) out->kept[j] = out->kept[j + 1];
     out->n_kept--;
     int nk = 0;
-    for (int k = 0; k < kept_ids_n; ++k) {
+    for (int k = 0; k < nkept_ids; ++k) {
       int mine = 0;
       for (int j = 0; j < tr->np; ++j) mine |= kept_ids[k] == tr->ids[j];
       if (!mine) kept_ids[nk++] = kept_ids[k];
     }
-    kept_ids_n = nk;
+    nkept_ids = nk;
     cur = wr;
   }
   out->final = cur;
   /* 5. verdict */
-  double noise_nrms = rec->noise > 0 ? rec->noise / fabs(rec->theta0) : 0;
+  double noise_nrms = rec->noise > 0 ? rec->noise / thmax : 0;
   double r_final = out->final.after.nrms_theta;
+  int at_noise = noise_nrms > 0 && r_final < 2 * noise_nrms;
   if (out->n_kept == 0) {
-    if (noise_nrms > 0 && r_final < 2 * noise_nrms)
+    if (at_noise)
       snprintf(out->verdict, sizeof out->verdict,
                "The declared model explains the record to the noise level (NRMS %.4f, sensor noise %.4f): nothing added.",
                r_final, noise_nrms);
     else
       snprintf(out->verdict, sizeof out->verdict,
-               "No catalogued effect explains the residual (NRMS %.4f, %.1f x the sensor noise %.4f): the missing "
-               "physics is outside the catalogue.", r_final, noise_nrms > 0 ? r_final / noise_nrms : INFINITY, noise_nrms);
+               "Unexplained: no catalogued effect explains the residual on held-out data (NRMS %.4f, %.1f x the sensor "
+               "noise %.4f; residual correlation time %.3g s): the missing physics is outside the catalogue.",
+               r_final, noise_nrms > 0 ? r_final / noise_nrms : INFINITY, noise_nrms, out->features.resid_corr_time);
   } else {
     size_t l = 0;
     l += (size_t)snprintf(out->verdict + l, sizeof out->verdict - l, "Added:");
     for (int k = 0; k < out->n_kept && l < sizeof out->verdict; ++k)
       l += (size_t)snprintf(out->verdict + l, sizeof out->verdict - l, "%s %s", k ? "," : "", wr_effect_name(out->kept[k]));
     if (l < sizeof out->verdict)
-      l += (size_t)snprintf(out->verdict + l, sizeof out->verdict - l,
-                            ". NRMS of theta %.4f -> %.4f (sensor noise %.4f)%s", out->declared.after.nrms_theta, r_final,
-                            noise_nrms, r_final < 2 * noise_nrms ? ": the residual is now at the noise level." : ": a residual above the noise remains.");
+      snprintf(out->verdict + l, sizeof out->verdict - l, ". NRMS of theta %.4f -> %.4f (sensor noise %.4f)%s",
+               out->declared.after.nrms_theta, r_final, noise_nrms,
+               at_noise ? ": the residual is now at the noise level."
+                        : ": a residual above the noise remains, unexplained by the catalogue.");
   }
   /* series for the report */
   wr_table r1, r2;
   wr_fit_metrics m1, m2;
-  wr_fit_evaluate(&out->declared.def, &out->declared.extra, rec, o.use_channels, &m1, &r1, err);
-  wr_fit_evaluate(&out->final.def, &out->final.extra, rec, o.use_channels, &m2, &r2, err);
+  wr_fit_evaluate(&out->declared.def, &out->declared.extra, rec, g.o.use_channels, &m1, &r1, err);
+  wr_fit_evaluate(&out->final.def, &out->final.extra, rec, g.o.use_channels, &m2, &r2, err);
   wr_table *s = &out->series;
   wr_table_add_col(s, "t", "s");
   wr_table_add_col(s, "theta_data", "rad");
@@ -640,13 +760,23 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
   }
   wr_table_free(&r1);
   wr_table_free(&r2);
+  free(g.mask[0]), free(g.mask[1]);
+  pthread_mutex_destroy(&g.lock);
   out->noise = rec->noise;
+  out->noise_nrms = noise_nrms;
+  out->holdout_gain = g.o.holdout_gain;
   out->seconds = now_s() - t_start;
   wr_error_clear(err);
   return WR_OK;
 }
 
 /* ---- reports ----------------------------------------------------------------------------- */
+static const char *law_name(int law) {
+  return law == WR_DASHPOT_KELVIN_VOIGT ? "Kelvin-Voigt" : (law == WR_DASHPOT_HUNT_CROSSLEY ? "Hunt-Crossley" : "none");
+}
+
+static double noise_nrms(const wr_diagnosis *d) { return d->noise_nrms > 0 ? d->noise_nrms : NAN; }
+
 static void fmt_values(const wr_effect_trial *t, const wr_model_def *d, char *buf, size_t n) {
   size_t l = 0;
   buf[0] = '\0';
@@ -664,23 +794,33 @@ void wr_diagnosis_write_markdown(const wr_diagnosis *d, const wr_model_def *def,
     fprintf(f, "| %s | %.6g | %.6g | %s |\n", wr_param_describe(d->declared.ids[k])->name, d->declared.start[k],
             d->declared.value[k], wr_param_unit(d->declared.ids[k], &def->units));
   const wr_fit_metrics *a = &d->declared.after;
-  fprintf(f, "\nNRMS(theta) %.4f, peak envelope %.4f, T/4 error rms %.4f (max %+.4f)", a->nrms_theta, a->peak_env,
-          a->qp_rms, a->qp_max);
+  fprintf(f, "\nPad damping law: %s (declared fit J: Hunt-Crossley %.4g, Kelvin-Voigt %.4g). N = %d springs (theta moves by "
+             "%.2g rad at 2N). The declared fit took %d runs, %.1f s.\n",
+          law_name(d->law), d->law_j[WR_DASHPOT_HUNT_CROSSLEY], d->law_j[WR_DASHPOT_KELVIN_VOIGT], d->springs,
+          d->discretisation_noise, d->base_runs, d->base_seconds);
+  fprintf(f, "\nNRMS(theta) %.4f (%.1f x the sensor noise), peak envelope %.4f, T/4 error rms %.4f (max %+.4f)", a->nrms_theta,
+          d->noise > 0 ? a->nrms_theta / noise_nrms(d) : INFINITY, a->peak_env, a->qp_rms, a->qp_max);
   if (isfinite(a->rms_tendon)) fprintf(f, ", tendon rms %.4g %s", a->rms_tendon, def->units.force);
   if (isfinite(a->rms_led)) fprintf(f, ", LED rms %.4g %s", a->rms_led, def->units.length);
-  fprintf(f, "\n\n## Effects tried\n\nInformation criterion: BIC change for Gaussian errors of the known noise level, "
-             "dBIC = n (J_after^2 - J_before^2) / sigma^2 + k ln n, sigma^2 = sensor noise^2 + the model's numerical noise^2 "
-             "(%.3g and %.3g rad: the declared fit rerun at a tenth of its tolerances); kept when dBIC < -10 (very strong "
-             "evidence on Kass and Raftery's scale). Rounds after the first try only the first round's candidates.\n\n",
-          d->noise, d->numerical_noise);
-  fprintf(f, "| round | effect | evidence | error before | error after | dBIC | fitted value | kept |\n"
-             "|---:|---|---|---:|---:|---:|---|---|\n");
+  fprintf(f, "\n\n## Effects tried\n\nEach effect is fitted jointly with the pad's modulus and damping (and the effects "
+             "kept before it) on the whole record, from the starts its evidence implies. Two tests, both needed: "
+             "(1) the BIC change for Gaussian errors of the known noise level, dBIC = n (J_after^2 - J_before^2) / sigma^2 + "
+             "k ln n < -10, sigma^2 = sensor noise^2 + numerical noise^2 + discretisation noise^2 (%.3g, %.3g and %.3g rad); "
+             "(2) held out: refitted on each half of the record and scored on the other, the sum of the held-out J^2 must "
+             "fall below %.2f of the current model's. The BIC alone counts model-form error as evidence; the held-out "
+             "test does not, since a parameter that soaks up the misfit of one half does not carry to the other. Rounds "
+             "after the first try only the first round's candidates that passed (1).\n\n",
+          d->noise, d->numerical_noise, d->discretisation_noise, d->holdout_gain);
+  fprintf(f, "| round | effect | evidence | error before | error after | dBIC | held-out J^2 before -> after | fitted value | kept |\n"
+             "|---:|---|---|---:|---:|---:|---|---|---|\n");
   for (int t = 0; t < d->n_trials; ++t) {
     const wr_effect_trial *tr = &d->trials[t];
-    char v[200];
+    char v[200], cv[80];
     fmt_values(tr, def, v, sizeof v);
-    fprintf(f, "| %d | %s | %s | %.4f | %.4f | %.1f | %s | %s |\n", tr->round, wr_effect_name(tr->effect), tr->evidence,
-            tr->error_before, tr->error_after, tr->dbic, v,
+    if (tr->cv_done) snprintf(cv, sizeof cv, "%.3g -> %.3g%s", tr->cv_before, tr->cv_after, tr->cv_pass ? "" : " (fails)");
+    else snprintf(cv, sizeof cv, "-");
+    fprintf(f, "| %d | %s | %s | %.4f | %.4f | %.1f | %s | %s | %s |\n", tr->round, wr_effect_name(tr->effect), tr->evidence,
+            tr->error_before, tr->error_after, tr->dbic, cv, v,
             tr->kept ? "**yes**" : (tr->dropped ? "dropped: not needed once the others were refitted" : "no"));
   }
   if (d->ambiguity[0]) fprintf(f, "\nNot distinguishable by this record: %s.\n", d->ambiguity);
@@ -698,7 +838,12 @@ void wr_diagnosis_write_json(const wr_diagnosis *d, const wr_model_def *def, con
                              const char *data_path, FILE *f) {
   fputs("{\"case\": ", f); wr_json_str(f, case_path);
   fputs(", \"data\": ", f); wr_json_str(f, data_path);
-  fprintf(f, ", \"runs\": %d, \"seconds\": %.3f, \"criterion\": \"BIC with known noise, keep when dBIC < -10\"", d->runs, d->seconds);
+  fprintf(f, ", \"runs\": %d, \"seconds\": %.3f, \"criterion\": \"BIC with known noise (dBIC < -10) and held-out halves "
+             "(held-out J^2 below %.2f of the current model's)\"", d->runs, d->seconds, d->holdout_gain);
+  fputs(", \"pad_law\": ", f); wr_json_str(f, law_name(d->law));
+  fprintf(f, ", \"springs\": %d, \"base_runs\": %d, \"base_seconds\": %.3f", d->springs, d->base_runs, d->base_seconds);
+  fputs(", \"discretisation_noise\": ", f); wr_json_num(f, d->discretisation_noise);
+  fputs(", \"declared_over_noise\": ", f); wr_json_num(f, d->declared.after.nrms_theta / noise_nrms(d));
   fputs(", \"sensor_noise\": ", f); wr_json_num(f, d->noise);
   fputs(", \"numerical_noise\": ", f); wr_json_num(f, d->numerical_noise);
   fputs(", \"steps\": [", f);
@@ -720,7 +865,15 @@ void wr_diagnosis_write_json(const wr_diagnosis *d, const wr_model_def *def, con
       fputs(": ", f);
       wr_json_num(f, tr->value[k]);
     }
-    fprintf(f, "}, \"runs\": %d, \"kept\": %s, \"dropped\": %s}", tr->runs, tr->kept ? "true" : "false",
+    fputs("}", f);
+    for (int k = 0; k < tr->np; ++k)
+      if (tr->ids[k] == WR_PAR_EI_FACTOR) {
+        fputs(", \"frequency_hz\": ", f);
+        wr_json_num(f, wr_effect_flex_frequency(def, tr->value[k]));
+      }
+    fputs(", \"cv_before\": ", f); wr_json_num(f, tr->cv_done ? tr->cv_before : NAN);
+    fputs(", \"cv_after\": ", f); wr_json_num(f, tr->cv_done ? tr->cv_after : NAN);
+    fprintf(f, ", \"runs\": %d, \"kept\": %s, \"dropped\": %s}", tr->runs, tr->kept ? "true" : "false",
             tr->dropped ? "true" : "false");
   }
   fputs("], \"final_parameters\": {", f);

@@ -24,6 +24,9 @@ static const wr_param_desc PARAMS[WR_PAR_COUNT] = {
     [WR_PAR_TENDON_PRESTRESS] = {"tendons.prestress", 'F', 0, "tendon prestress F_PT"},
     [WR_PAR_EI_FACTOR] = {"flexible.ei_factor", '1', 1, "column EI factor (flexible mode)"},
     [WR_PAR_MODE_DAMPING] = {"flexible.damping", '1', 1, "modal damping ratio"},
+    [WR_PAR_ATTACHED_FREQ] = {"attached.frequency", 'H', 1, "attached mass: frequency on its connection"},
+    [WR_PAR_ATTACHED_DAMPING] = {"attached.damping", '1', 1, "attached mass: damping ratio of its connection"},
+    [WR_PAR_FALLING] = {"body.falling_damping", 'D', 0, "rotational damping while falling (Eq 3-24 form)"},
     [WR_PAR_OFFSET] = {"sensor.offset", 'A', 0, "sensor offset"},
     [WR_PAR_DRIFT] = {"sensor.drift", 'V', 0, "sensor drift"},
     [WR_PAR_T0] = {"release.t0", 'T', 0, "release time"},
@@ -48,6 +51,8 @@ const char *wr_param_unit(wr_param_id id, const wr_units *u) {
   case 'F': return u->force;
   case 'V': return "rad/s";
   case 'T': return "s";
+  case 'H': return "Hz";
+  case 'D': return u->system == WR_UNITS_KIP_IN_S ? "kip*in*s" : "N*m*s";
   default: return "1";
   }
 }
@@ -81,6 +86,9 @@ double wr_param_get(const wr_model_def *d, const wr_fit_extra *x, wr_param_id id
   case WR_PAR_TENDON_PRESTRESS: return d->n_tendons ? d->tendons[0].prestress : NAN;
   case WR_PAR_EI_FACTOR: return d->flex.modes > 0 ? d->flex.ei_factor : NAN;
   case WR_PAR_MODE_DAMPING: return d->flex.modes > 0 ? d->flex.damping[0] : NAN;
+  case WR_PAR_ATTACHED_FREQ: return d->attached.enabled ? d->attached.frequency : NAN;
+  case WR_PAR_ATTACHED_DAMPING: return d->attached.enabled ? d->attached.damping : NAN;
+  case WR_PAR_FALLING: return d->body.falling_damping;
   case WR_PAR_OFFSET: return x ? x->offset : 0;
   case WR_PAR_DRIFT: return x ? x->drift : 0;
   case WR_PAR_T0: return x ? x->t0 : 0;
@@ -125,6 +133,32 @@ wr_status wr_param_set(wr_model_def *d, wr_fit_extra *x, wr_param_id id, double 
     if (id == WR_PAR_EI_FACTOR) d->flex.ei_factor = v;
     else for (int k = 0; k < WR_MAX_MODES; ++k) d->flex.damping[k] = v;
     break;
+  case WR_PAR_ATTACHED_FREQ:
+  case WR_PAR_ATTACHED_DAMPING:
+    if (!d->attached.enabled) {
+      if (d->flex.modes > 0)
+        return wr_error_set(err, WR_ERR_INPUT, PARAMS[id].name, NAN,
+                            "%s: an attached mass cannot be combined with flexible modes", PARAMS[id].name);
+      wr_attached_def a = wr_default_attached_def();
+      a.enabled = 1;
+      a.frequency = 10;
+      int heaviest = 0;
+      for (int b = 0; d->has_geometry && b < d->geometry.n_blocks; ++b)
+        if (!heaviest || d->geometry.blocks[b].mass > d->geometry.blocks[heaviest - 1].mass) heaviest = b + 1;
+      if (heaviest) {
+        a.block = heaviest;
+      } else { /* a lumped first mode: half the mass at the CG */
+        a.block = 0;
+        a.mass = 0.5 * d->body.mass;
+        a.x = d->body.cg_x;
+        a.y = d->body.cg_y;
+      }
+      d->attached = a;
+    }
+    if (id == WR_PAR_ATTACHED_FREQ) d->attached.frequency = v;
+    else d->attached.damping = v;
+    break;
+  case WR_PAR_FALLING: d->body.falling_damping = v; break;
   case WR_PAR_OFFSET: if (x) x->offset = v; break;
   case WR_PAR_DRIFT: if (x) x->drift = v; break;
   case WR_PAR_T0: if (x) x->t0 = v; break;
@@ -138,8 +172,8 @@ void wr_param_bounds(const wr_model_def *d, const wr_record *rec, wr_param_id id
   double T = rec && rec->n ? rec->t[rec->n - 1] : 5.0, dt = rec && rec->dt > 0 ? rec->dt : 1e-2;
   double b = d->body.half_width;
   switch (id) {
-  case WR_PAR_PAD_MODULUS: *lo = v / 10, *hi = v * 10; break;
-  case WR_PAR_PAD_DAMPING: *lo = 0.002, *hi = 1.0; break;
+  case WR_PAR_PAD_MODULUS: *lo = v / 100, *hi = v * 10; break; /* a soft base: declared / 100 */
+  case WR_PAR_PAD_DAMPING: *lo = 0.002, *hi = 5.0; break; /* up to several times critical */
   case WR_PAR_PAD_FRICTION: *lo = 0.05, *hi = 1.2; break;
   case WR_PAR_PAD_INCLINATION: *lo = -0.03, *hi = 0.03; break;
   case WR_PAR_PAD_LEFT:
@@ -150,6 +184,13 @@ void wr_param_bounds(const wr_model_def *d, const wr_record *rec, wr_param_id id
   case WR_PAR_TENDON_PRESTRESS: *lo = 0, *hi = 3 * v + d->body.mass * d->units.g; break;
   case WR_PAR_EI_FACTOR: *lo = 1e-3, *hi = 100; break; /* 100: the mode is gone (rigid limit) */
   case WR_PAR_MODE_DAMPING: *lo = 0.002, *hi = 0.3; break;
+  case WR_PAR_ATTACHED_FREQ: *lo = 1, *hi = 200; break;
+  case WR_PAR_ATTACHED_DAMPING: *lo = 0.002, *hi = 0.3; break;
+  case WR_PAR_FALLING: { /* up to an amplitude decay of exp(-5 t): c / (4 I_o) = 5 /s */
+    double io = d->body.inertia_cg + d->body.mass * (b * b + d->body.cg_y * d->body.cg_y);
+    *lo = 0, *hi = 20 * io;
+    break;
+  }
   case WR_PAR_OFFSET: *lo = -0.1 * th0, *hi = 0.1 * th0; break;
   case WR_PAR_DRIFT: *lo = -0.05 * th0 / T, *hi = 0.05 * th0 / T; break;
   case WR_PAR_T0: *lo = -3 * dt, *hi = 3 * dt; break;
@@ -197,9 +238,12 @@ static double profile_rss(prof_ctx *p, double t0) {
   }
   /* r = data - model = a + b t + e */
   double sr = 0, st = 0, stt = 0, srt = 0, dn = (double)n;
+  const unsigned char *mk = rec->mask;
+  dn = 0;
   for (size_t i = 0; i < n; ++i) {
+    if (mk && !mk[i]) continue;
     double rr = rec->theta[i] - p->raw[i], t = rec->t[i];
-    sr += rr, st += t, stt += t * t, srt += rr * t;
+    sr += rr, st += t, stt += t * t, srt += rr * t, dn += 1;
   }
   double a = p->x.offset, b = p->x.drift;
   unsigned po = p->x.profile & WR_PROFILE_OFFSET, pd = p->x.profile & WR_PROFILE_DRIFT;
@@ -214,6 +258,7 @@ static double profile_rss(prof_ctx *p, double t0) {
   }
   double rss = 0;
   for (size_t i = 0; i < n; ++i) {
+    if (mk && !mk[i]) continue;
     double e = rec->theta[i] - p->raw[i] - a - b * rec->t[i];
     rss += e * e;
   }
@@ -337,13 +382,20 @@ wr_status wr_fit_evaluate(const wr_model_def *def_in, const wr_fit_extra *x_in, 
   }
   double amax = 0, rss = 0, led_ss = 0, led_min = INFINITY, led_max = -INFINITY, td_ss = 0;
   double td_min = INFINITY, td_max = -INFINITY;
-  size_t nl = 0;
+  size_t nl = 0, nsc = 0;
+  const unsigned char *mk = rec->mask; /* a fold: only its samples are scored */
   for (size_t i = 0; i < n; ++i) {
     double t = rec->t[i], tm = t - x.t0;
     thm[i] = model_theta(s, cth, ctop, ts0, h, ys, d.body.half_width, tm) + x.offset + x.drift * t;
     double e = rec->theta[i] - thm[i]; /* residual: data - model */
-    rss += e * e;
-    amax = fmax(amax, fabs(rec->theta[i]));
+    amax = fmax(amax, fabs(rec->theta[i])); /* the scale of J: the whole record's, on every fold */
+    if (res) {
+      double row[6] = {t, rec->theta[i], thm[i], e, ctd >= 0 ? rec->tendon[i] : 0, NAN};
+      if (ctd >= 0) row[5] = interp(s, ctd, ts0, h, tm);
+      if (wr_table_push(res, row) != WR_OK) break;
+    }
+    if (mk && !mk[i]) continue;
+    rss += e * e, ++nsc;
     for (int l = 0; l < rec->n_leds; ++l) {
       if (cled[l] < 0) continue;
       double v = interp(s, cled[l], ts0, h, tm);
@@ -351,20 +403,16 @@ wr_status wr_fit_evaluate(const wr_model_def *def_in, const wr_fit_extra *x_in, 
       led_ss += dl * dl, ++nl;
       led_min = fmin(led_min, rec->led_dy[l][i]), led_max = fmax(led_max, rec->led_dy[l][i]);
     }
-    double tdm = NAN;
     if (ctd >= 0) {
-      tdm = interp(s, ctd, ts0, h, tm);
+      double tdm = interp(s, ctd, ts0, h, tm);
       td_ss += (tdm - rec->tendon[i]) * (tdm - rec->tendon[i]);
       td_min = fmin(td_min, rec->tendon[i]), td_max = fmax(td_max, rec->tendon[i]);
     }
-    if (res) {
-      double row[6] = {t, rec->theta[i], thm[i], e, ctd >= 0 ? rec->tendon[i] : 0, tdm};
-      if (wr_table_push(res, row) != WR_OK) break;
-    }
   }
-  m->n = n;
+  if (nsc == 0) nsc = 1;
+  m->n = nsc;
   m->rss_theta = rss;
-  m->nrms_theta = sqrt(rss / (double)n) / (amax > 0 ? amax : 1);
+  m->nrms_theta = sqrt(rss / (double)nsc) / (amax > 0 ? amax : 1);
   double j2 = m->nrms_theta * m->nrms_theta;
   int nch = 0;
   if (nled > 0 && nl > 0) {
@@ -373,7 +421,7 @@ wr_status wr_fit_evaluate(const wr_model_def *def_in, const wr_fit_extra *x_in, 
     ++nch;
   }
   if (ctd >= 0) {
-    m->rms_tendon = sqrt(td_ss / (double)n);
+    m->rms_tendon = sqrt(td_ss / (double)nsc);
     m->nrms_tendon = m->rms_tendon / (td_max > td_min ? td_max - td_min : 1);
     ++nch;
   }
@@ -518,6 +566,8 @@ wr_status wr_fit(const wr_model_def *def, const wr_fit_extra *extra0, const wr_r
     double v = wr_param_get(def, &x0, id);
     if (id == WR_PAR_EI_FACTOR && !isfinite(v)) v = 1.0;
     if (id == WR_PAR_MODE_DAMPING && !isfinite(v)) v = 0.02;
+    if (id == WR_PAR_ATTACHED_FREQ && !isfinite(v)) v = 10;
+    if (id == WR_PAR_ATTACHED_DAMPING && !isfinite(v)) v = 0.02;
     if (!isfinite(v) || !isfinite(lo) || !isfinite(hi) || !(hi > lo) ||
         (PARAMS[id].log_scale && !(lo > 0)))
       return wr_error_set(err, WR_ERR_INPUT, PARAMS[id].name, NAN,
@@ -575,18 +625,42 @@ wr_status wr_fit(const wr_model_def *def, const wr_fit_extra *extra0, const wr_r
       nlopt_destroy(g);
       memcpy(u, c.best_u, sizeof u);
     }
-    nlopt_opt o = nlopt_create(os.np >= 2 ? NLOPT_LN_BOBYQA : NLOPT_LN_SBPLX, (unsigned)os.np);
-    nlopt_set_lower_bounds(o, lb);
-    nlopt_set_upper_bounds(o, ub);
-    nlopt_set_min_objective(o, objective, &c);
-    nlopt_set_maxeval(o, spec->max_evals > 0 ? spec->max_evals : 20 + 12 * os.np);
-    nlopt_set_xtol_abs1(o, spec->xtol > 0 ? spec->xtol : 2e-3);
-    nlopt_set_ftol_rel(o, 1e-5);
-    double step[WR_FIT_MAX_PARAMS];
-    for (int k = 0; k < os.np; ++k) step[k] = 0.1;
-    nlopt_set_initial_step(o, step);
-    rc = nlopt_optimize(o, u, &fmin);
-    nlopt_destroy(o);
+    /* the start points: the definition's (u, after any global stage) and
+     * the spec's; local searches from the n_local best of them */
+    int ns = 1 + (spec->n_starts < WR_FIT_MAX_STARTS ? spec->n_starts : WR_FIT_MAX_STARTS);
+    double su[WR_FIT_MAX_STARTS + 1][WR_FIT_MAX_PARAMS], sj[WR_FIT_MAX_STARTS + 1];
+    memcpy(su[0], c.best_u, sizeof su[0]);
+    sj[0] = c.best_j;
+    for (int q = 1; q < ns; ++q) {
+      for (int k = 0; k < os.np; ++k) {
+        double v = spec->starts[q - 1][omap[k]];
+        su[q][k] = isfinite(v) ? to_unit(&c, k, v) : u[k];
+      }
+      sj[q] = objective((unsigned)os.np, su[q], NULL, &c);
+    }
+    int nl = spec->n_local > 1 ? spec->n_local : 1;
+    if (nl > ns) nl = ns;
+    for (int l = 0; l < nl; ++l) {
+      int pick = -1;
+      for (int q = 0; q < ns; ++q)
+        if (isfinite(sj[q]) && (pick < 0 || sj[q] < sj[pick])) pick = q;
+      if (pick < 0) break;
+      sj[pick] = NAN; /* taken */
+      memcpy(u, su[pick], sizeof su[pick]);
+      nlopt_opt o = nlopt_create(os.np >= 2 ? NLOPT_LN_BOBYQA : NLOPT_LN_SBPLX, (unsigned)os.np);
+      nlopt_set_lower_bounds(o, lb);
+      nlopt_set_upper_bounds(o, ub);
+      nlopt_set_min_objective(o, objective, &c);
+      nlopt_set_maxeval(o, spec->max_evals > 0 ? spec->max_evals : 20 + 12 * os.np);
+      nlopt_set_xtol_abs1(o, spec->xtol > 0 ? spec->xtol : 2e-3);
+      nlopt_set_ftol_rel(o, 1e-5);
+      double step[WR_FIT_MAX_PARAMS];
+      for (int k = 0; k < os.np; ++k) step[k] = 0.1;
+      nlopt_set_initial_step(o, step);
+      nlopt_result r1 = nlopt_optimize(o, u, &fmin);
+      if (l == 0 || r1 > 0) rc = r1;
+      nlopt_destroy(o);
+    }
   }
   out->nlopt_code = (int)rc;
   out->nlopt_name = os.np > 0 ? nlopt_name(rc) : "profiled only";

@@ -34,6 +34,12 @@ void wr_record_free(wr_record *r) {
   memset(r, 0, sizeof *r);
 }
 
+wr_record wr_record_fold(const wr_record *rec, const unsigned char *mask) {
+  wr_record f = *rec;
+  f.mask = mask;
+  return f;
+}
+
 /* ---- units ---------------------------------------------------------------- */
 typedef struct unit_entry {
   const char *name;

@@ -24,8 +24,14 @@
  *    tolerances (5%, 15%, 5%) leave margin without admitting a wrong answer
  *    (a CG offset, an offset-only or a pad-factor explanation leaves the
  *    parameter at its declared value, 100% off).
- *  - error cut: at least 10x for beta and the tendon, 5x for the flexible
- *    mode (measured 33x, 42x, 78x; 86 s for the four records on one core). */
+ *  - the final fit at the noise floor, NRMS <= 2 sigma / theta0 as for the
+ *    control, and the error cut: at least 10x for beta and the tendon, 3x
+ *    for the flexible mode.  Since issue 10 the declared fit may choose the
+ *    pad's law and damping up to 5x critical, and on the flexible-mode record
+ *    it mimics the mode to NRMS 0.0033 (5.5x the noise, was 0.046): a 5x cut
+ *    would have to go below the noise, so the noise floor is the test there
+ *    (3x is issue 10's goal).  Measured: beta 35x, flexible mode 4x to the
+ *    noise floor, tendon 23x. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -66,7 +72,9 @@ static int run(const char *label, const char *case_path, wr_param_id hidden, dou
     printf("FAIL %s: record: %s\n", label, e.message);
     return -1;
   }
-  st = wr_diagnose(&d, &rec, NULL, dg, &e);
+  wr_diagnose_opts o = wr_default_diagnose_opts();
+  o.springs_auto = 0; /* the truth's N: the fitted model can reach the noise floor */
+  st = wr_diagnose(&d, &rec, &o, dg, &e);
   printf("\n== %s: %s (%d runs, %.1f s)\n", label, dg->verdict, dg->runs, dg->seconds);
   wr_diagnosis_write_markdown(dg, &d, case_path, label, stdout);
   wr_record_free(&rec);
@@ -75,7 +83,8 @@ static int run(const char *label, const char *case_path, wr_param_id hidden, dou
 }
 
 static void hidden_case(const char *label, const char *case_path, wr_param_id p, double value, int top,
-                        wr_effect_id want, double rel_tol, double cut) {
+                        const char *want_name, double rel_tol, double cut) {
+  wr_effect_id want = wr_effect_lookup(want_name);
   wr_diagnosis dg;
   wr_model_def d;
   char what[160];
@@ -92,6 +101,8 @@ static void hidden_case(const char *label, const char *case_path, wr_param_id p,
   snprintf(what, sizeof what, "%s: error cut >= %gx (NRMS %.4f -> %.4f)", label, cut, dg.declared.after.nrms_theta,
            dg.final.after.nrms_theta);
   CHECK_TRUE(dg.final.after.nrms_theta * cut <= dg.declared.after.nrms_theta, what);
+  snprintf(what, sizeof what, "%s: final fit at the noise floor", label);
+  CHECK_NEAR(dg.final.after.nrms_theta, 0, 2 * 2e-5 / 0.03, what);
   wr_diagnosis_free(&dg);
 }
 
@@ -110,11 +121,11 @@ int main(void) {
   }
   wr_diagnosis_free(&dg);
   /* the grout-pad inclination of Fig 3-11, beta = 0.01 rad */
-  hidden_case("beta", "cases/system1_free_3pct.yaml", WR_PAR_PAD_INCLINATION, 0.01, 0, WR_EFF_INCLINATION, 0.05, 10);
+  hidden_case("beta", "cases/system1_free_3pct.yaml", WR_PAR_PAD_INCLINATION, 0.01, 0, "base inclination", 0.05, 10);
   /* a 10 Hz fixed-base first mode on System 2 (EI factor 0.186 of the gross
    * section, E = 3825 ksi), measured as the top displacement */
-  hidden_case("flexible mode", "cases/system2_free_3pct.yaml", WR_PAR_EI_FACTOR, 0.186, 1, WR_EFF_FLEX_MODE, 0.15, 5);
+  hidden_case("flexible mode", "cases/system2_free_3pct.yaml", WR_PAR_EI_FACTOR, 0.186, 1, "flexible column mode", 0.15, 3);
   /* controlled rocking: the strand's EA 30% below nominal (6293 -> 4405 kip) */
-  hidden_case("tendon EA", "cases/system1_cr_5p5kip_3pct.yaml", WR_PAR_TENDON_EA, 4405, 0, WR_EFF_TENDON_EA, 0.05, 10);
+  hidden_case("tendon EA", "cases/system1_cr_5p5kip_3pct.yaml", WR_PAR_TENDON_EA, 4405, 0, "tendon stiffness EA", 0.05, 10);
   CHECK_DONE();
 }

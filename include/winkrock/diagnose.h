@@ -1,41 +1,46 @@
-/* winkrock: the diagnose loop (issue 5; MODEL.md section 6).
+/* winkrock: the diagnose loop (issues 5 and 10; MODEL.md section 6).
  *
- * 1. Fit the declared model (parameters `base`, by default pad.modulus,
- *    pad.damping_ratio and release.t0) to the record.
- * 2. Compute residual features: half-cycle asymmetry of the quarter-period
- *    and peak errors (positive vs negative half cycles), the residual's
- *    spectral peak above the rocking band (relative to the spectrum's
- *    median), decay mismatch vs amplitude (peak error at large vs small
- *    amplitudes), period-vs-amplitude mismatch, mean drift of the residual,
- *    tendon/LED channel misfit.
- * 3. For each effect of the catalogue that the declared model lacks (base
- *    inclination, centre-of-mass offset, softer/stiffer left or right pad,
- *    a flexible column mode, continuous viscous dissipation, friction,
- *    tendon EA or prestress off nominal, sensor offset and drift): state the
- *    evidence, add the effect, refit its parameters from the current best,
- *    record the error after.
- * 4. Keep the effect with the best Bayesian information criterion change
- *    for Gaussian errors of known level sigma,
- *      dBIC = n (J_after^2 - J_before^2) / sigma_J^2 + k ln n
- *    (n samples, k added parameters, J the fit objective of fit.h, sigma_J
- *    the noise in units of J: sensor noise and the model's own numerical
- *    noise -- the declared fit rerun at a tenth of the tolerances -- added
- *    in quadrature, over max|theta|), when dBIC < -10 ("very strong"
- *    evidence on Kass & Raftery's scale); refit the kept set jointly with
- *    the base parameters; repeat (at most max_effects rounds) with the
- *    effects that passed the threshold in the first round.  Screening fits
- *    the effect alone (a DIRECT-L pass, then BOBYQA/Sbplx) from the current
- *    fit; the three best screened candidates are then refitted jointly with
- *    the base parameters from the declared values, since the declared fit
- *    may have bent the base parameters to mimic the missing effect.
- *    Effects whose dBIC is within 10 of the kept one's are reported as not
- *    distinguishable from it by this record.
- *    A final backward check refits without each effect kept after the first
- *    (from the final values) and drops it unless it still beats the
- *    criterion: a later effect may only make up for an earlier joint fit
- *    that had not converged.
- * 5. When nothing is kept, say whether the residual is at the noise level
- *    (nothing to explain) or not (no catalogued effect explains it). */
+ * 1. The declared model.  Fit its uncertain parameters (`base`, by default
+ *    pad.modulus, pad.damping_ratio and release.t0; the sensor offset too
+ *    when the record ends still rocking) with each pad damping law
+ *    (Hunt-Crossley and Kelvin-Voigt: a test does not know its pad's law),
+ *    the damping up to 5 x critical and the modulus down to a hundredth of
+ *    the declared one, from the declared values, a ten times softer pad and
+ *    a heavily damped one; keep the better law.  Choose the spring count:
+ *    double N from 16 while theta moves by more than the sensor noise (and
+ *    clearly more than the numerical noise) from N to 2N.
+ * 2. The residual's features: half-cycle asymmetry of the T/4 and peak
+ *    errors, the record's own T/4 asymmetry and mean amplitude, the
+ *    residual's spectral peak above the rocking band, the decay mismatch
+ *    (peak error small vs large, and the growth rate of the model/data peak
+ *    ratio), the T/4 error vs amplitude, mean and trend, the tendon channel
+ *    (misfit, swing ratio, force at release), the correlation time.
+ * 3. Each catalogue entry (src/effects/, one file each, registered in
+ *    src/effects.c) that the case lacks: its evidence, then a joint fit of
+ *    its parameters with the physical base parameters and the effects kept
+ *    so far, on the whole record, from the starts its evidence implies
+ *    (Eq 3-10 for an asymmetry, the spectral peak for a frequency, the decay
+ *    rate for a dissipation), each with the base at the current fit's values
+ *    and at the declared ones.
+ * 4. Keep the best entry when two tests pass: the BIC change for Gaussian
+ *    errors of the known noise level,
+ *      dBIC = n (J_after^2 - J_before^2) / sigma_J^2 + k ln n < -10
+ *    (sigma_J: sensor, numerical and discretisation noise in quadrature,
+ *    over max|theta|), and a held-out test: refitted on each half of the
+ *    record and scored on the other, the summed held-out J^2 falls below
+ *    holdout_gain (0.8) of the current model's.  The BIC with known noise
+ *    counts model-form error as evidence (any parameter that soaks up a
+ *    misfit far above the noise passes it); the held-out test does not,
+ *    since what a parameter soaks up on one half does not carry to the
+ *    other.  When the best fails the held-out test, the next is tried (three
+ *    at most).  Repeat for at most max_effects rounds with the first round's
+ *    candidates that passed the BIC.  Effects within 10% of the kept one's
+ *    error are reported as not distinguishable from it by this record.  A
+ *    final backward check refits without each effect kept after the first
+ *    and drops it unless it still beats the BIC.
+ * 5. The verdict: the noise level reached; effects added (and whether a
+ *    residual above the noise remains); or "unexplained": structured
+ *    residual that no entry explains on held-out data. */
 #ifndef WINKROCK_DIAGNOSE_H
 #define WINKROCK_DIAGNOSE_H
 
@@ -47,22 +52,13 @@
 extern "C" {
 #endif
 
-typedef enum wr_effect_id {
-  WR_EFF_INCLINATION = 0,
-  WR_EFF_CG_OFFSET,
-  WR_EFF_PAD_LEFT,
-  WR_EFF_PAD_RIGHT,
-  WR_EFF_FLEX_MODE,
-  WR_EFF_VISCOUS,
-  WR_EFF_FRICTION,
-  WR_EFF_TENDON_EA,
-  WR_EFF_TENDON_PRESTRESS,
-  WR_EFF_SENSOR,
-  WR_EFF_SENSOR_DRIFT,
-  WR_EFF_COUNT
-} wr_effect_id;
-
+/* An effect of the catalogue, by its index in the table of src/effects.c
+ * (each entry a file of its own under src/effects/). */
+typedef int wr_effect_id;
+int wr_effect_count(void);
 const char *wr_effect_name(wr_effect_id e);
+/* -1 if no entry has that name */
+wr_effect_id wr_effect_lookup(const char *name);
 
 typedef struct wr_residual_features {
   double asym_qp;      /* mean T/4 error of positive minus negative half cycles [1] */
@@ -76,6 +72,12 @@ typedef struct wr_residual_features {
   double trend_resid;  /* least-squares slope of the residual [rad/s] */
   double noise_ratio;  /* RMS residual / sensor noise [1] */
   double nrms_tendon;  /* tendon channel misfit [1] (NaN without one) */
+  double amp_mean;     /* mean |peak| of the record's half cycles [rad] */
+  double decay_rate;   /* growth rate of ln(|peak_model| / |peak_data|) over time [1/s] */
+  double tendon_swing_ratio;  /* (max - min) of the record's tendon force over the model's [1] */
+  double tendon_release_diff; /* record minus model tendon force at the release [F] */
+  double resid_corr_time;     /* the residual's autocorrelation time (first zero of its
+                                 autocorrelation) [s] */
 } wr_residual_features;
 
 typedef struct wr_effect_trial {
@@ -94,9 +96,15 @@ typedef struct wr_effect_trial {
   double dbic_final; /* keeping it vs refitting without it, at the end */
   int round;
   int runs;
+  /* held-out check (2-fold over the record's halves: fitted on one half,
+   * scored on the other; the sum of both held-out mean squares of J) */
+  int cv_done;
+  double cv_before, cv_after; /* held-out J^2: the current model, with this effect */
+  int cv_pass;
 } wr_effect_trial;
 
 #define WR_DIAG_MAX_TRIALS 64
+#define WR_DIAG_MAX_KEPT 8
 
 typedef struct wr_diagnose_opts {
   int n_base;
@@ -105,6 +113,17 @@ typedef struct wr_diagnose_opts {
   int max_evals;     /* per effect fit (default 10 + 8 k) */
   double bic_threshold; /* default -10 */
   int use_channels;
+  int try_laws;      /* fit the declared model with each pad damping law and keep the
+                        better (default 1): a test does not know the pad's law */
+  int springs_auto;  /* choose N so that the model's discretisation error is below half
+                        the sensor noise, from 16 doubling to 128 (default 1; 0: the case's N) */
+  double holdout_gain; /* keep an effect only if its held-out mean square of J is below
+                          this fraction of the current model's (default 0.8) */
+  int threads;       /* the screening's threads (default: the online cores) */
+  /* progress: called with a line of text at each step (NULL: silent; it may be
+   * called from the screening's threads, one call at a time) */
+  void (*progress)(void *ctx, const char *line);
+  void *progress_ctx;
 } wr_diagnose_opts;
 wr_diagnose_opts wr_default_diagnose_opts(void);
 
@@ -115,7 +134,7 @@ typedef struct wr_diagnosis {
   int n_trials;
   wr_effect_trial trials[WR_DIAG_MAX_TRIALS];
   int n_kept;
-  wr_effect_id kept[WR_EFF_COUNT];
+  wr_effect_id kept[WR_DIAG_MAX_KEPT];
   char verdict[512];
   char ambiguity[256];
   int runs;
@@ -123,6 +142,14 @@ typedef struct wr_diagnosis {
   double noise;           /* sensor noise of theta [rad] (record.h) */
   double numerical_noise; /* RMS change of the declared model's theta at a tenth of the tolerances [rad] */
   double sigma_j;         /* the noise level in units of the objective J [1] */
+  double discretisation_noise; /* RMS change of theta from N to 2N springs [rad] */
+  int springs;            /* N used */
+  int law;                /* wr_dashpot_law of the declared fit */
+  double law_j[3];        /* J of the declared fit per law tried (NaN: not tried) */
+  int base_runs;          /* model runs of the declared fit (all laws, spring choice) */
+  double base_seconds;
+  double noise_nrms;      /* sensor noise over max|theta| [1] */
+  double holdout_gain;    /* the held-out criterion used */
   wr_table series; /* t, theta_data, theta_declared, theta_final, residual_declared, residual_final */
 } wr_diagnosis;
 

@@ -42,6 +42,11 @@ typedef enum wr_param_id {
   WR_PAR_TENDON_PRESTRESS,  /* tendons.prestress [F] (tendon 1; the others scale) */
   WR_PAR_EI_FACTOR,         /* flexible.ei_factor [1] (adds one mode if none) */
   WR_PAR_MODE_DAMPING,      /* flexible.damping [1] (all modes) */
+  WR_PAR_ATTACHED_FREQ,     /* attached.frequency [Hz] (adds the attached mass if none: the
+                               heaviest block, or half the mass at the CG of a body given
+                               by M, I, CG) */
+  WR_PAR_ATTACHED_DAMPING,  /* attached.damping [1] */
+  WR_PAR_FALLING,           /* body.falling_damping [F L s] (Eq 3-24 form) */
   WR_PAR_OFFSET,            /* sensor.offset [rad] added to the model's theta */
   WR_PAR_DRIFT,             /* sensor.drift [rad/s] */
   WR_PAR_T0,                /* release.t0 [s]: the model is released at t0 on the record's clock */
@@ -51,7 +56,7 @@ typedef enum wr_param_id {
 typedef struct wr_param_desc {
   const char *name;  /* as on the command line, e.g. "pad.modulus" */
   char kind;         /* unit kind: 'S' stress, '1' ratio, 'A' angle, 'L' length, 'R' 1/s,
-                        'F' force, 'V' rad/s, 'T' s */
+                        'F' force, 'V' rad/s, 'T' s, 'H' Hz, 'D' F L s */
   int log_scale;     /* searched on a log scale */
   const char *what;
 } wr_param_desc;
@@ -101,6 +106,7 @@ void wr_param_bounds(const wr_model_def *d, const wr_record *rec, wr_param_id id
 
 #define WR_FIT_MAX_PARAMS 16
 #define WR_FIT_MAX_HALF 64
+#define WR_FIT_MAX_STARTS 16
 
 typedef struct wr_fit_metrics {
   double objective;     /* J */
@@ -126,6 +132,12 @@ typedef struct wr_fit_spec {
   int max_evals;      /* local stage budget (default 20 + 12 np when <= 0) */
   double xtol;        /* on the unit box (default 2e-3) */
   int use_channels;   /* include LED / tendon channels in J (default 1) */
+  /* extra start points (values in the order of ids; NaN: the definition's
+   * value), each evaluated after the global stage; the local stage starts
+   * from the best point seen */
+  int n_starts;
+  double starts[WR_FIT_MAX_STARTS][WR_FIT_MAX_PARAMS];
+  int n_local;        /* local searches from the n_local best start points (default 1) */
 } wr_fit_spec;
 
 typedef struct wr_fit_result {

@@ -86,6 +86,10 @@ typedef struct wr_record {
   double dt;             /* median sampling interval [s] */
   int from_top;          /* theta came from the top displacement */
   char source[256];
+  /* Which samples a fit scores (not owned; NULL: all).  A copy of a record
+   * with a mask is a fold of it: the held-out checks of diagnose fit on one
+   * fold and score on the other (wr_record_fold). */
+  const unsigned char *mask;
 } wr_record;
 
 /* Read a record (CSV, or .mat by its extension) and prepare it.  `def` gives
@@ -101,6 +105,10 @@ wr_status wr_record_from_table(const wr_table *tab, const char *label, const wr_
                                wr_record *out, wr_error *err);
 
 void wr_record_free(wr_record *r);
+
+/* A fold of a record: a shallow copy (it shares the samples) whose mask is
+ * `mask` (n entries, 1 = scored).  Free nothing: the original owns the data. */
+wr_record wr_record_fold(const wr_record *rec, const unsigned char *mask);
 
 /* Savitzky-Golay derivative of order `deriv` (0, 1, 2) of y sampled at
  * uniform spacing dt: least-squares polynomial of `order` over 2m+1 points

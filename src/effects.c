@@ -1,0 +1,61 @@
+/* The diagnose catalogue: one row per effect (each entry in src/effects/),
+ * and the helpers the entries share.  src/effect.h says what an entry is. */
+#include "effect.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "winkrock/model.h"
+
+extern const wr_effect_entry wr_effect_inclination, wr_effect_cg_offset, wr_effect_pad_left, wr_effect_pad_right,
+    wr_effect_flex_mode, wr_effect_viscous, wr_effect_friction, wr_effect_tendon_ea, wr_effect_tendon_prestress,
+    wr_effect_sensor_offset, wr_effect_sensor_drift, wr_effect_attached_mass, wr_effect_lumped_mode,
+    wr_effect_falling_damping;
+
+static const wr_effect_entry *const CATALOGUE[] = {
+    &wr_effect_inclination, &wr_effect_cg_offset,   &wr_effect_pad_left,         &wr_effect_pad_right,
+    &wr_effect_flex_mode,   &wr_effect_attached_mass, &wr_effect_lumped_mode, &wr_effect_viscous,
+    &wr_effect_falling_damping,     &wr_effect_friction,         &wr_effect_tendon_ea,
+    &wr_effect_tendon_prestress, &wr_effect_sensor_offset, &wr_effect_sensor_drift,
+};
+#define N_ENTRIES ((int)(sizeof CATALOGUE / sizeof CATALOGUE[0]))
+
+int wr_effect_count(void) { return N_ENTRIES; }
+const wr_effect_entry *wr_effect_entry_get(int i) { return i >= 0 && i < N_ENTRIES ? CATALOGUE[i] : NULL; }
+const char *wr_effect_name(wr_effect_id e) { return e >= 0 && e < N_ENTRIES ? CATALOGUE[e]->name : "?"; }
+wr_effect_id wr_effect_lookup(const char *name) {
+  for (int i = 0; name && i < N_ENTRIES; ++i)
+    if (!strcmp(CATALOGUE[i]->name, name)) return i;
+  return -1;
+}
+
+static double quarter(double alpha_s, double amp) {
+  double r = amp / alpha_s;
+  return r > 0 && r < 1 ? acosh(1 / (1 - r)) : NAN;
+}
+
+double wr_effect_beta_from_asymmetry(double alpha, double amp, double asym) {
+  double a = fabs(asym);
+  if (!(alpha > 0) || !(amp > 0) || !(a > 0) || !(amp < alpha)) return 0;
+  /* relative asymmetry grows monotonically with beta: bisection on [0, alpha - amp) */
+  double lo = 0, hi = 0.999 * (alpha - amp);
+  for (int it = 0; it < 60; ++it) {
+    double b = 0.5 * (lo + hi), qm = quarter(alpha - b, amp), qp = quarter(alpha + b, amp);
+    double s = (qm - qp) / (0.5 * (qm + qp));
+    if (!(s < a)) hi = b;
+    else lo = b;
+  }
+  return 0.5 * (lo + hi);
+}
+
+double wr_effect_alpha(const wr_model_def *d) {
+  return atan2(d->body.half_width - fabs(d->body.cg_x), d->body.cg_y);
+}
+
+int wr_effect_has_tendons(const wr_model_def *d) { return d->n_tendons > 0; }
+int wr_effect_has_geometry_no_modes(const wr_model_def *d) { return d->has_geometry && d->flex.modes <= 0; }
+
+void wr_effect_start_nan(wr_effect_start *s, int np) {
+  s->n = 0;
+  for (int k = 0; k < np && k < WR_EFFECT_MAX_PARAMS; ++k) s->lo[k] = s->hi[k] = NAN;
+}

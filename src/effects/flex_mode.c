@@ -1,0 +1,67 @@
+/* A flexible column mode: the first bending mode of the column (with its
+ * blocks) coupled to the rocking (src/flex.c), its stiffness as the EI
+ * factor of the gross section and its modal damping.  Needs the body by
+ * geometry.  Evidence: a peak in the residual's spectrum above the rocking
+ * band.  Start: the EI factor whose fixed-base first mode sits at that
+ * peak, and 2, 4, 8, 16 and 32 times it (a factor 1.4 in frequency apart): the rocking column's coupled frequency
+ * lies below its fixed-base one (the corner acts as a pin), so the peak
+ * reads low. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "effect.h"
+#include "winkrock/modes.h"
+
+/* the EI factor whose first fixed-base mode is at f_hz (EI scales omega^2) */
+static double ei_for_frequency(const wr_model_def *d, double f_hz) {
+  if (!d->has_geometry || !(f_hz > 0)) return NAN;
+  wr_flex_def fx = d->flex;
+  if (!(fx.modulus > 0)) fx.modulus = d->units.system == WR_UNITS_KIP_IN_S ? 3825.0 : 3825.0 * 6894757.29;
+  if (fx.elements <= 0) fx.elements = 20;
+  fx.ei_factor = 1;
+  wr_modes m;
+  wr_error e;
+  memset(&m, 0, sizeof m);
+  double ei = NAN;
+  if (wr_column_modes(&d->geometry, &fx, 1, &m, &e) == WR_OK && m.n_modes >= 1) {
+    double f1 = m.omega[0] / (2 * M_PI);
+    ei = (f_hz / f1) * (f_hz / f1);
+  }
+  wr_modes_free(&m);
+  return ei;
+}
+
+double wr_effect_flex_frequency(const wr_model_def *d, double ei) {
+  double e1 = ei_for_frequency(d, 1.0); /* EI factor of a 1 Hz mode: f = sqrt(ei / e1) Hz */
+  return e1 > 0 && ei > 0 ? sqrt(ei / e1) : NAN;
+}
+
+int wr_effect_spectral_evidence(const wr_residual_features *f, char *buf, size_t n) {
+  int points = f->spec_ratio > 30;
+  snprintf(buf, n, "residual spectral peak at %.3g Hz, %.3g x the median power above the rocking band%s", f->spec_freq,
+           f->spec_ratio, points ? ": points to it" : ": weak");
+  return points;
+}
+
+static void start(const wr_model_def *d, const wr_record *rec, const wr_residual_features *f, wr_effect_start *s) {
+  wr_effect_start_nan(s, 2);
+  double ei = ei_for_frequency(d, f->spec_freq);
+  if (!(isfinite(ei) && ei > 1e-3 && ei < 100)) ei = 1;
+  const double mult[] = {1, 2, 4, 8, 16, 32};
+  for (int k = 0; k < 6; ++k)
+    if (ei * mult[k] <= 100) s->x[s->n][0] = ei * mult[k], s->x[s->n][1] = 0.02, s->n++;
+  s->lo[0] = fmax(1e-3, ei / 3), s->hi[0] = fmin(100, ei * 100);
+}
+
+static int no_attached(const wr_model_def *d) { return wr_effect_has_geometry_no_modes(d) && !d->attached.enabled; }
+
+const wr_effect_entry wr_effect_flex_mode = {
+    .name = "flexible column mode",
+    .adds = "the column's first bending mode (EI factor, modal damping)",
+    .np = 2,
+    .ids = {WR_PAR_EI_FACTOR, WR_PAR_MODE_DAMPING},
+    .applicable = no_attached,
+    .evidence = wr_effect_spectral_evidence,
+    .start = start,
+};

@@ -1,0 +1,68 @@
+/* The diagnose catalogue (issue 10): the registry, the evidence-implied
+ * start of an inclination, and the folds of the held-out test.
+ *
+ * Independent answers:
+ *  - the start of the inclination entry inverts the LINEARISED inclined-base
+ *    SRM (acosh form of Eq 3-9/3-10); it is checked against the quarter
+ *    periods of the NONLINEAR SRM on the two corners (Eq 2-6 with
+ *    alpha -+ beta, wr_srm_quarter_period_nonlinear: a quadrature of the
+ *    energy integral).  System 1's alpha = 0.176 at half-cycle amplitudes of
+ *    0.01-0.025 rad: the linearisation's error in the asymmetry is a few
+ *    percent of beta at most (sin vs its argument over 0.2 rad; measured
+ *    0.8-1.0%); 3% is allowed;
+ *  - a fold is a shallow copy that keeps its mask (the masked J itself is
+ *    exercised by the held-out test of every diagnose run, test_diagnose). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "effect.h"
+#include "winkrock/rigid.h"
+
+int main(void) {
+  /* registry */
+  int n = wr_effect_count();
+  CHECK_TRUE(n >= 14, "catalogue has its 14 entries");
+  for (int i = 0; i < n; ++i) {
+    const wr_effect_entry *e = wr_effect_entry_get(i);
+    char what[160];
+    snprintf(what, sizeof what, "entry %d (%s): named, looked up by name, parameters known, evidence given", i,
+             e ? e->name : "?");
+    int ok = e && e->name && wr_effect_lookup(e->name) == i && e->np >= 1 && e->np <= WR_EFFECT_MAX_PARAMS &&
+             e->evidence && e->adds;
+    for (int k = 0; ok && k < e->np; ++k) ok = wr_param_describe(e->ids[k]) != NULL;
+    CHECK_TRUE(ok, what);
+  }
+  CHECK_TRUE(wr_effect_lookup("no such effect") == -1, "unknown name: -1");
+  /* the inclination start against the nonlinear SRM's quarter periods */
+  const double alpha = 0.1760, p = 2.857;
+  const double betas[] = {0.004, 0.01, 0.02}, amps[] = {0.01, 0.025};
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 3; ++b) {
+      double qp = wr_srm_quarter_period_nonlinear(p, alpha, betas[b], amps[a]);
+      double qn = wr_srm_quarter_period_nonlinear(p, alpha, betas[b], -amps[a]);
+      double asym = (qn - qp) / (0.5 * (qn + qp));
+      char what[160];
+      snprintf(what, sizeof what, "beta from the T/4 asymmetry %.3f at amplitude %.3f (true %.3f)", asym, amps[a], betas[b]);
+      CHECK_REL(wr_effect_beta_from_asymmetry(alpha, amps[a], asym), betas[b], 0.03, what);
+    }
+  CHECK_NEAR(wr_effect_beta_from_asymmetry(alpha, 0.02, 0), 0, 0, "no asymmetry: no inclination");
+  /* a fold scores its own samples only */
+  {
+    const size_t ns = 200;
+    double *t = malloc(ns * sizeof *t), *th = malloc(ns * sizeof *th);
+    unsigned char *m0 = malloc(ns), *m1 = malloc(ns);
+    for (size_t i = 0; i < ns; ++i) {
+      t[i] = 0.01 * (double)i, th[i] = 0.02 * cos(t[i]);
+      m0[i] = i < ns / 2, m1[i] = !m0[i];
+    }
+    wr_record rec;
+    memset(&rec, 0, sizeof rec);
+    rec.n = ns, rec.t = t, rec.theta = th;
+    wr_record f0 = wr_record_fold(&rec, m0), f1 = wr_record_fold(&rec, m1);
+    CHECK_TRUE(f0.mask == m0 && f1.mask == m1 && f0.t == t && f0.n == ns, "a fold shares the samples and keeps its mask");
+    free(t), free(th), free(m0), free(m1);
+  }
+  CHECK_DONE();
+}
