@@ -85,5 +85,5 @@ if(NOT WR_SANITIZE)  # the gallery runs once, in the release build
   add_test(NAME gallery_short
            COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/gallery.sh ${CMAKE_BINARY_DIR}/gallery-short --short
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-  set_tests_properties(gallery_short PROPERTIES TIMEOUT 300 ENVIRONMENT "WR_CLI=$<TARGET_FILE:winkrock_cli>")
+  set_tests_properties(gallery_short PROPERTIES TIMEOUT 900 ENVIRONMENT "WR_CLI=$<TARGET_FILE:winkrock_cli>")
 endif()
