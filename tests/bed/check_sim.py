@@ -163,10 +163,10 @@ def check_energy():
     # (undamped, the lumped column's kHz modes ring after each impact and make the
     # run slow: the flexible check is System 1, whose lumping has no short segment,
     # highest lumped mode 650 Hz; System 2's 6 in top segment gives 14 kHz)
-    cases = (("System 1 free, rigid", S1, {}, 1.0, 1e-10),
+    cases = (("System 1 free, rigid", S1, {}, 0.8, 1e-10),
              ("System 1 CR 5.5 kip (strand)", S1CR, {}, 0.5, 1e-10),
              ("System 1 flexible column 12 Hz (no modal damping)", S1,
-              dict(flex_hz=12.0, flex_zeta=0.0, flex_nodes=2), 0.5, 1e-9),
+              dict(flex_hz=12.0, flex_zeta=0.0, flex_nodes=2), 0.35, 1e-9),
              ("System 2 block on a 14 Hz connection (undamped)", S2,
               dict(attached_hz=14.0, attached_zeta=0.0), 0.7, 1e-10))
     for label, case, kw, T, rtol in cases:

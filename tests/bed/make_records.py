@@ -93,9 +93,12 @@ RECORDS = [
      "Rotational dashpot M = -c theta' while falling (theta theta' < 0) only, c = 20 kip in s "
      "(the thesis's MFRM fit for this test, 3.7.3), no recovery (r' = 0); on top of the declared "
      "alpha 0.5."),
-    ("s1_free_friction", S1, S1, dict(mu=0.2), "theta", False, False,
-     "friction / sliding", "pad.friction", 0.2, {},
-     "Friction coefficient 0.2 (declared 0.6): the base slides at the impacts (see slip_in)."),
+    ("s1_free_friction", S1, S1, dict(mu=0.14), "theta", False, False,
+     "friction / sliding", "pad.friction", 0.14, {},
+     "Friction coefficient 0.14 (declared 0.6): the base slides at the impacts (slip_in, the "
+     "range of the base centre's x, ~0.13 in; 0.005 in without sliding). In the bed the impacts "
+     "of the control demand at most |F_t/F_n| = 0.152, so mu = 0.2 would not slide at all, and "
+     "at mu = 0.13 the column slides instead of rocking and stops within two cycles."),
     ("s1_free_sensor_drift", S1, S1, {}, "theta", False, False,
      "sensor drift", "sensor.drift", 4e-5, {},
      "The rotation sensor drifts linearly at +4e-5 rad/s from the first sample (offset given at "
@@ -217,6 +220,10 @@ def make(spec, outdir):
                omega_v=m.omega_v, d_st=m.d_st)
     if m.flex_info:
         bed["flex"] = m.flex_info
+        col = m.case["body"]["column"]
+        ei_gross = 3825.0 * col["depth"] * col["width"] ** 3 / 12.0   # App. A.5 modulus, gross section
+        truth.setdefault("extra", {})["flexible.ei_factor (bed EI / 3825 ksi gross)"] = \
+            m.flex_info["EI"] / ei_gross
     if m.tendons:
         bed["tendons"] = [dict(EA=t["EA"], FPT=t["FPT"], k=t["k"], L0=t["L0"]) for t in m.tendons]
     bed["theta_zero_crossings"] = int(len(zc))

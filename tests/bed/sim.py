@@ -33,7 +33,8 @@ and of the rotary inertia so that, at u = 0, M, the CG and I_O are exactly
 the rigid body's. The cantilever stiffness is the inverse of the
 Euler-Bernoulli flexibility matrix, f_ij = y_i^2 (3 y_j - y_i) / (6 EI)
 (y_i <= y_j), with EI scaled so that the fixed-base first mode has the
-frequency asked for; modal damping zeta in every mode. An attached block on
+frequency asked for; modal damping zeta in mode 1, zeta om_k/om_1 above it
+(stiffness-proportional: the lumped high modes are damped out). An attached block on
 a flexible connection is a lump with its own lateral coordinate w, held to
 the rigid column by a spring-dashpot (frequency f_a, damping ratio zeta_a).
 
@@ -714,13 +715,16 @@ class Model:
         losses = []
         scatter = self.o["scatter"] > 0
         amp = abs(z[2])
+        # the next crossing's direction: alternate, so that a restart on the
+        # crossing just found does not fire again at once
+        direction = -1.0 if z[2] > 0 else 1.0
         while True:
             events = None
             if scatter:
                 def ev(t, y):
                     return y[2]
                 ev.terminal = True
-                ev.direction = 0
+                ev.direction = direction
                 events = ev
             sol = solve_ivp(self.rhs, (t0, duration), z, method=method, jac=self.jac,
                             rtol=rtol, atol=self.atol, dense_output=True, events=events,
@@ -736,14 +740,14 @@ class Model:
             seg_amp = max(amp, np.max(abs(sol.y[2])))
             if sol.status == 1 and t1 < duration:
                 z = sol.y[:, -1].copy()
+                direction = -direction
                 if seg_amp > 1e-4:
                     lam = self.rng.uniform(0.0, 2.0 * self.o["scatter"])
                     z[n + 2] *= math.sqrt(1.0 - lam)
                     losses.append(dict(t=t1, lam=lam, amp=seg_amp))
                     amp = 0.0
-                    # step off the crossing so the event does not refire at once
                 else:
-                    scatter = False
+                    scatter = False   # half cycles below 1e-4 rad: no more losses
                 t0 = t1
                 continue
             break
