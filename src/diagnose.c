@@ -27,7 +27,7 @@ wr_diagnose_opts wr_default_diagnose_opts(void) {
   o.use_channels = 1;
   o.try_laws = 1;
   o.springs_auto = 1;
-  o.holdout_gain = 0.8;
+  o.holdout_gain = 0.3;
   long nc = sysconf(_SC_NPROCESSORS_ONLN);
   o.threads = nc > 0 ? (int)nc : 1;
   return o;
@@ -513,6 +513,17 @@ static double holdout(diag *g, const wr_fit_result *fit, int *runs) {
   return cv;
 }
 
+/* The held-out test: the effect must remove at least (1 - holdout_gain) of
+ * the current model's held-out misfit above the noise (each fold's J^2 at
+ * the noise level is sigma_J^2, two folds).  Measured on the bed and the
+ * synthetic records: real single effects remove 90-98% of it (held-out J^2
+ * ratios 1/11 to 1/60); what soaked up model-form error removed 25-55%. */
+static int holdout_passes(const diag *g, double cv_with, double cv_without) {
+  if (!isfinite(cv_with) || !isfinite(cv_without)) return 0;
+  double floor = 2 * g->out->sigma_j * g->out->sigma_j;
+  return cv_with - floor < g->o.holdout_gain * (cv_without - floor);
+}
+
 static int applicable(diag *g, int e) {
   const wr_effect_entry *en = wr_effect_entry_get(e);
   for (int j = 0; j < en->np; ++j)
@@ -540,7 +551,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
   diag g = {.def0 = def, .rec = rec, .out = out};
   g.o = oin ? *oin : wr_default_diagnose_opts();
   if (g.o.bic_threshold >= 0) g.o.bic_threshold = -10;
-  if (!(g.o.holdout_gain > 0 && g.o.holdout_gain <= 1)) g.o.holdout_gain = 0.8;
+  if (!(g.o.holdout_gain > 0 && g.o.holdout_gain <= 1)) g.o.holdout_gain = 0.3;
   double t_start = now_s();
   make_folds(&g);
   if (!g.mask[0] || !g.mask[1]) {
@@ -619,7 +630,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
       tr->cv_before = cv_cur;
       tr->cv_after = holdout(&g, &fits[best], &tr->runs);
       tr->cv_done = 1;
-      tr->cv_pass = isfinite(tr->cv_after) && isfinite(cv_cur) && tr->cv_after < g.o.holdout_gain * cv_cur;
+      tr->cv_pass = holdout_passes(&g, tr->cv_after, cv_cur);
       say(&g, "round %d: %s on held-out halves: J^2 %.3g -> %.3g: %s", round,
           wr_effect_name(best), cv_cur, tr->cv_after, tr->cv_pass ? "kept" : "not kept");
       if (tr->cv_pass) kept = best;
@@ -656,6 +667,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
         for (int k = 0; k < bt->np; ++k) bt->value[k] = wr_param_get(&pr.def, &pr.extra, bt->ids[k]);
         bt->dbic = dbic(bt->j_after, bt->j_before, out->sigma_j, n, bt->np);
         say(&g, "round %d: %s polished: NRMS %.4f", round, wr_effect_name(kept), bt->error_after);
+        cv_cur = NAN; /* the next round's held-out reference: the polished fit's, computed when needed */
       }
     }
     /* effects this record cannot tell apart from the kept one */
@@ -701,7 +713,12 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
     wr_error e2;
     if (fit_counted(&g, &start, &xs, rec, &ws, &wr, NULL, &e2) != WR_OK) continue;
     tr->dbic_final = dbic(cur.after.objective, wr.after.objective, out->sigma_j, n, tr->np);
-    if (tr->dbic_final < g.o.bic_threshold) continue; /* still needed */
+    /* still needed: by the BIC and on held-out halves, as when it was kept */
+    if (tr->dbic_final < g.o.bic_threshold) {
+      double cv_with = holdout(&g, &cur, NULL), cv_without = holdout(&g, &wr, NULL);
+      say(&g, "backward check: without %s, held-out J^2 %.3g -> %.3g", wr_effect_name(tr->effect), cv_with, cv_without);
+      if (holdout_passes(&g, cv_with, cv_without)) continue;
+    }
     tr->kept = 0;
     tr->dropped = 1;
     for (int j = q; j + 1 < out->n_kept; ++j) out->kept[j] = out->kept[j + 1];
@@ -806,8 +823,8 @@ void wr_diagnosis_write_markdown(const wr_diagnosis *d, const wr_model_def *def,
              "kept before it) on the whole record, from the starts its evidence implies. Two tests, both needed: "
              "(1) the BIC change for Gaussian errors of the known noise level, dBIC = n (J_after^2 - J_before^2) / sigma^2 + "
              "k ln n < -10, sigma^2 = sensor noise^2 + numerical noise^2 + discretisation noise^2 (%.3g, %.3g and %.3g rad); "
-             "(2) held out: refitted on each half of the record and scored on the other, the sum of the held-out J^2 must "
-             "fall below %.2f of the current model's. The BIC alone counts model-form error as evidence; the held-out "
+             "(2) held out: refitted on each half of the record and scored on the other, the summed held-out J^2 above "
+             "the noise (2 sigma_J^2) must fall below %.2f of the current model's. The BIC alone counts model-form error as evidence; the held-out "
              "test does not, since a parameter that soaks up the misfit of one half does not carry to the other. Rounds "
              "after the first try only the first round's candidates that passed (1).\n\n",
           d->noise, d->numerical_noise, d->discretisation_noise, d->holdout_gain);
@@ -839,7 +856,7 @@ void wr_diagnosis_write_json(const wr_diagnosis *d, const wr_model_def *def, con
   fputs("{\"case\": ", f); wr_json_str(f, case_path);
   fputs(", \"data\": ", f); wr_json_str(f, data_path);
   fprintf(f, ", \"runs\": %d, \"seconds\": %.3f, \"criterion\": \"BIC with known noise (dBIC < -10) and held-out halves "
-             "(held-out J^2 below %.2f of the current model's)\"", d->runs, d->seconds, d->holdout_gain);
+             "(held-out J^2 above the noise below %.2f of the current model's)\"", d->runs, d->seconds, d->holdout_gain);
   fputs(", \"pad_law\": ", f); wr_json_str(f, law_name(d->law));
   fprintf(f, ", \"springs\": %d, \"base_runs\": %d, \"base_seconds\": %.3f", d->springs, d->base_runs, d->base_seconds);
   fputs(", \"discretisation_noise\": ", f); wr_json_num(f, d->discretisation_noise);

@@ -20,7 +20,7 @@
 #include "winkrock/diagnose.h"
 
 #define WR_EFFECT_MAX_PARAMS 2
-#define WR_EFFECT_MAX_STARTS 6
+#define WR_EFFECT_MAX_STARTS 8
 
 typedef struct wr_effect_start {
   int n;                                            /* start points given */

@@ -27,8 +27,10 @@
  *      dBIC = n (J_after^2 - J_before^2) / sigma_J^2 + k ln n < -10
  *    (sigma_J: sensor, numerical and discretisation noise in quadrature,
  *    over max|theta|), and a held-out test: refitted on each half of the
- *    record and scored on the other, the summed held-out J^2 falls below
- *    holdout_gain (0.8) of the current model's.  The BIC with known noise
+ *    record and scored on the other, the summed held-out J^2 above the
+ *    noise (2 sigma_J^2) falls below holdout_gain (0.3) of the current
+ *    model's: real effects remove 90-98% of it, what only soaked up
+ *    model-form error 25-55%.  The BIC with known noise
  *    counts model-form error as evidence (any parameter that soaks up a
  *    misfit far above the noise passes it); the held-out test does not,
  *    since what a parameter soaks up on one half does not carry to the
@@ -37,7 +39,8 @@
  *    candidates that passed the BIC.  Effects within 10% of the kept one's
  *    error are reported as not distinguishable from it by this record.  A
  *    final backward check refits without each effect kept after the first
- *    and drops it unless it still beats the BIC.
+ *    and drops it unless it still passes both tests (the BIC, and the held-out
+ *    test against the model without it).
  * 5. The verdict: the noise level reached; effects added (and whether a
  *    residual above the noise remains); or "unexplained": structured
  *    residual that no entry explains on held-out data. */
@@ -117,8 +120,8 @@ typedef struct wr_diagnose_opts {
                         better (default 1): a test does not know the pad's law */
   int springs_auto;  /* choose N so that the model's discretisation error is below half
                         the sensor noise, from 16 doubling to 128 (default 1; 0: the case's N) */
-  double holdout_gain; /* keep an effect only if its held-out mean square of J is below
-                          this fraction of the current model's (default 0.8) */
+  double holdout_gain; /* keep an effect only if its held-out J^2 above the noise (2 sigma_J^2)
+                          is below this fraction of the current model's (default 0.3) */
   int threads;       /* the screening's threads (default: the online cores) */
   /* progress: called with a line of text at each step (NULL: silent; it may be
    * called from the screening's threads, one call at a time) */

@@ -4,7 +4,8 @@
  * with a bending column.  Evidence: a peak in the residual's spectrum above
  * the rocking band.  Start: the connection's frequency at that peak, and at
  * 0.7 and 1.5 times it (the coupled frequency differs from the connection's
- * own), 3% damping. */
+ * own), 3% damping; and the stiff limit (200 Hz), so that the mass on its
+ * connection never fits worse than the rigid body. */
 #include <math.h>
 
 #include "effect.h"
@@ -19,6 +20,8 @@ void wr_effect_frequency_start(const wr_model_def *d, const wr_record *rec, cons
   double f0 = f->spec_freq > 1 && f->spec_freq < 200 ? f->spec_freq : 10;
   const double mult[] = {1, 0.7, 1.5};
   for (int k = 0; k < 3; ++k) s->x[s->n][0] = f0 * mult[k], s->x[s->n][1] = 0.03, s->n++;
+  /* the stiff limit (the upper bound): never worse than the rigid connection */
+  s->x[s->n][0] = 200, s->x[s->n][1] = 0.03, s->n++;
 }
 
 const wr_effect_entry wr_effect_attached_mass = {

@@ -5,7 +5,8 @@
  * band.  Start: the EI factor whose fixed-base first mode sits at that
  * peak, and 2, 4, 8, 16 and 32 times it (a factor 1.4 in frequency apart): the rocking column's coupled frequency
  * lies below its fixed-base one (the corner acts as a pin), so the peak
- * reads low. */
+ * reads low.  And the rigid limit (EI x 100), so that adding the mode can
+ * never fit worse than the column without it. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -51,7 +52,9 @@ static void start(const wr_model_def *d, const wr_record *rec, const wr_residual
   const double mult[] = {1, 2, 4, 8, 16, 32};
   for (int k = 0; k < 6; ++k)
     if (ei * mult[k] <= 100) s->x[s->n][0] = ei * mult[k], s->x[s->n][1] = 0.02, s->n++;
-  s->lo[0] = fmax(1e-3, ei / 3), s->hi[0] = fmin(100, ei * 100);
+  /* the rigid limit (the upper bound): the fit is never worse than without the mode */
+  s->x[s->n][0] = 100, s->x[s->n][1] = 0.02, s->n++;
+  s->lo[0] = fmax(1e-3, ei / 3), s->hi[0] = 100;
 }
 
 static int no_attached(const wr_model_def *d) { return wr_effect_has_geometry_no_modes(d) && !d->attached.enabled; }
