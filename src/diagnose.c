@@ -737,11 +737,20 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
   double noise_nrms = rec->noise > 0 ? rec->noise / thmax : 0;
   double r_final = out->final.after.nrms_theta;
   int at_noise = noise_nrms > 0 && r_final < 2 * noise_nrms;
+  /* the model's own error (numerical and discretisation noise with the
+   * sensor's, sigma_J): a residual below twice it has nothing the model
+   * could resolve */
+  int at_model_floor = r_final < 2 * out->sigma_j;
   if (out->n_kept == 0) {
     if (at_noise)
       snprintf(out->verdict, sizeof out->verdict,
                "The declared model explains the record to the noise level (NRMS %.4f, sensor noise %.4f): nothing added.",
                r_final, noise_nrms);
+    else if (at_model_floor)
+      snprintf(out->verdict, sizeof out->verdict,
+               "The declared model explains the record to the level of its own numerical and discretisation error "
+               "(NRMS %.4f; sensor noise %.4f, with the model's error %.4f): nothing added. More springs or tighter "
+               "tolerances are needed to look further.", r_final, noise_nrms, out->sigma_j);
     else
       snprintf(out->verdict, sizeof out->verdict,
                "Unexplained: no catalogued effect explains the residual on held-out data (NRMS %.4f, %.1f x the sensor "
