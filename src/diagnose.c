@@ -483,6 +483,50 @@ static void screen_all(screen_job *j, int threads) {
   for (int k = 0; k < started; ++k) pthread_join(th[k], NULL);
 }
 
+/* A longer local search from a screened fit (the screening's is short):
+ * the candidates that go to the held-out test, and what is kept, are
+ * converged fits, not the screening's first approximation. */
+static void refine(diag *g, wr_effect_trial *tr, wr_fit_result *fit) {
+  wr_fit_spec ps;
+  memset(&ps, 0, sizeof ps);
+  ps.use_channels = g->o.use_channels;
+  for (int k = 0; k < fit->np; ++k) spec_add(g, &ps, fit->ids[k]);
+  int nsearch = 0;
+  for (int k = 0; k < ps.np; ++k) nsearch += !wr_param_profile_bit(ps.ids[k]);
+  ps.max_evals = 10 + 6 * nsearch;
+  wr_fit_result pr;
+  wr_error e2;
+  if (fit_counted(g, &fit->def, &fit->extra, g->rec, &ps, &pr, &tr->runs, &e2) != WR_OK ||
+      !(pr.after.objective < fit->after.objective))
+    return;
+  for (int k = 0; k < pr.np; ++k) pr.start[k] = fit->start[k];
+  pr.before = fit->before;
+  *fit = pr;
+  tr->j_after = pr.after.objective;
+  tr->error_after = pr.after.nrms_theta;
+  for (int k = 0; k < tr->np; ++k) tr->value[k] = wr_param_get(&pr.def, &pr.extra, tr->ids[k]);
+  tr->dbic = dbic(tr->j_after, tr->j_before, g->out->sigma_j, g->rec->n, tr->np);
+  say(g, "refined %-38s NRMS %.4f, dBIC %.1f", wr_effect_name(tr->effect), tr->error_after, tr->dbic);
+}
+
+typedef struct refine_job {
+  diag *g;
+  int n, next;
+  int e[4], t[4];
+  wr_fit_result *fits;
+} refine_job;
+
+static void *refine_worker(void *arg) {
+  refine_job *j = arg;
+  for (;;) {
+    pthread_mutex_lock(&j->g->lock);
+    int q = j->next < j->n ? j->next++ : -1;
+    pthread_mutex_unlock(&j->g->lock);
+    if (q < 0) return NULL;
+    refine(j->g, &j->g->out->trials[j->t[q]], &j->fits[j->e[q]]);
+  }
+}
+
 /* ---- held-out check ----------------------------------------------------------------------- */
 /* Two folds: the record's first and second halves in time.  The fit is
  * refitted (from its whole-record values) on each fold and scored on the
@@ -615,7 +659,27 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
       if (!out->trials[trial_of[e]].applicable) trial_of[e] = -1; /* its fit failed */
       else if (round == 1) cand[e] = out->trials[trial_of[e]].dbic;
     }
-    /* the best by the criterion that also holds on held-out data */
+    /* the three best by the BIC are refined (in parallel), then the best
+     * by the criterion that also holds on held-out data is kept */
+    {
+      refine_job rj = {.g = &g, .fits = fits};
+      for (int pass = 0; pass < 3; ++pass) {
+        int pick = -1;
+        for (int e = 0; e < ne && e < 64; ++e) {
+          int t = trial_of[e], taken = 0;
+          for (int q = 0; q < rj.n; ++q) taken |= rj.e[q] == e;
+          if (t < 0 || taken || !(out->trials[t].dbic < g.o.bic_threshold)) continue;
+          if (pick < 0 || out->trials[t].dbic < out->trials[trial_of[pick]].dbic) pick = e;
+        }
+        if (pick >= 0) rj.e[rj.n] = pick, rj.t[rj.n] = trial_of[pick], rj.n++;
+      }
+      pthread_t th[4];
+      int started = 0, nt = g.o.threads < rj.n ? g.o.threads : rj.n;
+      for (int k = 1; k < nt; ++k)
+        if (pthread_create(&th[started], NULL, refine_worker, &rj) == 0) ++started;
+      refine_worker(&rj);
+      for (int k = 0; k < started; ++k) pthread_join(th[k], NULL);
+    }
     int kept = -1;
     for (int attempt = 0; attempt < 3 && kept < 0; ++attempt) {
       int best = -1;
@@ -646,30 +710,6 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
     for (int k = 0; k < bt->np && nkept_ids < WR_FIT_MAX_PARAMS; ++k) kept_ids[nkept_ids++] = bt->ids[k];
     cur = fits[kept];
     cv_cur = bt->cv_after;
-    /* polish the kept fit (a local search from where the screening's short
-     * one stopped), so that the next round does not find gains that are
-     * only this fit's unfinished convergence */
-    {
-      wr_fit_spec ps;
-      memset(&ps, 0, sizeof ps);
-      ps.use_channels = g.o.use_channels;
-      for (int k = 0; k < cur.np; ++k) spec_add(&g, &ps, cur.ids[k]);
-      ps.max_evals = 10 + 5 * ps.np;
-      wr_fit_result pr;
-      wr_error e2;
-      if (fit_counted(&g, &cur.def, &cur.extra, rec, &ps, &pr, &bt->runs, &e2) == WR_OK &&
-          pr.after.objective < cur.after.objective) {
-        for (int k = 0; k < pr.np; ++k) pr.start[k] = cur.start[k];
-        pr.before = cur.before;
-        cur = pr;
-        bt->j_after = pr.after.objective;
-        bt->error_after = pr.after.nrms_theta;
-        for (int k = 0; k < bt->np; ++k) bt->value[k] = wr_param_get(&pr.def, &pr.extra, bt->ids[k]);
-        bt->dbic = dbic(bt->j_after, bt->j_before, out->sigma_j, n, bt->np);
-        say(&g, "round %d: %s polished: NRMS %.4f", round, wr_effect_name(kept), bt->error_after);
-        cv_cur = NAN; /* the next round's held-out reference: the polished fit's, computed when needed */
-      }
-    }
     /* effects this record cannot tell apart from the kept one */
     for (int t = first; t < out->n_trials; ++t) {
       const wr_effect_trial *ot = &out->trials[t];

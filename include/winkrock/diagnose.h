@@ -22,7 +22,8 @@
  *    (Eq 3-10 for an asymmetry, the spectral peak for a frequency, the decay
  *    rate for a dissipation), each with the base at the current fit's values
  *    and at the declared ones.
- * 4. Keep the best entry when two tests pass: the BIC change for Gaussian
+ * 4. The three best by the BIC are refined (a longer local search, in
+ *    parallel).  Keep the best entry when two tests pass: the BIC change for Gaussian
  *    errors of the known noise level,
  *      dBIC = n (J_after^2 - J_before^2) / sigma_J^2 + k ln n < -10
  *    (sigma_J: sensor, numerical and discretisation noise in quadrature,
