@@ -449,38 +449,52 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
       tr->dbic, tr->runs);
 }
 
-/* the screening of one round, on the machine's cores (each model run owns
- * its SUNDIALS context, KLU and nlopt objects; the library has no mutable
- * globals) */
-typedef struct screen_job {
+/* Tasks 0..n-1 on the machine's cores (the screening and the refinement:
+ * each model run owns its SUNDIALS context, KLU and nlopt objects; the
+ * library has no mutable globals).  The caller's thread works too. */
+typedef struct par_job {
   diag *g;
   int n, next;
-  int e[64], t[64];
-  const wr_fit_result *cur;
-  const wr_param_id *kept_ids;
-  int nkept, round;
-  wr_fit_result *fits;
-} screen_job;
+  void (*task)(void *ctx, int q);
+  void *ctx;
+} par_job;
 
-static void *screen_worker(void *arg) {
-  screen_job *j = arg;
+static void *par_worker(void *arg) {
+  par_job *j = arg;
   for (;;) {
     pthread_mutex_lock(&j->g->lock);
     int q = j->next < j->n ? j->next++ : -1;
     pthread_mutex_unlock(&j->g->lock);
     if (q < 0) return NULL;
-    screen(j->g, j->e[q], &j->g->out->trials[j->t[q]], j->cur, j->kept_ids, j->nkept, j->round, &j->fits[j->e[q]]);
+    j->task(j->ctx, q);
   }
 }
 
-static void screen_all(screen_job *j, int threads) {
+static void run_parallel(diag *g, int n, void (*task)(void *ctx, int q), void *ctx) {
+  par_job j = {.g = g, .n = n, .task = task, .ctx = ctx};
   pthread_t th[16];
-  int nt = threads < 1 ? 1 : (threads > 16 ? 16 : threads), started = 0;
-  if (nt > j->n) nt = j->n;
+  int nt = g->o.threads < 1 ? 1 : (g->o.threads > 16 ? 16 : g->o.threads), started = 0;
+  if (nt > n) nt = n;
   for (int k = 1; k < nt; ++k)
-    if (pthread_create(&th[started], NULL, screen_worker, j) == 0) ++started;
-  screen_worker(j);
+    if (pthread_create(&th[started], NULL, par_worker, &j) == 0) ++started;
+  par_worker(&j);
   for (int k = 0; k < started; ++k) pthread_join(th[k], NULL);
+}
+
+/* the entries (e) and their trial slots (t) of one round's screening or refinement */
+typedef struct round_tasks {
+  diag *g;
+  int n;
+  int e[64], t[64];
+  const wr_fit_result *cur;
+  const wr_param_id *kept_ids;
+  int nkept, round;
+  wr_fit_result *fits;
+} round_tasks;
+
+static void screen_task(void *ctx, int q) {
+  round_tasks *r = ctx;
+  screen(r->g, r->e[q], &r->g->out->trials[r->t[q]], r->cur, r->kept_ids, r->nkept, r->round, &r->fits[r->e[q]]);
 }
 
 /* A longer local search from a screened fit (the screening's is short):
@@ -509,22 +523,9 @@ static void refine(diag *g, wr_effect_trial *tr, wr_fit_result *fit) {
   say(g, "refined %-38s NRMS %.4f, dBIC %.1f", wr_effect_name(tr->effect), tr->error_after, tr->dbic);
 }
 
-typedef struct refine_job {
-  diag *g;
-  int n, next;
-  int e[4], t[4];
-  wr_fit_result *fits;
-} refine_job;
-
-static void *refine_worker(void *arg) {
-  refine_job *j = arg;
-  for (;;) {
-    pthread_mutex_lock(&j->g->lock);
-    int q = j->next < j->n ? j->next++ : -1;
-    pthread_mutex_unlock(&j->g->lock);
-    if (q < 0) return NULL;
-    refine(j->g, &j->g->out->trials[j->t[q]], &j->fits[j->e[q]]);
-  }
+static void refine_task(void *ctx, int q) {
+  round_tasks *r = ctx;
+  refine(r->g, &r->g->out->trials[r->t[q]], &r->fits[r->e[q]]);
 }
 
 /* ---- held-out check ----------------------------------------------------------------------- */
@@ -644,7 +645,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
     wr_fit_result *fits = calloc(64, sizeof *fits);
     if (!fits) break;
     int trial_of[64];
-    screen_job job = {.g = &g, .cur = &cur, .kept_ids = kept_ids, .nkept = nkept_ids, .round = round, .fits = fits};
+    round_tasks job = {.g = &g, .cur = &cur, .kept_ids = kept_ids, .nkept = nkept_ids, .round = round, .fits = fits};
     for (int e = 0; e < ne && e < 64; ++e) {
       trial_of[e] = -1;
       if (used[e] || !applicable(&g, e) || out->n_trials >= WR_DIAG_MAX_TRIALS) continue;
@@ -653,7 +654,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
       trial_of[e] = out->n_trials++;
       job.e[job.n] = e, job.t[job.n] = trial_of[e], job.n++;
     }
-    screen_all(&job, g.o.threads);
+    run_parallel(&g, job.n, screen_task, &job);
     for (int e = 0; e < ne && e < 64; ++e) {
       if (trial_of[e] < 0) continue;
       if (!out->trials[trial_of[e]].applicable) trial_of[e] = -1; /* its fit failed */
@@ -662,7 +663,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
     /* the three best by the BIC are refined (in parallel), then the best
      * by the criterion that also holds on held-out data is kept */
     {
-      refine_job rj = {.g = &g, .fits = fits};
+      round_tasks rj = {.g = &g, .fits = fits};
       for (int pass = 0; pass < 3; ++pass) {
         int pick = -1;
         for (int e = 0; e < ne && e < 64; ++e) {
@@ -673,12 +674,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
         }
         if (pick >= 0) rj.e[rj.n] = pick, rj.t[rj.n] = trial_of[pick], rj.n++;
       }
-      pthread_t th[4];
-      int started = 0, nt = g.o.threads < rj.n ? g.o.threads : rj.n;
-      for (int k = 1; k < nt; ++k)
-        if (pthread_create(&th[started], NULL, refine_worker, &rj) == 0) ++started;
-      refine_worker(&rj);
-      for (int k = 0; k < started; ++k) pthread_join(th[k], NULL);
+      run_parallel(&g, rj.n, refine_task, &rj);
     }
     int kept = -1;
     for (int attempt = 0; attempt < 3 && kept < 0; ++attempt) {
