@@ -15,7 +15,7 @@ typedef struct mopts {
   const char *case_path, *data_path, *out, *units;
   wr_record_map map;
   wr_record_opts rec;
-  int springs, quiet, global_evals, max_runs, no_channels, max_effects, plot;
+  int springs, quiet, global_evals, max_runs, no_channels, max_effects, search, plot;
   double duration, rtol;
   int nfree;
   char free_names[WR_FIT_MAX_PARAMS][48];
@@ -85,6 +85,7 @@ static int parse_mopts(int argc, char **argv, int npos, mopts *o) {
   o->syn = wr_default_synth_opts();
   o->duration = o->rtol = NAN;
   o->max_effects = 3;
+  o->search = -1;
   int pos = 0;
   for (int i = 2; i < argc; ++i) {
     const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -121,6 +122,7 @@ static int parse_mopts(int argc, char **argv, int npos, mopts *o) {
         else if (!strcmp(a, "--global")) o->global_evals = (int)x;
         else if (!strcmp(a, "--max-runs")) o->max_runs = (int)x;
         else if (!strcmp(a, "--max-effects")) o->max_effects = (int)x;
+        else if (!strcmp(a, "--search")) o->search = (int)x;
         else if (!strcmp(a, "--sg-window")) o->rec.sg_half_window = (int)x;
         else if (!strcmp(a, "--sg-order")) o->rec.sg_order = (int)x;
         else if (!strcmp(a, "--rate")) o->syn.rate = x;
@@ -134,7 +136,7 @@ static int parse_mopts(int argc, char **argv, int npos, mopts *o) {
         else { fprintf(stderr, "winkrock: unknown option %s\n", a); return -1; }
         if ((!strcmp(a, "--springs") && (x < 2 || x != floor(x))) || (!strcmp(a, "--duration") && !(x > 0)) ||
             (!strcmp(a, "--rtol") && !(x > 0)) || (!strcmp(a, "--rate") && !(x > 0)) ||
-            (!strncmp(a, "--noise", 7) && x < 0)) {
+            (!strncmp(a, "--noise", 7) && x < 0) || (!strcmp(a, "--search") && (x < 0 || x > 64 || x != floor(x)))) {
           fprintf(stderr, "winkrock: %s: value %g out of range\n", a, x);
           return -1;
         }
@@ -455,6 +457,7 @@ int cli_diagnose(int argc, char **argv) {
     for (int k = 0; k < o.nfree; ++k) dopt.base[k] = (wr_param_id)wr_param_lookup(o.free_names[k]);
   }
   dopt.max_effects = o.max_effects;
+  if (o.search >= 0) dopt.n_search = o.search; /* 0: every entry searched */
   if (o.max_runs > 0) dopt.max_evals = o.max_runs;
   dopt.use_channels = !o.no_channels;
   if (o.springs) dopt.springs_auto = 0; /* --springs N: that N, no choice */

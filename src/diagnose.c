@@ -28,6 +28,7 @@ wr_diagnose_opts wr_default_diagnose_opts(void) {
   o.try_laws = 1;
   o.springs_auto = 1;
   o.holdout_gain = 0.3;
+  o.n_search = 5;
   long nc = sysconf(_SC_NPROCESSORS_ONLN);
   o.threads = nc > 0 ? (int)nc : 1;
   return o;
@@ -55,13 +56,27 @@ static void features(const wr_record *rec, const wr_table *res, const wr_fit_met
     free(r), free(thm);
     return;
   }
-  for (size_t i = 0; i < n; ++i) r[i] = wr_table_at(res, i, cr), thm[i] = wr_table_at(res, i, cm);
+  /* the half cycles in the body's frame: the data and the model less the
+   * fitted sensor offset and drift (an offset of 3e-4 rad left in moves the
+   * zero crossings enough to fake a 24% T/4 asymmetry at 0.017 rad) */
+  double *thd = malloc(n * sizeof *thd);
+  if (!thd) {
+    free(r), free(thm);
+    return;
+  }
+  for (size_t i = 0; i < n; ++i) {
+    double sensor = m->used.offset + m->used.drift * rec->t[i];
+    if (!isfinite(sensor)) sensor = 0;
+    r[i] = wr_table_at(res, i, cr);
+    thm[i] = wr_table_at(res, i, cm) - sensor;
+    thd[i] = rec->theta[i] - sensor;
+  }
   /* half-cycle asymmetry and amplitude trends */
   wr_series_summary sd, sm;
   wr_error e;
   double floor = fmax(0.01 * fabs(rec->theta0), 4 * rec->noise), th0 = fabs(rec->theta0);
   memset(&sd, 0, sizeof sd), memset(&sm, 0, sizeof sm);
-  if (wr_series_impacts(rec->t, rec->theta, rec->theta_dot, n, 0, floor, &sd, &e) == WR_OK &&
+  if (wr_series_impacts(rec->t, thd, rec->theta_dot, n, 0, floor, &sd, &e) == WR_OK &&
       wr_series_impacts(rec->t, thm, NULL, n, 0, floor, &sm, &e) == WR_OK) {
     double qp_pos = 0, qp_neg = 0, pk_pos = 0, pk_neg = 0, dq_pos = 0, dq_neg = 0;
     int np = 0, nn = 0;
@@ -181,7 +196,7 @@ static void features(const wr_record *rec, const wr_table *res, const wr_fit_met
   }
   wr_series_summary_free(&sd);
   wr_series_summary_free(&sm);
-  free(r), free(thm);
+  free(r), free(thm), free(thd);
 }
 
 /* the features of a fit's residual (one model run) */
@@ -280,6 +295,7 @@ static int spec_index(const wr_fit_spec *s, wr_param_id id) {
 static void spec_starts_nan(wr_fit_spec *s) {
   for (int q = 0; q < WR_FIT_MAX_STARTS; ++q)
     for (int k = 0; k < WR_FIT_MAX_PARAMS; ++k) s->starts[q][k] = NAN;
+  for (int q = 0; q < WR_FIT_MAX_STARTS; ++q) s->start_group[q] = 0;
   s->n_starts = 0;
 }
 
@@ -383,10 +399,13 @@ static wr_status declared_fit(diag *g, wr_error *err) {
  * values and at the declared case's (the declared fit may have bent them to
  * mimic the missing effect), then a local search from the best. */
 static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur, const wr_param_id *kept_ids,
-                   int nkept, int round, wr_fit_result *fit_out) {
+                   int nkept, int round, int probe, wr_fit_result *fit_out) {
   wr_diagnosis *out = g->out;
   const wr_effect_entry *en = wr_effect_entry_get(e);
+  int runs0 = probe ? 0 : tr->runs; /* the probe's runs, when this is its search */
   memset(tr, 0, sizeof *tr);
+  tr->runs = runs0;
+  tr->searched = !probe;
   tr->effect = e;
   tr->applicable = 1;
   tr->round = round;
@@ -408,28 +427,45 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
     if (q >= 0 && isfinite(es.hi[k])) s.hi[q] = es.hi[k];
   }
   spec_starts_nan(&s);
-  int nphys = 0;
-  for (int k = 0; k < g->base.np; ++k) nphys += !wr_param_profile_bit(g->base.ids[k]);
-  for (int p = 0; p < es.n && s.n_starts + 3 <= WR_FIT_MAX_STARTS; ++p) {
-    for (int base_at = 0; base_at < (nphys ? 2 : 1); ++base_at) {
+  int nphys = 0, nmod = 0;
+  for (int k = 0; k < g->base.np; ++k) {
+    nphys += !wr_param_profile_bit(g->base.ids[k]);
+    nmod += g->base.ids[k] == WR_PAR_PAD_MODULUS;
+  }
+  /* each evidence start with the base (1) as fitted, (2) with the modulus at
+   * its declared value and the rest as fitted (the damping level is not
+   * known in a test: a declared one may be a poor start), (3) all at the
+   * declared values */
+  int nvar = nmod ? 3 : (nphys ? 2 : 1);
+  for (int p = 0; p < es.n && s.n_starts + nvar + 1 <= WR_FIT_MAX_STARTS; ++p) {
+    for (int base_at = 0; base_at < nvar; ++base_at) {
+      s.start_group[s.n_starts] = 1 + base_at; /* the local searches start from different bases */
       double *x = s.starts[s.n_starts++];
       for (int k = 0; k < en->np; ++k) x[spec_index(&s, en->ids[k])] = es.x[p][k];
-      if (base_at)
-        for (int k = 0; k < g->base.np; ++k)
-          if (!wr_param_profile_bit(g->base.ids[k])) x[spec_index(&s, g->base.ids[k])] = wr_param_get(g->def0, NULL, g->base.ids[k]);
+      int all = base_at == 2 || (base_at == 1 && !nmod);
+      for (int k = 0; base_at && k < g->base.np; ++k) {
+        wr_param_id id = g->base.ids[k];
+        if (!wr_param_profile_bit(id) && (all || id == WR_PAR_PAD_MODULUS))
+          x[spec_index(&s, id)] = wr_param_get(g->def0, NULL, id);
+      }
     }
   }
   if (nphys && s.n_starts < WR_FIT_MAX_STARTS) {
     /* where a plain fit with this effect free starts: the declared base, the
      * effect at its declared value, so that screening is never worse than it */
+    s.start_group[s.n_starts] = -1; /* always searched from: what a plain fit does */
     double *x = s.starts[s.n_starts++];
     for (int k = 0; k < g->base.np; ++k)
       if (!wr_param_profile_bit(g->base.ids[k])) x[spec_index(&s, g->base.ids[k])] = wr_param_get(g->def0, NULL, g->base.ids[k]);
   }
   int nsearch = 0;
   for (int k = 0; k < s.np; ++k) nsearch += !wr_param_profile_bit(s.ids[k]);
-  s.n_local = en->np > 1 ? 3 : 2; /* a frequency and its damping: more basins */
+  /* local searches from the best start, from the plain fit's start (so that the screening is
+   * never worse than a plain fit with this effect free) and, for a frequency and its
+   * damping (more basins), from the best start of another base */
+  s.n_local = probe ? -1 : (en->np > 1 ? 3 : 2);
   s.max_evals = g->o.max_evals > 0 ? g->o.max_evals : 6 + 4 * nsearch;
+  s.forced_max_evals = 20 + 12 * nsearch; /* the plain fit's own budget (fit.h) */
   tr->j_before = cur->after.objective;
   tr->error_before = cur->after.nrms_theta;
   wr_error e2;
@@ -445,8 +481,8 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
   for (int k = 0; k < tr->np; ++k) tr->value[k] = wr_param_get(&fit_out->def, &fit_out->extra, tr->ids[k]);
   tr->joint = 1;
   tr->dbic = dbic(tr->j_after, tr->j_before, out->sigma_j, g->rec->n, tr->np);
-  say(g, "round %d: %-38s NRMS %.4f -> %.4f, dBIC %.1f (%d runs)", round, en->name, tr->error_before, tr->error_after,
-      tr->dbic, tr->runs);
+  say(g, "round %d: %-38s NRMS %.4f -> %.4f, dBIC %.1f (%d runs%s)", round, en->name, tr->error_before, tr->error_after,
+      tr->dbic, tr->runs, probe ? ", start points" : "");
 }
 
 /* Tasks 0..n-1 on the machine's cores (the screening and the refinement:
@@ -488,13 +524,14 @@ typedef struct round_tasks {
   int e[64], t[64];
   const wr_fit_result *cur;
   const wr_param_id *kept_ids;
-  int nkept, round;
+  int nkept, round, probe;
   wr_fit_result *fits;
 } round_tasks;
 
 static void screen_task(void *ctx, int q) {
   round_tasks *r = ctx;
-  screen(r->g, r->e[q], &r->g->out->trials[r->t[q]], r->cur, r->kept_ids, r->nkept, r->round, &r->fits[r->e[q]]);
+  screen(r->g, r->e[q], &r->g->out->trials[r->t[q]], r->cur, r->kept_ids, r->nkept, r->round, r->probe,
+         &r->fits[r->e[q]]);
 }
 
 /* A longer local search from a screened fit (the screening's is short):
@@ -576,6 +613,63 @@ static int applicable(diag *g, int e) {
   return !en->applicable || en->applicable(g->def0);
 }
 
+/* The kept effect's first-order twin (effect.h: inclination and CG offset)
+ * at the equivalent value, with the base and the other kept effects
+ * refitted by a short local search: when the criterion cannot tell the
+ * two apart (|dBIC| < 10 either way), the report says that this record
+ * names either, with both values. */
+static int twin_check(diag *g, int e, const wr_fit_result *cur, const wr_param_id *kept_ids, int nkept,
+                      wr_fit_result *r) {
+  wr_diagnosis *out = g->out;
+  const wr_effect_entry *en = wr_effect_entry_get(e);
+  if (!en->twin || !en->to_twin) return -1;
+  int te = wr_effect_lookup(en->twin);
+  if (te < 0 || !applicable(g, te)) return -1;
+  const wr_effect_entry *tw = wr_effect_entry_get(te);
+  double v[WR_EFFECT_MAX_PARAMS], tv[WR_EFFECT_MAX_PARAMS];
+  for (int k = 0; k < en->np; ++k) v[k] = wr_param_get(&cur->def, &cur->extra, en->ids[k]);
+  for (int k = 0; k < tw->np; ++k) tv[k] = NAN;
+  en->to_twin(g->def0, v, tv);
+  wr_model_def d = cur->def;
+  wr_fit_extra x = cur->extra;
+  wr_error e2;
+  for (int k = 0; k < en->np; ++k)
+    if (wr_param_set(&d, &x, en->ids[k], wr_param_get(g->def0, NULL, en->ids[k]), &e2) != WR_OK) return -1;
+  for (int k = 0; k < tw->np; ++k)
+    if (!isfinite(tv[k]) || wr_param_set(&d, &x, tw->ids[k], tv[k], &e2) != WR_OK) return -1;
+  wr_fit_spec s;
+  memset(&s, 0, sizeof s);
+  s.use_channels = g->o.use_channels;
+  for (int k = 0; k < g->base.np; ++k) spec_add(g, &s, g->base.ids[k]);
+  for (int k = 0; k < nkept; ++k) {
+    int mine = 0;
+    for (int j = 0; j < en->np; ++j) mine |= kept_ids[k] == en->ids[j];
+    if (!mine) spec_add(g, &s, kept_ids[k]);
+  }
+  for (int k = 0; k < tw->np; ++k) spec_add(g, &s, tw->ids[k]);
+  int nsearch = 0;
+  for (int k = 0; k < s.np; ++k) nsearch += !wr_param_profile_bit(s.ids[k]);
+  s.max_evals = 10 + 6 * nsearch;
+  if (fit_counted(g, &d, &x, g->rec, &s, r, NULL, &e2) != WR_OK) return -1;
+  out->twin = te;
+  out->twin_value = wr_param_get(&r->def, &r->extra, tw->ids[0]);
+  out->twin_error = r->after.nrms_theta;
+  out->twin_dbic = dbic(r->after.objective, cur->after.objective, out->sigma_j, g->rec->n, 0);
+  out->twin_alike = fabs(out->twin_dbic) < -g->o.bic_threshold;
+  say(g, "first-order twin of %s: %s = %.4g %s, NRMS %.4f (kept %.4f), dBIC %+.1f: %s", en->name, tw->name,
+      out->twin_value, wr_param_unit(tw->ids[0], &g->def0->units), out->twin_error, cur->after.nrms_theta, out->twin_dbic,
+      out->twin_alike ? "alike on this record" : "told apart");
+  if (out->twin_alike) {
+    size_t l = strlen(out->ambiguity);
+    snprintf(out->ambiguity + l, sizeof out->ambiguity - l,
+             "%s%s = %.4g %s and its first-order twin %s = %.4g %s explain the record alike (NRMS %.4f vs %.4f)",
+             l ? "; " : "", wr_param_describe(en->ids[0])->name, v[0], wr_param_unit(en->ids[0], &g->def0->units),
+             wr_param_describe(tw->ids[0])->name, out->twin_value, wr_param_unit(tw->ids[0], &g->def0->units),
+             cur->after.nrms_theta, out->twin_error);
+  }
+  return te;
+}
+
 static void make_folds(diag *g) {
   size_t n = g->rec->n;
   double tmid = 0.5 * (g->rec->t[0] + g->rec->t[n - 1]);
@@ -592,6 +686,8 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
   if (!def || !rec || !out) return wr_error_set(err, WR_ERR_INPUT, "", NAN, "null argument");
   memset(out, 0, sizeof *out);
   wr_table_init(&out->series);
+  out->twin = -1;
+  out->twin_value = out->twin_error = out->twin_dbic = NAN;
   if (rec->n < 16) return wr_error_set(err, WR_ERR_DATA, "", NAN, "the record has too few samples (%zu) to diagnose", rec->n);
   diag g = {.def0 = def, .rec = rec, .out = out};
   g.o = oin ? *oin : wr_default_diagnose_opts();
@@ -604,12 +700,13 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
     return wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
   }
   pthread_mutex_init(&g.lock, NULL);
-  /* the declared fit's parameters; a record that ends still rocking has an
+  /* the declared fit's parameters; a record that ends still rocking (or whose tail is not
+   * at rest to the noise) has an
    * unknown sensor offset: a nuisance of the declared fit, not an effect */
   memset(&g.base, 0, sizeof g.base);
   g.base.use_channels = g.o.use_channels;
   for (int k = 0; k < g.o.n_base; ++k) spec_add(&g, &g.base, g.o.base[k]);
-  if (!rec->offset_removed) spec_add(&g, &g.base, WR_PAR_OFFSET);
+  if (!rec->offset_removed || !rec->offset_at_rest) spec_add(&g, &g.base, WR_PAR_OFFSET);
   for (int k = 0; k < g.base.np; ++k) g.base_profile |= wr_param_profile_bit(g.base.ids[k]);
   /* 1. the declared model */
   wr_status st = declared_fit(&g, err);
@@ -640,7 +737,18 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
   int nkept_ids = 0;
   wr_param_id kept_ids[WR_FIT_MAX_PARAMS];
   double cv_cur = NAN;
+  /* the stop rule: a residual within 1.5 x the sensor noise (NRMS of theta)
+   * leaves at most 1.1 sigma of structure, which the criterion would only
+   * fill with what fits the noise (a second effect after the right one, on
+   * the synthetic inclination record; any entry on a control) */
+  double stop_nrms = rec->noise > 0 ? 1.5 * rec->noise / thmax : 0;
+  out->stop_nrms = stop_nrms;
   for (int round = 1; round <= g.o.max_effects && out->n_kept < WR_DIAG_MAX_KEPT; ++round) {
+    if (cur.after.nrms_theta < stop_nrms) {
+      say(&g, "NRMS %.4f is within 1.5 x the sensor noise (%.4f): nothing more to look for", cur.after.nrms_theta,
+          rec->noise / thmax);
+      break;
+    }
     int first = out->n_trials;
     wr_fit_result *fits = calloc(64, sizeof *fits);
     if (!fits) break;
@@ -654,7 +762,28 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
       trial_of[e] = out->n_trials++;
       job.e[job.n] = e, job.t[job.n] = trial_of[e], job.n++;
     }
+    /* two stages: every entry's start points, then the local search for
+     * the n_search best by them (an effect the record shows moves J at the
+     * start its evidence implies; the search is what costs) */
+    job.probe = g.o.n_search > 0 && job.n > g.o.n_search;
     run_parallel(&g, job.n, screen_task, &job);
+    if (job.probe) {
+      round_tasks sj = job;
+      sj.n = 0, sj.probe = 0;
+      for (int pass = 0; pass < g.o.n_search; ++pass) {
+        int pick = -1;
+        for (int q = 0; q < job.n; ++q) {
+          const wr_effect_trial *t = &out->trials[job.t[q]];
+          int taken = 0;
+          for (int k = 0; k < sj.n; ++k) taken |= sj.e[k] == job.e[q];
+          if (taken || !t->applicable || !isfinite(t->dbic)) continue;
+          if (pick < 0 || t->dbic < out->trials[job.t[pick]].dbic) pick = q;
+        }
+        if (pick < 0) break;
+        sj.e[sj.n] = job.e[pick], sj.t[sj.n] = job.t[pick], sj.n++;
+      }
+      run_parallel(&g, sj.n, screen_task, &sj);
+    }
     for (int e = 0; e < ne && e < 64; ++e) {
       if (trial_of[e] < 0) continue;
       if (!out->trials[trial_of[e]].applicable) trial_of[e] = -1; /* its fit failed */
@@ -706,6 +835,38 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
     for (int k = 0; k < bt->np && nkept_ids < WR_FIT_MAX_PARAMS; ++k) kept_ids[nkept_ids++] = bt->ids[k];
     cur = fits[kept];
     cv_cur = bt->cv_after;
+    if (out->n_kept == 1) {
+      /* the first-order twin; when it fits clearly better (its search from
+       * the equivalent value went further) and holds on held-out data, it
+       * replaces the kept entry */
+      wr_fit_result tf;
+      int te = twin_check(&g, kept, &cur, kept_ids, nkept_ids, &tf);
+      if (te >= 0 && trial_of[te] >= 0 && out->twin_dbic < g.o.bic_threshold) {
+        double cv_t = holdout(&g, &tf, NULL);
+        if (holdout_passes(&g, cv_t, bt->cv_before)) {
+          wr_effect_trial *tt = &out->trials[trial_of[te]];
+          const wr_effect_entry *tw = wr_effect_entry_get(te);
+          say(&g, "%s replaces its twin %s (held-out J^2 %.3g)", tw->name, wr_effect_name(kept), cv_t);
+          double old_value = bt->value[0], old_error = bt->error_after;
+          bt->kept = 0;
+          tt->kept = 1, tt->cv_done = 1, tt->cv_pass = 1;
+          tt->cv_before = bt->cv_before, tt->cv_after = cv_t;
+          tt->j_after = tf.after.objective, tt->error_after = tf.after.nrms_theta;
+          for (int k = 0; k < tt->np; ++k) tt->value[k] = wr_param_get(&tf.def, &tf.extra, tt->ids[k]);
+          tt->dbic = dbic(tt->j_after, tt->j_before, out->sigma_j, n, tt->np);
+          used[te] = 1;
+          out->kept[out->n_kept - 1] = te;
+          nkept_ids -= bt->np;
+          for (int k = 0; k < tt->np && nkept_ids < WR_FIT_MAX_PARAMS; ++k) kept_ids[nkept_ids++] = tt->ids[k];
+          out->twin = kept, out->twin_value = old_value, out->twin_error = old_error;
+          out->twin_dbic = -out->twin_dbic, out->twin_alike = 0;
+          bt = tt;
+          kept = te;
+          cur = tf;
+          cv_cur = cv_t;
+        }
+      }
+    }
     /* effects this record cannot tell apart from the kept one */
     for (int t = first; t < out->n_trials; ++t) {
       const wr_effect_trial *ot = &out->trials[t];
@@ -827,6 +988,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
   out->noise = rec->noise;
   out->noise_nrms = noise_nrms;
   out->holdout_gain = g.o.holdout_gain;
+  out->n_search = g.o.n_search;
   out->seconds = now_s() - t_start;
   wr_error_clear(err);
   return WR_OK;
@@ -860,6 +1022,12 @@ void wr_diagnosis_write_markdown(const wr_diagnosis *d, const wr_model_def *def,
              "%.2g rad at 2N). The declared fit took %d runs, %.1f s.\n",
           law_name(d->law), d->law_j[WR_DASHPOT_HUNT_CROSSLEY], d->law_j[WR_DASHPOT_KELVIN_VOIGT], d->springs,
           d->discretisation_noise, d->base_runs, d->base_seconds);
+  char stages[160];
+  if (d->n_search > 0)
+    snprintf(stages, sizeof stages, "The screening is in two stages: every entry's start points are evaluated, and "
+             "the %d best by them get the local search.", d->n_search);
+  else
+    snprintf(stages, sizeof stages, "Every entry gets the local search.");
   fprintf(f, "\nNRMS(theta) %.4f (%.1f x the sensor noise), peak envelope %.4f, T/4 error rms %.4f (max %+.4f)", a->nrms_theta,
           d->noise > 0 ? a->nrms_theta / noise_nrms(d) : INFINITY, a->peak_env, a->qp_rms, a->qp_max);
   if (isfinite(a->rms_tendon)) fprintf(f, ", tendon rms %.4g %s", a->rms_tendon, def->units.force);
@@ -871,8 +1039,8 @@ void wr_diagnosis_write_markdown(const wr_diagnosis *d, const wr_model_def *def,
              "(2) held out: refitted on each half of the record and scored on the other, the summed held-out J^2 above "
              "the noise (2 sigma_J^2) must fall below %.2f of the current model's. The BIC alone counts model-form error as evidence; the held-out "
              "test does not, since a parameter that soaks up the misfit of one half does not carry to the other. Rounds "
-             "after the first try only the first round's candidates that passed (1).\n\n",
-          d->noise, d->numerical_noise, d->discretisation_noise, d->holdout_gain);
+             "after the first try only the first round's candidates that passed (1). %s\n\n",
+          d->noise, d->numerical_noise, d->discretisation_noise, d->holdout_gain, stages);
   fprintf(f, "| round | effect | evidence | error before | error after | dBIC | held-out J^2 before -> after | fitted value | kept |\n"
              "|---:|---|---|---:|---:|---:|---|---|---|\n");
   for (int t = 0; t < d->n_trials; ++t) {
@@ -883,7 +1051,9 @@ void wr_diagnosis_write_markdown(const wr_diagnosis *d, const wr_model_def *def,
     else snprintf(cv, sizeof cv, "-");
     fprintf(f, "| %d | %s | %s | %.4f | %.4f | %.1f | %s | %s | %s |\n", tr->round, wr_effect_name(tr->effect), tr->evidence,
             tr->error_before, tr->error_after, tr->dbic, cv, v,
-            tr->kept ? "**yes**" : (tr->dropped ? "dropped: not needed once the others were refitted" : "no"));
+            tr->kept ? "**yes**"
+                     : (tr->dropped ? "dropped: not needed once the others were refitted"
+                                    : (tr->searched ? "no" : "no (start points only: not among the best by them)")));
   }
   if (d->ambiguity[0]) fprintf(f, "\nNot distinguishable by this record: %s.\n", d->ambiguity);
   fprintf(f, "\n## Final\n\n| parameter | value | unit |\n|---|---:|---|\n");
@@ -908,6 +1078,12 @@ void wr_diagnosis_write_json(const wr_diagnosis *d, const wr_model_def *def, con
   fputs(", \"declared_over_noise\": ", f); wr_json_num(f, d->declared.after.nrms_theta / noise_nrms(d));
   fputs(", \"sensor_noise\": ", f); wr_json_num(f, d->noise);
   fputs(", \"numerical_noise\": ", f); wr_json_num(f, d->numerical_noise);
+  fputs(", \"base_parameters\": [", f);
+  for (int k = 0; k < d->declared.np; ++k) {
+    if (k) fputs(", ", f);
+    wr_json_str(f, wr_param_describe(d->declared.ids[k])->name);
+  }
+  fputs("], \"declared_objective\": ", f); wr_json_num(f, d->declared.after.objective);
   fputs(", \"steps\": [", f);
   for (int t = 0; t < d->n_trials; ++t) {
     const wr_effect_trial *tr = &d->trials[t];
@@ -916,6 +1092,8 @@ void wr_diagnosis_write_json(const wr_diagnosis *d, const wr_model_def *def, con
     fputs(", \"evidence\": ", f); wr_json_str(f, tr->evidence);
     fputs(", \"error_before\": ", f); wr_json_num(f, tr->error_before);
     fputs(", \"error_after\": ", f); wr_json_num(f, tr->error_after);
+    fputs(", \"objective_before\": ", f); wr_json_num(f, tr->j_before);
+    fputs(", \"objective_after\": ", f); wr_json_num(f, tr->j_after);
     fputs(", \"dbic\": ", f); wr_json_num(f, tr->dbic);
     fputs(", \"parameter\": ", f); wr_json_str(f, tr->np ? wr_param_describe(tr->ids[0])->name : "");
     fputs(", \"value\": ", f); wr_json_num(f, tr->np ? tr->value[0] : NAN);
@@ -935,8 +1113,8 @@ void wr_diagnosis_write_json(const wr_diagnosis *d, const wr_model_def *def, con
       }
     fputs(", \"cv_before\": ", f); wr_json_num(f, tr->cv_done ? tr->cv_before : NAN);
     fputs(", \"cv_after\": ", f); wr_json_num(f, tr->cv_done ? tr->cv_after : NAN);
-    fprintf(f, ", \"runs\": %d, \"kept\": %s, \"dropped\": %s}", tr->runs, tr->kept ? "true" : "false",
-            tr->dropped ? "true" : "false");
+    fprintf(f, ", \"runs\": %d, \"searched\": %s, \"kept\": %s, \"dropped\": %s}", tr->runs,
+            tr->searched ? "true" : "false", tr->kept ? "true" : "false", tr->dropped ? "true" : "false");
   }
   fputs("], \"final_parameters\": {", f);
   for (int k = 0; k < d->final.np; ++k) {
@@ -949,5 +1127,14 @@ void wr_diagnosis_write_json(const wr_diagnosis *d, const wr_model_def *def, con
   fputs(", \"error_after\": ", f); wr_json_num(f, d->final.after.nrms_theta);
   fputs(", \"verdict\": ", f); wr_json_str(f, d->verdict);
   fputs(", \"ambiguity\": ", f); wr_json_str(f, d->ambiguity);
+  if (d->twin >= 0) {
+    fputs(", \"twin\": {\"effect\": ", f); wr_json_str(f, wr_effect_name(d->twin));
+    const wr_effect_entry *tw = wr_effect_entry_get(d->twin);
+    fputs(", \"parameter\": ", f); wr_json_str(f, wr_param_describe(tw->ids[0])->name);
+    fputs(", \"value\": ", f); wr_json_num(f, d->twin_value);
+    fputs(", \"error_after\": ", f); wr_json_num(f, d->twin_error);
+    fputs(", \"dbic\": ", f); wr_json_num(f, d->twin_dbic);
+    fprintf(f, ", \"alike\": %s}", d->twin_alike ? "true" : "false");
+  }
   fputs("}\n", f);
 }

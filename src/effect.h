@@ -39,6 +39,10 @@ typedef struct wr_effect_entry {
   int (*evidence)(const wr_residual_features *f, char *buf, size_t n);
   /* start points from the evidence (NULL: the declared values only) */
   void (*start)(const wr_model_def *d, const wr_record *rec, const wr_residual_features *f, wr_effect_start *s);
+  /* its first-order twin: the entry that acts on a record as this one does
+   * (NULL: none), and the twin's values equivalent to values v of this one */
+  const char *twin;
+  void (*to_twin)(const wr_model_def *d, const double *v, double *tv);
 } wr_effect_entry;
 
 /* the registered entries (src/effects.c) */
@@ -52,6 +56,8 @@ const wr_effect_entry *wr_effect_entry_get(int i);
 double wr_effect_beta_from_asymmetry(double alpha, double amp, double asym);
 /* the body's slenderness alpha and CG height of a definition */
 double wr_effect_alpha(const wr_model_def *d);
+/* inclination starts (up to 4, positive) from the half-cycle asymmetry (effects.c) */
+int wr_effect_beta_starts(const wr_model_def *d, const wr_residual_features *f, double beta[4]);
 int wr_effect_has_tendons(const wr_model_def *d);
 int wr_effect_has_geometry_no_modes(const wr_model_def *d);
 void wr_effect_start_nan(wr_effect_start *s, int np);

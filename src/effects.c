@@ -1,6 +1,7 @@
 /* The diagnose catalogue: one row per effect (each entry in src/effects/),
  * and the helpers the entries share.  src/effect.h says what an entry is. */
 #include "effect.h"
+#include "winkrock/rigid.h"
 
 #include <math.h>
 #include <string.h>
@@ -46,6 +47,50 @@ double wr_effect_beta_from_asymmetry(double alpha, double amp, double asym) {
     else lo = b;
   }
   return 0.5 * (lo + hi);
+}
+
+/* The inclination whose corners' T/4 differ by the relative asymmetry
+ * `asym` at amplitude `amp` in the linearised SRM-CR of the case's strands
+ * (Eq 4-11..4-15 with alpha -+ beta, wr_srm_cr_quarter_period): the strand
+ * adds F_PT b and its stiffness to the restoring moment, not to the tilt's
+ * W h beta, so the free SRM's inversion would be 35% low for System 1 with
+ * 5.5 kip.  Bisection (the asymmetry grows with beta); 0 if none fits. */
+static double beta_cr_from_asymmetry(const wr_model_def *d, double amp, double asym) {
+  wr_rigid_def r = wr_model_rigid_def(d, WR_RIGID_SRM_CR_LINEAR);
+  double a = fabs(asym), b_pt = isfinite(r.b_pt) ? r.b_pt : r.R * sin(r.alpha);
+  if (!(a > 0) || !(amp > 0) || !(r.alpha > 0)) return 0;
+  double lo = 0, hi = 0.999 * r.alpha;
+  for (int it = 0; it < 60; ++it) {
+    double b = 0.5 * (lo + hi);
+    double q1 = wr_srm_cr_quarter_period(r.I_o, r.mass, r.g, r.R, r.alpha - b, r.k_pt, r.f_pt, b_pt, 1, amp);
+    double q2 = wr_srm_cr_quarter_period(r.I_o, r.mass, r.g, r.R, r.alpha + b, r.k_pt, r.f_pt, b_pt, 1, amp);
+    double sy = (q1 - q2) / (0.5 * (q1 + q2));
+    if (!isfinite(sy)) return 0;
+    if (!(sy < a)) hi = b;
+    else lo = b;
+  }
+  return lo > 0 && hi < 0.99 * r.alpha ? 0.5 * (lo + hi) : 0;
+}
+
+/* Starts for an inclination from the half-cycle asymmetry: the record's own
+ * T/4 asymmetry and the model-data T/4 error asymmetry (the declared model
+ * is symmetric, so the two agree unless the model's phase has drifted: then
+ * the error asymmetry is meaningless, 99% on the bed's controlled-rocking
+ * record for a record asymmetry of 5%), each inverted through the free SRM
+ * or, with strands, the SRM-CR.  Similar values (within 20%) given once. */
+int wr_effect_beta_starts(const wr_model_def *d, const wr_residual_features *f, double beta[4]) {
+  double alpha = wr_effect_alpha(d);
+  double asym[2] = {f->data_asym_qp, f->asym_qp};
+  int n = 0;
+  for (int k = 0; k < 2; ++k) {
+    double b = d->n_tendons > 0 ? beta_cr_from_asymmetry(d, f->amp_mean, asym[k])
+                                : wr_effect_beta_from_asymmetry(alpha, f->amp_mean, asym[k]);
+    if (!(b > 0) || !(b < alpha)) continue;
+    int dup = 0;
+    for (int q = 0; q < n; ++q) dup |= fabs(b - beta[q]) < 0.2 * beta[q];
+    if (!dup && n < 4) beta[n++] = b;
+  }
+  return n;
 }
 
 double wr_effect_alpha(const wr_model_def *d) {

@@ -638,20 +638,36 @@ wr_status wr_fit(const wr_model_def *def, const wr_fit_extra *extra0, const wr_r
       }
       sj[q] = objective((unsigned)os.np, su[q], NULL, &c);
     }
-    int nl = spec->n_local > 1 ? spec->n_local : 1;
+    int nl = spec->n_local < 0 ? 0 : (spec->n_local > 1 ? spec->n_local : 1);
     if (nl > ns) nl = ns;
+    int used_group[WR_FIT_MAX_STARTS + 2] = {0};
     for (int l = 0; l < nl; ++l) {
       int pick = -1;
-      for (int q = 0; q < ns; ++q)
-        if (isfinite(sj[q]) && (pick < 0 || sj[q] < sj[pick])) pick = q;
+      /* after the best: a start that must be searched from, then the best of
+       * a group not yet searched from, then the best left */
+      for (int q = 1; l > 0 && q < ns && pick < 0; ++q)
+        if (spec->start_group[q - 1] == -1 && isfinite(sj[q])) pick = q;
+      for (int pass = 0; pass < 2 && pick < 0; ++pass)
+        for (int q = 0; q < ns; ++q) {
+          int grp = q > 0 ? spec->start_group[q - 1] : 0;
+          if (grp < 0 || grp > WR_FIT_MAX_STARTS + 1) grp = 0;
+          if (pass == 0 && grp > 0 && used_group[grp]) continue;
+          if (isfinite(sj[q]) && (pick < 0 || sj[q] < sj[pick])) pick = q;
+        }
       if (pick < 0) break;
+      {
+        int grp = pick > 0 ? spec->start_group[pick - 1] : 0;
+        if (grp > 0 && grp <= WR_FIT_MAX_STARTS + 1) used_group[grp] = 1;
+      }
       sj[pick] = NAN; /* taken */
       memcpy(u, su[pick], sizeof su[pick]);
       nlopt_opt o = nlopt_create(os.np >= 2 ? NLOPT_LN_BOBYQA : NLOPT_LN_SBPLX, (unsigned)os.np);
       nlopt_set_lower_bounds(o, lb);
       nlopt_set_upper_bounds(o, ub);
       nlopt_set_min_objective(o, objective, &c);
-      nlopt_set_maxeval(o, spec->max_evals > 0 ? spec->max_evals : 20 + 12 * os.np);
+      int budget = spec->max_evals > 0 ? spec->max_evals : 20 + 12 * os.np;
+      if (pick > 0 && spec->start_group[pick - 1] == -1 && spec->forced_max_evals > 0) budget = spec->forced_max_evals;
+      nlopt_set_maxeval(o, budget);
       nlopt_set_xtol_abs1(o, spec->xtol > 0 ? spec->xtol : 2e-3);
       nlopt_set_ftol_rel(o, 1e-5);
       double step[WR_FIT_MAX_PARAMS];

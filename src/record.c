@@ -551,6 +551,12 @@ wr_status wr_record_from_table(const wr_table *tab, const char *label, const wr_
     if (sqrt(var) < 0.02 * fabs(out->theta0) && fabs(mean) < 0.2 * fabs(out->theta0)) {
       out->offset = mean;
       out->offset_removed = 1;
+      /* at rest: the tail's spread is within a few times the sensor's noise
+       * (when the release gave it); the mean of a tail still rocking by a
+       * fraction of a milliradian is biased (3.4 sigma on the bed's free
+       * control, whose tail spreads by 28 sigma; the controlled-rocking
+       * records at rest spread by 2.6-3.6 sigma) */
+      out->offset_at_rest = !(out->noise > 0) || sqrt(var) < 5 * out->noise;
     }
   }
   size_t nn = st == WR_OK ? i_end - i0 : 0;

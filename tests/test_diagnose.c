@@ -19,19 +19,24 @@
  *    alone would allow a far tighter estimate (sigma / sqrt(n) over ~300
  *    samples); what limits the recovery is the optimiser's convergence with
  *    the base parameters refitted jointly (pad modulus and damping trade off
- *    against the effect).  Measured: beta 0.5% off, the EI factor of the
- *    flexible mode 2.3% off (1.2% in frequency), tendon EA 0.1% off; the
+ *    against the effect).  Measured (two-stage screening): beta 0.7% off,
+ *    the EI factor of the flexible mode 9% off, tendon EA 0.0% off; the
  *    tolerances (5%, 15%, 5%) leave margin without admitting a wrong answer
- *    (a CG offset, an offset-only or a pad-factor explanation leaves the
- *    parameter at its declared value, 100% off).
+ *    (an offset-only or a pad-factor explanation leaves the parameter at
+ *    its declared value, 100% off).  The inclination's first-order twin, a
+ *    CG offset, is accepted only at the equivalent value -beta h_cg (5%).
+ *    Seen before the twin refit (diagnose.c, twin_check): the CG offset
+ *    named, -0.397 in for -0.394 in, the inclination's own search stopped
+ *    at NRMS 0.0013 to the offset's 0.0009; the twin refit from the
+ *    equivalent value now names the inclination.
  *  - the final fit at the noise floor, NRMS <= 2 sigma / theta0 as for the
  *    control, and the error cut: at least 10x for beta and the tendon, 3x
  *    for the flexible mode.  Since issue 10 the declared fit may choose the
  *    pad's law and damping up to 5x critical, and on the flexible-mode record
  *    it mimics the mode to NRMS 0.0033 (5.5x the noise, was 0.046): a 5x cut
  *    would have to go below the noise, so the noise floor is the test there
- *    (3x is issue 10's goal).  Measured: beta 35x, flexible mode 4x to the
- *    noise floor, tendon 23x. */
+ *    (3x is issue 10's goal).  Measured: beta 35x, flexible mode 4.7x to the
+ *    noise floor, tendon 26x. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -82,9 +87,22 @@ static int run(const char *label, const char *case_path, wr_param_id hidden, dou
   return st == WR_OK ? 0 : -1;
 }
 
+/* twin: an entry that acts on the record as the hidden one does to first
+ * order, with twin_scale times the hidden value (-1 if none) */
+static void hidden_case2(const char *label, const char *case_path, wr_param_id p, double value, int top,
+                         const char *want_name, double rel_tol, double cut, const char *twin_name, wr_param_id twin_p,
+                         double twin_scale);
+
 static void hidden_case(const char *label, const char *case_path, wr_param_id p, double value, int top,
                         const char *want_name, double rel_tol, double cut) {
+  hidden_case2(label, case_path, p, value, top, want_name, rel_tol, cut, NULL, WR_PAR_COUNT, 0);
+}
+
+static void hidden_case2(const char *label, const char *case_path, wr_param_id p, double value, int top,
+                         const char *want_name, double rel_tol, double cut, const char *twin_name, wr_param_id twin_p,
+                         double twin_scale) {
   wr_effect_id want = wr_effect_lookup(want_name);
+  wr_effect_id twin = twin_name ? wr_effect_lookup(twin_name) : -1;
   wr_diagnosis dg;
   wr_model_def d;
   char what[160];
@@ -94,10 +112,19 @@ static void hidden_case(const char *label, const char *case_path, wr_param_id p,
     wr_diagnosis_free(&dg);
     return;
   }
-  snprintf(what, sizeof what, "%s: '%s' named first", label, wr_effect_name(want));
-  CHECK_TRUE(dg.n_kept >= 1 && dg.kept[0] == want, what);
-  snprintf(what, sizeof what, "%s: %s recovered (true %g)", label, wr_param_describe(p)->name, value);
-  CHECK_REL(wr_param_get(&dg.final.def, &dg.final.extra, p), value, rel_tol, what);
+  if (twin >= 0 && dg.n_kept >= 1 && dg.kept[0] == twin) {
+    snprintf(what, sizeof what, "%s: '%s' named first, as its first-order twin '%s'", label, wr_effect_name(want),
+             wr_effect_name(twin));
+    CHECK_TRUE(1, what);
+    snprintf(what, sizeof what, "%s: %s recovered as the twin's equivalent (true %g x %g)", label,
+             wr_param_describe(twin_p)->name, value, twin_scale);
+    CHECK_REL(wr_param_get(&dg.final.def, &dg.final.extra, twin_p), value * twin_scale, rel_tol, what);
+  } else {
+    snprintf(what, sizeof what, "%s: '%s' named first", label, wr_effect_name(want));
+    CHECK_TRUE(dg.n_kept >= 1 && dg.kept[0] == want, what);
+    snprintf(what, sizeof what, "%s: %s recovered (true %g)", label, wr_param_describe(p)->name, value);
+    CHECK_REL(wr_param_get(&dg.final.def, &dg.final.extra, p), value, rel_tol, what);
+  }
   snprintf(what, sizeof what, "%s: error cut >= %gx (NRMS %.4f -> %.4f)", label, cut, dg.declared.after.nrms_theta,
            dg.final.after.nrms_theta);
   CHECK_TRUE(dg.final.after.nrms_theta * cut <= dg.declared.after.nrms_theta, what);
@@ -120,8 +147,17 @@ int main(void) {
     CHECK_TRUE(0, "control diagnose ran");
   }
   wr_diagnosis_free(&dg);
-  /* the grout-pad inclination of Fig 3-11, beta = 0.01 rad */
-  hidden_case("beta", "cases/system1_free_3pct.yaml", WR_PAR_PAD_INCLINATION, 0.01, 0, "base inclination", 0.05, 10);
+  /* the grout-pad inclination of Fig 3-11, beta = 0.01 rad.  Its twin: a
+   * centre-of-mass offset cg_x = -beta h_cg puts the corners at the same
+   * slendernesses alpha -+ beta (Eq 3-8..3-10 against alpha -+ e / h_cg), so
+   * a record of the free rigid motion tells the two apart only at second
+   * order (R and I_o move with e); either is right if its value is the
+   * other's equivalent, h_cg = 39.35 in for System 1 (Table 3-1: R cos alpha) */
+  {
+    wr_model_def s1 = load_case_def("cases/system1_free_3pct.yaml");
+    hidden_case2("beta", "cases/system1_free_3pct.yaml", WR_PAR_PAD_INCLINATION, 0.01, 0, "base inclination", 0.05, 10,
+                 "centre-of-mass offset", WR_PAR_CG_X, -s1.body.cg_y);
+  }
   /* a 10 Hz fixed-base first mode on System 2 (EI factor 0.186 of the gross
    * section, E = 3825 ksi), measured as the top displacement */
   hidden_case("flexible mode", "cases/system2_free_3pct.yaml", WR_PAR_EI_FACTOR, 0.186, 1, "flexible column mode", 0.15, 3);

@@ -17,6 +17,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "common.h"
 #include "effect.h"
 #include "winkrock/rigid.h"
 
@@ -48,6 +49,48 @@ int main(void) {
       CHECK_REL(wr_effect_beta_from_asymmetry(alpha, amps[a], asym), betas[b], 0.03, what);
     }
   CHECK_NEAR(wr_effect_beta_from_asymmetry(alpha, 0.02, 0), 0, 0, "no asymmetry: no inclination");
+  /* with a strand: the start inverts the linearised SRM-CR's corner T/4
+   * (Eq 4-11..4-15 with alpha -+ beta); checked against the NONLINEAR
+   * SRM-CR (Appendix Eq A-2, wr_rigid_run: CVODE), released from rest at
+   * +-0.02 rad on an inclined base, T/4 = the first zero crossing.  System 1
+   * with 5.5 kip (Table 4-1 case).  Measured: 1.2% off; 10% allowed (the
+   * linearisation over 0.2 rad, as for the free SRM above, plus the strand's
+   * geometric nonlinearity). */
+  {
+    wr_model_def d = load_case_def("cases/system1_cr_5p5kip_3pct.yaml");
+    const double bs[] = {0.004, 0.008}, th = 0.02;
+    for (int b = 0; b < 2; ++b) {
+      double q[2];
+      for (int side = 0; side < 2; ++side) {
+        wr_rigid_def r = wr_model_rigid_def(&d, WR_RIGID_SRM_CR);
+        r.beta = bs[b], r.theta0 = side ? -th : th, r.duration = 1, r.output_dt = 1e-4;
+        wr_table tab;
+        wr_error e;
+        q[side] = NAN;
+        if (wr_rigid_run(&r, &tab, &e) == WR_OK || tab.nrows > 2)
+          for (size_t i = 1; i < tab.nrows; ++i) {
+            double a = wr_table_at(&tab, i - 1, 1), c = wr_table_at(&tab, i, 1);
+            if (a * c <= 0 && a != 0) {
+              double t0 = wr_table_at(&tab, i - 1, 0), t1 = wr_table_at(&tab, i, 0);
+              q[side] = c == a ? t1 : t0 + (t1 - t0) * a / (a - c);
+              break;
+            }
+          }
+        wr_table_free(&tab);
+      }
+      wr_residual_features f;
+      memset(&f, 0, sizeof f);
+      f.amp_mean = th;
+      f.data_asym_qp = (q[0] - q[1]) / (0.5 * (q[0] + q[1]));
+      f.asym_qp = NAN;
+      double st[4];
+      int ns = wr_effect_beta_starts(&d, &f, st);
+      char what[200];
+      snprintf(what, sizeof what, "controlled rocking: beta from the SRM-CR T/4 asymmetry %.4f (true %.3f)",
+               f.data_asym_qp, bs[b]);
+      CHECK_REL(ns > 0 ? st[0] : NAN, bs[b], 0.10, what);
+    }
+  }
   /* a fold scores its own samples only */
   {
     const size_t ns = 200;

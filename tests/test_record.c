@@ -4,6 +4,7 @@
  * offset of a synthetic record, Newton's law on the SRM's own kinematics
  * (Eq 3-17, 3-18 at the release), and the linearised SRM whose peaks obey
  * Eq 2-19 exactly with the COR it was given. */
+#include <math.h>
 #include <matio.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -136,6 +137,27 @@ int main(void) {
     CHECK_NEAR(r.theta0, 0.01, 1e-4, "theta at release [rad] (1% drift)");
     CHECK_NEAR(r.noise, 1e-5, 0.5e-5, "noise sigma [rad] (known 1e-5)");
     CHECK_TRUE(r.from_top && r.n_leds == 4, "theta from the top channel; 4 bottom LEDs");
+    /* the same record as theta: at 6 s its tail still rocks by 0.1 mrad
+     * (10 x the noise; below 2% of theta0, so its mean is removed), and the
+     * offset is not taken as known (offset_at_rest 0: diagnose fits it) */
+    {
+      wr_model_def t3 = t;
+      wr_synth_opts s3 = so;
+      s3.top = 0;
+      wr_table tab3;
+      wr_record r3;
+      memset(&r3, 0, sizeof r3);
+      int ok = wr_synth_record(&t3, &s3, &tab3, &e) == WR_OK;
+      if (ok) ok = wr_record_from_table(&tab3, "synthetic, theta", &t3, NULL, NULL, &r3, &e) == WR_OK;
+      double m = 0, v = 0;
+      size_t nt = ok ? r3.n / 20 : 0;
+      for (size_t i = r3.n - nt; ok && i < r3.n; ++i) m += r3.theta[i] / (double)nt;
+      for (size_t i = r3.n - nt; ok && i < r3.n; ++i) v += (r3.theta[i] - m) * (r3.theta[i] - m) / (double)nt;
+      CHECK_TRUE(ok && sqrt(v) > 5 * so.noise, "the tail still rocks (spread > 5 x the noise)");
+      CHECK_TRUE(ok && r3.offset_removed && !r3.offset_at_rest, "its mean removed, the offset not taken as known");
+      if (ok) wr_record_free(&r3);
+      wr_table_free(&tab3);
+    }
     /* the same through a .mat file (libmatio) */
     {
       mat_t *mf = Mat_CreateVer("build-test-rec.mat", NULL, MAT_FT_MAT5);

@@ -100,6 +100,8 @@ typedef struct wr_effect_trial {
   double dbic_final; /* keeping it vs refitting without it, at the end */
   int round;
   int runs;
+  int searched; /* 1: a local search was run; 0: only its start points were evaluated
+                   (it did not rank among the screening's best by them) */
   /* held-out check (2-fold over the record's halves: fitted on one half,
    * scored on the other; the sum of both held-out mean squares of J) */
   int cv_done;
@@ -124,6 +126,9 @@ typedef struct wr_diagnose_opts {
   double holdout_gain; /* keep an effect only if its held-out J^2 above the noise (2 sigma_J^2)
                           is below this fraction of the current model's (default 0.3) */
   int threads;       /* the screening's threads (default: the online cores) */
+  int n_search;      /* the screening in two stages: every entry's start points are
+                        evaluated, and the n_search best entries by them get the local
+                        search (default 5; 0 or a negative value: every entry) */
   /* progress: called with a line of text at each step (NULL: silent; it may be
    * called from the screening's threads, one call at a time) */
   void (*progress)(void *ctx, const char *line);
@@ -141,6 +146,14 @@ typedef struct wr_diagnosis {
   wr_effect_id kept[WR_DIAG_MAX_KEPT];
   char verdict[512];
   char ambiguity[256];
+  /* the first kept effect's first-order twin (an entry that acts on a record
+   * as it does: inclination and CG offset), at the equivalent value, its
+   * base refitted: NaN / -1 when the kept effect has none */
+  wr_effect_id twin;
+  double twin_value, twin_error; /* its value, NRMS of theta */
+  double twin_dbic;              /* n (J_twin^2 - J_kept^2) / sigma^2 [1] */
+  int twin_alike;                /* 1: |twin_dbic| below the BIC threshold: this record does not
+                                    tell the two apart */
   int runs;
   double seconds;
   double noise;           /* sensor noise of theta [rad] (record.h) */
@@ -154,6 +167,9 @@ typedef struct wr_diagnosis {
   double base_seconds;
   double noise_nrms;      /* sensor noise over max|theta| [1] */
   double holdout_gain;    /* the held-out criterion used */
+  double stop_nrms;       /* no effect is looked for once NRMS(theta) is below this (1.5 x the
+                             sensor noise over max|theta|) */
+  int n_search;           /* entries given the local search per round (<= 0: all) */
   wr_table series; /* t, theta_data, theta_declared, theta_final, residual_declared, residual_final */
 } wr_diagnosis;
 

@@ -137,7 +137,13 @@ typedef struct wr_fit_spec {
    * from the best point seen */
   int n_starts;
   double starts[WR_FIT_MAX_STARTS][WR_FIT_MAX_PARAMS];
-  int n_local;        /* local searches from the n_local best start points (default 1) */
+  int n_local;        /* local searches from the n_local best start points (default 1; negative:
+                         none, the start points are only evaluated and the best kept) */
+  int start_group[WR_FIT_MAX_STARTS]; /* > 0: the starts' groups (e.g. the base parameters
+                         they share); each further local search prefers the best start of a
+                         group not yet searched from, so that the searches explore different
+                         basins (0: no group; -1: always searched from, after the best) */
+  int forced_max_evals; /* > 0: the budget of the searches from group -1 starts (default max_evals) */
 } wr_fit_spec;
 
 typedef struct wr_fit_result {

@@ -17,7 +17,9 @@
  *     so that t = 0 is the release.
  *  2. offset: a rocking column comes to rest upright, so the mean of the
  *     record's quiet tail (the last 5% of samples, when their spread is below
- *     2% of the release amplitude) is a sensor offset and is subtracted.
+ *     2% of the release amplitude) is a sensor offset and is subtracted; when
+ *     that spread is also below 5 sigma the tail is at rest (offset_at_rest)
+ *     and the offset known to the noise, otherwise diagnose keeps fitting it.
  *  3. rotation from top displacement: rigid rotation about the corner the
  *     column rocks on, u = -H sin(theta) - sign(theta) b (1 - cos(theta))
  *     (the model's top_disp of a rigid column on a rigid base), inverted by
@@ -81,6 +83,9 @@ typedef struct wr_record {
   double t_release_raw;  /* release instant on the file's clock [s] */
   double offset;         /* subtracted from theta [rad] */
   int offset_removed;    /* the quiet tail gave the offset (else it is unknown: 0 was used) */
+  int offset_at_rest;    /* ... and that tail was at rest to the sensor's noise (spread < 5
+                            sigma); a tail still rocking by a fraction of a milliradian gives
+                            a biased mean, which diagnose treats as an unknown offset */
   double noise;          /* sigma of theta's sample noise [rad] */
   double theta0;         /* theta at release [rad] */
   double dt;             /* median sampling interval [s] */

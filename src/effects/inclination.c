@@ -18,11 +18,17 @@ int wr_effect_asymmetry_evidence(const wr_residual_features *f, char *buf, size_
 
 static void start(const wr_model_def *d, const wr_record *rec, const wr_residual_features *f, wr_effect_start *s) {
   wr_effect_start_nan(s, 1);
-  double beta = wr_effect_beta_from_asymmetry(wr_effect_alpha(d), f->amp_mean, f->asym_qp);
-  if (!(beta > 0)) return;
-  s->x[s->n++][0] = beta;
-  s->x[s->n++][0] = -beta;
+  double beta[4];
+  int nb = wr_effect_beta_starts(d, f, beta);
+  for (int k = 0; k < nb; ++k) {
+    s->x[s->n++][0] = beta[k];
+    s->x[s->n++][0] = -beta[k];
+  }
 }
+
+/* the twin: a CG offset cg_x = -beta h_cg gives the corners the same
+ * slendernesses alpha -+ beta to first order (Eq 3-8..3-10) */
+static void to_twin(const wr_model_def *d, const double *v, double *tv) { tv[0] = d->body.cg_x - v[0] * d->body.cg_y; }
 
 const wr_effect_entry wr_effect_inclination = {
     .name = "base inclination",
@@ -31,4 +37,6 @@ const wr_effect_entry wr_effect_inclination = {
     .ids = {WR_PAR_PAD_INCLINATION},
     .evidence = wr_effect_asymmetry_evidence,
     .start = start,
+    .twin = "centre-of-mass offset",
+    .to_twin = to_twin,
 };
