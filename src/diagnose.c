@@ -545,19 +545,36 @@ static void refine(diag *g, wr_effect_trial *tr, wr_fit_result *fit) {
   int nsearch = 0;
   for (int k = 0; k < ps.np; ++k) nsearch += !wr_param_profile_bit(ps.ids[k]);
   ps.max_evals = 10 + 6 * nsearch;
-  wr_fit_result pr;
-  wr_error e2;
-  if (fit_counted(g, &fit->def, &fit->extra, g->rec, &ps, &pr, &tr->runs, &e2) != WR_OK ||
-      !(pr.after.objective < fit->after.objective))
-    return;
-  for (int k = 0; k < pr.np; ++k) pr.start[k] = fit->start[k];
-  pr.before = fit->before;
-  *fit = pr;
-  tr->j_after = pr.after.objective;
-  tr->error_after = pr.after.nrms_theta;
-  for (int k = 0; k < tr->np; ++k) tr->value[k] = wr_param_get(&pr.def, &pr.extra, tr->ids[k]);
+  /* with the other pad law too, when the declared fit chose between them:
+   * that choice was made without the effect, which the pad's damping may
+   * have been mimicking (the bed's MFRM record: Hunt-Crossley chosen for a
+   * Kelvin-Voigt pad) */
+  int nlaw = g->o.try_laws && g->def0->pad.law != WR_DASHPOT_NONE ? 2 : 1;
+  int improved = 0;
+  for (int l = 0; l < nlaw; ++l) {
+    wr_model_def d = fit->def;
+    if (l == 1) {
+      d.pad.law = d.pad.law == WR_DASHPOT_KELVIN_VOIGT ? WR_DASHPOT_HUNT_CROSSLEY : WR_DASHPOT_KELVIN_VOIGT;
+      d.pad.hc_alpha = 0;
+      ps.max_evals = 20 + 12 * nsearch; /* from values that meant another law */
+    }
+    wr_fit_result pr;
+    wr_error e2;
+    if (fit_counted(g, &d, &fit->extra, g->rec, &ps, &pr, &tr->runs, &e2) != WR_OK ||
+        !(pr.after.objective < fit->after.objective))
+      continue;
+    for (int k = 0; k < pr.np; ++k) pr.start[k] = fit->start[k];
+    pr.before = fit->before;
+    *fit = pr;
+    improved = 1;
+  }
+  if (!improved) return;
+  tr->j_after = fit->after.objective;
+  tr->error_after = fit->after.nrms_theta;
+  for (int k = 0; k < tr->np; ++k) tr->value[k] = wr_param_get(&fit->def, &fit->extra, tr->ids[k]);
   tr->dbic = dbic(tr->j_after, tr->j_before, g->out->sigma_j, g->rec->n, tr->np);
-  say(g, "refined %-38s NRMS %.4f, dBIC %.1f", wr_effect_name(tr->effect), tr->error_after, tr->dbic);
+  say(g, "refined %-38s NRMS %.4f, dBIC %.1f (%s pad)", wr_effect_name(tr->effect), tr->error_after, tr->dbic,
+      fit->def.pad.law == WR_DASHPOT_KELVIN_VOIGT ? "Kelvin-Voigt" : "Hunt-Crossley");
 }
 
 static void refine_task(void *ctx, int q) {
@@ -1060,6 +1077,9 @@ void wr_diagnosis_write_markdown(const wr_diagnosis *d, const wr_model_def *def,
   for (int k = 0; k < d->final.np; ++k)
     fprintf(f, "| %s | %.6g | %s |\n", wr_param_describe(d->final.ids[k])->name, d->final.value[k],
             wr_param_unit(d->final.ids[k], &def->units));
+  if ((int)d->final.def.pad.law != d->law)
+    fprintf(f, "\nPad damping law of the final fit: %s (the refinement with the effects tried both laws).\n",
+            law_name(d->final.def.pad.law));
   fprintf(f, "\nError before/after: NRMS(theta) %.4f -> %.4f; peak envelope %.4f -> %.4f; T/4 rms %.4f -> %.4f\n\n%s\n",
           d->declared.after.nrms_theta, d->final.after.nrms_theta, d->declared.after.peak_env, d->final.after.peak_env,
           d->declared.after.qp_rms, d->final.after.qp_rms, d->verdict);
@@ -1126,6 +1146,7 @@ void wr_diagnosis_write_json(const wr_diagnosis *d, const wr_model_def *def, con
   fputs("}, \"error_before\": ", f); wr_json_num(f, d->declared.after.nrms_theta);
   fputs(", \"error_after\": ", f); wr_json_num(f, d->final.after.nrms_theta);
   fputs(", \"verdict\": ", f); wr_json_str(f, d->verdict);
+  fputs(", \"final_pad_law\": ", f); wr_json_str(f, law_name(d->final.def.pad.law));
   fputs(", \"ambiguity\": ", f); wr_json_str(f, d->ambiguity);
   if (d->twin >= 0) {
     fputs(", \"twin\": {\"effect\": ", f); wr_json_str(f, wr_effect_name(d->twin));

@@ -90,6 +90,12 @@ int wr_effect_beta_starts(const wr_model_def *d, const wr_residual_features *f, 
     for (int q = 0; q < n; ++q) dup |= fabs(b - beta[q]) < 0.2 * beta[q];
     if (!dup && n < 4) beta[n++] = b;
   }
+  /* when the asymmetry gives less than two values (the rigid inversions do
+   * not hold on a flexible pad at small amplitudes: the bed's controlled
+   * rocking record shows 5-7% where the SRM-CR gives 1.8% for its beta),
+   * fractions of alpha as well */
+  const double frac[] = {1.0 / 30, 1.0 / 10};
+  for (int k = 0; k < 2 && n < 2; ++k) beta[n++] = frac[k] * alpha;
   return n;
 }
 
