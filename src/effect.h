@@ -61,6 +61,9 @@ int wr_effect_beta_starts(const wr_model_def *d, const wr_residual_features *f, 
 int wr_effect_has_tendons(const wr_model_def *d);
 int wr_effect_has_geometry_no_modes(const wr_model_def *d);
 void wr_effect_start_nan(wr_effect_start *s, int np);
+/* starts of a dissipation parameter x = x0 + scale x (decay rate): the rate
+ * the residual shows, a third and three times it; without one, 0.1, 0.3, 1 /s */
+void wr_effect_decay_starts(wr_effect_start *s, double x0, double scale, double rate);
 /* fixed-base first-mode frequency [Hz] of the column at EI factor ei (flex_mode.c) */
 double wr_effect_flex_frequency(const wr_model_def *d, double ei);
 /* evidence sentences shared by entries of one kind */

@@ -106,6 +106,20 @@ double wr_effect_alpha(const wr_model_def *d) {
 int wr_effect_has_tendons(const wr_model_def *d) { return d->n_tendons > 0; }
 int wr_effect_has_geometry_no_modes(const wr_model_def *d) { return d->has_geometry && d->flex.modes <= 0; }
 
+void wr_effect_decay_starts(wr_effect_start *s, double x0, double scale, double rate) {
+  double x = x0 + scale * rate;
+  if (x > x0) {
+    s->x[s->n++][0] = x;
+    s->x[s->n++][0] = x0 + (x - x0) / 3;
+    s->x[s->n++][0] = x0 + 3 * (x - x0);
+    return;
+  }
+  /* no decay mismatch to read (the declared fit may have made the pad
+   * mimic the loss): decay rates of 0.1, 0.3 and 1 /s */
+  const double grid[] = {0.1, 0.3, 1};
+  for (int k = 0; k < 3; ++k) s->x[s->n++][0] = x0 + scale * grid[k];
+}
+
 void wr_effect_start_nan(wr_effect_start *s, int np) {
   s->n = 0;
   for (int k = 0; k < np && k < WR_EFFECT_MAX_PARAMS; ++k) s->lo[k] = s->hi[k] = NAN;

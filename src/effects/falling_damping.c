@@ -14,17 +14,7 @@ static void start(const wr_model_def *d, const wr_record *rec, const wr_residual
   wr_effect_start_nan(s, 1);
   double b = d->body.half_width;
   double io = d->body.inertia_cg + d->body.mass * (b * b + d->body.cg_y * d->body.cg_y);
-  double c0 = d->body.falling_damping, c = c0 + 4 * io * f->decay_rate;
-  if (c > c0) {
-    s->x[s->n++][0] = c;
-    s->x[s->n++][0] = c0 + (c - c0) / 3;
-    s->x[s->n++][0] = c0 + 3 * (c - c0);
-    return;
-  }
-  /* no decay mismatch to read (the declared fit may have made the pad
-   * mimic the loss): decay rates of 0.1, 0.3 and 1 /s */
-  const double rate[] = {0.1, 0.3, 1};
-  for (int k = 0; k < 3; ++k) s->x[s->n++][0] = c0 + 4 * io * rate[k];
+  wr_effect_decay_starts(s, d->body.falling_damping, 4 * io, f->decay_rate);
 }
 
 const wr_effect_entry wr_effect_falling_damping = {

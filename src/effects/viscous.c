@@ -20,17 +20,7 @@ int wr_effect_decay_evidence(const wr_residual_features *f, char *buf, size_t n)
 
 static void start(const wr_model_def *d, const wr_record *rec, const wr_residual_features *f, wr_effect_start *s) {
   wr_effect_start_nan(s, 1);
-  double a0 = d->body.rayleigh_alpha, a = a0 + 2 * f->decay_rate;
-  if (a > a0) {
-    s->x[s->n++][0] = a;
-    s->x[s->n++][0] = a0 + (a - a0) / 3;
-    s->x[s->n++][0] = a0 + 3 * (a - a0);
-    return;
-  }
-  /* no decay mismatch to read (the declared fit may have made the pad
-   * mimic the loss): decay rates of 0.1, 0.3 and 1 /s */
-  const double rate[] = {0.1, 0.3, 1};
-  for (int k = 0; k < 3; ++k) s->x[s->n++][0] = a0 + 2 * rate[k];
+  wr_effect_decay_starts(s, d->body.rayleigh_alpha, 2, f->decay_rate);
 }
 
 const wr_effect_entry wr_effect_viscous = {
