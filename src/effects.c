@@ -90,12 +90,18 @@ int wr_effect_beta_starts(const wr_model_def *d, const wr_residual_features *f, 
     for (int q = 0; q < n; ++q) dup |= fabs(b - beta[q]) < 0.2 * beta[q];
     if (!dup && n < 4) beta[n++] = b;
   }
-  /* when the asymmetry gives less than two values (the rigid inversions do
-   * not hold on a flexible pad at small amplitudes: the bed's controlled
-   * rocking record shows 5-7% where the SRM-CR gives 1.8% for its beta),
-   * fractions of alpha as well */
+  /* and fractions of alpha: the inversions do not hold on a flexible pad at
+   * small amplitudes (the bed's controlled-rocking record shows 5-7% where
+   * the SRM-CR gives 1.8% for its beta), and the asymmetry is read with a
+   * fitted sensor offset that the missing lean may have bent (16% on the
+   * bed's CG-offset record against 4.6% with the preparation's offset) */
   const double frac[] = {1.0 / 30, 1.0 / 10};
-  for (int k = 0; k < 2 && n < 2; ++k) beta[n++] = frac[k] * alpha;
+  for (int k = 0; k < 2 && n < 4; ++k) {
+    double b = frac[k] * alpha;
+    int dup = 0;
+    for (int q = 0; q < n; ++q) dup |= fabs(b - beta[q]) < 0.2 * beta[q];
+    if (!dup) beta[n++] = b;
+  }
   return n;
 }
 

@@ -106,7 +106,7 @@ void wr_param_bounds(const wr_model_def *d, const wr_record *rec, wr_param_id id
 
 #define WR_FIT_MAX_PARAMS 16
 #define WR_FIT_MAX_HALF 64
-#define WR_FIT_MAX_STARTS 16
+#define WR_FIT_MAX_STARTS 32
 
 typedef struct wr_fit_metrics {
   double objective;     /* J */
