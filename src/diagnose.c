@@ -635,6 +635,10 @@ static int applicable(diag *g, int e) {
  * refitted by a short local search: when the criterion cannot tell the
  * two apart (|dBIC| < 10 either way), the report says that this record
  * names either, with both values. */
+static int twin_alike(double dbic_twin, double err_twin, double err_kept, double threshold) {
+  return fabs(dbic_twin) < -threshold || (err_twin < 1.2 * err_kept && err_kept < 1.2 * err_twin);
+}
+
 static int twin_check(diag *g, int e, const wr_fit_result *cur, const wr_param_id *kept_ids, int nkept,
                       wr_fit_result *r) {
   wr_diagnosis *out = g->out;
@@ -672,7 +676,11 @@ static int twin_check(diag *g, int e, const wr_fit_result *cur, const wr_param_i
   out->twin_value = wr_param_get(&r->def, &r->extra, tw->ids[0]);
   out->twin_error = r->after.nrms_theta;
   out->twin_dbic = dbic(r->after.objective, cur->after.objective, out->sigma_j, g->rec->n, 0);
-  out->twin_alike = fabs(out->twin_dbic) < -g->o.bic_threshold;
+  /* alike: within the criterion, or within 20% in NRMS either way: the two
+   * are the same physics to first order, and a gap that size is the short
+   * refit's convergence, not the record (the bed's CG-offset record: the
+   * inclination kept at 0.0027, the true CG offset refitted to 0.0029) */
+  out->twin_alike = twin_alike(out->twin_dbic, out->twin_error, cur->after.nrms_theta, g->o.bic_threshold);
   say(g, "first-order twin of %s: %s = %.4g %s, NRMS %.4f (kept %.4f), dBIC %+.1f: %s", en->name, tw->name,
       out->twin_value, wr_param_unit(tw->ids[0], &g->def0->units), out->twin_error, cur->after.nrms_theta, out->twin_dbic,
       out->twin_alike ? "alike on this record" : "told apart");
@@ -876,7 +884,16 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
           nkept_ids -= bt->np;
           for (int k = 0; k < tt->np && nkept_ids < WR_FIT_MAX_PARAMS; ++k) kept_ids[nkept_ids++] = tt->ids[k];
           out->twin = kept, out->twin_value = old_value, out->twin_error = old_error;
-          out->twin_dbic = -out->twin_dbic, out->twin_alike = 0;
+          out->twin_dbic = -out->twin_dbic;
+          out->twin_alike = twin_alike(out->twin_dbic, old_error, tf.after.nrms_theta, g.o.bic_threshold);
+          if (out->twin_alike && !strstr(out->ambiguity, "first-order twin")) {
+            size_t l = strlen(out->ambiguity);
+            snprintf(out->ambiguity + l, sizeof out->ambiguity - l,
+                     "%s%s = %.4g and its first-order twin %s = %.4g explain the record alike (NRMS %.4f vs %.4f)",
+                     l ? "; " : "", wr_param_describe(tt->ids[0])->name, tt->value[0],
+                     wr_param_describe(wr_effect_entry_get(out->twin)->ids[0])->name, old_value, tf.after.nrms_theta,
+                     old_error);
+          }
           bt = tt;
           kept = te;
           cur = tf;

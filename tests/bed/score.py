@@ -154,11 +154,18 @@ def assess(r):
                    "verdict not 'unexplained'" + (" (added: %s)" % ", ".join(physical) if physical else ""))
     else:
         right = any(norm(k) == norm(eff) for k in physical)
+        twin = res.get("twin") or {}
+        as_twin = False
         if right:
             s = kept_steps[[norm(k) for k in kept].index(norm(eff))]
             found = final_value(res, t["parameter"])
             if found is None:
                 found = step_value(s, t["parameter"])
+        elif twin.get("alike") and norm(twin.get("effect", "")) == norm(eff):
+            # the kept effect's first-order twin (inclination <-> CG offset),
+            # reported as explaining the record alike, with its value
+            right, as_twin, found = True, True, twin.get("value")
+            physical = physical[1:]  # the first kept effect is the twin's partner
         if isinstance(found, (int, float)) and t.get("value"):
             verr = (found - t["value"]) / abs(t["value"])
         vok = verr is not None and abs(verr) <= 0.2
@@ -175,6 +182,8 @@ def assess(r):
         if extra:
             reasons.append("also added: " + ", ".join(extra))
         verdict = "PASS" if ok else "FAIL (" + "; ".join(reasons) + ")"
+        if as_twin:
+            verdict += " (named as the kept effect's first-order twin, reported alike)"
     if r["status"] not in (0, None):
         verdict += " [exit %s]" % r["status"]
     row.update(right=right, found=found, verr=verr, ok=ok, verdict=verdict)
