@@ -632,9 +632,8 @@ static int applicable(diag *g, int e) {
 
 /* The kept effect's first-order twin (effect.h: inclination and CG offset)
  * at the equivalent value, with the base and the other kept effects
- * refitted by a short local search: when the criterion cannot tell the
- * two apart (|dBIC| < 10 either way), the report says that this record
- * names either, with both values. */
+ * refitted by a short local search; out->twin* say how it did.  Alike:
+ * within the criterion, or within 20% in NRMS either way (twin_alike). */
 static int twin_alike(double dbic_twin, double err_twin, double err_kept, double threshold) {
   return fabs(dbic_twin) < -threshold || (err_twin < 1.2 * err_kept && err_kept < 1.2 * err_twin);
 }
@@ -684,15 +683,20 @@ static int twin_check(diag *g, int e, const wr_fit_result *cur, const wr_param_i
   say(g, "first-order twin of %s: %s = %.4g %s, NRMS %.4f (kept %.4f), dBIC %+.1f: %s", en->name, tw->name,
       out->twin_value, wr_param_unit(tw->ids[0], &g->def0->units), out->twin_error, cur->after.nrms_theta, out->twin_dbic,
       out->twin_alike ? "alike on this record" : "told apart");
-  if (out->twin_alike) {
-    size_t l = strlen(out->ambiguity);
-    snprintf(out->ambiguity + l, sizeof out->ambiguity - l,
-             "%s%s = %.4g %s and its first-order twin %s = %.4g %s explain the record alike (NRMS %.4f vs %.4f)",
-             l ? "; " : "", wr_param_describe(en->ids[0])->name, v[0], wr_param_unit(en->ids[0], &g->def0->units),
-             wr_param_describe(tw->ids[0])->name, out->twin_value, wr_param_unit(tw->ids[0], &g->def0->units),
-             cur->after.nrms_theta, out->twin_error);
-  }
   return te;
+}
+
+/* the report's line when the kept effect (trial kt) and its twin are alike */
+static void twin_note(diag *g, const wr_effect_trial *kt) {
+  wr_diagnosis *out = g->out;
+  if (!out->twin_alike || out->twin < 0) return;
+  wr_param_id kid = kt->ids[0], tid = wr_effect_entry_get(out->twin)->ids[0];
+  size_t l = strlen(out->ambiguity);
+  snprintf(out->ambiguity + l, sizeof out->ambiguity - l,
+           "%s%s = %.4g %s and its first-order twin %s = %.4g %s explain the record alike (NRMS %.4f vs %.4f)",
+           l ? "; " : "", wr_param_describe(kid)->name, kt->value[0], wr_param_unit(kid, &g->def0->units),
+           wr_param_describe(tid)->name, out->twin_value, wr_param_unit(tid, &g->def0->units), kt->error_after,
+           out->twin_error);
 }
 
 static void make_folds(diag *g) {
@@ -725,9 +729,9 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
     return wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
   }
   pthread_mutex_init(&g.lock, NULL);
-  /* the declared fit's parameters; a record that ends still rocking (or whose tail is not
-   * at rest to the noise) has an
-   * unknown sensor offset: a nuisance of the declared fit, not an effect */
+  /* the declared fit's parameters; a record whose tail is not at rest to the
+   * noise has an unknown sensor offset: a nuisance of the declared fit, not
+   * an effect */
   memset(&g.base, 0, sizeof g.base);
   g.base.use_channels = g.o.use_channels;
   for (int k = 0; k < g.o.n_base; ++k) spec_add(&g, &g.base, g.o.base[k]);
@@ -886,20 +890,13 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
           out->twin = kept, out->twin_value = old_value, out->twin_error = old_error;
           out->twin_dbic = -out->twin_dbic;
           out->twin_alike = twin_alike(out->twin_dbic, old_error, tf.after.nrms_theta, g.o.bic_threshold);
-          if (out->twin_alike && !strstr(out->ambiguity, "first-order twin")) {
-            size_t l = strlen(out->ambiguity);
-            snprintf(out->ambiguity + l, sizeof out->ambiguity - l,
-                     "%s%s = %.4g and its first-order twin %s = %.4g explain the record alike (NRMS %.4f vs %.4f)",
-                     l ? "; " : "", wr_param_describe(tt->ids[0])->name, tt->value[0],
-                     wr_param_describe(wr_effect_entry_get(out->twin)->ids[0])->name, old_value, tf.after.nrms_theta,
-                     old_error);
-          }
           bt = tt;
           kept = te;
           cur = tf;
           cv_cur = cv_t;
         }
       }
+      twin_note(&g, bt);
     }
     /* effects this record cannot tell apart from the kept one */
     for (int t = first; t < out->n_trials; ++t) {

@@ -78,6 +78,12 @@ static double beta_cr_from_asymmetry(const wr_model_def *d, double amp, double a
  * the error asymmetry is meaningless, 99% on the bed's controlled-rocking
  * record for a record asymmetry of 5%), each inverted through the free SRM
  * or, with strands, the SRM-CR.  Similar values (within 20%) given once. */
+static void add_beta(double *beta, int *n, double b) {
+  for (int q = 0; q < *n; ++q)
+    if (fabs(b - beta[q]) < 0.2 * beta[q]) return;
+  if (*n < 4) beta[(*n)++] = b;
+}
+
 int wr_effect_beta_starts(const wr_model_def *d, const wr_residual_features *f, double beta[4]) {
   double alpha = wr_effect_alpha(d);
   double asym[2] = {f->data_asym_qp, f->asym_qp};
@@ -85,10 +91,7 @@ int wr_effect_beta_starts(const wr_model_def *d, const wr_residual_features *f, 
   for (int k = 0; k < 2; ++k) {
     double b = d->n_tendons > 0 ? beta_cr_from_asymmetry(d, f->amp_mean, asym[k])
                                 : wr_effect_beta_from_asymmetry(alpha, f->amp_mean, asym[k]);
-    if (!(b > 0) || !(b < alpha)) continue;
-    int dup = 0;
-    for (int q = 0; q < n; ++q) dup |= fabs(b - beta[q]) < 0.2 * beta[q];
-    if (!dup && n < 4) beta[n++] = b;
+    if (b > 0 && b < alpha) add_beta(beta, &n, b);
   }
   /* and fractions of alpha: the inversions do not hold on a flexible pad at
    * small amplitudes (the bed's controlled-rocking record shows 5-7% where
@@ -96,12 +99,7 @@ int wr_effect_beta_starts(const wr_model_def *d, const wr_residual_features *f, 
    * fitted sensor offset that the missing lean may have bent (16% on the
    * bed's CG-offset record against 4.6% with the preparation's offset) */
   const double frac[] = {1.0 / 30, 1.0 / 10};
-  for (int k = 0; k < 2 && n < 4; ++k) {
-    double b = frac[k] * alpha;
-    int dup = 0;
-    for (int q = 0; q < n; ++q) dup |= fabs(b - beta[q]) < 0.2 * beta[q];
-    if (!dup) beta[n++] = b;
-  }
+  for (int k = 0; k < 2; ++k) add_beta(beta, &n, frac[k] * alpha);
   return n;
 }
 

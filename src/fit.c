@@ -542,6 +542,13 @@ static const char *nlopt_name(nlopt_result r) {
   }
 }
 
+/* the group of start point q (0: the definition's own point, no group; a
+ * forced start, -1, counts as no group here) */
+static int start_group(const wr_fit_spec *spec, int q) {
+  int grp = q > 0 ? spec->start_group[q - 1] : 0;
+  return grp < 0 || grp > WR_FIT_MAX_STARTS + 1 ? 0 : grp;
+}
+
 wr_status wr_fit(const wr_model_def *def, const wr_fit_extra *extra0, const wr_record *rec,
                  const wr_fit_spec *spec, wr_fit_result *out, wr_error *err) {
   if (!def || !rec || !spec || !out) return wr_error_set(err, WR_ERR_INPUT, "", NAN, "null argument");
@@ -649,16 +656,12 @@ wr_status wr_fit(const wr_model_def *def, const wr_fit_extra *extra0, const wr_r
         if (spec->start_group[q - 1] == -1 && isfinite(sj[q])) pick = q;
       for (int pass = 0; pass < 2 && pick < 0; ++pass)
         for (int q = 0; q < ns; ++q) {
-          int grp = q > 0 ? spec->start_group[q - 1] : 0;
-          if (grp < 0 || grp > WR_FIT_MAX_STARTS + 1) grp = 0;
+          int grp = start_group(spec, q);
           if (pass == 0 && grp > 0 && used_group[grp]) continue;
           if (isfinite(sj[q]) && (pick < 0 || sj[q] < sj[pick])) pick = q;
         }
       if (pick < 0) break;
-      {
-        int grp = pick > 0 ? spec->start_group[pick - 1] : 0;
-        if (grp > 0 && grp <= WR_FIT_MAX_STARTS + 1) used_group[grp] = 1;
-      }
+      used_group[start_group(spec, pick)] = 1; /* group 0 (none) is never consulted */
       sj[pick] = NAN; /* taken */
       memcpy(u, su[pick], sizeof su[pick]);
       nlopt_opt o = nlopt_create(os.np >= 2 ? NLOPT_LN_BOBYQA : NLOPT_LN_SBPLX, (unsigned)os.np);
