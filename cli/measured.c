@@ -16,6 +16,7 @@ typedef struct mopts {
   wr_record_map map;
   wr_record_opts rec;
   int springs, quiet, global_evals, max_runs, no_channels, max_effects, search, plot;
+  unsigned long long only_effects; /* diagnose --effects */
   double duration, rtol;
   int nfree;
   char free_names[WR_FIT_MAX_PARAMS][48];
@@ -107,6 +108,19 @@ static int parse_mopts(int argc, char **argv, int npos, mopts *o) {
       else if (!strcmp(a, "--top-column")) o->map.top = v;
       else if (!strcmp(a, "--tendon")) o->map.tendon = v;
       else if (!strcmp(a, "--free")) { if (!parse_free(v, o)) return -1; }
+      else if (!strcmp(a, "--effects")) {
+        char buf[512];
+        snprintf(buf, sizeof buf, "%s", v);
+        for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+          int e = wr_effect_lookup_param(tok);
+          if (e < 0 || e >= 64) {
+            fprintf(stderr, "winkrock: --effects: no catalogue entry frees '%s' (give the parameters, e.g. pad.friction)\n", tok);
+            return -1;
+          }
+          o->only_effects |= 1ull << e;
+        }
+        if (!o->only_effects) { fprintf(stderr, "winkrock: --effects needs a parameter list\n"); return -1; }
+      }
       else if (!strcmp(a, "--set")) {
         const char *eq = strchr(v, '=');
         if (!eq || o->nset == 16 || eq - v >= 48) { fprintf(stderr, "winkrock: --set NAME=VALUE\n"); return -1; }
@@ -458,6 +472,7 @@ int cli_diagnose(int argc, char **argv) {
   }
   dopt.max_effects = o.max_effects;
   if (o.search >= 0) dopt.n_search = o.search; /* 0: every entry searched */
+  dopt.only = o.only_effects;
   if (o.max_runs > 0) dopt.max_evals = o.max_runs;
   dopt.use_channels = !o.no_channels;
   if (o.springs) dopt.springs_auto = 0; /* --springs N: that N, no choice */

@@ -136,6 +136,7 @@ static void features(const wr_record *rec, const wr_table *res, const wr_fit_met
   f->trend_resid = den > 0 ? ((double)n * str - st * sr) / den : 0;
   f->noise_ratio = rec->noise > 0 ? sqrt(rss / (double)n) / rec->noise : INFINITY;
   f->nrms_tendon = m->nrms_tendon;
+  f->friction_demand = m->friction_demand;
   f->tendon_swing_ratio = f->tendon_release_diff = NAN;
   int ctd = wr_table_col(res, "tendon_data"), ctm = wr_table_col(res, "tendon_model");
   if (ctd >= 0 && ctm >= 0 && n > 0) {
@@ -258,6 +259,8 @@ typedef struct diag {
   double t0_lo, t0_hi;
   unsigned char *mask[2];   /* the two folds of the held-out check */
   wr_record fold[2];
+  wr_fit_result alt;        /* the declared fit with the other pad law (have_alt) */
+  int have_alt;
   pthread_mutex_t lock;     /* progress lines and the screening queue */
 } diag;
 
@@ -284,6 +287,17 @@ static void spec_add(diag *g, wr_fit_spec *s, wr_param_id id) {
   wr_param_bounds(g->def0, g->rec, id, &lo, &hi);
   s->ids[s->np] = id, s->lo[s->np] = lo, s->hi[s->np] = hi;
   s->np++;
+}
+
+/* the parameters of a fit, in the box it searched (an entry's start may
+ * narrow its box: friction's around the friction demand) */
+static void spec_from_fit(diag *g, wr_fit_spec *s, const wr_fit_result *fit) {
+  for (int k = 0; k < fit->np; ++k) {
+    spec_add(g, s, fit->ids[k]);
+    int q = s->np - 1;
+    if (s->ids[q] != fit->ids[k]) continue;
+    if (isfinite(fit->lo[k]) && isfinite(fit->hi[k]) && fit->hi[k] > fit->lo[k]) s->lo[q] = fit->lo[k], s->hi[q] = fit->hi[k];
+  }
 }
 
 static int spec_index(const wr_fit_spec *s, wr_param_id id) {
@@ -350,7 +364,12 @@ static wr_status declared_fit(diag *g, wr_error *err) {
     out->law_j[dl.pad.law] = r.after.objective;
     say(g, "declared fit, %s pad: NRMS %.4f (%d runs)", dl.pad.law == WR_DASHPOT_KELVIN_VOIGT ? "Kelvin-Voigt" : "Hunt-Crossley",
         r.after.nrms_theta, r.runs);
-    if (!have || r.after.objective < out->declared.after.objective) out->declared = r, have = 1;
+    if (!have || r.after.objective < out->declared.after.objective) {
+      if (have) g->alt = out->declared, g->have_alt = 1;
+      out->declared = r, have = 1;
+    } else {
+      g->alt = r, g->have_alt = 1;
+    }
   }
   if (!have) return wr_error_set(err, WR_ERR_SOLVER, "", NAN, "the declared fit failed");
   out->law = out->declared.def.pad.law;
@@ -409,7 +428,7 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
   tr->effect = e;
   tr->applicable = 1;
   tr->round = round;
-  en->evidence(&out->features, tr->evidence, sizeof tr->evidence);
+  tr->points = en->evidence(&out->features, tr->evidence, sizeof tr->evidence) != 0;
   tr->np = en->np;
   for (int k = 0; k < en->np; ++k) tr->ids[k] = en->ids[k];
   wr_fit_spec s;
@@ -541,7 +560,7 @@ static void refine(diag *g, wr_effect_trial *tr, wr_fit_result *fit) {
   wr_fit_spec ps;
   memset(&ps, 0, sizeof ps);
   ps.use_channels = g->o.use_channels;
-  for (int k = 0; k < fit->np; ++k) spec_add(g, &ps, fit->ids[k]);
+  spec_from_fit(g, &ps, fit);
   int nsearch = 0;
   for (int k = 0; k < ps.np; ++k) nsearch += !wr_param_profile_bit(ps.ids[k]);
   ps.max_evals = 10 + 6 * nsearch;
@@ -557,6 +576,31 @@ static void refine(diag *g, wr_effect_trial *tr, wr_fit_result *fit) {
       d.pad.law = d.pad.law == WR_DASHPOT_KELVIN_VOIGT ? WR_DASHPOT_HUNT_CROSSLEY : WR_DASHPOT_KELVIN_VOIGT;
       d.pad.hc_alpha = 0;
       ps.max_evals = 20 + 12 * nsearch; /* from values that meant another law */
+      /* the base's physical parameters from the declared fit with that law
+       * (the bed's MFRM record: a Kelvin-Voigt pad at zeta 0.96 against the
+       * Hunt-Crossley 0.11 the effect was screened with) */
+      if (g->have_alt && g->alt.def.pad.law == d.pad.law)
+        for (int k = 0; k < g->base.np; ++k) {
+          wr_param_id id = g->base.ids[k];
+          wr_error e3;
+          if (!wr_param_profile_bit(id)) wr_param_set(&d, NULL, id, wr_param_get(&g->alt.def, NULL, id), &e3);
+        }
+      /* further starts (one run each; the search goes from the best): the
+       * base as fitted with the effect, and the modulus as declared at half
+       * and twice critical damping (the declared fit with this law had no
+       * effect to lean on, so its base may be far off too) */
+      spec_starts_nan(&ps);
+      int km = spec_index(&ps, WR_PAR_PAD_MODULUS), kz = spec_index(&ps, WR_PAR_PAD_DAMPING);
+      for (int k = 0; k < g->base.np; ++k) {
+        int q = spec_index(&ps, g->base.ids[k]);
+        if (q >= 0 && !wr_param_profile_bit(g->base.ids[k])) ps.starts[0][q] = wr_param_get(&fit->def, NULL, g->base.ids[k]);
+      }
+      ps.n_starts = 1;
+      for (int b = 0; b < 2 && km >= 0 && kz >= 0; ++b) {
+        ps.starts[ps.n_starts][km] = g->def0->pad.modulus;
+        ps.starts[ps.n_starts++][kz] = b ? 2.0 : 0.5;
+      }
+      ps.n_local = 1;
     }
     wr_fit_result pr;
     wr_error e2;
@@ -587,14 +631,24 @@ static void refine_task(void *ctx, int q) {
  * refitted (from its whole-record values) on each fold and scored on the
  * other; the sum of the two held-out mean squares of J is the score.  An
  * effect that only soaks up model-form error improves the part it was fitted
- * on, not the other. */
+ * on, not the other.  The release time and a sensor drift stay at their
+ * whole-record values: the second half holds no release, and a t0 refitted
+ * on it goes to its bound to match the tail's phase (the bed's friction
+ * record: 25 ms, which then ruins the first half for the model with and
+ * without the effect alike), and a drift fitted on one half is extrapolated
+ * over the other. */
 static double holdout(diag *g, const wr_fit_result *fit, int *runs) {
   double cv = 0;
   for (int f = 0; f < 2; ++f) {
     wr_fit_spec s;
     memset(&s, 0, sizeof s);
     s.use_channels = g->o.use_channels;
-    for (int k = 0; k < fit->np; ++k) spec_add(g, &s, fit->ids[k]);
+    spec_from_fit(g, &s, fit);
+    int nk = 0;
+    for (int k = 0; k < s.np; ++k)
+      if (s.ids[k] != WR_PAR_T0 && s.ids[k] != WR_PAR_DRIFT)
+        s.ids[nk] = s.ids[k], s.lo[nk] = s.lo[k], s.hi[nk] = s.hi[k], ++nk;
+    s.np = nk;
     int nsearch = 0;
     for (int k = 0; k < s.np; ++k) nsearch += !wr_param_profile_bit(s.ids[k]);
     s.max_evals = 6 + 4 * nsearch;
@@ -605,6 +659,16 @@ static double holdout(diag *g, const wr_fit_result *fit, int *runs) {
     wr_fit_extra x = r.extra;
     x.profile = 0; /* the nuisances as fitted on the other fold */
     if (wr_fit_evaluate(&r.def, &x, &g->fold[1 - f], g->o.use_channels, &m, NULL, &e2) != WR_OK) return NAN;
+    if (getenv("WR_DEBUG_HOLDOUT")) {
+      char v[300];
+      size_t l = 0;
+      v[0] = 0;
+      for (int k = 0; k < r.np && l < sizeof v; ++k)
+        l += (size_t)snprintf(v + l, sizeof v - l, " %s %.5g->%.5g", wr_param_describe(r.ids[k])->name,
+                              wr_param_get(&fit->def, &fit->extra, r.ids[k]), r.value[k]);
+      say(g, "held-out fold %d: J %.4g on its half (from %.4g), %.4g on the other;%s", f, r.after.objective,
+          r.before.objective, m.objective, v);
+    }
     g->out->runs++;
     if (runs) ++*runs;
     cv += m.objective * m.objective;
@@ -625,6 +689,7 @@ static int holdout_passes(const diag *g, double cv_with, double cv_without) {
 
 static int applicable(diag *g, int e) {
   const wr_effect_entry *en = wr_effect_entry_get(e);
+  if (g->o.only && !(e < 64 && (g->o.only >> e) & 1ull)) return 0;
   for (int j = 0; j < en->np; ++j)
     if (spec_index(&g->base, en->ids[j]) >= 0) return 0; /* already fitted */
   return !en->applicable || en->applicable(g->def0);
@@ -810,6 +875,18 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
         }
         if (pick < 0) break;
         sj.e[sj.n] = job.e[pick], sj.t[sj.n] = job.t[pick], sj.n++;
+      }
+      /* and every entry its evidence points to: the start points hold the
+       * base where the declared fit bent it to mimic the missing effect,
+       * so a real effect may not move J there (the bed's controlled-rocking
+       * inclination: the true beta at the fitted pad damping, 0.90, gives
+       * NRMS 0.022 against 0.015 without it; at the true damping, 0.8,
+       * 0.0046) */
+      for (int q = 0; q < job.n && sj.n < 64; ++q) {
+        const wr_effect_trial *t = &out->trials[job.t[q]];
+        int taken = 0;
+        for (int k = 0; k < sj.n; ++k) taken |= sj.e[k] == job.e[q];
+        if (!taken && t->applicable && t->points) sj.e[sj.n] = job.e[q], sj.t[sj.n] = job.t[q], sj.n++;
       }
       run_parallel(&g, sj.n, screen_task, &sj);
     }
@@ -1053,10 +1130,10 @@ void wr_diagnosis_write_markdown(const wr_diagnosis *d, const wr_model_def *def,
              "%.2g rad at 2N). The declared fit took %d runs, %.1f s.\n",
           law_name(d->law), d->law_j[WR_DASHPOT_HUNT_CROSSLEY], d->law_j[WR_DASHPOT_KELVIN_VOIGT], d->springs,
           d->discretisation_noise, d->base_runs, d->base_seconds);
-  char stages[160];
+  char stages[240];
   if (d->n_search > 0)
     snprintf(stages, sizeof stages, "The screening is in two stages: every entry's start points are evaluated, and "
-             "the %d best by them get the local search.", d->n_search);
+             "the %d best by them, and every entry whose evidence points to it, get the local search.", d->n_search);
   else
     snprintf(stages, sizeof stages, "Every entry gets the local search.");
   fprintf(f, "\nNRMS(theta) %.4f (%.1f x the sensor noise), peak envelope %.4f, T/4 error rms %.4f (max %+.4f)", a->nrms_theta,
@@ -1084,7 +1161,7 @@ void wr_diagnosis_write_markdown(const wr_diagnosis *d, const wr_model_def *def,
             tr->error_before, tr->error_after, tr->dbic, cv, v,
             tr->kept ? "**yes**"
                      : (tr->dropped ? "dropped: not needed once the others were refitted"
-                                    : (tr->searched ? "no" : "no (start points only: not among the best by them)")));
+                                    : (tr->searched ? "no" : "no (start points only: not among the best by them, its evidence weak)")));
   }
   if (d->ambiguity[0]) fprintf(f, "\nNot distinguishable by this record: %s.\n", d->ambiguity);
   fprintf(f, "\n## Final\n\n| parameter | value | unit |\n|---|---:|---|\n");

@@ -30,6 +30,14 @@ wr_effect_id wr_effect_lookup(const char *name) {
   return -1;
 }
 
+wr_effect_id wr_effect_lookup_param(const char *name) {
+  int id = name ? wr_param_lookup(name) : -1;
+  for (int i = 0; id >= 0 && i < N_ENTRIES; ++i)
+    for (int k = 0; k < CATALOGUE[i]->np; ++k)
+      if ((int)CATALOGUE[i]->ids[k] == id) return i;
+  return -1;
+}
+
 static double quarter(double alpha_s, double amp) {
   double r = amp / alpha_s;
   return r > 0 && r < 1 ? acosh(1 / (1 - r)) : NAN;

@@ -271,6 +271,30 @@ static void metrics_nan(wr_fit_metrics *m) {
   m->objective = 10.0;
   m->nrms_theta = m->peak_env = m->qp_rms = m->qp_max = NAN;
   m->rms_led = m->rms_tendon = m->nrms_led = m->nrms_tendon = m->rss_theta = NAN;
+  m->friction_demand = NAN;
+}
+
+/* The friction demand: the largest ratio of the base's horizontal to its
+ * vertical impulse over a sliding window of `w` rows after the release (row
+ * 0 holds the jack's reaction), over the windows whose mean Fv is above
+ * half its value at the release.  The window is 20 periods of the pad's
+ * vertical mode (wr_model_impact_windows): the force ratio's peaks inside an
+ * impact pulse are far shorter and slide the base by next to nothing
+ * (System 1 on a 5% Hunt-Crossley pad: a peak ratio of 0.19, a windowed one
+ * of 0.152, and the base slides only below ~0.147). */
+static double friction_demand(const wr_table *s, int w) {
+  int ch = wr_table_col(s, "Fh"), cv = wr_table_col(s, "Fv");
+  if (ch < 0 || cv < 0 || s->nrows < 2) return NAN;
+  if (w < 1) w = 1;
+  double fv0 = wr_table_at(s, 0, cv), dmax = NAN, sh = 0, sv = 0;
+  for (size_t i = 1; i < s->nrows; ++i) {
+    sh += wr_table_at(s, i, ch), sv += wr_table_at(s, i, cv);
+    if (i > (size_t)w) sh -= wr_table_at(s, i - (size_t)w, ch), sv -= wr_table_at(s, i - (size_t)w, cv);
+    if (i < (size_t)w || !(sv > 0.5 * fv0 * w) || !isfinite(sh)) continue;
+    double q = fabs(sh) / sv;
+    if (!(q <= dmax)) dmax = q;
+  }
+  return dmax;
 }
 
 wr_status wr_fit_evaluate(const wr_model_def *def_in, const wr_fit_extra *x_in, const wr_record *rec,
@@ -328,6 +352,11 @@ wr_status wr_fit_evaluate(const wr_model_def *def_in, const wr_fit_extra *x_in, 
   if (st != WR_OK || s->nrows < 2 || cth < 0) {
     wr_result_free(&r);
     return st == WR_OK ? wr_error_set(err, WR_ERR_SOLVER, "", NAN, "model run gave no series") : st;
+  }
+  {
+    double guard, window;
+    wr_model_impact_windows(&d, &guard, &window);
+    m->friction_demand = friction_demand(s, (int)lround(window * d.solver.output_rate));
   }
   double h = wr_table_at(s, 1, 0) - wr_table_at(s, 0, 0), ts0 = wr_table_at(s, 0, 0);
   int cled[WR_RECORD_MAX_LEDS], nled = 0, ctd = rec->tendon ? wr_table_col(s, "tendon1_force") : -1;

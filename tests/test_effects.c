@@ -10,6 +10,15 @@
  *    0.01-0.025 rad: the linearisation's error in the asymmetry is a few
  *    percent of beta at most (sin vs its argument over 0.2 rad; measured
  *    0.8-1.0%); 3% is allowed;
+ *  - the friction entry's start is the model's friction demand d (the
+ *    largest horizontal / vertical base impulse ratio over windows of 20 pad
+ *    periods, wr_fit_metrics): by its definition the base does
+ *    not slide with a friction coefficient above it and does below it.  The
+ *    slide is the base centre's x range in the run's series, an output the
+ *    demand is not computed from (the tangential springs' Coulomb cap acting
+ *    on the motion): at 1.03 d within 10% of the range at mu = 0.6 (the
+ *    elastic tangential deformation, 5e-3 in for System 1); at 0.9 d more
+ *    than 3x it (measured 34x at 0.95 d on the bed's pad);
  *  - a fold is a shallow copy that keeps its mask (the masked J itself is
  *    exercised by the held-out test of every diagnose run, test_diagnose). */
 #include <math.h>
@@ -90,6 +99,45 @@ int main(void) {
                f.data_asym_qp, bs[b]);
       CHECK_REL(ns > 0 ? st[0] : NAN, bs[b], 0.10, what);
     }
+  }
+  /* the friction demand: no slide above it, a slide below it */
+  {
+    wr_model_def d = load_case_def("cases/system1_free_3pct.yaml");
+    d.pad.n_springs = 16;
+    d.solver.duration = 1.5; /* three impacts */
+    wr_synth_opts so = wr_default_synth_opts();
+    so.pre_time = 0.2;
+    wr_table tab;
+    wr_error e;
+    wr_record rec;
+    int ok = wr_synth_record(&d, &so, &tab, &e) == WR_OK;
+    ok = ok && wr_record_from_table(&tab, "synthetic", &d, NULL, NULL, &rec, &e) == WR_OK;
+    wr_fit_metrics m;
+    ok = ok && wr_fit_evaluate(&d, NULL, &rec, 0, &m, NULL, &e) == WR_OK;
+    CHECK_TRUE(ok && m.friction_demand > 0.05 && m.friction_demand < 0.5, "System 1: a friction demand between 0.05 and 0.5");
+    double dm = m.friction_demand, range[3] = {NAN, NAN, NAN};
+    const double mus[3] = {0.6, 1.03 * dm, 0.9 * dm};
+    for (int k = 0; ok && k < 3; ++k) {
+      wr_model_def dk = d;
+      dk.pad.friction = mus[k];
+      wr_model *mod = NULL;
+      wr_result r;
+      memset(&r, 0, sizeof r);
+      if (wr_model_create(&dk, &mod, &e) == WR_OK && wr_model_run(mod, &r, &e) == WR_OK) {
+        int c = wr_table_col(&r.series, "base_x");
+        double lo = INFINITY, hi = -INFINITY;
+        for (size_t i = 0; c >= 0 && i < r.series.nrows; ++i)
+          lo = fmin(lo, wr_table_at(&r.series, i, c)), hi = fmax(hi, wr_table_at(&r.series, i, c));
+        range[k] = hi - lo;
+      }
+      wr_model_destroy(mod);
+      wr_result_free(&r);
+    }
+    printf("     demand %.4f; base x range at mu 0.6, 1.03 d, 0.9 d: %.4g, %.4g, %.4g in\n", dm, range[0], range[1], range[2]);
+    CHECK_REL(range[1], range[0], 0.10, "mu = 1.03 x the demand: no slide (base x range as at mu 0.6)");
+    CHECK_TRUE(range[2] > 3 * range[0], "mu = 0.9 x the demand: the base slides (x range > 3 x that at mu 0.6)");
+    if (ok) wr_record_free(&rec);
+    wr_table_free(&tab);
   }
   /* a fold scores its own samples only */
   {

@@ -63,6 +63,8 @@ int wr_effect_count(void);
 const char *wr_effect_name(wr_effect_id e);
 /* -1 if no entry has that name */
 wr_effect_id wr_effect_lookup(const char *name);
+/* the entry that frees parameter `name` (e.g. "pad.friction"), or -1 */
+wr_effect_id wr_effect_lookup_param(const char *name);
 
 typedef struct wr_residual_features {
   double asym_qp;      /* mean T/4 error of positive minus negative half cycles [1] */
@@ -80,6 +82,7 @@ typedef struct wr_residual_features {
   double decay_rate;   /* growth rate of ln(|peak_model| / |peak_data|) over time [1/s] */
   double tendon_swing_ratio;  /* (max - min) of the record's tendon force over the model's [1] */
   double tendon_release_diff; /* record minus model tendon force at the release [F] */
+  double friction_demand;     /* the model's friction demand (wr_fit_metrics) [1] */
   double resid_corr_time;     /* the residual's autocorrelation time (first zero of its
                                  autocorrelation) [s] */
 } wr_residual_features;
@@ -100,8 +103,10 @@ typedef struct wr_effect_trial {
   double dbic_final; /* keeping it vs refitting without it, at the end */
   int round;
   int runs;
+  int points;   /* its evidence points to it (the residual shows what it would explain) */
   int searched; /* 1: a local search was run; 0: only its start points were evaluated
-                   (it did not rank among the screening's best by them) */
+                   (it did not rank among the screening's best by them, and its
+                   evidence did not point to it) */
   /* held-out check (2-fold over the record's halves: fitted on one half,
    * scored on the other; the sum of both held-out mean squares of J) */
   int cv_done;
@@ -127,8 +132,11 @@ typedef struct wr_diagnose_opts {
                           is below this fraction of the current model's (default 0.3) */
   int threads;       /* the screening's threads (default: the online cores) */
   int n_search;      /* the screening in two stages: every entry's start points are
-                        evaluated, and the n_search best entries by them get the local
-                        search (default 5; 0 or a negative value: every entry) */
+                        evaluated, and the n_search best entries by them, and every entry
+                        whose evidence points to it, get the local search (default 5; 0 or
+                        a negative value: every entry) */
+  unsigned long long only; /* nonzero: only the catalogue entries whose bit (1 << entry) is set
+                              are tried (wr_effect_lookup_param) */
   /* progress: called with a line of text at each step (NULL: silent; it may be
    * called from the screening's threads, one call at a time) */
   void (*progress)(void *ctx, const char *line);

@@ -120,6 +120,10 @@ typedef struct wr_fit_metrics {
   double rms_led;       /* [L]; NaN without LED channels */
   double rms_tendon;    /* [F]; NaN without a tendon channel */
   double nrms_led, nrms_tendon;
+  double friction_demand; /* the model's largest ratio of horizontal to vertical base impulse
+                           over windows of 20 pad periods after the release: the friction
+                           coefficient below which the base slides [1] (NaN without the
+                           base force columns) */
   wr_status run_status; /* of the model run */
   wr_fit_extra used;    /* the nuisance values used (profiled ones as found) */
 } wr_fit_metrics;
