@@ -485,6 +485,9 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
   s.n_local = probe ? -1 : (en->np > 1 ? 3 : 2);
   s.max_evals = g->o.max_evals > 0 ? g->o.max_evals : 6 + 4 * nsearch;
   s.forced_max_evals = 20 + 12 * nsearch; /* the plain fit's own budget (fit.h) */
+  /* the search after the probe: the same start points, already run */
+  if (!probe && runs0 > 0)
+    for (int q = 0; q < s.n_starts; ++q) s.start_j[q] = fit_out->start_j[q];
   tr->j_before = cur->after.objective;
   tr->error_before = cur->after.nrms_theta;
   wr_error e2;
