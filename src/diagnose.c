@@ -834,16 +834,21 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
   int nkept_ids = 0;
   wr_param_id kept_ids[WR_FIT_MAX_PARAMS];
   double cv_cur = NAN;
-  /* the stop rule: a residual within 1.5 x the sensor noise (NRMS of theta)
+  /* the stop rule: a residual within 1.5 x the noise (NRMS of theta)
    * leaves at most 1.1 sigma of structure, which the criterion would only
    * fill with what fits the noise (a second effect after the right one, on
-   * the synthetic inclination record; any entry on a control) */
-  double stop_nrms = rec->noise > 0 ? 1.5 * rec->noise / thmax : 0;
+   * the synthetic inclination record; any entry on a control).  The noise
+   * is the sensor's with the model's own numerical and discretisation error
+   * (sigma_J): structure below the model's own error is not the record's
+   * (the bed's controlled-rocking control at N = 16: a discretisation error
+   * of 1.0e-4 rad, four times the sensor noise; a base inclination of
+   * 7e-5 rad "explained" part of it and passed the held-out test) */
+  double stop_nrms = 1.5 * out->sigma_j;
   out->stop_nrms = stop_nrms;
   for (int round = 1; round <= g.o.max_effects && out->n_kept < WR_DIAG_MAX_KEPT; ++round) {
     if (cur.after.nrms_theta < stop_nrms) {
-      say(&g, "NRMS %.4f is within 1.5 x the sensor noise (%.4f): nothing more to look for", cur.after.nrms_theta,
-          rec->noise / thmax);
+      say(&g, "NRMS %.4f is within 1.5 x the noise (%.4f: sensor %.4f with the model's own numerical and "
+          "discretisation error): nothing more to look for", cur.after.nrms_theta, out->sigma_j, rec->noise / thmax);
       break;
     }
     int first = out->n_trials;

@@ -176,7 +176,8 @@ typedef struct wr_diagnosis {
   double noise_nrms;      /* sensor noise over max|theta| [1] */
   double holdout_gain;    /* the held-out criterion used */
   double stop_nrms;       /* no effect is looked for once NRMS(theta) is below this (1.5 x the
-                             sensor noise over max|theta|) */
+                             noise sigma_J: the sensor's with the model's numerical and
+                             discretisation error, over max|theta|) */
   int n_search;           /* entries given the local search per round (<= 0: all) */
   wr_table series; /* t, theta_data, theta_declared, theta_final, residual_declared, residual_final */
 } wr_diagnosis;
