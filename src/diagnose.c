@@ -485,9 +485,11 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
   s.n_local = probe ? -1 : (en->np > 1 ? 3 : 2);
   s.max_evals = g->o.max_evals > 0 ? g->o.max_evals : 6 + 4 * nsearch;
   s.forced_max_evals = 20 + 12 * nsearch; /* the plain fit's own budget (fit.h) */
-  /* the search after the probe: the same start points, already run */
-  if (!probe && runs0 > 0)
-    for (int q = 0; q < s.n_starts; ++q) s.start_j[q] = fit_out->start_j[q];
+  /* The search runs the probe's start points again (10-25 runs an entry):
+   * a run's J depends on the fit's history (the release follows the best
+   * sensor offset so far), and reusing the probe's J instead moved the
+   * README's inclination record from NRMS 0.0008 to 0.0046 (0582995,
+   * reverted). */
   tr->j_before = cur->after.objective;
   tr->error_before = cur->after.nrms_theta;
   wr_error e2;

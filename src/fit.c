@@ -582,7 +582,6 @@ wr_status wr_fit(const wr_model_def *def, const wr_fit_extra *extra0, const wr_r
                  const wr_fit_spec *spec, wr_fit_result *out, wr_error *err) {
   if (!def || !rec || !spec || !out) return wr_error_set(err, WR_ERR_INPUT, "", NAN, "null argument");
   memset(out, 0, sizeof *out);
-  for (int q = 0; q < WR_FIT_MAX_STARTS; ++q) out->start_j[q] = NAN;
   if (spec->np < 1 || spec->np > WR_FIT_MAX_PARAMS)
     return wr_error_set(err, WR_ERR_INPUT, "--free", NAN, "give 1 to %d parameters to fit", WR_FIT_MAX_PARAMS);
   struct timespec t0, t1;
@@ -673,11 +672,7 @@ wr_status wr_fit(const wr_model_def *def, const wr_fit_extra *extra0, const wr_r
         double v = spec->starts[q - 1][omap[k]];
         su[q][k] = isfinite(v) ? to_unit(&c, k, v) : u[k];
       }
-      double known = spec->start_j[q - 1];
-      /* a known J is the same point run before: the local search from it
-       * runs it again first, which restores the best-point bookkeeping */
-      sj[q] = isfinite(known) && known > 0 ? known : objective((unsigned)os.np, su[q], NULL, &c);
-      out->start_j[q - 1] = sj[q];
+      sj[q] = objective((unsigned)os.np, su[q], NULL, &c);
     }
     int nl = spec->n_local < 0 ? 0 : (spec->n_local > 1 ? spec->n_local : 1);
     if (nl > ns) nl = ns;

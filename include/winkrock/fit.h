@@ -148,8 +148,6 @@ typedef struct wr_fit_spec {
                          group not yet searched from, so that the searches explore different
                          basins (0: no group; -1: always searched from, after the best) */
   int forced_max_evals; /* > 0: the budget of the searches from group -1 starts (default max_evals) */
-  double start_j[WR_FIT_MAX_STARTS]; /* > 0: J at start q is known (an earlier evaluation of the
-                         same point: diagnose's screening), so it is not run again */
 } wr_fit_spec;
 
 typedef struct wr_fit_result {
@@ -159,7 +157,6 @@ typedef struct wr_fit_result {
   double lo[WR_FIT_MAX_PARAMS], hi[WR_FIT_MAX_PARAMS];
   int at_bound[WR_FIT_MAX_PARAMS];
   wr_fit_metrics before, after;
-  double start_j[WR_FIT_MAX_STARTS]; /* J at each of the spec's start points (NaN: none) */
   wr_model_def def;   /* the fitted definition */
   wr_fit_extra extra; /* fitted nuisances */
   int runs, failed_runs;
