@@ -664,7 +664,7 @@ static double holdout(diag *g, const wr_fit_result *fit, int *runs) {
     wr_fit_extra x = r.extra;
     x.profile = 0; /* the nuisances as fitted on the other fold */
     if (wr_fit_evaluate(&r.def, &x, &g->fold[1 - f], g->o.use_channels, &m, NULL, &e2) != WR_OK) return NAN;
-    if (getenv("WR_DEBUG_HOLDOUT")) {
+    if (g->o.progress) { /* each fold's refit, for the report's reader */
       char v[300];
       size_t l = 0;
       v[0] = 0;
