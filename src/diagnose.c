@@ -248,6 +248,10 @@ static double numerical_noise(const wr_model_def *d, const wr_fit_extra *x, cons
   return theta_rms_diff(d, &fine, x, rec);
 }
 
+static const char *law_name(int law) {
+  return law == WR_DASHPOT_KELVIN_VOIGT ? "Kelvin-Voigt" : (law == WR_DASHPOT_HUNT_CROSSLEY ? "Hunt-Crossley" : "none");
+}
+
 /* ---- the loop's state ------------------------------------------------------------------- */
 typedef struct diag {
   const wr_model_def *def0; /* the case as declared */
@@ -362,7 +366,7 @@ static wr_status declared_fit(diag *g, wr_error *err) {
       continue;
     }
     out->law_j[dl.pad.law] = r.after.objective;
-    say(g, "declared fit, %s pad: NRMS %.4f (%d runs)", dl.pad.law == WR_DASHPOT_KELVIN_VOIGT ? "Kelvin-Voigt" : "Hunt-Crossley",
+    say(g, "declared fit, %s pad: NRMS %.4f (%d runs)", law_name(dl.pad.law),
         r.after.nrms_theta, r.runs);
     if (!have || r.after.objective < out->declared.after.objective) {
       if (have) g->alt = out->declared, g->have_alt = 1;
@@ -552,10 +556,51 @@ typedef struct round_tasks {
   wr_fit_result *fits;
 } round_tasks;
 
+/* entry e already among the tasks */
+static int has_entry(const round_tasks *r, int e) {
+  for (int k = 0; k < r->n; ++k)
+    if (r->e[k] == e) return 1;
+  return 0;
+}
+
 static void screen_task(void *ctx, int q) {
   round_tasks *r = ctx;
   screen(r->g, r->e[q], &r->g->out->trials[r->t[q]], r->cur, r->kept_ids, r->nkept, r->round, r->probe,
          &r->fits[r->e[q]]);
+}
+
+/* The refinement's start with the other pad law: d (fit's definition) and
+ * ps (fit's parameters) get that law, the base's physical parameters from
+ * the declared fit with it, and further start points. */
+static void other_law_start(diag *g, const wr_fit_result *fit, int nsearch, wr_model_def *d, wr_fit_spec *ps) {
+  d->pad.law = d->pad.law == WR_DASHPOT_KELVIN_VOIGT ? WR_DASHPOT_HUNT_CROSSLEY : WR_DASHPOT_KELVIN_VOIGT;
+  d->pad.hc_alpha = 0;
+  ps->max_evals = 20 + 12 * nsearch; /* from values that meant another law */
+  /* the base's physical parameters from the declared fit with that law
+   * (the bed's MFRM record: a Kelvin-Voigt pad at zeta 0.96 against the
+   * Hunt-Crossley 0.11 the effect was screened with) */
+  if (g->have_alt && g->alt.def.pad.law == d->pad.law)
+    for (int k = 0; k < g->base.np; ++k) {
+      wr_param_id id = g->base.ids[k];
+      wr_error e3;
+      if (!wr_param_profile_bit(id)) wr_param_set(d, NULL, id, wr_param_get(&g->alt.def, NULL, id), &e3);
+    }
+  /* further starts (one run each; the search goes from the best): the
+   * base as fitted with the effect, and the modulus as declared at half
+   * and twice critical damping (the declared fit with this law had no
+   * effect to lean on, so its base may be far off too) */
+  spec_starts_nan(ps);
+  int km = spec_index(ps, WR_PAR_PAD_MODULUS), kz = spec_index(ps, WR_PAR_PAD_DAMPING);
+  for (int k = 0; k < g->base.np; ++k) {
+    int q = spec_index(ps, g->base.ids[k]);
+    if (q >= 0 && !wr_param_profile_bit(g->base.ids[k])) ps->starts[0][q] = wr_param_get(&fit->def, NULL, g->base.ids[k]);
+  }
+  ps->n_starts = 1;
+  for (int b = 0; b < 2 && km >= 0 && kz >= 0; ++b) {
+    ps->starts[ps->n_starts][km] = g->def0->pad.modulus;
+    ps->starts[ps->n_starts++][kz] = b ? 2.0 : 0.5;
+  }
+  ps->n_local = 1;
 }
 
 /* A longer local search from a screened fit (the screening's is short):
@@ -577,36 +622,7 @@ static void refine(diag *g, wr_effect_trial *tr, wr_fit_result *fit) {
   int improved = 0;
   for (int l = 0; l < nlaw; ++l) {
     wr_model_def d = fit->def;
-    if (l == 1) {
-      d.pad.law = d.pad.law == WR_DASHPOT_KELVIN_VOIGT ? WR_DASHPOT_HUNT_CROSSLEY : WR_DASHPOT_KELVIN_VOIGT;
-      d.pad.hc_alpha = 0;
-      ps.max_evals = 20 + 12 * nsearch; /* from values that meant another law */
-      /* the base's physical parameters from the declared fit with that law
-       * (the bed's MFRM record: a Kelvin-Voigt pad at zeta 0.96 against the
-       * Hunt-Crossley 0.11 the effect was screened with) */
-      if (g->have_alt && g->alt.def.pad.law == d.pad.law)
-        for (int k = 0; k < g->base.np; ++k) {
-          wr_param_id id = g->base.ids[k];
-          wr_error e3;
-          if (!wr_param_profile_bit(id)) wr_param_set(&d, NULL, id, wr_param_get(&g->alt.def, NULL, id), &e3);
-        }
-      /* further starts (one run each; the search goes from the best): the
-       * base as fitted with the effect, and the modulus as declared at half
-       * and twice critical damping (the declared fit with this law had no
-       * effect to lean on, so its base may be far off too) */
-      spec_starts_nan(&ps);
-      int km = spec_index(&ps, WR_PAR_PAD_MODULUS), kz = spec_index(&ps, WR_PAR_PAD_DAMPING);
-      for (int k = 0; k < g->base.np; ++k) {
-        int q = spec_index(&ps, g->base.ids[k]);
-        if (q >= 0 && !wr_param_profile_bit(g->base.ids[k])) ps.starts[0][q] = wr_param_get(&fit->def, NULL, g->base.ids[k]);
-      }
-      ps.n_starts = 1;
-      for (int b = 0; b < 2 && km >= 0 && kz >= 0; ++b) {
-        ps.starts[ps.n_starts][km] = g->def0->pad.modulus;
-        ps.starts[ps.n_starts++][kz] = b ? 2.0 : 0.5;
-      }
-      ps.n_local = 1;
-    }
+    if (l == 1) other_law_start(g, fit, nsearch, &d, &ps);
     wr_fit_result pr;
     wr_error e2;
     if (fit_counted(g, &d, &fit->extra, g->rec, &ps, &pr, &tr->runs, &e2) != WR_OK ||
@@ -623,7 +639,7 @@ static void refine(diag *g, wr_effect_trial *tr, wr_fit_result *fit) {
   for (int k = 0; k < tr->np; ++k) tr->value[k] = wr_param_get(&fit->def, &fit->extra, tr->ids[k]);
   tr->dbic = dbic(tr->j_after, tr->j_before, g->out->sigma_j, g->rec->n, tr->np);
   say(g, "refined %-38s NRMS %.4f, dBIC %.1f (%s pad)", wr_effect_name(tr->effect), tr->error_after, tr->dbic,
-      fit->def.pad.law == WR_DASHPOT_KELVIN_VOIGT ? "Kelvin-Voigt" : "Hunt-Crossley");
+      law_name(fit->def.pad.law));
 }
 
 static void refine_task(void *ctx, int q) {
@@ -878,9 +894,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
         int pick = -1;
         for (int q = 0; q < job.n; ++q) {
           const wr_effect_trial *t = &out->trials[job.t[q]];
-          int taken = 0;
-          for (int k = 0; k < sj.n; ++k) taken |= sj.e[k] == job.e[q];
-          if (taken || !t->applicable || !isfinite(t->dbic)) continue;
+          if (has_entry(&sj, job.e[q]) || !t->applicable || !isfinite(t->dbic)) continue;
           if (pick < 0 || t->dbic < out->trials[job.t[pick]].dbic) pick = q;
         }
         if (pick < 0) break;
@@ -894,9 +908,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
        * 0.0046) */
       for (int q = 0; q < job.n && sj.n < 64; ++q) {
         const wr_effect_trial *t = &out->trials[job.t[q]];
-        int taken = 0;
-        for (int k = 0; k < sj.n; ++k) taken |= sj.e[k] == job.e[q];
-        if (!taken && t->applicable && t->points) sj.e[sj.n] = job.e[q], sj.t[sj.n] = job.t[q], sj.n++;
+        if (!has_entry(&sj, job.e[q]) && t->applicable && t->points) sj.e[sj.n] = job.e[q], sj.t[sj.n] = job.t[q], sj.n++;
       }
       run_parallel(&g, sj.n, screen_task, &sj);
     }
@@ -912,9 +924,8 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
       for (int pass = 0; pass < 3; ++pass) {
         int pick = -1;
         for (int e = 0; e < ne && e < 64; ++e) {
-          int t = trial_of[e], taken = 0;
-          for (int q = 0; q < rj.n; ++q) taken |= rj.e[q] == e;
-          if (t < 0 || taken || !(out->trials[t].dbic < g.o.bic_threshold)) continue;
+          int t = trial_of[e];
+          if (t < 0 || has_entry(&rj, e) || !(out->trials[t].dbic < g.o.bic_threshold)) continue;
           if (pick < 0 || out->trials[t].dbic < out->trials[trial_of[pick]].dbic) pick = e;
         }
         if (pick >= 0) rj.e[rj.n] = pick, rj.t[rj.n] = trial_of[pick], rj.n++;
@@ -1113,10 +1124,6 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
 }
 
 /* ---- reports ----------------------------------------------------------------------------- */
-static const char *law_name(int law) {
-  return law == WR_DASHPOT_KELVIN_VOIGT ? "Kelvin-Voigt" : (law == WR_DASHPOT_HUNT_CROSSLEY ? "Hunt-Crossley" : "none");
-}
-
 static double noise_nrms(const wr_diagnosis *d) { return d->noise_nrms > 0 ? d->noise_nrms : NAN; }
 
 static void fmt_values(const wr_effect_trial *t, const wr_model_def *d, char *buf, size_t n) {
