@@ -25,6 +25,7 @@ typedef struct bench_opts {
   const char *spacing, *integration; /* NULL: the case's */
   int ns[16], nn;                    /* spring counts (nn = 0: the default list) */
   double rtol;                       /* > 0: overrides the case's solver.rtol */
+  int formulation, tangential;       /* -1: the case's */
 } bench_opts;
 static int bench_case(const char *case_path, const bench_opts *o, int repeat, int quick);
 static int bench_anatomy(const char *case_path, const bench_opts *o);
@@ -32,7 +33,7 @@ static int bench_modes(const char *case_path, const bench_opts *o, int repeat, i
 
 int cli_bench(int argc, char **argv) {
   const char *case_path = NULL;
-  bench_opts o = {NULL, NULL, {0}, 0, 0.0};
+  bench_opts o = {NULL, NULL, {0}, 0, 0.0, -1, -1};
   int repeat = 3, quick = 0, modes_only = 0, anatomy = 0;
   for (int i = 2; i < argc; ++i) {
     if (!strcmp(argv[i], "--quick")) quick = 1;
@@ -55,7 +56,9 @@ int cli_bench(int argc, char **argv) {
       }
     } else if (!strcmp(argv[i], "--modes")) modes_only = 1;
     else if (!strcmp(argv[i], "--anatomy")) anatomy = 1;
-    else if (!strcmp(argv[i], "--rtol") && i + 1 < argc) {
+    else if (!strcmp(argv[i], "--formulation") && i + 1 < argc) {
+      if (cli_parse_formulation(argv[++i], &o.formulation, &o.tangential)) return EXIT_USAGE;
+    } else if (!strcmp(argv[i], "--rtol") && i + 1 < argc) {
       char *end;
       o.rtol = strtod(argv[++i], &end);
       if (*end || !(o.rtol > 0 && o.rtol < 1)) {
@@ -64,7 +67,8 @@ int cli_bench(int argc, char **argv) {
       }
     } else {
       fprintf(stderr, "usage: winkrock bench [--case CASE] [--repeat R] [--spacing S] "
-                      "[--integration point|cell] [--springs N1,N2,..] [--rtol R] [--modes] "
+                      "[--integration point|cell] [--springs N1,N2,..] [--rtol R] "
+                      "[--formulation full|condensed|condensed-lumped] [--modes] "
                       "[--anatomy] [--quick]\n");
       return EXIT_USAGE;
     }
@@ -95,6 +99,10 @@ static int load_bench_case(const char *case_path, const bench_opts *o, wr_case *
     return cli_exit_for(err.status);
   }
   if (o->rtol > 0) c.model.solver.rtol = o->rtol;
+  if (o->formulation >= 0) {
+    c.model.solver.formulation = (wr_formulation)o->formulation;
+    c.model.solver.tangential = (wr_tangential_element)o->tangential;
+  }
   if (spacing) {
     if (!strcmp(spacing, "uniform")) c.model.pad.spacing = WR_SPACING_UNIFORM;
     else if (!strcmp(spacing, "cosine")) c.model.pad.spacing = WR_SPACING_COSINE;

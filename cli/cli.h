@@ -20,6 +20,8 @@ enum {
 int cli_exit_for(wr_status st);
 void cli_error(const wr_error *err);
 int cli_bench(int argc, char **argv);
+/* --formulation full | condensed | condensed-lumped into WR_FORMULATION_*, WR_TANGENTIAL_* */
+int cli_parse_formulation(const char *v, int *form, int *tang);
 /* measured records (cli/measured.c) */
 int cli_synth(int argc, char **argv);
 int cli_analyze(int argc, char **argv);

@@ -55,6 +55,8 @@ static const char *usage_text =
     "  --springs N   override pad.springs\n"
     "  --duration S  override solver.duration [s]\n"
     "  --rtol R      override solver.rtol\n"
+    "  --formulation F  full (spring forces as unknowns), condensed (forces from the state),\n"
+    "                condensed-lumped (and one base tangential element): solver.formulation\n"
     "  --quiet       no summary on stdout\n"
     "  --plot        after writing the CSVs, draw the figures (plots/wrplot: Python 3 with\n"
     "                matplotlib and numpy) into the output folder [run, compare, pushover, predict]\n"
@@ -143,14 +145,26 @@ int cli_mkdirs(const char *path) {
 typedef struct opts {
   const char *case_path, *model, *out;
   int springs, quiet, plot;
+  int formulation;   /* -1: the case's; else WR_FORMULATION_* */
+  int tangential;    /* -1: the case's; else WR_TANGENTIAL_* */
   double duration, rtol;
 } opts;
+
+/* --formulation full | condensed | condensed-lumped */
+int cli_parse_formulation(const char *v, int *form, int *tang) {
+  if (!strcmp(v, "full")) { *form = WR_FORMULATION_FULL; *tang = WR_TANGENTIAL_SPRINGS; return 0; }
+  if (!strcmp(v, "condensed")) { *form = WR_FORMULATION_CONDENSED; *tang = WR_TANGENTIAL_SPRINGS; return 0; }
+  if (!strcmp(v, "condensed-lumped")) { *form = WR_FORMULATION_CONDENSED; *tang = WR_TANGENTIAL_LUMPED; return 0; }
+  fprintf(stderr, "winkrock: --formulation must be full, condensed or condensed-lumped, got '%s'\n", v);
+  return -1;
+}
 
 static int parse_opts(int argc, char **argv, opts *o) {
   memset(o, 0, sizeof *o);
   o->model = "winkler";
   o->duration = NAN;
   o->rtol = NAN;
+  o->formulation = o->tangential = -1;
   for (int i = 2; i < argc; ++i) {
     const char *a = argv[i];
     const char *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -161,6 +175,9 @@ static int parse_opts(int argc, char **argv, opts *o) {
       char *end;
       if (!strcmp(a, "--model")) o->model = v;
       else if (!strcmp(a, "--out")) o->out = v;
+      else if (!strcmp(a, "--formulation")) {
+        if (cli_parse_formulation(v, &o->formulation, &o->tangential)) return -1;
+      }
       else if (!strcmp(a, "--springs")) {
         long n = strtol(v, &end, 10);
         if (*end || n < 2 || n > 1000000) { fprintf(stderr, "winkrock: --springs needs a whole number >= 2, got '%s'\n", v); return -1; }
@@ -189,6 +206,10 @@ static int load_case(const opts *o, wr_case *c) {
   if (o->springs) c->model.pad.n_springs = o->springs;
   if (isfinite(o->duration)) c->model.solver.duration = o->duration;
   if (isfinite(o->rtol)) c->model.solver.rtol = o->rtol;
+  if (o->formulation >= 0) {
+    c->model.solver.formulation = (wr_formulation)o->formulation;
+    c->model.solver.tangential = (wr_tangential_element)o->tangential;
+  }
   if (!c->model.name[0]) snprintf(c->model.name, sizeof c->model.name, "case");
   return 0;
 }

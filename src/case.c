@@ -316,8 +316,17 @@ static wr_status parse_solver(parser *p, yaml_node_t *sn) {
   wr_solver_def *s = &p->c->model.solver;
   static const char *const keys[] = {"rtol", "atol", "duration", "output_rate", "max_steps",
                                      "ordering", "suppress_alg", "body_weighting",
-                                     "max_nonlin_iters", "balance_tolerance", NULL};
+                                     "max_nonlin_iters", "balance_tolerance", "formulation",
+                                     "tangential", NULL};
   TRY(check_keys(p, sn, "solver", keys));
+  static const char *const form[] = {"full", "condensed", NULL};
+  int fv = (int)s->formulation;
+  TRY(parse_enum(p, sn, "solver", "formulation", form, &fv));
+  s->formulation = (wr_formulation)fv;
+  static const char *const tang[] = {"springs", "lumped", NULL};
+  int tv = (int)s->tangential;
+  TRY(parse_enum(p, sn, "solver", "tangential", tang, &tv));
+  s->tangential = (wr_tangential_element)tv;
   TRY(get_num(p, sn, "solver", "rtol", &s->rtol, NULL));
   TRY(get_num(p, sn, "solver", "atol", &s->atol_angle, NULL));
   TRY(get_num(p, sn, "solver", "duration", &s->duration, NULL));

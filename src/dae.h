@@ -53,7 +53,12 @@ typedef struct wr_foundation {
   double omega_v;     /* vertical pad mode of the body [rad/s] */
   double d_static;    /* static penetration under the weight [L] */
   long off;           /* index of spring 0's first unknown */
-  int per;            /* unknowns per spring: 1 (f_n) or 3 (f_n, f_t, e) */
+  int per;            /* unknowns per spring: full 1 (f_n) or 3 (f_n, f_t, e);
+                         condensed 0, or 1 (e) with per-spring tangential elements */
+  int condensed;      /* forces are explicit functions of the state (no f_n, f_t unknowns) */
+  int lumped;         /* condensed, one base tangential element: its e at off + per n */
+  long nunk;          /* the foundation's unknowns: per n + lumped */
+  double kt_sum, ct_sum; /* the lumped element's stiffness and dashpot (sums over the springs) */
 } wr_foundation;
 
 /* Kinematics of a base point at body-frame s: vector from CG to the point. */
@@ -146,6 +151,13 @@ double wr_foundation_normal_law(const wr_foundation *f, int i, double pen, doubl
  * rx(s_i) F + cos th first_moment; d_yg: dF/dyg.  Either may be NULL. */
 double wr_foundation_force(const wr_model *m, int i, const double *y, double *first_moment,
                            double *d_yg);
+/* Spring i's normal force in a DAE state: the unknown f_n (full formulation)
+ * or the law at the state (condensed). */
+double wr_foundation_fn(const wr_model *m, int i, const double *y);
+/* Put the static forces of spring i and the common tangential deformation e
+ * into a state (what each formulation keeps as unknowns; the lumped element
+ * gets e once). */
+void wr_foundation_set_static(const wr_model *m, int i, double fn, double ft, double e, double *y);
 typedef struct wr_foundation_energy {
   double spring_n, spring_t;   /* stored elastic energy [F L] */
   double power_pad, power_friction; /* dissipation rates [F L/s] */

@@ -84,7 +84,28 @@
  * exactly 0 without a dashpot).  Unlike a point spring's, the cell's force is
  * nonlinear in the state, so IDA's Newton leaves f_n - F(y) at its tolerance;
  * that mismatch (the work of f_n - F) is numerical and shows in the balance
- * error, not in the dissipation. */
+ * error, not in the dissipation.
+ *
+ * Condensed formulation (solver.formulation: condensed; docs/condensed.md).
+ * f_n = F_i(y) and f_t = -T_i(e, X', F_i) are not unknowns: they are put
+ * straight into the body rows, and only e stays (differential).  With
+ * G_q = dRn/dq = -dF/dq for q in (yg, th, vy, om) (the full rows' entries
+ * above) and T = clamp(kt e + ct g X', -mu F, mu F), t_e, t_x, t_F its partials:
+ *   R3 += T       R4 -= F       R5 -= rx F + cos th Q + ry T
+ *   R3: q -t_F G_q; e t_e; vx t_x; om -t_x ry; th -t_x om rx
+ *   R4: q G_q        R5: q rx G_q + (Q entries as above) + ry t_F G_q;
+ *       e -ry t_e; vx -ry t_x; om ry^2 t_x; th ry F + ry t_x om rx - rx T
+ *   Re = e' - H(F) X' + psi(e, F)/tau: as above, with its f_n entry
+ *       (psi_F/tau - X' dH/dF) carried to q through -G_q.
+ * Lumped tangential element (solver.tangential: lumped, condensed only): one
+ * e for the whole base, at the base centre s = 0 (X' = vx - om ry(0), arm
+ * ry(0)), kt = sum kt_i, ct = sum ct_i, capped by mu sum F_i, its dashpot
+ * scaled by g = sum F_i / W; its tracking H ramps in over the first 0.1 W of
+ * the total normal force (over W itself, as a spring's does, the total force
+ * of a rocking body, swinging about W, would cross the ramp's end at every
+ * swing).  Its entries are those of one spring with F -> sum F_i and
+ * G -> sum G_i.  Stored energy 1/2 kt e^2, dissipation -f_t X' - kt e e', as
+ * a spring's. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -205,7 +226,16 @@ wr_status wr_foundation_build(wr_model *m, wr_error *err) {
   f->mu = p->friction;
   f->tau = p->slip_time > 0 ? p->slip_time : (2 * M_PI / f->omega_v) / 20.0;
   f->off = WR_NBODY;
-  f->per = f->tangential ? 3 : 1;
+  f->condensed = m->def.solver.formulation == WR_FORMULATION_CONDENSED;
+  f->lumped = f->condensed && m->def.solver.tangential == WR_TANGENTIAL_LUMPED;
+  if (!f->condensed) f->per = f->tangential ? 3 : 1;
+  else f->per = (f->tangential && !f->lumped) ? 1 : 0;
+  f->nunk = (long)f->per * n + ((f->lumped && f->tangential) ? 1 : 0);
+  f->kt_sum = f->ct_sum = 0;
+  for (int j = 0; j < n; ++j) {
+    f->kt_sum += f->kt[j];
+    f->ct_sum += f->ct[j];
+  }
   return WR_OK;
 }
 
@@ -247,47 +277,64 @@ double wr_foundation_normal_law(const wr_foundation *f, int i, double pen, doubl
   return law_eval(f->law, f->k[i], f->c[i], f->d_static, pen, pen_rate, d_pen, d_rate);
 }
 
+/* a tangential element's constants: one spring's, or the lumped base's */
+typedef struct tpar {
+  double kt, ct, fst, mu;
+  double framp;      /* normal force over which the tracking H ramps in */
+} tpar;
+static tpar spring_tpar(const wr_foundation *f, int i) {
+  double fst = f->k[i] * f->d_static;
+  return (tpar){f->kt[i], f->ct[i], fst, f->mu, fst};
+}
+/* the lumped element: its static force is the weight W; H ramps in over the
+ * first LUMPED_RAMP W of the total normal force (over W itself, rocking,
+ * whose total normal force swings about W, would cross the ramp's end at
+ * every step of the swing) */
+#define LUMPED_RAMP 0.1
+static tpar lumped_tpar(const wr_foundation *f) {
+  double fst = f->k_total * f->d_static;
+  return (tpar){f->kt_sum, f->ct_sum, fst, f->mu, LUMPED_RAMP * fst};
+}
+
 /* slip excess psi(e, f_n) and its partials */
-static double slip_excess(const wr_foundation *f, int i, double e, double fn, double *d_e,
-                          double *d_fn) {
-  double kt = f->kt[i];
+static double slip_excess(const tpar *p, double e, double fn, double *d_e, double *d_fn) {
   *d_e = *d_fn = 0.0;
   if (!(fn > 0)) { /* lifted: the elastic part relaxes linearly to zero */
     *d_e = 1.0;
     return e;
   }
-  double lim = f->mu * fn / kt;
+  double lim = p->mu * fn / p->kt;
   if (fabs(e) <= lim) return 0.0;
   *d_e = 1.0;
-  *d_fn = -copysign(f->mu / kt, e);
+  *d_fn = -copysign(p->mu / p->kt, e);
   return copysign(fabs(e) - lim, e);
 }
 
 /* H(f_n): how far the elastic deformation follows the contact point */
-static double tracking(const wr_foundation *f, int i, double fn, double *d_fn) {
-  double fst = f->k[i] * f->d_static, h = fn / fst;
-  if (d_fn) *d_fn = (fn > 0 && h < 1) ? 1.0 / fst : 0.0;
+static double tracking(const tpar *p, double fn, double *d_fn) {
+  double h = fn / p->framp;
+  if (d_fn) *d_fn = (fn > 0 && h < 1) ? 1.0 / p->framp : 0.0;
   return fn > 0 ? (h < 1 ? h : 1.0) : 0.0;
 }
 
 /* clamp(kt e + ct g X', -mu fn, mu fn) and its partials in e, X' and fn */
 typedef struct tforce { double v, d_e, d_x, d_fn; } tforce;
-static tforce tangential_force(const wr_foundation *f, int i, double e, double xd, double fn) {
+static tforce tangential_force(const tpar *p, double e, double xd, double fn) {
   tforce t = {0, 0, 0, 0};
   if (!(fn > 0)) return t; /* no normal force, no tangential force */
-  double fst = f->k[i] * f->d_static, g = fn / fst, cap = f->mu * fn;
-  double trial = f->kt[i] * e + f->ct[i] * g * xd;
+  double g = fn / p->fst, cap = p->mu * fn;
+  double trial = p->kt * e + p->ct * g * xd;
   if (trial > cap) {
     t.v = cap;
-    t.d_fn = f->mu;
+    t.d_fn = p->mu;
   } else if (trial < -cap) {
     t.v = -cap;
-    t.d_fn = -f->mu;
+    t.d_fn = -p->mu;
   } else {
     t.v = trial;
-    t.d_e = f->kt[i];
-    t.d_x = f->ct[i] * g;
-    t.d_fn = f->ct[i] * xd / fst;
+    t.d_e = p->kt;
+    t.d_x = p->ct * g;
+    t.d_fn = p->ct * xd / p->fst;
   }
   return t;
 }
@@ -395,79 +442,201 @@ double wr_foundation_force(const wr_model *m, int i, const double *y, double *fi
   return v;
 }
 
+/* Spring i's normal force from the state and its partials.  The columns of
+ * G and MQ are (yg, th, vy, om): G = dRn/dq = -dF/dq (Rn = f_n - F), and, for
+ * a cell, MQ = the moment row's entries of -cos th Q(y) (zero for a point
+ * spring). */
+static const long NCOL[4] = {Y_YG, Y_TH, Y_VY, Y_OM};
+typedef struct normal_eval {
+  double F, Q, G[4], MQ[4];
+} normal_eval;
+
+static void normal_at(const wr_foundation *f, const kin *k, int i, const double *y,
+                      wr_basepoint bp, int want_jac, normal_eval *o) {
+  double om = y[Y_OM];
+  if (f->cell) {
+    cell_sums c;
+    cell_integrate(f, k, i, y, want_jac, &c);
+    o->F = c.F;
+    o->Q = c.Q;
+    if (!want_jac) return;
+    o->G[0] = c.Fd;
+    o->G[1] = c.Fdx - om * c.Fry;
+    o->G[2] = c.Fr;
+    o->G[3] = c.Frx;
+    o->MQ[0] = k->c * c.Qd;
+    o->MQ[1] = k->s * c.Q + k->c * (c.Qdx - om * c.Qry);
+    o->MQ[2] = k->c * c.Qr;
+    o->MQ[3] = k->c * c.Qrx;
+    return;
+  }
+  double pd, pr;
+  o->F = wr_foundation_normal_law(f, i, -(y[Y_YG] + bp.ry), -(y[Y_VY] + om * bp.rx), &pd, &pr);
+  o->Q = 0.0;
+  if (!want_jac) return;
+  o->G[0] = pd;
+  o->G[1] = pd * bp.rx - pr * om * bp.ry;
+  o->G[2] = pr;
+  o->G[3] = pr * bp.rx;
+  for (int q = 0; q < 4; ++q) o->MQ[q] = 0.0;
+}
+
+double wr_foundation_fn(const wr_model *m, int i, const double *y) {
+  const wr_foundation *f = &m->fnd;
+  if (!f->condensed) return y[f->off + (long)f->per * i];
+  return wr_foundation_force(m, i, y, NULL, NULL);
+}
+
+void wr_foundation_set_static(const wr_model *m, int i, double fn, double ft, double e, double *y) {
+  const wr_foundation *f = &m->fnd;
+  long r = f->off + (long)f->per * i;
+  if (!f->condensed) {
+    y[r] = fn;
+    if (f->tangential) {
+      y[r + 1] = ft;
+      y[r + 2] = e;
+    }
+  } else if (f->tangential && !f->lumped) {
+    y[r] = e;
+  } else if (f->lumped) {
+    y[f->off] = e;
+  }
+}
+
+/* index of the tangential deformation of spring i (or of the lumped element) */
+static inline long e_index(const wr_foundation *f, int i) {
+  if (f->lumped) return f->off + (long)f->per * f->n;
+  return f->off + (long)f->per * i + (f->condensed ? 0 : 2);
+}
+
+/* the residual of a tangential element (e at index re, its force T on the
+ * body along x with the contact point's velocity xd) */
+static double tangential_row(const tpar *p, double tau, double e, double ep, double xd,
+                             double fn) {
+  double pe, pf;
+  return ep - tracking(p, fn, NULL) * xd + slip_excess(p, e, fn, &pe, &pf) / tau;
+}
+
 void wr_foundation_residual(const wr_model *m, const double *y, const double *yp, double *res) {
   const wr_foundation *f = &m->fnd;
   kin k = kin_of(m, y);
-  double om = y[Y_OM], vx = y[Y_VX], vy = y[Y_VY], yg = y[Y_YG];
+  double om = y[Y_OM], vx = y[Y_VX];
   double sfn = 0, sft = 0, mom = 0;
+  int per_spring_t = f->tangential && !f->lumped;
   for (int i = 0; i < f->n; ++i) {
     long r = f->off + (long)f->per * i;
-    double dp, dr;
     wr_basepoint bp = kin_point(&k, f->s[i]);
-    double pen = -(yg + bp.ry), rate = -(vy + om * bp.rx);
-    double fn = y[r];
-    if (f->cell) {
-      cell_sums cs;
-      cell_integrate(f, &k, i, y, 0, &cs);
-      res[r] = fn - cs.F;
-      mom += k.c * cs.Q;
-    } else {
-      res[r] = fn - wr_foundation_normal_law(f, i, pen, rate, &dp, &dr);
-    }
+    normal_eval ne;
+    normal_at(f, &k, i, y, bp, 0, &ne);
+    double fn = f->condensed ? ne.F : y[r];
+    if (!f->condensed) res[r] = fn - ne.F;
+    if (f->cell) mom += k.c * ne.Q; /* (two sums, in this order: the full DAE's results of before) */
     sfn += fn;
     mom += bp.rx * fn;
-    if (f->tangential) {
-      double ft = y[r + 1], e = y[r + 2], pe, pf, xd = vx - om * bp.ry;
-      res[r + 1] = ft + tangential_force(f, i, e, xd, fn).v;
-      res[r + 2] = yp[r + 2] - tracking(f, i, fn, NULL) * xd + slip_excess(f, i, e, fn, &pe, &pf) / f->tau;
+    if (per_spring_t) {
+      tpar tp = spring_tpar(f, i);
+      long re = e_index(f, i);
+      double e = y[re], xd = vx - om * bp.ry;
+      double T = tangential_force(&tp, e, xd, fn).v;
+      double ft = f->condensed ? -T : y[r + 1];
+      if (!f->condensed) res[r + 1] = ft + T;
+      res[re] = tangential_row(&tp, f->tau, e, yp[re], xd, fn);
       sft += ft;
       mom -= bp.ry * ft;
     }
+  }
+  if (f->lumped && f->tangential) {
+    tpar tp = lumped_tpar(f);
+    long re = e_index(f, 0);
+    wr_basepoint b0 = kin_point(&k, 0.0);
+    double e = y[re], xd = vx - om * b0.ry;
+    double ft = -tangential_force(&tp, e, xd, sfn).v;
+    res[re] = tangential_row(&tp, f->tau, e, yp[re], xd, sfn);
+    sft += ft;
+    mom -= b0.ry * ft;
   }
   res[Y_VX] -= sft;
   res[Y_VY] -= sfn;
   res[Y_OM] -= mom;
 }
 
+/* Jacobian of a condensed tangential element: its force T(e, X', F) enters
+ * R3 (+T) and R5 (-ry T); F depends on the state through dF/dq = -G[q].  The
+ * row of e: Re = e' - H(F) X' + psi(e, F)/tau. */
+static void condensed_tangential_jac(wr_emitter *e, double cj, const tpar *p, double tau,
+                                     long re, double ev, double xd, double fn, const double *G,
+                                     wr_basepoint bp, double om, double *th_entry) {
+  double dH, H = tracking(p, fn, &dH), pe, pf;
+  (void)slip_excess(p, ev, fn, &pe, &pf);
+  tforce t = tangential_force(p, ev, xd, fn);
+  /* dT/dq: e, vx, om, th directly; the normal force's path for every q */
+  wr_emit(e, Y_VX, re, t.d_e);
+  wr_emit(e, Y_VX, Y_VX, t.d_x);
+  wr_emit(e, Y_VX, Y_OM, -t.d_x * bp.ry);
+  wr_emit(e, Y_VX, Y_TH, -t.d_x * om * bp.rx);
+  wr_emit(e, Y_OM, re, -bp.ry * t.d_e);
+  wr_emit(e, Y_OM, Y_VX, -bp.ry * t.d_x);
+  wr_emit(e, Y_OM, Y_OM, bp.ry * t.d_x * bp.ry);
+  *th_entry += bp.ry * t.d_x * om * bp.rx - bp.rx * t.v;
+  double a = pf / tau - dH * xd;
+  for (int q = 0; q < 4; ++q) {
+    wr_emit(e, Y_VX, NCOL[q], -t.d_fn * G[q]);
+    wr_emit(e, Y_OM, NCOL[q], bp.ry * t.d_fn * G[q]);
+    wr_emit(e, re, NCOL[q], -a * G[q]);
+  }
+  wr_emit(e, re, re, cj + pe / tau);
+  wr_emit(e, re, Y_VX, -H);
+  wr_emit(e, re, Y_OM, H * bp.ry);
+  wr_emit(e, re, Y_TH, H * om * bp.rx);
+}
+
 void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const double *yp,
                             wr_emitter *e) {
   const wr_foundation *f = &m->fnd;
+  (void)yp;
   kin k = kin_of(m, y);
-  double om = y[Y_OM], vx = y[Y_VX], vy = y[Y_VY], yg = y[Y_YG];
+  double om = y[Y_OM], vx = y[Y_VX];
+  int per_spring_t = f->tangential && !f->lumped;
+  double sfn = 0, sG[4] = {0, 0, 0, 0}, th_lumped = 0;
   for (int i = 0; i < f->n; ++i) {
     long r = f->off + (long)f->per * i;
-    double pd, pr;
     wr_basepoint bp = kin_point(&k, f->s[i]);
-    double pen = -(yg + bp.ry), rate = -(vy + om * bp.rx);
-    double fn = y[r];
+    normal_eval ne;
+    normal_at(f, &k, i, y, bp, 1, &ne);
+    double fn = f->condensed ? ne.F : y[r];
     double th_entry = bp.ry * fn;
-    wr_emit(e, r, r, 1.0);
-    if (f->cell) {
-      cell_sums c;
-      cell_integrate(f, &k, i, y, 1, &c);
-      wr_emit(e, r, Y_YG, c.Fd);
-      wr_emit(e, r, Y_TH, c.Fdx - om * c.Fry);
-      wr_emit(e, r, Y_VY, c.Fr);
-      wr_emit(e, r, Y_OM, c.Frx);
-      /* the cell's moment about its node, cos th Q(y), in the moment row */
-      wr_emit(e, Y_OM, Y_YG, k.c * c.Qd);
-      wr_emit(e, Y_OM, Y_VY, k.c * c.Qr);
-      wr_emit(e, Y_OM, Y_OM, k.c * c.Qrx);
-      th_entry += k.s * c.Q + k.c * (c.Qdx - om * c.Qry);
+    if (!f->condensed) {
+      wr_emit(e, r, r, 1.0);
+      for (int q = 0; q < 4; ++q) wr_emit(e, r, NCOL[q], ne.G[q]);
+      wr_emit(e, Y_VY, r, -1.0);
+      wr_emit(e, Y_OM, r, -bp.rx);
     } else {
-      (void)wr_foundation_normal_law(f, i, pen, rate, &pd, &pr);
-      wr_emit(e, r, Y_YG, pd);
-      wr_emit(e, r, Y_TH, pd * bp.rx - pr * om * bp.ry);
-      wr_emit(e, r, Y_VY, pr);
-      wr_emit(e, r, Y_OM, pr * bp.rx);
+      /* R4 -= F, R5 -= rx F: the normal force's partials straight into the body rows */
+      for (int q = 0; q < 4; ++q) {
+        wr_emit(e, Y_VY, NCOL[q], ne.G[q]);
+        wr_emit(e, Y_OM, NCOL[q], bp.rx * ne.G[q]);
+      }
     }
-    wr_emit(e, Y_VY, r, -1.0);
-    wr_emit(e, Y_OM, r, -bp.rx);
-    if (f->tangential) {
+    if (f->cell) {
+      /* the cell's moment about its node, cos th Q(y), in the moment row */
+      wr_emit(e, Y_OM, Y_YG, ne.MQ[0]);
+      wr_emit(e, Y_OM, Y_VY, ne.MQ[2]);
+      wr_emit(e, Y_OM, Y_OM, ne.MQ[3]);
+      th_entry += ne.MQ[1];
+    }
+    sfn += fn;
+    for (int q = 0; q < 4; ++q) sG[q] += ne.G[q];
+    if (per_spring_t && f->condensed) {
+      tpar tp = spring_tpar(f, i);
+      long re = e_index(f, i);
+      condensed_tangential_jac(e, cj, &tp, f->tau, re, y[re], vx - om * bp.ry, fn, ne.G, bp, om,
+                               &th_entry);
+    } else if (per_spring_t) {
+      tpar tp = spring_tpar(f, i);
       double ft = y[r + 1], ev = y[r + 2], pe, pf, xd = vx - om * bp.ry;
-      double dH, H = tracking(f, i, fn, &dH);
-      (void)slip_excess(f, i, ev, fn, &pe, &pf);
-      tforce t = tangential_force(f, i, ev, xd, fn);
+      double dH, H = tracking(&tp, fn, &dH);
+      (void)slip_excess(&tp, ev, fn, &pe, &pf);
+      tforce t = tangential_force(&tp, ev, xd, fn);
       wr_emit(e, r + 1, r + 1, 1.0);
       wr_emit(e, r + 1, r + 2, t.d_e);
       wr_emit(e, r + 1, r, t.d_fn);
@@ -485,6 +654,14 @@ void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const
     }
     wr_emit(e, Y_OM, Y_TH, th_entry);
   }
+  if (f->lumped && f->tangential) {
+    tpar tp = lumped_tpar(f);
+    long re = e_index(f, 0);
+    wr_basepoint b0 = kin_point(&k, 0.0);
+    condensed_tangential_jac(e, cj, &tp, f->tau, re, y[re], vx - om * b0.ry, sfn, sG, b0, om,
+                             &th_lumped);
+    wr_emit(e, Y_OM, Y_TH, th_lumped);
+  }
 }
 
 void wr_foundation_energy_eval(const wr_model *m, const double *y, const double *yp,
@@ -492,36 +669,52 @@ void wr_foundation_energy_eval(const wr_model *m, const double *y, const double 
   const wr_foundation *f = &m->fnd;
   memset(out, 0, sizeof *out);
   kin k = kin_of(m, y);
-  double fs = 0;
+  double fs = 0, vx = y[Y_VX], om = y[Y_OM];
+  int per_spring_t = f->tangential && !f->lumped;
   /* vector from the CG to the base centre, to take moments about it */
   wr_basepoint c0 = kin_point(&k, 0.0);
   for (int i = 0; i < f->n; ++i) {
     long r = f->off + (long)f->per * i;
     wr_basepoint bp = kin_point(&k, f->s[i]);
-    double pen = -(y[Y_YG] + bp.ry), rate = -(y[Y_VY] + y[Y_OM] * bp.rx);
-    double fn = y[r], pp = pen > 0 ? pen : 0.0, q = 0.0;
+    double pen = -(y[Y_YG] + bp.ry), rate = -(y[Y_VY] + om * bp.rx);
+    double pp = pen > 0 ? pen : 0.0, q = 0.0, fn;
     if (f->cell) {
       cell_sums c;
       cell_integrate(f, &k, i, y, 0, &c);
       q = c.Q;
+      fn = f->condensed ? c.F : y[r];
       out->spring_n += c.E;
       out->power_pad += c.D;
     } else {
+      double pd, pr;
+      fn = f->condensed ? wr_foundation_normal_law(f, i, pen, rate, &pd, &pr) : y[r];
       out->spring_n += 0.5 * f->k[i] * pp * pp;
       out->power_pad += (fn - f->k[i] * pp) * rate;
     }
     out->fv += fn;
     fs += fn * f->s[i] + q;
     double ft = 0;
-    if (f->tangential) {
-      double ev = y[r + 2];
-      ft = y[r + 1];
+    if (per_spring_t) {
+      tpar tp = spring_tpar(f, i);
+      long re = e_index(f, i);
+      double ev = y[re], xd = vx - om * bp.ry;
+      ft = f->condensed ? -tangential_force(&tp, ev, xd, fn).v : y[r + 1];
       out->spring_t += 0.5 * f->kt[i] * ev * ev;
-      out->power_friction += -ft * (y[Y_VX] - y[Y_OM] * bp.ry) - f->kt[i] * ev * yp[r + 2];
+      out->power_friction += -ft * xd - f->kt[i] * ev * yp[re];
       out->fh += ft;
     }
     double dx = bp.rx - c0.rx, dy = bp.ry - c0.ry;
     out->moment_base += dx * fn + k.c * q - dy * ft;
+  }
+  if (f->lumped && f->tangential) {
+    /* the lumped element acts at the base centre: no moment about it */
+    tpar tp = lumped_tpar(f);
+    long re = e_index(f, 0);
+    double ev = y[re], xd = vx - om * c0.ry;
+    double ft = -tangential_force(&tp, ev, xd, out->fv).v;
+    out->spring_t += 0.5 * f->kt_sum * ev * ev;
+    out->power_friction += -ft * xd - f->kt_sum * ev * yp[re];
+    out->fh += ft;
   }
   out->cop = out->fv > 0 ? fs / out->fv : NAN;
 }

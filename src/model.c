@@ -136,6 +136,13 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
           "max_nonlin_iters must be 1..100");
   REQUIRE(isfinite(s->balance_tolerance) && s->balance_tolerance > 0, "solver.balance_tolerance",
           "balance tolerance must be positive");
+  REQUIRE(s->formulation == WR_FORMULATION_FULL || s->formulation == WR_FORMULATION_CONDENSED,
+          "solver.formulation", "formulation must be full or condensed");
+  REQUIRE(s->tangential == WR_TANGENTIAL_SPRINGS ||
+              (s->tangential == WR_TANGENTIAL_LUMPED && s->formulation == WR_FORMULATION_CONDENSED),
+          "solver.tangential",
+          "a lumped tangential element needs solver.formulation: condensed (got %s)",
+          s->formulation == WR_FORMULATION_FULL ? "full" : "condensed");
   REQUIRE(s->klu_ordering >= 0 && s->klu_ordering <= 2, "solver.ordering",
           "KLU ordering must be amd, colamd or natural");
   REQUIRE(d->n_sensors >= 0 && d->n_sensors <= WR_MAX_SENSORS, "sensors", "at most %d sensors",
@@ -241,7 +248,7 @@ wr_status wr_model_create(const wr_model_def *def, wr_model **out, wr_error *err
   if (st != WR_OK) goto fail;
   st = wr_flex_build(m, err);
   if (st != WR_OK) goto fail;
-  m->flx.off = WR_NBODY + (long)m->fnd.per * m->fnd.n + (long)m->tdn.per * m->tdn.n;
+  m->flx.off = WR_NBODY + m->fnd.nunk + (long)m->tdn.per * m->tdn.n;
   st = wr_attached_build(m, err);
   if (st != WR_OK) goto fail;
   m->att.off = m->flx.off + 2L * m->flx.n;

@@ -61,7 +61,13 @@ static int ewt_fn(N_Vector yy, N_Vector ew, void *ud) {
                                       m->atol_vel_xy, m->atol_vel_xy, m->atol_om};
   for (int i = 0; i < WR_NBODY; ++i) w[i] = body_scale / (rtol * fabs(y[i]) + atol_body[i]);
   const wr_foundation *f = &m->fnd;
-  for (int i = 0; i < f->n; ++i) {
+  for (int i = 0; i < f->n && f->condensed; ++i)
+    if (f->tangential && !f->lumped) {
+      long r = f->off + (long)f->per * i;
+      w[r] = 1.0 / (rtol * fabs(y[r]) + m->atol_e);
+    }
+  if (f->lumped && f->tangential) w[f->off] = 1.0 / (rtol * fabs(y[f->off]) + m->atol_e);
+  for (int i = 0; i < f->n && !f->condensed; ++i) {
     long r = f->off + (long)f->per * i;
     /* a spring's forces to the force its own position tolerance makes,
      * k_i atol_len (= kt_i atol_e), as the tangential deformation already is:
@@ -371,7 +377,7 @@ static int compute_rest(const wr_model *m, rest_state *rest) {
   yr[Y_XG] = m->rest_xg;
   wr_foundation_energy fr;
   for (int i = 0; i < m->fnd.n; ++i)
-    yr[m->fnd.off + (long)m->fnd.per * i] = wr_foundation_force(m, i, yr, NULL, NULL);
+    wr_foundation_set_static(m, i, wr_foundation_force(m, i, yr, NULL, NULL), 0.0, 0.0, yr);
   wr_foundation_energy_eval(m, yr, yr, &fr);
   *rest = (rest_state){yr[Y_XG], yr[Y_YG], wr_body_gravity(m, yr), fr.spring_n};
   free(yr);
@@ -483,7 +489,7 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
 
   double *idv = N_VGetArrayPointer(id);
   for (long i = 0; i < neq; ++i) idv[i] = 1.0;
-  for (int i = 0; i < m->fnd.n; ++i) {
+  for (int i = 0; i < m->fnd.n && !m->fnd.condensed; ++i) {
     long k = m->fnd.off + (long)m->fnd.per * i;
     idv[k] = 0.0;
     if (m->fnd.tangential) idv[k + 1] = 0.0;

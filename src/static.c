@@ -91,21 +91,39 @@ typedef struct {
   double A, ryP, fx_tendon;
 } shear_ctx;
 
+static double capped(double kt, double e, double lim) {
+  double t = kt * e;
+  return -(t > lim ? lim : (t < -lim ? -lim : t));
+}
+
 static double shear_force(const shear_ctx *c, int i, double e) {
   const wr_foundation *f = &c->m->fnd;
   if (!(c->fn[i] > 0)) return 0.0;
-  double lim = f->mu * c->fn[i], t = f->kt[i] * e;
-  return -(t > lim ? lim : (t < -lim ? -lim : t));
+  return capped(f->kt[i], e, f->mu * c->fn[i]);
+}
+
+/* the lumped element (condensed formulation): one spring at the base centre,
+ * capped by mu times the total normal force */
+static double lumped_force(const shear_ctx *c, double e) {
+  const wr_foundation *f = &c->m->fnd;
+  double sfn = 0;
+  for (int i = 0; i < f->n; ++i) sfn += c->fn[i];
+  return sfn > 0 ? capped(f->kt_sum, e, f->mu * sfn) : 0.0;
 }
 
 /* horizontal imbalance with the jack carrying the moment */
 static double shear_balance(const shear_ctx *c, double e, double theta, double *jack) {
   const wr_foundation *f = &c->m->fnd;
   double sft = 0, sryft = 0;
-  for (int i = 0; i < f->n; ++i) {
-    double ft = shear_force(c, i, e);
-    sft += ft;
-    sryft += wr_body_point(c->m, f->s[i], 0.0, theta).ry * ft;
+  if (f->lumped) {
+    sft = lumped_force(c, e);
+    sryft = wr_body_point(c->m, 0.0, 0.0, theta).ry * sft;
+  } else {
+    for (int i = 0; i < f->n; ++i) {
+      double ft = shear_force(c, i, e);
+      sft += ft;
+      sryft += wr_body_point(c->m, f->s[i], 0.0, theta).ry * ft;
+    }
   }
   *jack = (c->A - sryft) / c->ryP;
   return sft + *jack + c->m->def.body.mass * c->m->gx + c->fx_tendon;
@@ -147,7 +165,7 @@ wr_status wr_static_initial(const wr_model *m, double theta, double *y, double *
     fn[i] = wr_foundation_force(m, i, y, &q, NULL); /* velocities are 0 here */
     A += bp.rx * fn[i] + cos(theta) * q;
     sfn += fn[i];
-    y[f->off + (long)f->per * i] = fn[i];
+    wr_foundation_set_static(m, i, fn[i], 0.0, 0.0, y);
   }
   A += tmom;
   if (m->att.on) {
@@ -165,6 +183,7 @@ wr_status wr_static_initial(const wr_model *m, double theta, double *y, double *
     double emax = 0, jack;
     for (int i = 0; i < f->n; ++i)
       if (fn[i] > 0) emax = fmax(emax, f->mu * fn[i] / f->kt[i]);
+    if (f->lumped) emax = fmax(emax, f->mu * sfn / f->kt_sum);
     double lo = -emax * 1.000001, hi = emax * 1.000001;
     double hlo = shear_balance(&c, lo, theta, &jack), hhi = shear_balance(&c, hi, theta, &jack);
     if (hlo * hhi > 0) {
@@ -182,14 +201,18 @@ wr_status wr_static_initial(const wr_model *m, double theta, double *y, double *
     (void)shear_balance(&c, e, theta, &jack);
     sol->jack = jack;
     mom = 0;
-    for (int i = 0; i < f->n; ++i) {
-      long r = f->off + (long)f->per * i;
-      double ft = shear_force(&c, i, e);
-      y[r + 1] = ft;
-      y[r + 2] = -ft / f->kt[i];
-      sft += ft;
-      wr_basepoint bp = wr_body_point(m, f->s[i], 0.0, theta);
-      mom -= bp.ry * ft;
+    if (f->lumped) {
+      sft = lumped_force(&c, e);
+      wr_foundation_set_static(m, 0, 0.0, sft, -sft / f->kt_sum, y);
+      mom -= wr_body_point(m, 0.0, 0.0, theta).ry * sft;
+    } else {
+      for (int i = 0; i < f->n; ++i) {
+        double ft = shear_force(&c, i, e);
+        wr_foundation_set_static(m, i, fn[i], ft, -ft / f->kt[i], y);
+        sft += ft;
+        wr_basepoint bp = wr_body_point(m, f->s[i], 0.0, theta);
+        mom -= bp.ry * ft;
+      }
     }
     mom += A; /* the pad's normal moment and the tendons' (tmom is in A) */
   } else {

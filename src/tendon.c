@@ -33,7 +33,7 @@ wr_status wr_tendons_build(wr_model *m, double rest_xg, double rest_yg, wr_error
   t->yielding = 0;
   for (int j = 0; j < t->n; ++j) t->yielding |= m->def.tendons[j].yield_force > 0;
   t->per = t->yielding ? 2 : 1;
-  t->off = WR_NBODY + (long)m->fnd.per * m->fnd.n;
+  t->off = WR_NBODY + m->fnd.nunk;
   t->tau = m->fnd.omega_v > 0 ? (2 * M_PI / m->fnd.omega_v) / 20.0 : 1e-4;
   double base_rest_x = rest_xg - b->cg_x;
   for (int j = 0; j < t->n; ++j) {

@@ -9,6 +9,13 @@
 
 #include "dae.h"
 
+/* role of foundation unknown j: 0 f_n, 1 f_t, 2 e (the condensed
+ * formulation keeps only e) */
+static inline int fnd_role(const wr_model *m, long j) {
+  if (m->fnd.condensed) return 2;
+  return (int)((j - m->fnd.off) % m->fnd.per);
+}
+
 static inline double max_jac_error(wr_model *m, const double *y, const double *yp, double cj,
                             double *scale_out) {
   long n = m->neq;
@@ -23,18 +30,15 @@ static inline double max_jac_error(wr_model *m, const double *y, const double *y
    * state, or f_n / f_t / e over all springs) so that near-zero variables
    * are not perturbed below the residual's roundoff */
   double cls[3] = {0, 0, 0};
-  for (long j = m->fnd.off; j < m->fnd.off + (long)m->fnd.per * m->fnd.n; ++j) {
-    int c = (int)((j - m->fnd.off) % m->fnd.per);
-    cls[c] = fmax(cls[c], fabs(y[j]));
-  }
-  long fnd_end = m->fnd.off + (long)m->fnd.per * m->fnd.n;
+  long fnd_end = m->fnd.off + m->fnd.nunk;
+  for (long j = m->fnd.off; j < fnd_end; ++j) cls[fnd_role(m, j)] = fmax(cls[fnd_role(m, j)], fabs(y[j]));
   for (long j = 0; j < n; ++j) {
     /* tendon and modal unknowns (after the springs) enter through anchor
      * distances L of O(100) length units: a step below ~1e-7 units is at
      * the round-off of L (ulp(114) = 1.4e-14, amplified by 1/tau in the
      * strand's flow row), so their floor is 1 unit (step >= 1e-7) */
     double floor_j = j < m->fnd.off ? 1e-6
-                     : (j < fnd_end ? cls[(j - m->fnd.off) % m->fnd.per] : 1.0);
+                     : (j < fnd_end ? cls[fnd_role(m, j)] : 1.0);
     double h = 1e-7 * (fabs(y[j]) + floor_j);
     memcpy(yv, y, (size_t)n * sizeof *yv);
     memcpy(ypv, yp, (size_t)n * sizeof *ypv);
@@ -64,12 +68,33 @@ static inline double max_jac_error(wr_model *m, const double *y, const double *y
 static inline void perturb_state(wr_model *m, double *y, double *yp) {
   int tang = m->fnd.tangential;
   y[Y_OM] = -0.3; y[Y_VY] = 0.05; y[Y_VX] = 0.2;
+  /* condensed: the forces follow the law, so a slower state keeps springs
+   * loaded (at these rates a dashpot clips every one) */
+  if (m->fnd.condensed) { y[Y_OM] = -0.01; y[Y_VY] = 0.0015; y[Y_VX] = 0.02; }
   for (int i = 0; i < m->fnd.n; ++i) {
     long r = m->fnd.off + (long)m->fnd.per * i;
-    y[r] *= 1.0 + 0.1 * (i % 3);
-    if (y[r] == 0.0) y[r] = (i % 2) ? 1e-3 : -1e-3;
-    if (tang) y[r + 2] = (i % 2 ? 2.0 : 0.4) * m->fnd.mu * fabs(y[r]) / m->fnd.kt[i] * (i % 4 < 2 ? 1 : -1);
-    yp[r + (tang ? 2 : 0)] = 0.01 * i;
+    double fn;
+    if (!m->fnd.condensed) {
+      y[r] *= 1.0 + 0.1 * (i % 3);
+      if (y[r] == 0.0) y[r] = (i % 2) ? 1e-3 : -1e-3;
+      fn = y[r];
+    } else {
+      fn = wr_foundation_fn(m, i, y);
+    }
+    if (tang && !m->fnd.lumped) {
+      long re = r + (m->fnd.condensed ? 0 : 2);
+      y[re] = (i % 2 ? 2.0 : 0.4) * m->fnd.mu * fabs(fn) / m->fnd.kt[i] * (i % 4 < 2 ? 1 : -1);
+      /* a lifted spring's deformation, relaxing */
+      if (!(fn > 0)) y[re] = (i % 2 ? 1e-4 : -2e-4);
+    }
+    if (m->fnd.per > 0) yp[r + (tang && !m->fnd.condensed ? 2 : 0)] = 0.01 * i;
+  }
+  if (tang && m->fnd.lumped) {
+    double sfn = 0;
+    for (int i = 0; i < m->fnd.n; ++i) sfn += wr_foundation_fn(m, i, y);
+    y[m->fnd.off] *= 0.5; /* inside the cap: the element's stick branch */
+    yp[m->fnd.off] = 0.02;
+    (void)sfn;
   }
 }
 #endif

@@ -16,10 +16,17 @@
 int main(void) {
   const char *law_name[] = {"none", "kelvin-voigt", "hunt-crossley"};
   const char *integ_name[] = {"point", "cell"};
+  /* formulations: full (f_n, f_t unknowns), condensed with a tangential
+   * element per spring, condensed with one lumped element (docs/condensed.md) */
+  const char *form_name[] = {"full", "condensed", "condensed-lumped"};
+  for (int form = 0; form <= 2; ++form)
   for (int integ = 0; integ <= 1; ++integ)
   for (int law = 0; law <= 2; ++law) {
     for (int tang = 0; tang <= 1; ++tang) {
+      if (form == 2 && !tang) continue; /* the same as condensed without tangential springs */
       wr_model_def d = system1_def(0.01, 12);
+      d.solver.formulation = form ? WR_FORMULATION_CONDENSED : WR_FORMULATION_FULL;
+      d.solver.tangential = form == 2 ? WR_TANGENTIAL_LUMPED : WR_TANGENTIAL_SPRINGS;
       d.pad.integration = (wr_pad_integration)integ;
       d.pad.law = (wr_dashpot_law)law;
       d.pad.damping_ratio = 0.1;
@@ -58,10 +65,16 @@ int main(void) {
       int lifted = 0, stick = 0, slip = 0;
       for (int i = 0; i < m->fnd.n; ++i) {
         long r = m->fnd.off + (long)m->fnd.per * i;
-        if (!(y[r] > 0)) ++lifted;
-        else if (tang && m->fnd.kt[i] * fabs(y[r + 2]) > m->fnd.mu * y[r]) ++slip;
+        double fn = wr_foundation_fn(m, i, y);
+        double ev = tang && !m->fnd.lumped ? y[r + (m->fnd.condensed ? 0 : 2)] : 0.0;
+        if (!(fn > 0)) ++lifted;
+        else if (tang && !m->fnd.lumped && m->fnd.kt[i] * fabs(ev) > m->fnd.mu * fn) ++slip;
         else ++stick;
       }
+      /* (the cell states above are set for the dashpot's clip instead) */
+      if (!(integ && law != WR_DASHPOT_NONE))
+        CHECK_TRUE(lifted >= 1 && stick >= 1 && (slip >= 1 || !tang || m->fnd.lumped),
+                 "the state has lifted, sticking and (per-spring tangential) slipping springs");
       printf("     state: %d lifted, %d loaded within the slip limit, %d beyond it\n", lifted, stick, slip);
       if (integ) {
         /* cells whose penetration or law changes branch inside the cell */
@@ -76,10 +89,20 @@ int main(void) {
       }
       double scale, err_rel = max_jac_error(m, y, yp, 1e3, &scale);
       char what[96];
-      snprintf(what, sizeof what, "Jacobian vs difference quotient (%s, %s, tangential %d)",
-               integ_name[integ], law_name[law], tang);
+      snprintf(what, sizeof what, "Jacobian vs difference quotient (%s, %s, %s, tangential %d)",
+               form_name[form], integ_name[integ], law_name[law], tang);
       /* central differences with h ~ 1e-7 relative: truncation + roundoff ~1e-6 */
       CHECK_NEAR(err_rel, 0.0, 1e-5, what);
+      if (m->fnd.lumped) {
+        /* the lumped element on its Coulomb cap (slipping) as well */
+        double sfn = 0;
+        for (int i = 0; i < m->fnd.n; ++i) sfn += wr_foundation_fn(m, i, y);
+        y[m->fnd.off] = -3.0 * m->fnd.mu * sfn / m->fnd.kt_sum;
+        err_rel = max_jac_error(m, y, yp, 1e3, &scale);
+        snprintf(what, sizeof what, "Jacobian vs difference quotient (%s, %s, %s, on the cap)",
+                 form_name[form], integ_name[integ], law_name[law]);
+        CHECK_NEAR(err_rel, 0.0, 1e-5, what);
+      }
       free(y); free(yp);
       wr_model_destroy(m);
     }

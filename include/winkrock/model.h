@@ -193,7 +193,19 @@ typedef struct wr_initial_def {
   double drift;  /* initial top lateral drift (ITLD) as a fraction: theta0 = drift [rad] */
 } wr_initial_def;
 
+typedef enum wr_formulation {
+  WR_FORMULATION_FULL = 0,      /* spring forces f_n, f_t as algebraic unknowns */
+  WR_FORMULATION_CONDENSED = 1  /* spring forces explicit functions of the state */
+} wr_formulation;
+typedef enum wr_tangential_element {
+  WR_TANGENTIAL_SPRINGS = 0,    /* one tangential spring-dashpot per spring (its e an unknown) */
+  WR_TANGENTIAL_LUMPED = 1      /* one for the base, capped by mu times the total normal force
+                                   (condensed only) */
+} wr_tangential_element;
+
 typedef struct wr_solver_def {
+  wr_formulation formulation;   /* full (default) or condensed: docs/condensed.md */
+  wr_tangential_element tangential; /* springs (default) or lumped */
   double rtol;          /* IDA relative tolerance (default 1e-6) */
   double atol_angle;    /* absolute tolerance on theta [rad] (default 1e-9) */
   double duration;      /* [s] */
