@@ -178,6 +178,25 @@ static int timed_runs(const wr_model_def *d, int repeat, wr_result *r, double *m
   return EXIT_OK;
 }
 
+/* the formulations a bench compares: the one --formulation names, or all
+ * three side by side */
+static int bench_forms(const bench_opts *o, int forms[3][2]) {
+  if (o->formulation >= 0) {
+    forms[0][0] = o->formulation;
+    forms[0][1] = o->tangential;
+    return 1;
+  }
+  forms[0][0] = WR_FORMULATION_FULL;      forms[0][1] = WR_TANGENTIAL_SPRINGS;
+  forms[1][0] = WR_FORMULATION_CONDENSED; forms[1][1] = WR_TANGENTIAL_SPRINGS;
+  forms[2][0] = WR_FORMULATION_CONDENSED; forms[2][1] = WR_TANGENTIAL_LUMPED;
+  return 3;
+}
+
+static const char *form_label(const wr_model_def *d) {
+  if (d->solver.formulation == WR_FORMULATION_FULL) return "full";
+  return d->solver.tangential == WR_TANGENTIAL_LUMPED ? "condensed-lumped" : "condensed";
+}
+
 static int bench_case(const char *case_path, const bench_opts *o, int repeat, int quick) {
   wr_case c;
   wr_error err;
@@ -192,12 +211,16 @@ static int bench_case(const char *case_path, const bench_opts *o, int repeat, in
          c.model.name, c.model.solver.duration, c.model.initial.drift, c.model.solver.rtol,
          c.model.solver.output_rate, spn[c.model.pad.spacing],
          c.model.pad.integration == WR_INTEGRATION_CELL ? "cell" : "point", repeat);
-  printf("%6s %8s %10s %8s %9s %8s %14s %9s %9s %9s %9s %8s\n", "N", "unknowns", "wall [ms]",
-         "steps", "residuals", "Jacobians", "us/step/spring", "a0 [L]", "T/4 [s]", "peak2", "COR1",
-         "max bal");
-  for (int k = 0; k < nn; ++k) {
+  printf("%6s %-16s %8s %10s %8s %9s %8s %14s %9s %9s %10s %9s %8s\n", "N", "formulation",
+         "unknowns", "wall [ms]", "steps", "residuals", "Jacobians", "us/step/spring", "a0 [L]",
+         "T/4 [s]", "peak2", "COR1", "max bal");
+  int forms[3][2], nf = bench_forms(o, forms);
+  for (int k = 0; k < nn; ++k)
+  for (int fi = 0; fi < nf; ++fi) {
     wr_model_def d = c.model;
     d.pad.n_springs = ns_all[k];
+    d.solver.formulation = (wr_formulation)forms[fi][0];
+    d.solver.tangential = (wr_tangential_element)forms[fi][1];
     wr_result r;
     double med, t4 = NAN;
     int rc = timed_runs(&d, repeat, &r, &med);
@@ -214,8 +237,8 @@ static int bench_case(const char *case_path, const bench_opts *o, int repeat, in
       if (s.n_impacts > 0) cor1 = s.impacts[0].cor;
     }
     wr_series_summary_free(&s);
-    printf("%6d %8ld %10.1f %8ld %9ld %8ld %14.4f %9.5f %9.6f %9.6f %9.5f %8.2g\n", ns_all[k],
-           r.stats.neq, 1e3 * med, r.stats.steps, r.stats.res_evals, r.stats.jac_evals,
+    printf("%6d %-16s %8ld %10.1f %8ld %9ld %8ld %14.4f %9.5f %9.6f %10.7f %9.5f %8.2g\n",
+           ns_all[k], form_label(&d), r.stats.neq, 1e3 * med, r.stats.steps, r.stats.res_evals, r.stats.jac_evals,
            1e6 * med / ((double)r.stats.steps * ns_all[k]),
            wr_table_at(t, 0, wr_table_col(t, "contact_length")), t4, peak2, cor1,
            r.stats.max_balance_error);
@@ -247,14 +270,18 @@ static int bench_modes(const char *case_path, const bench_opts *o, int repeat, i
   if (lrc != EXIT_OK) return lrc;
   printf("winkrock bench: %s with 0, 1, 3 column modes; rtol %.1e; median of %d\n", c.model.name,
          c.model.solver.rtol, repeat);
-  printf("%6s %6s %8s %10s %8s %14s %9s %10s\n", "modes", "N", "unknowns", "wall [ms]", "steps",
-         "us/step/spring", "T/4 [s]", "max bal");
+  printf("%6s %6s %-16s %8s %10s %8s %14s %10s %10s\n", "modes", "N", "formulation", "unknowns",
+         "wall [ms]", "steps", "us/step/spring", "T/4 [s]", "max bal");
   const int modes[3] = {0, 1, 3}, ns[2] = {64, 1024};
+  int forms[3][2], nf = bench_forms(o, forms);
   for (int a = 0; a < 3; ++a)
-    for (int bi = 0; bi < (quick ? 1 : 2); ++bi) {
+    for (int bi = 0; bi < (quick ? 1 : 2); ++bi)
+    for (int fi = 0; fi < nf; ++fi) {
       wr_model_def d = c.model;
       d.flex.modes = modes[a];
       d.pad.n_springs = ns[bi];
+      d.solver.formulation = (wr_formulation)forms[fi][0];
+      d.solver.tangential = (wr_tangential_element)forms[fi][1];
       wr_result r;
       double med, t4 = NAN;
       int rc = timed_runs(&d, repeat, &r, &med);
@@ -267,7 +294,8 @@ static int bench_modes(const char *case_path, const bench_opts *o, int repeat, i
           t4 = ta + (tb - ta) * x0 / (x0 - x1);
         }
       }
-      printf("%6d %6d %8ld %10.1f %8ld %14.4f %9.5f %10.2g\n", modes[a], ns[bi], r.stats.neq,
+      printf("%6d %6d %-16s %8ld %10.1f %8ld %14.4f %10.6f %10.2g\n", modes[a], ns[bi],
+             form_label(&d), r.stats.neq,
              1e3 * med, r.stats.steps, 1e6 * med / ((double)r.stats.steps * ns[bi]), t4,
              r.stats.max_balance_error);
       fflush(stdout);

@@ -240,6 +240,34 @@ static double theta_rms_diff(const wr_model_def *a_def, const wr_model_def *b_de
   return out;
 }
 
+/* RMS of the residual (record - model a) less its least-squares multiple of
+ * d = theta_b - theta_a: what of the residual the direction of the model's
+ * own discretisation error (b: twice the springs) cannot account for */
+static double resid_beyond(const wr_model_def *a_def, const wr_model_def *b_def, const wr_fit_extra *x,
+                           const wr_record *rec, double *along) {
+  wr_table a, b;
+  wr_fit_metrics m;
+  wr_error e;
+  double out = NAN;
+  if (wr_fit_evaluate(a_def, x, rec, 0, &m, &a, &e) == WR_OK && wr_fit_evaluate(b_def, x, rec, 0, &m, &b, &e) == WR_OK) {
+    int c = wr_table_col(&a, "theta_model"), cr = wr_table_col(&a, "residual");
+    double rd = 0, dd = 0, rr = 0;
+    size_t n = a.nrows < b.nrows ? a.nrows : b.nrows;
+    for (size_t i = 0; i < n; ++i) {
+      double d = wr_table_at(&b, i, c) - wr_table_at(&a, i, c), r = wr_table_at(&a, i, cr);
+      rd += r * d;
+      dd += d * d;
+      rr += r * r;
+    }
+    double ss = dd > 0 ? rr - rd * rd / dd : rr;
+    out = n ? sqrt(fmax(ss, 0.0) / (double)n) : NAN;
+    if (along) *along = n ? sqrt(fmax(rr - ss, 0.0) / (double)n) : NAN;
+  }
+  wr_table_free(&a);
+  wr_table_free(&b);
+  return out;
+}
+
 /* the model's own numerical noise: theta at its tolerances vs a tenth of them */
 static double numerical_noise(const wr_model_def *d, const wr_fit_extra *x, const wr_record *rec) {
   wr_model_def fine = *d;
@@ -409,6 +437,16 @@ static wr_status declared_fit(diag *g, wr_error *err) {
     for (int k = 0; k < r.np; ++k) r.start[k] = out->declared.start[k];
     r.before = out->declared.before;
     out->declared = r;
+  }
+  {
+    wr_model_def fine = out->declared.def;
+    fine.pad.n_springs = 2 * out->springs;
+    out->resid_beyond_disc = resid_beyond(&out->declared.def, &fine, &out->declared.extra, g->rec,
+                                          &out->resid_along_disc);
+    out->runs += 2;
+    say(g, "residual %.3g rad RMS: %.3g along the model's N -> 2N change (%.3g rad), %.3g off it",
+        hypot(out->resid_along_disc, out->resid_beyond_disc),
+        out->resid_along_disc, out->discretisation_noise, out->resid_beyond_disc);
   }
   out->base_runs = out->runs - r0;
   out->base_seconds = now_s() - t_start;
@@ -1160,12 +1198,14 @@ void wr_diagnosis_write_markdown(const wr_diagnosis *d, const wr_model_def *def,
   fprintf(f, "\n\n## Effects tried\n\nEach effect is fitted jointly with the pad's modulus and damping (and the effects "
              "kept before it) on the whole record, from the starts its evidence implies. Two tests, both needed: "
              "(1) the BIC change for Gaussian errors of the known noise level, dBIC = n (J_after^2 - J_before^2) / sigma^2 + "
-             "k ln n < -10, sigma^2 = sensor noise^2 + numerical noise^2 + discretisation noise^2 (%.3g, %.3g and %.3g rad); "
+             "k ln n < -10, sigma^2 = sensor noise^2 + numerical noise^2 + discretisation noise^2 (%.3g, %.3g and %.3g rad; "
+             "of the declared fit's residual, %.3g rad RMS lies along the N -> 2N change of theta and %.3g off it); "
              "(2) held out: refitted on each half of the record and scored on the other, the summed held-out J^2 above "
              "the noise (2 sigma_J^2) must fall below %.2f of the current model's. The BIC alone counts model-form error as evidence; the held-out "
              "test does not, since a parameter that soaks up the misfit of one half does not carry to the other. Rounds "
              "after the first try only the first round's candidates that passed (1). %s\n\n",
-          d->noise, d->numerical_noise, d->discretisation_noise, d->holdout_gain, stages);
+          d->noise, d->numerical_noise, d->discretisation_noise, d->resid_along_disc, d->resid_beyond_disc,
+          d->holdout_gain, stages);
   fprintf(f, "| round | effect | evidence | error before | error after | dBIC | held-out J^2 before -> after | fitted value | kept |\n"
              "|---:|---|---|---:|---:|---:|---|---|---|\n");
   for (int t = 0; t < d->n_trials; ++t) {
@@ -1203,6 +1243,8 @@ void wr_diagnosis_write_json(const wr_diagnosis *d, const wr_model_def *def, con
   fputs(", \"pad_law\": ", f); wr_json_str(f, law_name(d->law));
   fprintf(f, ", \"springs\": %d, \"base_runs\": %d, \"base_seconds\": %.3f", d->springs, d->base_runs, d->base_seconds);
   fputs(", \"discretisation_noise\": ", f); wr_json_num(f, d->discretisation_noise);
+  fputs(", \"resid_along_disc\": ", f); wr_json_num(f, d->resid_along_disc);
+  fputs(", \"resid_beyond_disc\": ", f); wr_json_num(f, d->resid_beyond_disc);
   fputs(", \"declared_over_noise\": ", f); wr_json_num(f, d->declared.after.nrms_theta / noise_nrms(d));
   fputs(", \"sensor_noise\": ", f); wr_json_num(f, d->noise);
   fputs(", \"numerical_noise\": ", f); wr_json_num(f, d->numerical_noise);

@@ -10,6 +10,7 @@
 wr_solver_def wr_default_solver_def(void) {
   wr_solver_def s;
   memset(&s, 0, sizeof s);
+  s.formulation = WR_FORMULATION_CONDENSED; /* test_condensed: within the contract on every bundled case */
   s.rtol = 1e-6;
   s.atol_angle = 1e-9;
   s.duration = 5.0;

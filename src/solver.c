@@ -83,7 +83,12 @@ static int ewt_fn(N_Vector yy, N_Vector ew, void *ud) {
   }
   for (int j = 0; j < m->tdn.n; ++j) {
     long r = m->tdn.off + (long)m->tdn.per * j;
-    w[r] = 1.0 / (rtol * fabs(y[r]) + m->atol_force);
+    /* the tendon force (algebraic, out of the error test) converged to 1e-2
+     * rtol: at rtol its Newton error (~1e-5 of T in the swings) showed as a
+     * 1e-6 in wander of the plastic elongation read back from the outputs
+     * (test_tendon); the tighter weight costs no steps (System 1, 5.5 kip,
+     * N = 64: 29630 -> 29545 steps, residuals +1.6%) */
+    w[r] = 1.0 / (1e-2 * rtol * fabs(y[r]) + m->atol_force);
     if (m->tdn.yielding) w[r + 1] = 1.0 / (rtol * fabs(y[r + 1]) + m->atol_len);
   }
   for (int j = 0; j < m->flx.n; ++j) {

@@ -224,8 +224,12 @@ int main(void) {
     /* The mass follows the body to (omega_rock/omega_a)^2 ~ 1e-10 (the
      * 0.1 ms impact pulse is 12x the 8 us period of a 120 kHz connection:
      * quasi-static), so what is left is the two runs' integration error.
-     * The tolerance is the rigid run's own: how far its theta(t) moves
-     * between rtol 1e-8 and 1e-9 (measured here, ~1.2e-5 rad over 1 s).  (At
+     * The tolerance is the sum of the two runs' own errors, each measured
+     * as how far its theta(t) moves between rtol 1e-8 and 1e-9 (the
+     * difference of two approximations is bounded by the sum of their
+     * errors; the rigid run's alone, the earlier tolerance, depended on
+     * where its steps fell: 1.2e-5 rad, or 3e-7 with the same run
+     * condensed, while the stiff run's own is the larger).  (At
      * 1e3 x, 12 kHz, the pulse excites the connection and the difference is
      * 3.7e-5 rad: real dynamics, not a limit.) */
     wr_model_def rigid = system1_def(0.03, 16);
@@ -237,20 +241,26 @@ int main(void) {
     rigid9.solver.atol_angle = 1e-12;
     wr_model_def stiff = with_block(0.03, 16, 12e4, 0.03);
     stiff.solver = rigid.solver;
-    wr_result a = run(&rigid), a9 = run(&rigid9), b = run(&stiff);
+    wr_model_def stiff9 = stiff;
+    stiff9.solver = rigid9.solver;
+    wr_result a = run(&rigid), a9 = run(&rigid9), b = run(&stiff), b9 = run(&stiff9);
     int ca = wr_table_col(&a.series, "theta"), cb = wr_table_col(&b.series, "theta");
-    double worst = 0, own = 0;
+    double worst = 0, own_a = 0, own_b = 0;
     size_t n = a.series.nrows < b.series.nrows ? a.series.nrows : b.series.nrows;
-    for (size_t i = 0; i < n && i < a9.series.nrows; ++i) {
+    for (size_t i = 0; i < n && i < a9.series.nrows && i < b9.series.nrows; ++i) {
       worst = fmax(worst, fabs(wr_table_at(&a.series, i, ca) - wr_table_at(&b.series, i, cb)));
-      own = fmax(own, fabs(wr_table_at(&a.series, i, ca) - wr_table_at(&a9.series, i, ca)));
+      own_a = fmax(own_a, fabs(wr_table_at(&a.series, i, ca) - wr_table_at(&a9.series, i, ca)));
+      own_b = fmax(own_b, fabs(wr_table_at(&b.series, i, cb) - wr_table_at(&b9.series, i, cb)));
     }
-    printf("     max |theta_stiff - theta_rigid| = %.3g rad over 1 s (%zu rows); the rigid run's "
-           "own rtol 1e-8 -> 1e-9 change %.3g rad\n", worst, n, own);
-    CHECK_TRUE(n == 1001 && a9.series.nrows == 1001, "both runs reached 1 s");
-    CHECK_NEAR(worst, 0.0, own, "f_a x 1e4: theta(t) = the rigid body's, to the rigid run's own error");
+    printf("     max |theta_stiff - theta_rigid| = %.3g rad over 1 s (%zu rows); the runs' own "
+           "rtol 1e-8 -> 1e-9 changes %.3g (rigid), %.3g rad (stiff)\n", worst, n, own_a, own_b);
+    CHECK_TRUE(n == 1001 && a9.series.nrows == 1001 && b9.series.nrows == 1001,
+               "the four runs reached 1 s");
+    CHECK_NEAR(worst, 0.0, own_a + own_b,
+               "f_a x 1e4: theta(t) = the rigid body's, to the two runs' own errors");
     wr_result_free(&a);
     wr_result_free(&a9);
+    wr_result_free(&b9);
     wr_result_free(&b);
   }
 

@@ -27,11 +27,11 @@ typedef struct run {
   int ok;
 } run;
 
-static run run_case(wr_model_def d, wr_formulation form) {
+static run run_case(wr_model_def d, wr_formulation form, wr_tangential_element tang) {
   run o;
   memset(&o, 0, sizeof o);
   d.solver.formulation = form;
-  d.solver.tangential = WR_TANGENTIAL_SPRINGS;
+  d.solver.tangential = tang;
   wr_model *m;
   wr_error err;
   if (wr_model_create(&d, &m, &err) != WR_OK) {
@@ -70,73 +70,102 @@ static size_t row_at(const wr_table *t, double tt) {
   return best;
 }
 
-static void compare(const char *name, const wr_model_def *d) {
-  run f = run_case(*d, WR_FORMULATION_FULL), c = run_case(*d, WR_FORMULATION_CONDENSED);
-  char what[160];
-  snprintf(what, sizeof what, "%s: both runs finish and are analysed", name);
-  CHECK_TRUE(f.ok && c.ok, what);
-  if (!(f.ok && c.ok)) goto done;
+/* worst differences of run c from run f over the contract's items */
+typedef struct dev {
+  double start, peak, contact, tendon, quarter, t_impact, cor, balance;
+  int same_peaks, same_impacts;
+} dev;
+
+static dev deviations(const run *f, const run *c) {
+  dev v = {0, 0, 0, 0, 0, 0, 0, c->r.stats.max_balance_error, 0, 0};
+  const wr_table *tf = &f->r.series, *tc = &c->r.series;
   /* the static starting state: every column of the first row */
-  double worst0 = 0;
-  const wr_table *tf = &f.r.series, *tc = &c.r.series;
   for (size_t j = 0; j < (size_t)tf->ncols && j < (size_t)tc->ncols; ++j) {
     double a = tf->data[j], b = tc->data[j];
     if (isnan(a) && isnan(b)) continue;
-    worst0 = fmax(worst0, fabs(a - b) / (fabs(a) + 1e-300));
+    v.start = fmax(v.start, fabs(a - b) / (fabs(a) + 1e-300));
   }
+  v.same_peaks = f->s.n_peaks == c->s.n_peaks && f->s.n_peaks >= 2;
+  for (size_t k = 0; k < f->s.n_peaks && k < c->s.n_peaks; ++k) {
+    v.peak = fmax(v.peak, fabs(c->s.theta_peaks[k] / f->s.theta_peaks[k] - 1));
+    if (k == 0) continue; /* the release itself */
+    size_t rf = row_at(tf, f->s.t_peaks[k]), rc = row_at(tc, c->s.t_peaks[k]);
+    v.contact = fmax(v.contact, fabs(cell(tc, "contact_length", rc) / cell(tf, "contact_length", rf) - 1));
+    double Tf = cell(tf, "tendon1_force", rf), Tc = cell(tc, "tendon1_force", rc);
+    if (isfinite(Tf)) v.tendon = fmax(v.tendon, fabs(Tc / Tf - 1));
+  }
+  size_t nh = f->s.n_half < c->s.n_half ? f->s.n_half : c->s.n_half;
+  for (size_t k = 0; k < nh; ++k)
+    v.quarter = fmax(v.quarter, fabs(c->s.half[k].quarter_period / f->s.half[k].quarter_period - 1));
+  v.same_impacts = f->s.n_impacts == c->s.n_impacts && f->s.n_impacts >= 1;
+  size_t ni = f->s.n_impacts < c->s.n_impacts ? f->s.n_impacts : c->s.n_impacts;
+  for (size_t k = 0; k < ni; ++k) {
+    v.t_impact = fmax(v.t_impact, fabs(c->s.impacts[k].t - f->s.impacts[k].t));
+    if (isfinite(f->s.impacts[k].cor))
+      v.cor = fmax(v.cor, fabs(c->s.impacts[k].cor - f->s.impacts[k].cor));
+  }
+  return v;
+}
+
+static void free_run(run *r) {
+  wr_series_summary_free(&r->s);
+  wr_result_free(&r->r);
+}
+
+static void compare(const char *name, const wr_model_def *d) {
+  run f = run_case(*d, WR_FORMULATION_FULL, WR_TANGENTIAL_SPRINGS);
+  run c = run_case(*d, WR_FORMULATION_CONDENSED, WR_TANGENTIAL_SPRINGS);
+  char what[160];
+  snprintf(what, sizeof what, "%s: both runs finish and are analysed", name);
+  CHECK_TRUE(f.ok && c.ok, what);
+  if (!(f.ok && c.ok)) {
+    free_run(&f);
+    free_run(&c);
+    return;
+  }
+  dev v = deviations(&f, &c);
   snprintf(what, sizeof what, "%s: static start, worst relative column difference", name);
-  CHECK_NEAR(worst0, 0.0, 1e-12, what);
+  CHECK_NEAR(v.start, 0.0, 1e-12, what);
   snprintf(what, sizeof what, "%s: full run's own energy balance below tolerance", name);
   CHECK_TRUE(f.r.stats.max_balance_error < d->solver.balance_tolerance, what);
   snprintf(what, sizeof what, "%s: condensed energy balance below the case's tolerance", name);
-  CHECK_TRUE(c.r.stats.max_balance_error < d->solver.balance_tolerance, what);
-  /* peaks, their contact length and tendon force */
+  CHECK_TRUE(v.balance < d->solver.balance_tolerance, what);
   snprintf(what, sizeof what, "%s: same number of peaks (%zu, %zu)", name, f.s.n_peaks, c.s.n_peaks);
-  CHECK_TRUE(f.s.n_peaks == c.s.n_peaks && f.s.n_peaks >= 2, what);
-  double wp = 0, wcl = 0, wtf = 0;
-  for (size_t k = 0; k < f.s.n_peaks && k < c.s.n_peaks; ++k) {
-    wp = fmax(wp, fabs(c.s.theta_peaks[k] / f.s.theta_peaks[k] - 1));
-    if (k == 0) continue; /* the release itself */
-    size_t rf = row_at(tf, f.s.t_peaks[k]), rc = row_at(tc, c.s.t_peaks[k]);
-    double clf = cell(tf, "contact_length", rf), clc = cell(tc, "contact_length", rc);
-    wcl = fmax(wcl, fabs(clc / clf - 1));
-    double Tf = cell(tf, "tendon1_force", rf), Tc = cell(tc, "tendon1_force", rc);
-    if (isfinite(Tf)) wtf = fmax(wtf, fabs(Tc / Tf - 1));
-  }
+  CHECK_TRUE(v.same_peaks, what);
   snprintf(what, sizeof what, "%s: peaks, worst relative difference", name);
-  CHECK_NEAR(wp, 0.0, 1e-3, what);
+  CHECK_NEAR(v.peak, 0.0, 1e-3, what);
   snprintf(what, sizeof what, "%s: contact length at the peaks, worst relative difference", name);
-  CHECK_NEAR(wcl, 0.0, 1e-2, what);
+  CHECK_NEAR(v.contact, 0.0, 1e-2, what);
   if (d->n_tendons > 0) {
     snprintf(what, sizeof what, "%s: tendon force at the peaks, worst relative difference", name);
-    CHECK_NEAR(wtf, 0.0, 1e-3, what);
-  }
-  /* quarter periods, impact times, COR */
-  double wq = 0, wt = 0, wc = 0;
-  size_t nh = f.s.n_half < c.s.n_half ? f.s.n_half : c.s.n_half;
-  for (size_t k = 0; k < nh; ++k)
-    wq = fmax(wq, fabs(c.s.half[k].quarter_period / f.s.half[k].quarter_period - 1));
-  size_t ni = f.s.n_impacts < c.s.n_impacts ? f.s.n_impacts : c.s.n_impacts;
-  for (size_t k = 0; k < ni; ++k) {
-    wt = fmax(wt, fabs(c.s.impacts[k].t - f.s.impacts[k].t));
-    if (isfinite(f.s.impacts[k].cor)) wc = fmax(wc, fabs(c.s.impacts[k].cor - f.s.impacts[k].cor));
+    CHECK_NEAR(v.tendon, 0.0, 1e-3, what);
   }
   snprintf(what, sizeof what, "%s: same number of impacts (%zu, %zu)", name, f.s.n_impacts,
            c.s.n_impacts);
-  CHECK_TRUE(f.s.n_impacts == c.s.n_impacts && f.s.n_impacts >= 1, what);
+  CHECK_TRUE(v.same_impacts, what);
   snprintf(what, sizeof what, "%s: T/4, worst relative difference", name);
-  CHECK_NEAR(wq, 0.0, 5e-4, what);
+  CHECK_NEAR(v.quarter, 0.0, 5e-4, what);
   snprintf(what, sizeof what, "%s: impact times, worst difference [s]", name);
-  CHECK_NEAR(wt, 0.0, 1e-4, what);
+  CHECK_NEAR(v.t_impact, 0.0, 1e-4, what);
   snprintf(what, sizeof what, "%s: COR, worst difference", name);
-  CHECK_NEAR(wc, 0.0, 2e-3, what);
-  printf("     %s: steps %ld -> %ld, wall %.0f -> %.0f ms\n", name, f.r.stats.steps,
-         c.r.stats.steps, 1e3 * f.r.stats.wall_seconds, 1e3 * c.r.stats.wall_seconds);
-done:
-  wr_series_summary_free(&f.s);
-  wr_series_summary_free(&c.s);
-  wr_result_free(&f.r);
-  wr_result_free(&c.r);
+  CHECK_NEAR(v.cor, 0.0, 2e-3, what);
+  /* the lumped tangential element is a different model (docs/condensed.md):
+   * its differences from the full DAE are printed, not held to the contract */
+  run l = run_case(*d, WR_FORMULATION_CONDENSED, WR_TANGENTIAL_LUMPED);
+  if (l.ok) {
+    dev w = deviations(&f, &l);
+    printf("     %s: lumped vs full: peaks %.2g, T/4 %.2g, impact times %.2g s, COR %.2g, contact "
+           "%.2g, tendon %.2g, balance %.2g\n", name, w.peak, w.quarter, w.t_impact, w.cor,
+           w.contact, w.tendon, w.balance);
+  } else {
+    printf("     %s: lumped run failed\n", name);
+  }
+  printf("     %s: steps %ld -> %ld (lumped %ld), wall %.0f -> %.0f ms (lumped %.0f)\n", name,
+         f.r.stats.steps, c.r.stats.steps, l.r.stats.steps, 1e3 * f.r.stats.wall_seconds,
+         1e3 * c.r.stats.wall_seconds, 1e3 * l.r.stats.wall_seconds);
+  free_run(&f);
+  free_run(&c);
+  free_run(&l);
 }
 
 static int by_name(const void *a, const void *b) {

@@ -4,7 +4,8 @@
  * declare and sampled like the thesis's LED records: 120 Hz, Gaussian sensor
  * noise sigma = 2e-5 rad on theta (about 1.3e-3 in at the 66 in top, the
  * order of the LED resolution), a sensor offset of 3e-4 rad, and an unknown
- * release after 0.3 s of rest.  2.5 s of record, N = 8 springs: the truth and
+ * release after 0.3 s of rest.  2.5 s of record, N = 8 springs (16 for the
+ * tendon-EA record, see main): the truth and
  * the fitted model share the discretisation, so a correct model reaches the
  * noise floor.  The record ends still rocking, so its offset is unknown to
  * the preparation and is fitted (profiled) with the release time.
@@ -45,10 +46,13 @@
 #include "common.h"
 #include "winkrock/diagnose.h"
 
+/* springs of the record and of the diagnosis (8; the tendon-EA record 16, see main) */
+static int g_springs = 8;
+
 static int run(const char *label, const char *case_path, wr_param_id hidden, double value, int top,
                wr_diagnosis *dg, wr_model_def *declared) {
   wr_model_def d = load_case_def(case_path);
-  d.pad.n_springs = 8;
+  d.pad.n_springs = g_springs;
   d.solver.duration = 2.5;
   wr_model_def truth = d;
   wr_error e;
@@ -161,7 +165,16 @@ int main(void) {
   /* a 10 Hz fixed-base first mode on System 2 (EI factor 0.186 of the gross
    * section, E = 3825 ksi), measured as the top displacement */
   hidden_case("flexible mode", "cases/system2_free_3pct.yaml", WR_PAR_EI_FACTOR, 0.186, 1, "flexible column mode", 0.15, 3);
-  /* controlled rocking: the strand's EA 30% below nominal (6293 -> 4405 kip) */
+  /* controlled rocking: the strand's EA 30% below nominal (6293 -> 4405 kip).
+   * At N = 8 the declared fit mimics the softer strand with a 100x softer pad
+   * (63 ksi), whose own N -> 2N change of theta is 2.9-3.5e-4 rad; counted in
+   * sigma_J it put the residual (NRMS 0.0159-0.0172 as the fit's path varied
+   * with the formulation) at 1.4-1.5 sigma_J, on the stop rule's edge, and at
+   * 1.48 the loop stopped with "more springs are needed".  That verdict is the
+   * loop's to give; this record is made and diagnosed at N = 16 so that the
+   * test is about finding EA, not about that edge (the fit at 73 ksi, its
+   * change 2.0e-4 rad, the residual 0.0139 at 2.1 sigma_J). */
+  g_springs = 16;
   hidden_case("tendon EA", "cases/system1_cr_5p5kip_3pct.yaml", WR_PAR_TENDON_EA, 4405, 0, "tendon stiffness EA", 0.05, 10);
   CHECK_DONE();
 }

@@ -109,16 +109,22 @@ int main(void) {
   }
   /* Pattern: the arrow structure has O(N) non-zeros (the cost of a KLU
    * factorisation with AMD is O(N) for it). */
-  long nnz[2];
-  int ns[2] = {64, 4096};
-  for (int k = 0; k < 2; ++k) {
-    wr_model_def d = system1_def(0.03, ns[k]);
-    wr_model *m; wr_error err;
-    wr_model_create(&d, &m, &err);
-    nnz[k] = m->nnz;
-    wr_model_destroy(m);
+  for (int form = 0; form <= 1; ++form) {
+    long nnz[2];
+    int ns[2] = {64, 4096};
+    for (int k = 0; k < 2; ++k) {
+      wr_model_def d = system1_def(0.03, ns[k]);
+      d.solver.formulation = form ? WR_FORMULATION_CONDENSED : WR_FORMULATION_FULL;
+      wr_model *m; wr_error err;
+      wr_model_create(&d, &m, &err);
+      nnz[k] = m->nnz;
+      wr_model_destroy(m);
+    }
+    /* full, per spring: Rn 5 + Rt 6 + Re 5 + body rows (R3,R4,R5: 4) = 20 entries;
+     * condensed: Re 6 (e, vx, and yg, th, vy, om through F) + R3, R5 on e = 8
+     * (the forces' partials fall in the dense body block) */
+    CHECK_NEAR((double)(nnz[1] - nnz[0]) / (4096 - 64), form ? 8.0 : 20.0, 1e-9,
+               form ? "non-zeros per spring (condensed)" : "non-zeros per spring (full)");
   }
-  /* per spring: Rn 5 + Rt 6 + Re 5 + body rows (R3,R4,R5: 4) = 20 entries */
-  CHECK_NEAR((double)(nnz[1] - nnz[0]) / (4096 - 64), 20.0, 1e-9, "non-zeros per spring");
   CHECK_DONE();
 }

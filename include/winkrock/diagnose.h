@@ -168,6 +168,11 @@ typedef struct wr_diagnosis {
   double numerical_noise; /* RMS change of the declared model's theta at a tenth of the tolerances [rad] */
   double sigma_j;         /* the noise level in units of the objective J [1] */
   double discretisation_noise; /* RMS change of theta from N to 2N springs [rad] */
+  double resid_beyond_disc; /* RMS of the declared fit's residual less its least-squares part along
+                               the N -> 2N change of theta (structure the model's own
+                               discretisation error cannot account for) [rad] */
+  double resid_along_disc;  /* RMS of that least-squares part along it [rad] (reported, not used:
+                               docs/measured.md, counting the discretisation error only this far) */
   int springs;            /* N used */
   int law;                /* wr_dashpot_law of the declared fit */
   double law_j[3];        /* J of the declared fit per law tried (NaN: not tried) */
