@@ -94,7 +94,15 @@ static int ewt_fn(N_Vector yy, N_Vector ew, void *ud) {
   for (int j = 0; j < m->flx.n; ++j) {
     long r = m->flx.off + 2 * j;
     w[r] = body_scale / (rtol * fabs(y[r]) + m->atol_len);
-    w[r + 1] = body_scale / (rtol * fabs(y[r + 1]) + m->atol_vel);
+    /* the modal rate energy-consistent with atol_len in the mode's own
+     * vibration (atol_len omega_k), as the CG velocities are in the pad's.
+     * The rocking rate's atol_vel (System 2: 570x tighter than that for its
+     * 540 Hz third mode) made IDA fail its error test in storms: System 2
+     * flexible, 3 s, rtol 1e-6: 39467 steps with 16201 error-test failures ->
+     * 22062 with 4039; across rtol 1e-7 .. 3e-6 the old weight took 35.6k-74.2k
+     * steps, erratically, this one 21.3k-23.9k (docs/condensed.md) */
+    double av = fmax(m->atol_vel, m->atol_len * sqrt(m->flx.kk[j] / m->flx.mk[j]));
+    w[r + 1] = body_scale / (rtol * fabs(y[r + 1]) + av);
   }
   if (m->att.on) {
     /* the attached mass: its offset at atol_len, its rate energy-consistent
