@@ -154,6 +154,8 @@ double wr_foundation_force(const wr_model *m, int i, const double *y, double *fi
 /* Spring i's normal force in a DAE state: the unknown f_n (full formulation)
  * or the law at the state (condensed). */
 double wr_foundation_fn(const wr_model *m, int i, const double *y);
+/* the lumped tangential element's point: the centre of pressure (body-frame s) */
+double wr_foundation_lumped_point(const wr_model *m, const double *y);
 /* Put the static forces of spring i and the common tangential deformation e
  * into a state (what each formulation keeps as unknowns; the lumped element
  * gets e once). */

@@ -98,8 +98,9 @@
  *   Re = e' - H(F) X' + psi(e, F)/tau: as above, with its f_n entry
  *       (psi_F/tau - X' dH/dF) carried to q through -G_q.
  * Lumped tangential element (solver.tangential: lumped, condensed only): one
- * e for the whole base, at the base centre s = 0 (X' = vx - om ry(0), arm
- * ry(0)), kt = sum kt_i, ct = sum ct_i, capped by mu sum F_i, its dashpot
+ * e for the whole base, at the centre of pressure s_c = sum (F_i s_i + Q_i) /
+ * sum F_i (X' = vx - om ry(s_c), arm ry(s_c); at the base centre it pinned
+ * the wrong point of a body rocking on its corner: T/4 0.3% off), kt = sum kt_i, ct = sum ct_i, capped by mu sum F_i, its dashpot
  * scaled by g = sum F_i / W; its tracking H ramps in over the first 0.1 W of
  * the total normal force (over W itself, as a spring's does, the total force
  * of a rocking body, swinging about W, would cross the ramp's end at every
@@ -449,6 +450,7 @@ double wr_foundation_force(const wr_model *m, int i, const double *y, double *fi
 static const long NCOL[4] = {Y_YG, Y_TH, Y_VY, Y_OM};
 typedef struct normal_eval {
   double F, Q, G[4], MQ[4];
+  double QG[4]; /* -dQ/dq (a cell's first moment about its node; 0 for a point spring) */
 } normal_eval;
 
 static void normal_at(const wr_foundation *f, const kin *k, int i, const double *y,
@@ -468,6 +470,10 @@ static void normal_at(const wr_foundation *f, const kin *k, int i, const double 
     o->MQ[1] = k->s * c.Q + k->c * (c.Qdx - om * c.Qry);
     o->MQ[2] = k->c * c.Qr;
     o->MQ[3] = k->c * c.Qrx;
+    o->QG[0] = c.Qd;
+    o->QG[1] = c.Qdx - om * c.Qry;
+    o->QG[2] = c.Qr;
+    o->QG[3] = c.Qrx;
     return;
   }
   double pd, pr;
@@ -478,7 +484,7 @@ static void normal_at(const wr_foundation *f, const kin *k, int i, const double 
   o->G[1] = pd * bp.rx - pr * om * bp.ry;
   o->G[2] = pr;
   o->G[3] = pr * bp.rx;
-  for (int q = 0; q < 4; ++q) o->MQ[q] = 0.0;
+  for (int q = 0; q < 4; ++q) o->MQ[q] = o->QG[q] = 0.0;
 }
 
 double wr_foundation_fn(const wr_model *m, int i, const double *y) {
@@ -521,7 +527,7 @@ void wr_foundation_residual(const wr_model *m, const double *y, const double *yp
   const wr_foundation *f = &m->fnd;
   kin k = kin_of(m, y);
   double om = y[Y_OM], vx = y[Y_VX];
-  double sfn = 0, sft = 0, mom = 0;
+  double sfn = 0, sft = 0, mom = 0, s1 = 0;
   int per_spring_t = f->tangential && !f->lumped;
   for (int i = 0; i < f->n; ++i) {
     long r = f->off + (long)f->per * i;
@@ -533,6 +539,7 @@ void wr_foundation_residual(const wr_model *m, const double *y, const double *yp
     if (f->cell) mom += k.c * ne.Q; /* (two sums, in this order: the full DAE's results of before) */
     sfn += fn;
     mom += bp.rx * fn;
+    s1 += fn * f->s[i] + ne.Q;
     if (per_spring_t) {
       tpar tp = spring_tpar(f, i);
       long re = e_index(f, i);
@@ -546,9 +553,10 @@ void wr_foundation_residual(const wr_model *m, const double *y, const double *yp
     }
   }
   if (f->lumped && f->tangential) {
+    /* at the centre of pressure s_c = sum (F_i s_i + Q_i) / sum F_i */
     tpar tp = lumped_tpar(f);
     long re = e_index(f, 0);
-    wr_basepoint b0 = kin_point(&k, 0.0);
+    wr_basepoint b0 = kin_point(&k, sfn > 0 ? s1 / sfn : 0.0);
     double e = y[re], xd = vx - om * b0.ry;
     double ft = -tangential_force(&tp, e, xd, sfn).v;
     res[re] = tangential_row(&tp, f->tau, e, yp[re], xd, sfn);
@@ -590,6 +598,56 @@ static void condensed_tangential_jac(wr_emitter *e, double cj, const tpar *p, do
   wr_emit(e, re, Y_TH, H * om * bp.rx);
 }
 
+/* Jacobian of the lumped element at the centre of pressure s_c = S/F
+ * (S = sum F_i s_i + Q_i, F = sum F_i; dF/dq = -sG_q, dS/dq = -sSG_q):
+ *   ds_c/dq = -(sSG_q - s_c sG_q) / F
+ *   X' = vx - om ry_c,  dry_c/dq = sin th ds_c/dq (+ rx_c for th)
+ *   dX'/dq = [vx] - [om] ry_c - om dry_c/dq
+ *   R3 += T: dT/dq = t_e [e] + t_x dX'/dq + t_F dF/dq
+ *   R5 -= ry_c T: -ry_c dT/dq - T dry_c/dq
+ *   Re = e' - H(F) X' + psi(e, F)/tau: [e](cj + psi_e/tau) - H dX'/dq
+ *        + (psi_F/tau - X' dH/dF) dF/dq */
+static void lumped_jac(const wr_foundation *f, const kin *k, double cj, const double *y, double F,
+                       double S, const double *sG, const double *sSG, wr_emitter *e) {
+  tpar tp = lumped_tpar(f);
+  long re = e_index(f, 0);
+  double sc = F > 0 ? S / F : 0.0, om = y[Y_OM], ev = y[re];
+  wr_basepoint bc = kin_point(k, sc);
+  double xd = y[Y_VX] - om * bc.ry;
+  double dH, H = tracking(&tp, F, &dH), pe, pf;
+  (void)slip_excess(&tp, ev, F, &pe, &pf);
+  tforce t = tangential_force(&tp, ev, xd, F);
+  double a = pf / f->tau - dH * xd;
+  /* the state columns q = (yg, th, vy, om), then vx and e */
+  for (int q = 0; q < 4; ++q) {
+    double dsc = F > 0 ? -(sSG[q] - sc * sG[q]) / F : 0.0;
+    double dry = k->s * dsc + (NCOL[q] == Y_TH ? bc.rx : 0.0);
+    double dxd = -om * dry - (NCOL[q] == Y_OM ? bc.ry : 0.0);
+    double dF = -sG[q];
+    double dT = t.d_x * dxd + t.d_fn * dF;
+    wr_emit(e, Y_VX, NCOL[q], dT);
+    wr_emit(e, Y_OM, NCOL[q], -bc.ry * dT - t.v * dry);
+    wr_emit(e, re, NCOL[q], -H * dxd + a * dF);
+  }
+  wr_emit(e, Y_VX, Y_VX, t.d_x);
+  wr_emit(e, Y_OM, Y_VX, -bc.ry * t.d_x);
+  wr_emit(e, re, Y_VX, -H);
+  wr_emit(e, Y_VX, re, t.d_e);
+  wr_emit(e, Y_OM, re, -bc.ry * t.d_e);
+  wr_emit(e, re, re, cj + pe / f->tau);
+}
+
+double wr_foundation_lumped_point(const wr_model *m, const double *y) {
+  const wr_foundation *f = &m->fnd;
+  double F = 0, S = 0, q;
+  for (int i = 0; i < f->n; ++i) {
+    double fi = wr_foundation_force(m, i, y, &q, NULL);
+    F += fi;
+    S += fi * f->s[i] + q;
+  }
+  return F > 0 ? S / F : 0.0;
+}
+
 void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const double *yp,
                             wr_emitter *e) {
   const wr_foundation *f = &m->fnd;
@@ -597,7 +655,7 @@ void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const
   kin k = kin_of(m, y);
   double om = y[Y_OM], vx = y[Y_VX];
   int per_spring_t = f->tangential && !f->lumped;
-  double sfn = 0, sG[4] = {0, 0, 0, 0}, th_lumped = 0;
+  double sfn = 0, sG[4] = {0, 0, 0, 0}, s1 = 0, sSG[4] = {0, 0, 0, 0};
   for (int i = 0; i < f->n; ++i) {
     long r = f->off + (long)f->per * i;
     wr_basepoint bp = kin_point(&k, f->s[i]);
@@ -625,7 +683,11 @@ void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const
       th_entry += ne.MQ[1];
     }
     sfn += fn;
-    for (int q = 0; q < 4; ++q) sG[q] += ne.G[q];
+    s1 += fn * f->s[i] + ne.Q;
+    for (int q = 0; q < 4; ++q) {
+      sG[q] += ne.G[q];
+      sSG[q] += f->s[i] * ne.G[q] + ne.QG[q];
+    }
     if (per_spring_t && f->condensed) {
       tpar tp = spring_tpar(f, i);
       long re = e_index(f, i);
@@ -654,14 +716,7 @@ void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const
     }
     wr_emit(e, Y_OM, Y_TH, th_entry);
   }
-  if (f->lumped && f->tangential) {
-    tpar tp = lumped_tpar(f);
-    long re = e_index(f, 0);
-    wr_basepoint b0 = kin_point(&k, 0.0);
-    condensed_tangential_jac(e, cj, &tp, f->tau, re, y[re], vx - om * b0.ry, sfn, sG, b0, om,
-                             &th_lumped);
-    wr_emit(e, Y_OM, Y_TH, th_lumped);
-  }
+  if (f->lumped && f->tangential) lumped_jac(f, &k, cj, y, sfn, s1, sG, sSG, e);
 }
 
 void wr_foundation_energy_eval(const wr_model *m, const double *y, const double *yp,
@@ -707,14 +762,16 @@ void wr_foundation_energy_eval(const wr_model *m, const double *y, const double 
     out->moment_base += dx * fn + k.c * q - dy * ft;
   }
   if (f->lumped && f->tangential) {
-    /* the lumped element acts at the base centre: no moment about it */
+    /* the lumped element acts at the centre of pressure */
     tpar tp = lumped_tpar(f);
     long re = e_index(f, 0);
-    double ev = y[re], xd = vx - om * c0.ry;
+    wr_basepoint bc = kin_point(&k, out->fv > 0 ? fs / out->fv : 0.0);
+    double ev = y[re], xd = vx - om * bc.ry;
     double ft = -tangential_force(&tp, ev, xd, out->fv).v;
     out->spring_t += 0.5 * f->kt_sum * ev * ev;
     out->power_friction += -ft * xd - f->kt_sum * ev * yp[re];
     out->fh += ft;
+    out->moment_base -= (bc.ry - c0.ry) * ft;
   }
   out->cop = out->fv > 0 ? fs / out->fv : NAN;
 }

@@ -89,6 +89,7 @@ typedef struct {
   const wr_model *m;
   const double *fn;
   double A, ryP, fx_tendon;
+  double lumped_s;   /* the lumped element's point (centre of pressure), body-frame s */
 } shear_ctx;
 
 static double capped(double kt, double e, double lim) {
@@ -117,7 +118,7 @@ static double shear_balance(const shear_ctx *c, double e, double theta, double *
   double sft = 0, sryft = 0;
   if (f->lumped) {
     sft = lumped_force(c, e);
-    sryft = wr_body_point(c->m, 0.0, 0.0, theta).ry * sft;
+    sryft = wr_body_point(c->m, c->lumped_s, 0.0, theta).ry * sft;
   } else {
     for (int i = 0; i < f->n; ++i) {
       double ft = shear_force(c, i, e);
@@ -179,7 +180,8 @@ wr_status wr_static_initial(const wr_model *m, double theta, double *y, double *
   double sft = 0, mom = A;
   wr_status st = WR_OK;
   if (f->tangential) {
-    shear_ctx c = {m, fn, A, wr_body_point(m, 0.0, b->height, theta).ry, tfx};
+    shear_ctx c = {m, fn, A, wr_body_point(m, 0.0, b->height, theta).ry, tfx,
+                   f->lumped ? wr_foundation_lumped_point(m, y) : 0.0};
     double emax = 0, jack;
     for (int i = 0; i < f->n; ++i)
       if (fn[i] > 0) emax = fmax(emax, f->mu * fn[i] / f->kt[i]);
@@ -204,7 +206,7 @@ wr_status wr_static_initial(const wr_model *m, double theta, double *y, double *
     if (f->lumped) {
       sft = lumped_force(&c, e);
       wr_foundation_set_static(m, 0, 0.0, sft, -sft / f->kt_sum, y);
-      mom -= wr_body_point(m, 0.0, 0.0, theta).ry * sft;
+      mom -= wr_body_point(m, c.lumped_s, 0.0, theta).ry * sft;
     } else {
       for (int i = 0; i < f->n; ++i) {
         double ft = shear_force(&c, i, e);
