@@ -42,6 +42,8 @@ static const char *usage_text =
     "                what the BIC and held-out halves support\n"
     "  synth CASE --out FILE.csv [--set p=v] [--rate HZ] [--noise RAD] [--offset RAD] [--pre S]\n"
     "                a record sampled from the model (tests, studies) [--seed N] [--top]\n"
+    "  model options: --springs N, --duration S, --rtol R, --formulation F (full, condensed,\n"
+    "                condensed-lumped: solver.formulation, docs/condensed.md)\n"
     "  record options: --time/--theta/--top-column/--tendon COL, --no-release, --no-offset,\n"
     "                --sg-window M, --sg-order P, --no-channels\n"
     "  parameters: pad.modulus pad.damping_ratio pad.friction pad.inclination pad.left_factor\n"

@@ -18,6 +18,7 @@ typedef struct mopts {
   int springs, quiet, global_evals, max_runs, no_channels, max_effects, search, plot;
   unsigned long long only_effects; /* diagnose --effects */
   double duration, rtol;
+  int formulation, tangential; /* --formulation; -1: the case's */
   int nfree;
   char free_names[WR_FIT_MAX_PARAMS][48];
   double free_lo[WR_FIT_MAX_PARAMS], free_hi[WR_FIT_MAX_PARAMS];
@@ -85,6 +86,7 @@ static int parse_mopts(int argc, char **argv, int npos, mopts *o) {
   o->rec = wr_default_record_opts();
   o->syn = wr_default_synth_opts();
   o->duration = o->rtol = NAN;
+  o->formulation = o->tangential = -1;
   o->max_effects = 3;
   o->search = -1;
   int pos = 0;
@@ -108,6 +110,9 @@ static int parse_mopts(int argc, char **argv, int npos, mopts *o) {
       else if (!strcmp(a, "--top-column")) o->map.top = v;
       else if (!strcmp(a, "--tendon")) o->map.tendon = v;
       else if (!strcmp(a, "--free")) { if (!parse_free(v, o)) return -1; }
+      else if (!strcmp(a, "--formulation")) {
+        if (cli_parse_formulation(v, &o->formulation, &o->tangential)) return -1;
+      }
       else if (!strcmp(a, "--effects")) {
         char buf[512];
         snprintf(buf, sizeof buf, "%s", v);
@@ -182,6 +187,10 @@ static int load_model(const mopts *o, wr_model_def *d) {
   if (o->springs) d->pad.n_springs = o->springs;
   if (isfinite(o->duration)) d->solver.duration = o->duration;
   if (isfinite(o->rtol)) d->solver.rtol = o->rtol;
+  if (o->formulation >= 0) {
+    d->solver.formulation = (wr_formulation)o->formulation;
+    d->solver.tangential = (wr_tangential_element)o->tangential;
+  }
   if (!d->name[0]) snprintf(d->name, sizeof d->name, "case");
   return 0;
 }

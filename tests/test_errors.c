@@ -109,6 +109,13 @@ int main(void) {
     /* appended under solver: -> unknown key in solver */
     expect_case_error(t, "solver.thicknes", "misspelt key");
   }
+  {
+    char t[2048];
+    snprintf(t, sizeof t, "%s  formulation: fast\n", subst("6000", "0.03"));
+    expect_case_error(t, "solver.formulation", "unknown formulation");
+    snprintf(t, sizeof t, "%s  formulation: full\n  tangential: lumped\n", subst("6000", "0.03"));
+    expect_case_error(t, "solver.tangential", "a lumped tangential element with the full formulation");
+  }
   expect_case_error("units: kip-in-s\nbody: {column: {width: 14\n", "", "YAML syntax error");
   {
     wr_case c;
@@ -218,6 +225,12 @@ int main(void) {
   snprintf(args, sizeof args, "run %s/bad.yaml --springs 1", dir);
   code = run_cli(args, msg, sizeof msg);
   CHECK_TRUE(code == 1 && strstr(msg, "--springs"), "CLI: --springs 1 -> usage error naming it");
+  snprintf(args, sizeof args, "run %s/good.yaml --formulation exact", dir);
+  code = run_cli(args, msg, sizeof msg);
+  CHECK_TRUE(code == 1 && strstr(msg, "--formulation"), "CLI: --formulation exact -> usage error naming it");
+  snprintf(args, sizeof args, "fit cases/system1_free_3pct.yaml %s/good.yaml --formulation lumped", dir);
+  code = run_cli(args, msg, sizeof msg);
+  CHECK_TRUE(code == 1 && strstr(msg, "--formulation"), "CLI fit: --formulation lumped -> usage error naming it");
   /* measured records through the CLI (issue 5): bad records and parameters */
   snprintf(path, sizeof path, "%s/rec.csv", dir);
   write_file(path, "t [s],led1_dy [in]\n0,0\n0.01,0\n");
