@@ -273,7 +273,8 @@ static void print_record(const wr_record *r, const wr_units *u) {
   printf("record   %s: %zu samples at %.4g Hz after the release, %.3f s\n", r->source, r->n, 1 / r->dt,
          r->n ? r->t[r->n - 1] : 0);
   printf("         release at %.4f s on the file's clock; theta0 %.5f rad; offset removed %.3g rad; "
-         "noise %.2g rad%s\n", r->t_release_raw, r->theta0, r->offset, r->noise,
+         "noise %.2g rad (%s); drift at rest %.3g rad/s%s\n", r->t_release_raw, r->theta0, r->offset, r->noise,
+         r->noise_from_tail ? "rest and quiet tail" : "rest", r->rest_drift,
          r->from_top ? "; theta from the top displacement" : "");
   if (r->n_leds) printf("         %d bottom LEDs; %s\n", r->n_leds, r->tendon ? "tendon force channel" : "no tendon channel");
   (void)u;

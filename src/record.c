@@ -369,23 +369,35 @@ static double median(double *v, size_t n) {
 }
 
 /* release detection on theta (times in t); returns the index of the first
- * sample kept and sets *t_r, *sigma, *theta0 */
+ * sample kept and sets *t_r, *sigma, *theta0.  The quiet stretch before the
+ * release is found by growing it from the first 8 samples: rest value
+ * (median) and noise (from the first differences' median) over the stretch,
+ * then the first sample farther than max(6 sigma, 2% of the rest value) from
+ * it ends the stretch; repeated with the longer stretch until it stops
+ * growing.  Nothing depends on the record's length (it used the first n/20
+ * samples, which on a 30 s record with 0.3 s of rest reached into the motion:
+ * "release at 0 s; theta0 nan"). */
 static wr_status find_release(const double *t, const double *th, size_t n, const char *label,
-                              double *t_r, double *sigma, double *theta0, wr_error *err) {
-  size_t lead = n / 20;
-  if (lead < 8) lead = n < 8 ? n : 8;
+                              double *t_r, double *sigma, double *theta0, double *drift,
+                              wr_error *err) {
+  size_t lead = n < 8 ? n : 8;
   double *tmp = malloc(n * sizeof *tmp);
   if (!tmp) return wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
-  /* rest value: median of the leading samples; noise from their first differences */
-  for (size_t i = 0; i < lead; ++i) tmp[i] = th[i];
-  double rest = median(tmp, lead);
-  for (size_t i = 0; i + 1 < lead; ++i) tmp[i] = fabs(th[i + 1] - th[i]);
-  double mad = lead > 1 ? median(tmp, lead - 1) : 0;
-  *sigma = 1.4826 * mad / sqrt(2.0); /* a difference of two samples has sqrt(2) sigma */
-  double thresh = fmax(6 * *sigma, 0.02 * fabs(rest));
+  double rest = NAN, thresh = NAN;
   size_t i1 = 0;
-  while (i1 < n && fabs(th[i1] - rest) <= thresh) ++i1;
-  if (fabs(rest) < 10 * *sigma || i1 == n) {
+  for (int pass = 0; pass < 50; ++pass) {
+    for (size_t i = 0; i < lead; ++i) tmp[i] = th[i];
+    rest = median(tmp, lead);
+    for (size_t i = 0; i + 1 < lead; ++i) tmp[i] = fabs(th[i + 1] - th[i]);
+    double mad = lead > 1 ? median(tmp, lead - 1) : 0;
+    *sigma = 1.4826 * mad / sqrt(2.0); /* a difference of two samples has sqrt(2) sigma */
+    thresh = fmax(6 * *sigma, 0.02 * fabs(rest));
+    i1 = 0;
+    while (i1 < n && fabs(th[i1] - rest) <= thresh) ++i1;
+    if (i1 <= lead || i1 == n) break;
+    lead = i1;
+  }
+  if (fabs(rest) < 10 * *sigma || i1 == n || i1 == 0) {
     free(tmp);
     return wr_error_set(err, WR_ERR_DATA, "theta", NAN,
                         "%s: no release found: the record must start at rest at the imposed drift "
@@ -415,6 +427,19 @@ static wr_status find_release(const double *t, const double *th, size_t n, const
   double tmin = t[0], tmax = t[i1];
   if (tr < tmin) tr = tmin;
   if (tr > tmax) tr = tmax;
+  /* over the samples before the release (the quiet stretch's last few hold
+   * the motion's start): the noise from their first differences, and the
+   * drift of the rest value, their least-squares slope */
+  size_t nr = 0;
+  while (nr < i1 && t[nr] < tr) ++nr;
+  if (nr >= 8) {
+    for (size_t i = 0; i + 1 < nr; ++i) tmp[i] = fabs(th[i + 1] - th[i]);
+    *sigma = 1.4826 * median(tmp, nr - 1) / sqrt(2.0);
+  }
+  double ux = 0, uy = 0, uxx = 0, uxy = 0;
+  for (size_t i = 0; i < nr; ++i) ux += t[i], uy += th[i], uxx += t[i] * t[i], uxy += t[i] * th[i];
+  double kk = (double)nr, dd = kk * uxx - ux * ux;
+  *drift = nr >= 3 && dd > 0 ? (kk * uxy - ux * uy) / dd : 0.0;
   free(tmp);
   *t_r = tr;
   *theta0 = rest;
@@ -530,7 +555,7 @@ wr_status wr_record_from_table(const wr_table *tab, const char *label, const wr_
   size_t i0 = 0;
   double tr = t[0];
   if (st == WR_OK && opts.detect_release) {
-    st = find_release(t, th, n, label, &tr, &out->noise, &out->theta0, err);
+    st = find_release(t, th, n, label, &tr, &out->noise, &out->theta0, &out->rest_drift, err);
     while (st == WR_OK && i0 < n && t[i0] < tr) ++i0;
   } else if (st == WR_OK) {
     out->theta0 = th[0];
@@ -557,6 +582,43 @@ wr_status wr_record_from_table(const wr_table *tab, const char *label, const wr_
        * control, whose tail spreads by 28 sigma; the controlled-rocking
        * records at rest spread by 2.6-3.6 sigma) */
       out->offset_at_rest = !(out->noise > 0) || sqrt(var) < 5 * out->noise;
+    }
+  }
+  if (st == WR_OK && opts.detect_release && i_end - i0 >= 64) {
+    /* the noise from the rest before the release and, when the record ends
+     * at rest, from its tail too: a short rest (0.1 s at 120 Hz: 12 samples)
+     * gives the noise to ~40%, a long record's quiet tail to a few percent.
+     * The tail (the last tenth after the release, at least 32 samples) is at
+     * rest when its spread about its own line is within 1.5x the noise its
+     * first differences give (a tail still rocking slowly is smooth: its
+     * spread is many times that) */
+    size_t nt = (i_end - i0) / 10, a = i_end - nt;
+    if (nt < 32) nt = 32, a = i_end - nt;
+    double *dif = malloc((i0 + nt) * sizeof *dif);
+    if (dif) {
+      size_t k = 0;
+      for (size_t i = a; i + 1 < i_end; ++i) dif[k++] = fabs(th[i + 1] - th[i]);
+      double s_tail = 1.4826 * median(dif, k) / sqrt(2.0);
+      double ux = 0, uy = 0, uxx = 0, uxy = 0, nk = (double)nt;
+      for (size_t i = a; i < i_end; ++i) ux += t[i], uy += th[i], uxx += t[i] * t[i], uxy += t[i] * th[i];
+      double den = nk * uxx - ux * ux, b = den > 0 ? (nk * uxy - ux * uy) / den : 0, c = (uy - b * ux) / nk;
+      double ss = 0;
+      for (size_t i = a; i < i_end; ++i) ss += (th[i] - c - b * t[i]) * (th[i] - c - b * t[i]);
+      double spread = sqrt(ss / nk);
+      /* ... and when its noise agrees with the rest's within 3x (the rest's
+       * own estimate is good to ~50% at 12 samples: 0.44x on test_record's
+       * 10 s record with 0.1 s of rest): a tail that vibrates
+       * faster than the sampling resolves (full-contact rocking on the pad)
+       * looks like noise to both tests above, at several times its level
+       * (test_record's 6 s top-displacement record: 4.8x) */
+      if (s_tail > 0 && spread < 1.5 * s_tail && s_tail < 3 * out->noise && s_tail > out->noise / 3) {
+        k = 0;
+        for (size_t i = a; i + 1 < i_end; ++i) dif[k++] = fabs(th[i + 1] - th[i]);
+        for (size_t i = 0; i + 1 < i0 && t[i + 1] < tr; ++i) dif[k++] = fabs(th[i + 1] - th[i]);
+        out->noise = 1.4826 * median(dif, k) / sqrt(2.0);
+        out->noise_from_tail = 1;
+      }
+      free(dif);
     }
   }
   size_t nn = st == WR_OK ? i_end - i0 : 0;

@@ -5,6 +5,7 @@
  * (Eq 3-17, 3-18 at the release), and the linearised SRM whose peaks obey
  * Eq 2-19 exactly with the COR it was given. */
 #include <math.h>
+#include <stdint.h>
 #include <matio.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -36,6 +37,35 @@ static void expect_error(const wr_model_def *d, const char *path, const char *ne
   CHECK_TRUE(ok, what);
   if (!ok) printf("     status %s, message '%s'\n", wr_status_name(st), e.message);
   wr_record_free(&r);
+}
+
+/* A record of any length: rest at theta_r = sign theta0 for `rest` seconds,
+ * then the linearised SRM's fall from rest, theta = alpha - (alpha - theta0)
+ * cosh(p t') (p = 2.5 1/s, alpha = 0.176 rad: System 1, Table 3-1), to its
+ * first zero crossing, then a decaying oscillation (0.3 theta0, 3 Hz, 1 s
+ * decay) that comes to rest; plus a sensor offset, a drift (rad/s over the
+ * whole record) and Gaussian noise (Box-Muller on a fixed LCG), 120 Hz. */
+static uint64_t lcg = 12345;
+static double unif(void) {
+  lcg = lcg * 6364136223846793005ULL + 1442695040888963407ULL;
+  return ((lcg >> 11) + 0.5) / 9007199254740992.0;
+}
+static double gauss(void) { return sqrt(-2 * log(unif())) * cos(2 * M_PI * unif()); }
+static void long_record(wr_table *tab, double T, double rest, double sign, double theta0, double offset,
+                        double drift, double noise) {
+  const double p = 2.5, alpha = 0.176, fs = 120;
+  double t4 = acosh(alpha / (alpha - theta0)) / p;
+  wr_table_init(tab);
+  wr_table_add_col(tab, "t", "s");
+  wr_table_add_col(tab, "theta", "rad");
+  for (long i = 0; i <= (long)(T * fs + 0.5); ++i) {
+    double t = i / fs, tt = t - rest, th;
+    if (tt <= 0) th = theta0;
+    else if (tt < t4) th = alpha - (alpha - theta0) * cosh(p * tt);
+    else th = -0.3 * theta0 * sin(2 * M_PI * 3 * (tt - t4)) * exp(-(tt - t4) / 1.0);
+    double row[2] = {t, sign * th + offset + drift * t + noise * gauss()};
+    wr_table_push(tab, row);
+  }
 }
 
 int main(void) {
@@ -258,6 +288,67 @@ int main(void) {
     write_file("build-test-rec8.csv", "t [s],top [in]\n0,1\n0.01,1\n");
     expect_error(&nobody, "build-test-rec8.csv", "needs the specimen", "top displacement without the case: refused");
     remove("build-test-rec8.csv");
+  }
+  /* 6. release detection on records of any length and rest (issue 11): 3 to
+   * 120 s, 0.1 to 5 s of rest, both signs, with an offset and a drift.  The
+   * answers are the record's own construction: the release instant within one
+   * sample, the rest level (theta0 + offset: what the rest shows) within
+   * 4 sigma of the samples' median over the rest plus the drift over it, the
+   * noise within 30%, and the drift at rest within 4 standard errors of a
+   * least-squares slope over the rest (sigma sqrt(12 / (n R^2)), n samples
+   * over R s), asserted where that error is below the drift itself (R = 5 s).
+   * (The first n/20 samples gave the rest value before: a 30 s record with
+   * 0.3 s of rest read "release at 0 s; theta0 nan".) */
+  {
+    const double Ts[4] = {3, 10, 30, 120}, rests[4] = {0.1, 0.3, 1.0, 5.0};
+    const double th0 = 0.02, off = 2e-4, drift = 2e-5, sig = 1e-5;
+    int n_ok = 0, n_all = 0;
+    double worst_t = 0, worst_rest = 0, worst_noise = 0;
+    for (int a = 0; a < 4; ++a)
+      for (int b = 0; b < 4; ++b)
+        for (int sg = -1; sg <= 1; sg += 2) {
+          if (rests[b] > 0.5 * Ts[a]) continue;
+          wr_table tab;
+          long_record(&tab, Ts[a], rests[b], sg, th0, off, drift, sig);
+          wr_record r;
+          wr_status st = wr_record_from_table(&tab, "long", &d, NULL, NULL, &r, &e);
+          wr_table_free(&tab);
+          ++n_all;
+          char what[160];
+          snprintf(what, sizeof what, "%g s record, %g s rest, sign %+d: prepared", Ts[a], rests[b], sg);
+          if (st != WR_OK) {
+            CHECK_TRUE(0, what);
+            printf("     %s\n", e.message);
+            continue;
+          }
+          double dt_err = fabs(r.t_release_raw - rests[b]);
+          double want_rest = sg * th0 + off + 0.5 * drift * rests[b];
+          double got_rest = r.theta0 + r.offset;
+          double tol_rest = 4 * sig + drift * rests[b];
+          int ok = dt_err <= 1.0 / 120 && fabs(got_rest - want_rest) <= tol_rest &&
+                   fabs(r.noise / sig - 1) <= 0.3;
+          worst_t = fmax(worst_t, dt_err);
+          worst_rest = fmax(worst_rest, fabs(got_rest - want_rest) / tol_rest);
+          worst_noise = fmax(worst_noise, fabs(r.noise / sig - 1));
+          if (!ok) {
+            snprintf(what, sizeof what, "%g s record, %g s rest, sign %+d: release %.4f s (true %g), rest level "
+                     "%.6f (true %.6f), noise %.3g", Ts[a], rests[b], sg, r.t_release_raw, rests[b], got_rest,
+                     want_rest, r.noise);
+            CHECK_TRUE(0, what);
+          }
+          n_ok += ok;
+          if (rests[b] >= 5.0) {
+            double se = sig * sqrt(12.0 / (rests[b] * 120 * rests[b] * rests[b]));
+            snprintf(what, sizeof what, "%g s record, 5 s rest, sign %+d: drift at rest [rad/s] (true 2e-5, se %.2g)",
+                     Ts[a], sg, se);
+            CHECK_NEAR(r.rest_drift, drift, 4 * se, what);
+          }
+          wr_record_free(&r);
+        }
+    printf("     %d records: worst release error %.4f s, rest level %.2f of its tolerance, noise %.2f off\n",
+           n_all, worst_t, worst_rest, worst_noise);
+    CHECK_TRUE(n_ok == n_all && n_all >= 24,
+               "release, rest level and noise right on every record of 3-120 s with 0.1-5 s of rest");
   }
   remove("build-test-rec1.csv"), remove("build-test-rec2.csv"), remove("build-test-rec3.csv");
   remove("build-test-rec4.csv"), remove("build-test-rec5.csv"), remove("build-test-rec6.csv");
