@@ -19,6 +19,12 @@ typedef struct parser {
 
 static yaml_node_t *node(parser *p, int id) { return yaml_document_get_node(&p->doc, id); }
 
+#define TRY_DUP(x)                                                                                 \
+  do {                                                                                             \
+    wr_status st_ = (x);                                                                           \
+    if (st_ != WR_OK) return st_;                                                                  \
+  } while (0)
+
 static const char *scalar(yaml_node_t *n) {
   return n && n->type == YAML_SCALAR_NODE ? (const char *)n->data.scalar.value : NULL;
 }
@@ -30,6 +36,36 @@ static yaml_node_t *map_get(parser *p, yaml_node_t *map, const char *key) {
     if (k && strcmp(k, key) == 0) return node(p, pr->value);
   }
   return NULL;
+}
+
+/* Duplicate keys anywhere in the document are errors naming both lines
+ * (libyaml keeps both; map_get would take the first silently: a later
+ * `modulus:` or a second `initial:` section was ignored).  `path` is the
+ * section the mapping sits in. */
+static wr_status check_duplicates(parser *p, yaml_node_t *n, const char *path, int depth) {
+  if (!n || depth > 64) return WR_OK;
+  if (n->type == YAML_SEQUENCE_NODE) {
+    for (yaml_node_item_t *it = n->data.sequence.items.start; it < n->data.sequence.items.top; ++it)
+      TRY_DUP(check_duplicates(p, node(p, *it), path, depth + 1));
+    return WR_OK;
+  }
+  if (n->type != YAML_MAPPING_NODE) return WR_OK;
+  for (yaml_node_pair_t *a = n->data.mapping.pairs.start; a < n->data.mapping.pairs.top; ++a) {
+    const char *ka = scalar(node(p, a->key));
+    char sub[160];
+    snprintf(sub, sizeof sub, "%s%s%s", path, *path ? "." : "", ka ? ka : "?");
+    for (yaml_node_pair_t *b = a + 1; ka && b < n->data.mapping.pairs.top; ++b) {
+      const char *kb = scalar(node(p, b->key));
+      if (kb && strcmp(ka, kb) == 0)
+        return wr_error_set(p->err, WR_ERR_CASE, sub, NAN,
+                            "duplicate key '%s'%s%s%s (lines %lu and %lu): give it once", ka,
+                            *path ? " in '" : "", path, *path ? "'" : "",
+                            (unsigned long)node(p, a->key)->start_mark.line + 1,
+                            (unsigned long)node(p, b->key)->start_mark.line + 1);
+    }
+    TRY_DUP(check_duplicates(p, node(p, a->value), sub, depth + 1));
+  }
+  return WR_OK;
 }
 
 /* every key of `map` must be in the NULL-terminated list */
@@ -65,6 +101,11 @@ static wr_status get_num(parser *p, yaml_node_t *map, const char *section, const
   if (!s)
     return wr_error_set(p->err, WR_ERR_CASE, f, NAN, "'%s' must be a number (line %lu)", f,
                         (unsigned long)n->start_mark.line + 1);
+  if (n->data.scalar.style == YAML_SINGLE_QUOTED_SCALAR_STYLE ||
+      n->data.scalar.style == YAML_DOUBLE_QUOTED_SCALAR_STYLE)
+    return wr_error_set(p->err, WR_ERR_CASE, f, NAN,
+                        "'%s' must be a number, got the quoted string '%s' (line %lu): drop the quotes", f,
+                        s, (unsigned long)n->start_mark.line + 1);
   char *end;
   errno = 0;
   double v = strtod(s, &end);
@@ -440,7 +481,15 @@ static wr_status parse_doc(parser *p) {
   static const char *const keys[] = {"units", "name", "source", "body", "pad", "initial",
                                      "solver", "sensors", "rigid", "tendons", "flexible", "attached",
                                      NULL};
+  TRY(check_duplicates(p, root, "", 0));
   TRY(check_keys(p, root, "", keys));
+  static const char *const text_keys[] = {"units", "name", "source", NULL};
+  for (const char *const *k = text_keys; *k; ++k) {
+    yaml_node_t *tn = map_get(p, root, *k);
+    if (tn && tn->type != YAML_SCALAR_NODE)
+      return wr_error_set(p->err, WR_ERR_CASE, *k, NAN, "'%s' must be a single value (line %lu)", *k,
+                          (unsigned long)tn->start_mark.line + 1);
+  }
   const char *u = scalar(map_get(p, root, "units"));
   wr_unit_system us;
   if (!u)
@@ -548,6 +597,19 @@ static wr_status parse_with(yaml_parser_t *yp, wr_case *out, wr_error *err, cons
                         yp->problem ? yp->problem : "malformed");
   wr_status st = parse_doc(&p);
   yaml_document_delete(&p.doc);
+  if (st == WR_OK) {
+    /* one document per case file: a second `---` would be ignored */
+    yaml_document_t d2;
+    if (!yaml_parser_load(yp, &d2))
+      return wr_error_set(err, WR_ERR_CASE, "", NAN, "%s: YAML error at line %lu: %s", what,
+                          (unsigned long)yp->problem_mark.line + 1, yp->problem ? yp->problem : "malformed");
+    int second = yaml_document_get_root_node(&d2) != NULL;
+    unsigned long line = (unsigned long)d2.start_mark.line + 1;
+    yaml_document_delete(&d2);
+    if (second)
+      return wr_error_set(err, WR_ERR_CASE, "", NAN,
+                          "%s: a second YAML document at line %lu: a case file holds one", what, line);
+  }
   return st;
 }
 

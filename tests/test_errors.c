@@ -44,6 +44,8 @@ static char *subst(const char *modulus, const char *drift) {
   return buf;
 }
 
+static wr_error last_err; /* the last expect_case_error's error */
+
 static void expect_case_error(const char *text, const char *field, const char *label) {
   /* field "" means: a syntax error, whose message must give the line */
   wr_case c;
@@ -59,6 +61,7 @@ static void expect_case_error(const char *text, const char *field, const char *l
            wr_status_name(st), err.message);
   int named = *field ? strstr(err.field, field) != NULL : strstr(err.message, "line") != NULL;
   CHECK_TRUE(st < 0 && named, what);
+  last_err = err;
 }
 
 /* run the CLI; return its exit status and capture its stderr (or stdout) */
@@ -115,6 +118,31 @@ int main(void) {
     expect_case_error(t, "solver.formulation", "unknown formulation");
     snprintf(t, sizeof t, "%s  formulation: full\n  tangential: lumped\n", subst("6000", "0.03"));
     expect_case_error(t, "solver.tangential", "a lumped tangential element with the full formulation");
+  }
+  {
+    /* issue 11: duplicate keys, sections and documents; strings as numbers;
+     * a list where a name goes */
+    char t[2048];
+    snprintf(t, sizeof t, "%s", subst("6000", "0.03"));
+    char *p = strstr(t, "  thickness: 1\n");
+    char rest[2048];
+    snprintf(rest, sizeof rest, "%s", p);
+    snprintf(p, sizeof t - (size_t)(p - t), "  modulus: 3000\n%s", rest);
+    expect_case_error(t, "pad.modulus", "a second pad.modulus");
+    CHECK_TRUE(strstr(last_err.message, "lines 6 and 7") != NULL, "the duplicate's message names both lines");
+    snprintf(t, sizeof t, "%sinitial:\n  drift: 0.01\n", subst("6000", "0.03"));
+    expect_case_error(t, "initial", "a second initial section");
+    snprintf(t, sizeof t, "%s---\n%s", subst("6000", "0.03"), subst("6000", "0.02"));
+    expect_case_error(t, "", "a second YAML document");
+    CHECK_TRUE(strstr(last_err.message, "second YAML document at line") != NULL,
+               "the second document's message gives its line");
+    expect_case_error(subst("\"6000\"", "0.03"), "pad.modulus", "a quoted number");
+    expect_case_error(subst("'6000'", "0.03"), "pad.modulus", "a single-quoted number");
+    snprintf(t, sizeof t, "%s", subst("6000", "0.03"));
+    char *q = strstr(t, "name: t\n");
+    snprintf(rest, sizeof rest, "%s", q + 8);
+    snprintf(q, sizeof t - (size_t)(q - t), "name: [a, b]\n%s", rest);
+    expect_case_error(t, "name", "a list as the case name");
   }
   expect_case_error("units: kip-in-s\nbody: {column: {width: 14\n", "", "YAML syntax error");
   {
