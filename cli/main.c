@@ -684,8 +684,9 @@ static int cmd_pushover(int argc, char **argv) {
     if (i >= 2 && !strcmp(argv[i], "--cyclic")) { cyclic = 1; continue; }
     if (i >= 2 && (!strcmp(argv[i], "--max") || !strcmp(argv[i], "--steps")) && i + 1 < argc) {
       double v = strtod(argv[i + 1], &end);
-      if (*end || !isfinite(v) || v <= 0) {
-        fprintf(stderr, "winkrock: %s needs a positive number, got '%s'\n", argv[i], argv[i + 1]);
+      if (*end || !isfinite(v) || v <= 0 || (argv[i][2] == 's' && (v != floor(v) || v > 1e6))) {
+        fprintf(stderr, "winkrock: %s needs a positive number%s, got '%s'\n", argv[i],
+                argv[i][2] == 's' ? " (a whole number up to 1e6)" : "", argv[i + 1]);
         return EXIT_USAGE;
       }
       if (argv[i][2] == 'm') dmax = v; else steps = (int)v;

@@ -135,6 +135,17 @@ static int parse_mopts(int argc, char **argv, int npos, mopts *o) {
         o->nset++;
       } else {
         if (!num_arg(a, v, &x)) return -1;
+        /* range first: a whole-number option is cast to int below */
+        if ((!strcmp(a, "--springs") && (x < 2 || x > 1e6 || x != floor(x))) || (!strcmp(a, "--duration") && !(x > 0)) ||
+            ((!strcmp(a, "--max-runs") || !strcmp(a, "--global") || !strcmp(a, "--max-effects")) &&
+             (x < 0 || x > 1e7 || x != floor(x))) ||
+            (!strncmp(a, "--sg-", 5) && (x < 0 || x > 1e4 || x != floor(x))) ||
+            (!strcmp(a, "--seed") && (x < 0 || x > 4294967295.0 || x != floor(x))) ||
+            (!strcmp(a, "--rtol") && !(x > 0)) || (!strcmp(a, "--rate") && !(x > 0)) ||
+            (!strncmp(a, "--noise", 7) && x < 0) || (!strcmp(a, "--search") && (x < 0 || x > 64 || x != floor(x)))) {
+          fprintf(stderr, "winkrock: %s: value %g out of range\n", a, x);
+          return -1;
+        }
         if (!strcmp(a, "--springs")) o->springs = (int)x;
         else if (!strcmp(a, "--duration")) o->duration = x;
         else if (!strcmp(a, "--rtol")) o->rtol = x;
@@ -153,12 +164,6 @@ static int parse_mopts(int argc, char **argv, int npos, mopts *o) {
         else if (!strcmp(a, "--pre")) o->syn.pre_time = x;
         else if (!strcmp(a, "--seed")) o->syn.seed = (unsigned)x;
         else { fprintf(stderr, "winkrock: unknown option %s\n", a); return -1; }
-        if ((!strcmp(a, "--springs") && (x < 2 || x != floor(x))) || (!strcmp(a, "--duration") && !(x > 0)) ||
-            (!strcmp(a, "--rtol") && !(x > 0)) || (!strcmp(a, "--rate") && !(x > 0)) ||
-            (!strncmp(a, "--noise", 7) && x < 0) || (!strcmp(a, "--search") && (x < 0 || x > 64 || x != floor(x)))) {
-          fprintf(stderr, "winkrock: %s: value %g out of range\n", a, x);
-          return -1;
-        }
       }
       continue;
     }

@@ -301,7 +301,11 @@ static wr_status parse_pad(parser *p, yaml_node_t *pn) {
   TRY(check_keys(p, pn, "pad", keys));
   TRY(get_req(p, pn, "pad", "modulus", &pd->modulus));
   TRY(get_req(p, pn, "pad", "thickness", &pd->thickness));
-  TRY(get_num(p, pn, "pad", "depth", &pd->depth, NULL));
+  int has_depth = 0;
+  TRY(get_num(p, pn, "pad", "depth", &pd->depth, &has_depth));
+  if (has_depth && !(pd->depth > 0))
+    return wr_error_set(p->err, WR_ERR_CASE, "pad.depth", NAN,
+                        "'pad.depth' must be positive, got %g (leave it out for the column's depth)", pd->depth);
   TRY(get_int(p, pn, "pad", "springs", &pd->n_springs));
   static const char *const sp[] = {"uniform", "cosine", "power", NULL};
   int v = (int)pd->spacing;

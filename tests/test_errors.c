@@ -144,6 +144,17 @@ int main(void) {
     snprintf(q, sizeof t - (size_t)(q - t), "name: [a, b]\n%s", rest);
     expect_case_error(t, "name", "a list as the case name");
   }
+  {
+    char t[2048];
+    snprintf(t, sizeof t, "%s", subst("6000", "0.03"));
+    char *p = strstr(t, "  thickness: 1\n");
+    char rest[2048];
+    snprintf(rest, sizeof rest, "%s", p);
+    snprintf(p, sizeof t - (size_t)(p - t), "  depth: 0\n%s", rest);
+    expect_case_error(t, "pad.depth", "pad.depth 0 (was replaced by the column's)");
+    snprintf(t, sizeof t, "%s  output_rate: 1e-9\n", subst("6000", "0.03"));
+    expect_case_error(t, "solver.output_rate", "an output rate giving one row");
+  }
   expect_case_error("units: kip-in-s\nbody: {column: {width: 14\n", "", "YAML syntax error");
   {
     wr_case c;
@@ -253,6 +264,15 @@ int main(void) {
   snprintf(args, sizeof args, "run %s/bad.yaml --springs 1", dir);
   code = run_cli(args, msg, sizeof msg);
   CHECK_TRUE(code == 1 && strstr(msg, "--springs"), "CLI: --springs 1 -> usage error naming it");
+  snprintf(args, sizeof args, "fit cases/system1_free_3pct.yaml %s/good.yaml --free pad.modulus --max-runs -5", dir);
+  code = run_cli(args, msg, sizeof msg);
+  CHECK_TRUE(code == 1 && strstr(msg, "--max-runs"), "CLI fit: --max-runs -5 -> usage error naming it");
+  snprintf(args, sizeof args, "fit cases/system1_free_3pct.yaml %s/good.yaml --free pad.modulus --springs 1e10", dir);
+  code = run_cli(args, msg, sizeof msg);
+  CHECK_TRUE(code == 1 && strstr(msg, "--springs"), "CLI fit: --springs 1e10 -> usage error naming it");
+  snprintf(args, sizeof args, "pushover %s/good.yaml --steps 1e12", dir);
+  code = run_cli(args, msg, sizeof msg);
+  CHECK_TRUE(code == 1 && strstr(msg, "--steps"), "CLI pushover: --steps 1e12 -> usage error naming it");
   snprintf(args, sizeof args, "run %s/good.yaml --formulation exact", dir);
   code = run_cli(args, msg, sizeof msg);
   CHECK_TRUE(code == 1 && strstr(msg, "--formulation"), "CLI: --formulation exact -> usage error naming it");
