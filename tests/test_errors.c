@@ -5,6 +5,7 @@
  * each failure (a column released beyond its slenderness angle overturns;
  * friction 0.01 cannot hold a 3% drift whose base shear needs ~0.09 W). */
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -78,6 +79,18 @@ static int run_cli_stream(const char *args, char *buf, size_t n, int want_stdout
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 static int run_cli(const char *args, char *errbuf, size_t n) { return run_cli_stream(args, errbuf, n, 0); }
+
+/* run the CLI with printf-style arguments; it must exit `want` and its stderr
+ * name `needle` */
+static void expect_cli(int want, const char *needle, const char *label, const char *fmt, ...) {
+  char args[1024], msg[4096];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(args, sizeof args, fmt, ap);
+  va_end(ap);
+  int code = run_cli(args, msg, sizeof msg);
+  CHECK_TRUE(code == want && strstr(msg, needle), label);
+}
 
 static void write_file(const char *path, const char *text) {
   FILE *f = fopen(path, "w");
@@ -264,21 +277,16 @@ int main(void) {
   snprintf(args, sizeof args, "run %s/bad.yaml --springs 1", dir);
   code = run_cli(args, msg, sizeof msg);
   CHECK_TRUE(code == 1 && strstr(msg, "--springs"), "CLI: --springs 1 -> usage error naming it");
-  snprintf(args, sizeof args, "fit cases/system1_free_3pct.yaml %s/good.yaml --free pad.modulus --max-runs -5", dir);
-  code = run_cli(args, msg, sizeof msg);
-  CHECK_TRUE(code == 1 && strstr(msg, "--max-runs"), "CLI fit: --max-runs -5 -> usage error naming it");
-  snprintf(args, sizeof args, "fit cases/system1_free_3pct.yaml %s/good.yaml --free pad.modulus --springs 1e10", dir);
-  code = run_cli(args, msg, sizeof msg);
-  CHECK_TRUE(code == 1 && strstr(msg, "--springs"), "CLI fit: --springs 1e10 -> usage error naming it");
-  snprintf(args, sizeof args, "pushover %s/good.yaml --steps 1e12", dir);
-  code = run_cli(args, msg, sizeof msg);
-  CHECK_TRUE(code == 1 && strstr(msg, "--steps"), "CLI pushover: --steps 1e12 -> usage error naming it");
-  snprintf(args, sizeof args, "run %s/good.yaml --formulation exact", dir);
-  code = run_cli(args, msg, sizeof msg);
-  CHECK_TRUE(code == 1 && strstr(msg, "--formulation"), "CLI: --formulation exact -> usage error naming it");
-  snprintf(args, sizeof args, "fit cases/system1_free_3pct.yaml %s/good.yaml --formulation lumped", dir);
-  code = run_cli(args, msg, sizeof msg);
-  CHECK_TRUE(code == 1 && strstr(msg, "--formulation"), "CLI fit: --formulation lumped -> usage error naming it");
+  expect_cli(1, "--max-runs", "CLI fit: --max-runs -5 -> usage error naming it",
+             "fit cases/system1_free_3pct.yaml %s/good.yaml --free pad.modulus --max-runs -5", dir);
+  expect_cli(1, "--springs", "CLI fit: --springs 1e10 -> usage error naming it",
+             "fit cases/system1_free_3pct.yaml %s/good.yaml --free pad.modulus --springs 1e10", dir);
+  expect_cli(1, "--steps", "CLI pushover: --steps 1e12 -> usage error naming it", "pushover %s/good.yaml --steps 1e12",
+             dir);
+  expect_cli(1, "--formulation", "CLI: --formulation exact -> usage error naming it",
+             "run %s/good.yaml --formulation exact", dir);
+  expect_cli(1, "--formulation", "CLI fit: --formulation lumped -> usage error naming it",
+             "fit cases/system1_free_3pct.yaml %s/good.yaml --formulation lumped", dir);
   /* measured records through the CLI (issue 5): bad records and parameters */
   snprintf(path, sizeof path, "%s/rec.csv", dir);
   write_file(path, "t [s],led1_dy [in]\n0,0\n0.01,0\n");
