@@ -973,6 +973,12 @@ int main(int argc, char **argv) {
     fputs(usage_text, argc < 2 ? stderr : stdout);
     return argc < 2 ? EXIT_USAGE : EXIT_OK;
   }
+  for (int i = 2; i < argc; ++i)
+    if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+      /* `winkrock CMD --help`: the usage (every command's options are in it) */
+      printf("winkrock %s: its options are below\n\n%s", argv[1], usage_text);
+      return EXIT_OK;
+    }
   if (!strcmp(argv[1], "--version")) {
     printf("winkrock %s\n", WINKROCK_VERSION);
     return EXIT_OK;

@@ -114,6 +114,8 @@ static void csv_field_cb(void *s, size_t len, void *data) {
   if (c->st != WR_OK) return;
   if (!c->header_done) {
     char name[WR_NAME_LEN], unit[WR_NAME_LEN];
+    /* a UTF-8 byte-order mark before the first header field is not part of its name */
+    if (c->tab->ncols == 0 && len >= 3 && !memcmp(s, "\xEF\xBB\xBF", 3)) s = (char *)s + 3, len -= 3;
     split_header(s, len, name, unit);
     if (name[0] == '\0') {
       c->st = wr_error_set(c->err, WR_ERR_DATA, "", NAN, "%s line %ld: empty column name (column %d)",

@@ -283,6 +283,11 @@ int main(void) {
              "fit cases/system1_free_3pct.yaml %s/good.yaml --free pad.modulus --springs 1e10", dir);
   expect_cli(1, "--steps", "CLI pushover: --steps 1e12 -> usage error naming it", "pushover %s/good.yaml --steps 1e12",
              dir);
+  {
+    char out[8192];
+    int hc = run_cli_stream("fit --help", out, sizeof out, 1);
+    CHECK_TRUE(hc == 0 && strstr(out, "fit CASE DATA"), "CLI: 'fit --help' prints the usage with fit's options, exit 0");
+  }
   expect_cli(1, "--formulation", "CLI: --formulation exact -> usage error naming it",
              "run %s/good.yaml --formulation exact", dir);
   expect_cli(1, "--formulation", "CLI fit: --formulation lumped -> usage error naming it",

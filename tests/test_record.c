@@ -350,6 +350,27 @@ int main(void) {
     CHECK_TRUE(n_ok == n_all && n_all >= 24,
                "release, rest level and noise right on every record of 3-120 s with 0.1-5 s of rest");
   }
+  /* 7. a CSV written with a UTF-8 byte-order mark (spreadsheet exports): the
+   * time column is still found and the release read as without it */
+  {
+    wr_table tab;
+    long_record(&tab, 3, 0.3, 1, 0.02, 2e-4, 0, 1e-5);
+    FILE *f = fopen("build-test-rec9.csv", "w");
+    fputs("\xEF\xBB\xBFt [s],theta [rad]\n", f);
+    for (size_t i = 0; i < tab.nrows; ++i) fprintf(f, "%.9g,%.9g\n", wr_table_at(&tab, i, 0), wr_table_at(&tab, i, 1));
+    fclose(f);
+    wr_table_free(&tab);
+    wr_record r;
+    wr_status st = wr_record_read("build-test-rec9.csv", &d, NULL, NULL, &r, &e);
+    CHECK_TRUE(st == WR_OK, "a CSV with a UTF-8 byte-order mark is read");
+    if (st == WR_OK) {
+      CHECK_NEAR(r.t_release_raw, 0.3, 1.0 / 120, "... and its release found (known 0.3 s)");
+      wr_record_free(&r);
+    } else {
+      printf("     %s\n", e.message);
+    }
+    remove("build-test-rec9.csv");
+  }
   remove("build-test-rec1.csv"), remove("build-test-rec2.csv"), remove("build-test-rec3.csv");
   remove("build-test-rec4.csv"), remove("build-test-rec5.csv"), remove("build-test-rec6.csv");
   remove("build-test-rec7.csv"), remove("build-test-rec.mat");
