@@ -333,10 +333,12 @@ static void print_summary(const wr_case *c, const wr_result *r, const analysed *
   if (t->nrows) {
     size_t L = t->nrows - 1;
     printf("energy  released %.5g %s; dissipated by t = %.3g s: pad %.4g, tangential %.4g, body %.4g\n",
-           r->stats.energy_ref, u->energy, wr_table_at(t, L, 0),
+           r->stats.energy_released, u->energy, wr_table_at(t, L, 0),
            wr_table_at(t, L, wr_table_col(t, "D_pad")), wr_table_at(t, L, wr_table_col(t, "D_friction")),
            wr_table_at(t, L, wr_table_col(t, "D_body")));
-    printf("        max balance error %.3g of the released energy%s\n", r->stats.max_balance_error,
+    printf("        max balance error %.3g of the released energy%s%s\n", r->stats.max_balance_error,
+           r->stats.energy_ref > fabs(r->stats.energy_released)
+               ? " (floored at the weight times one position tolerance)" : "",
            r->stats.max_balance_error > 1e-3 ? "  ** LARGE: tighten solver.rtol **" : " (ok)");
   }
   if (a->ok) {

@@ -492,7 +492,14 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
   double q0[NQ] = {0};
   fill_row(m, &rest, 0.0, y, ypd, q0, 0.0, row);
   double E0 = row[C_ETOT];
-  r->stats.energy_ref = E0 > 0 ? E0 : fabs(E0) + 1e-300;
+  /* the balance is relative to the energy released, but not below what one
+   * position tolerance of the weight is worth (W atol_len): a release from
+   * the upright (drift 0) frees ~1e-42 kip in, and roundoff over it read as a
+   * balance error of 4.5e27 */
+  double e_floor = fabs(m->def.body.mass * m->gy) * m->atol_len;
+  r->stats.energy_released = E0;
+  r->stats.energy_ref = fmax(fabs(E0), e_floor);
+  if (!(r->stats.energy_ref > 0)) r->stats.energy_ref = 1e-300;
   row[C_BAL] = 0.0;
   if (wr_table_push(&r->series, row) != WR_OK || push_log_row(NULL, 0.0, &r->solver_log) != WR_OK) {
     st = wr_error_set(err, WR_ERR_NOMEM, "", 0.0, "out of memory");

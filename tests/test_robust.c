@@ -102,5 +102,26 @@ int main(void) {
     CHECK_REL(o.t4, r.t4, 1e-3, "20% damped cell pad, rtol 1e-3: T/4 = the rtol 1e-6 run's");
     CHECK_NEAR(r.balance, 0.0, ref.solver.balance_tolerance, "20% damped cell pad, rtol 1e-6: energy balance");
   }
+  {
+    /* released from the upright (drift 0): it stays at rest, and its balance
+     * is not a ratio over the ~1e-42 kip in it releases (it read 4.5e27 and
+     * exit 6) but over the weight times one position tolerance */
+    wr_model_def d = system1_def(0.0, 16);
+    d.solver.duration = 1.0;
+    wr_model *m;
+    wr_error err;
+    wr_result r;
+    int ok = wr_model_create(&d, &m, &err) == WR_OK && wr_model_run(m, &r, &err) == WR_OK;
+    CHECK_TRUE(ok, "drift 0: runs to 1 s");
+    if (ok) {
+      double thmax = 0;
+      int ct = wr_table_col(&r.series, "theta");
+      for (size_t i = 0; i < r.series.nrows; ++i) thmax = fmax(thmax, fabs(wr_table_at(&r.series, i, ct)));
+      CHECK_NEAR(thmax, 0.0, 1e-9, "drift 0: theta stays at 0 (to atol) [rad]");
+      CHECK_NEAR(r.stats.max_balance_error, 0.0, d.solver.balance_tolerance, "drift 0: energy balance");
+      wr_result_free(&r);
+      wr_model_destroy(m);
+    }
+  }
   CHECK_DONE();
 }

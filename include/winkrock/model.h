@@ -254,7 +254,9 @@ typedef struct wr_stats {
   long nnz;          /* Jacobian non-zeros */
   long neq;          /* unknowns */
   double wall_seconds;
-  double energy_ref; /* energy available at release above the upright rest state [F L] */
+  double energy_released; /* energy available at release above the upright rest state [F L] */
+  double energy_ref; /* what the balance is relative to: the released energy, at least the
+                        weight times one position tolerance [F L] */
   double max_balance_error; /* max |E(t) - E(0)| / energy_ref */
 } wr_stats;
 
