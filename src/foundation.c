@@ -206,10 +206,21 @@ wr_status wr_foundation_build(wr_model *m, wr_error *err) {
     f->k[j] = kw * f->w[j] * stiffness_factor(p, f->s[j], b->half_width);
     f->k_total += f->k[j];
   }
-  (void)B;
   double W = b->mass * (-m->gy);
   f->omega_v = sqrt(f->k_total / b->mass);
   f->d_static = W / f->k_total;
+  /* the weight must leave the pad within its linear range: a static
+   * penetration of its thickness or more (a 1e300 kip body: 8.5e293 in) is
+   * not a Winkler pad, and overflowed the run into NaN */
+  if (!(isfinite(f->d_static) && f->d_static < p->thickness && isfinite(f->omega_v) && f->omega_v > 0)) {
+    free(f->s);
+    memset(f, 0, sizeof *f);
+    return wr_error_set(err, WR_ERR_INPUT, "pad.modulus", NAN,
+                        "the weight (%g %s) presses the pad %g %s deep under its own weight, not less than its "
+                        "thickness %g %s: raise pad.modulus or check the body's weight",
+                        W, m->def.units.force, W / (p->modulus * depth / p->thickness * B), m->def.units.length,
+                        p->thickness, m->def.units.length);
+  }
   f->law = p->law;
   f->cell = p->integration == WR_INTEGRATION_CELL;
   for (int j = 0; j < n; ++j) {

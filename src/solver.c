@@ -570,7 +570,9 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
       break;
     }
     fill_row(m, &rest, tret, y, ypd, qv, E0, row);
-    maxbal = fmax(maxbal, fabs(row[C_BAL]) / r->stats.energy_ref);
+    /* a balance that is not finite is the worst, not skipped (fmax drops a NaN) */
+    double bal = fabs(row[C_BAL]) / r->stats.energy_ref;
+    maxbal = isfinite(bal) ? fmax(maxbal, bal) : INFINITY;
     if (wr_table_push(&r->series, row) != WR_OK || push_log_row(mem, tret, &r->solver_log) != WR_OK) {
       st = wr_error_set(err, WR_ERR_NOMEM, "", tret, "out of memory at t = %g s", tret);
       break;

@@ -167,6 +167,11 @@ int main(void) {
     expect_case_error(t, "pad.depth", "pad.depth 0 (was replaced by the column's)");
     snprintf(t, sizeof t, "%s  output_rate: 1e-9\n", subst("6000", "0.03"));
     expect_case_error(t, "solver.output_rate", "an output rate giving one row");
+    snprintf(t, sizeof t, "%s", subst("6000", "0.03"));
+    char *w = strstr(t, "weight: 1.18");
+    snprintf(rest, sizeof rest, "%s", w + 12);
+    snprintf(w, sizeof t - (size_t)(w - t), "weight: 1e300%s", rest);
+    expect_case_error(t, "pad.modulus", "a 1e300 kip weight (pressed the pad 8.5e293 in: NaN balance, 'ok')");
   }
   expect_case_error("units: kip-in-s\nbody: {column: {width: 14\n", "", "YAML syntax error");
   {
