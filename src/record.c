@@ -131,8 +131,14 @@ static void csv_field_cb(void *s, size_t len, void *data) {
                          c->path, c->line, c->tab->ncols);
     return;
   }
-  char buf[128];
-  if (len >= sizeof buf) len = sizeof buf - 1;
+  char sbuf[128], *buf = sbuf;
+  if (len >= sizeof sbuf) { /* a long field is read whole (it was cut at 127 bytes: read as 0) */
+    buf = malloc(len + 1);
+    if (!buf) {
+      c->st = wr_error_set(c->err, WR_ERR_NOMEM, "", NAN, "%s line %ld: out of memory", c->path, c->line);
+      return;
+    }
+  }
   memcpy(buf, s, len);
   buf[len] = '\0';
   char *end;
@@ -140,11 +146,12 @@ static void csv_field_cb(void *s, size_t len, void *data) {
   while (isspace((unsigned char)*end)) ++end;
   if (end == buf || *end != '\0') {
     c->st = wr_error_set(c->err, WR_ERR_DATA, c->tab->names[c->field], NAN,
-                         "%s line %ld, column '%s': '%s' is not a number", c->path, c->line,
-                         c->tab->names[c->field], buf);
-    return;
+                         "%s line %ld, column '%s': '%.60s%s' is not a number", c->path, c->line,
+                         c->tab->names[c->field], buf, len > 60 ? "..." : "");
+  } else {
+    c->row[c->field++] = v;
   }
-  c->row[c->field++] = v;
+  if (buf != sbuf) free(buf);
 }
 
 static void csv_row_cb(int ch, void *data) {

@@ -350,19 +350,30 @@ int main(void) {
     CHECK_TRUE(n_ok == n_all && n_all >= 24,
                "release, rest level and noise right on every record of 3-120 s with 0.1-5 s of rest");
   }
-  /* 7. a CSV written with a UTF-8 byte-order mark (spreadsheet exports): the
-   * time column is still found and the release read as without it */
+  /* 7. a CSV written with a UTF-8 byte-order mark (spreadsheet exports) and
+   * a number longer than 127 bytes: the time column is still found, the long
+   * field read whole, and the release read as without them */
   {
     wr_table tab;
     long_record(&tab, 3, 0.3, 1, 0.02, 2e-4, 0, 1e-5);
     FILE *f = fopen("build-test-rec9.csv", "w");
     fputs("\xEF\xBB\xBFt [s],theta [rad]\n", f);
-    for (size_t i = 0; i < tab.nrows; ++i) fprintf(f, "%.9g,%.9g\n", wr_table_at(&tab, i, 0), wr_table_at(&tab, i, 1));
+    for (size_t i = 0; i < tab.nrows; ++i) {
+      if (i == 5) {
+        /* and a 170-byte field: 5/120 s written as 0.000...0041666...e147
+         * (cut at 127 bytes it read as 0: time not increasing) */
+        fprintf(f, "0.");
+        for (int z = 0; z < 148; ++z) fputc('0', f);
+        fprintf(f, "4166666666666667e147,%.9g\n", wr_table_at(&tab, i, 1));
+        continue;
+      }
+      fprintf(f, "%.9g,%.9g\n", wr_table_at(&tab, i, 0), wr_table_at(&tab, i, 1));
+    }
     fclose(f);
     wr_table_free(&tab);
     wr_record r;
     wr_status st = wr_record_read("build-test-rec9.csv", &d, NULL, NULL, &r, &e);
-    CHECK_TRUE(st == WR_OK, "a CSV with a UTF-8 byte-order mark is read");
+    CHECK_TRUE(st == WR_OK, "a CSV with a UTF-8 byte-order mark and a 170-byte number is read");
     if (st == WR_OK) {
       CHECK_NEAR(r.t_release_raw, 0.3, 1.0 / 120, "... and its release found (known 0.3 s)");
       wr_record_free(&r);
