@@ -176,7 +176,13 @@ static int parse_opts(int argc, char **argv, opts *o) {
       if (!v) { fprintf(stderr, "winkrock: option %s needs a value\n", a); return -1; }
       char *end;
       if (!strcmp(a, "--model")) o->model = v;
-      else if (!strcmp(a, "--out")) o->out = v;
+      else if (!strcmp(a, "--out")) {
+        if (!*v || strlen(v) > 1000) {
+          fprintf(stderr, "winkrock: --out needs a folder name of 1 to 1000 characters\n");
+          return -1;
+        }
+        o->out = v;
+      }
       else if (!strcmp(a, "--formulation")) {
         if (cli_parse_formulation(v, &o->formulation, &o->tangential)) return -1;
       }
@@ -771,7 +777,14 @@ static int cmd_predict(int argc, char **argv) {
   const char *outdir = "out/predict";
   int ncase = 0, plot = 0;
   for (int i = 2; i < argc; ++i) {
-    if (!strcmp(argv[i], "--out") && i + 1 < argc) { outdir = argv[++i]; continue; }
+    if (!strcmp(argv[i], "--out") && i + 1 < argc) {
+      outdir = argv[++i];
+      if (!*outdir || strlen(outdir) > 1000) {
+        fprintf(stderr, "winkrock: --out needs a folder name of 1 to 1000 characters\n");
+        return EXIT_USAGE;
+      }
+      continue;
+    }
     if (!strcmp(argv[i], "--plot")) { plot = 1; continue; }
     if (argv[i][0] == '-') { fprintf(stderr, "winkrock: unknown option %s\n", argv[i]); return EXIT_USAGE; }
     ++ncase;

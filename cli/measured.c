@@ -103,7 +103,13 @@ static int parse_mopts(int argc, char **argv, int npos, mopts *o) {
       if (!need_val(a, v)) return -1;
       ++i;
       if (!strcmp(a, "--case")) o->case_path = v;
-      else if (!strcmp(a, "--out")) o->out = v;
+      else if (!strcmp(a, "--out")) {
+        if (!*v || strlen(v) > 1000) {
+          fprintf(stderr, "winkrock: --out needs a path of 1 to 1000 characters\n");
+          return -1;
+        }
+        o->out = v;
+      }
       else if (!strcmp(a, "--units")) o->units = v;
       else if (!strcmp(a, "--time")) o->map.time = v;
       else if (!strcmp(a, "--theta")) o->map.theta = v;

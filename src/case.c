@@ -504,7 +504,16 @@ static wr_status parse_doc(parser *p) {
                         "unknown unit system '%s' (use kip-in-s or N-m-s)", u);
   d->units = wr_units_get(us);
   const char *nm = scalar(map_get(p, root, "name"));
-  if (nm) snprintf(d->name, sizeof d->name, "%s", nm);
+  if (nm) {
+    /* the name is the output folder's (out/NAME): one plain path component */
+    if (!*nm || strchr(nm, '/') || strchr(nm, '\\') || !strcmp(nm, ".") || !strcmp(nm, "..") ||
+        nm[0] == '-' || strlen(nm) >= sizeof d->name)
+      return wr_error_set(p->err, WR_ERR_CASE, "name", NAN,
+                          "'name' must be a plain file name of 1 to %zu characters, without '/', '\\', a "
+                          "leading '-', '.' or '..' (it names the output folder out/NAME), got '%s'",
+                          sizeof d->name - 1, nm);
+    snprintf(d->name, sizeof d->name, "%s", nm);
+  }
   const char *src = scalar(map_get(p, root, "source"));
   if (src) snprintf(c->source, sizeof c->source, "%s", src);
   yaml_node_t *bn = map_get(p, root, "body");

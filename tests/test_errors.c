@@ -156,6 +156,11 @@ int main(void) {
     snprintf(rest, sizeof rest, "%s", q + 8);
     snprintf(q, sizeof t - (size_t)(q - t), "name: [a, b]\n%s", rest);
     expect_case_error(t, "name", "a list as the case name");
+    snprintf(t, sizeof t, "%s", subst("6000", "0.03"));
+    q = strstr(t, "name: t\n");
+    snprintf(rest, sizeof rest, "%s", q + 8);
+    snprintf(q, sizeof t - (size_t)(q - t), "name: ../../..\n%s", rest);
+    expect_case_error(t, "name", "a name that climbs out of out/ (../../..)");
   }
   {
     char t[2048];
@@ -293,6 +298,9 @@ int main(void) {
     int hc = run_cli_stream("fit --help", out, sizeof out, 1);
     CHECK_TRUE(hc == 0 && strstr(out, "fit CASE DATA"), "CLI: 'fit --help' prints the usage with fit's options, exit 0");
   }
+  expect_cli(1, "--out", "CLI: --out '' -> usage error naming it", "run %s/good.yaml --out ''", dir);
+  expect_cli(1, "--out", "CLI fit: --out '' -> usage error naming it",
+             "fit cases/system1_free_3pct.yaml %s/good.yaml --free pad.modulus --out ''", dir);
   expect_cli(1, "--formulation", "CLI: --formulation exact -> usage error naming it",
              "run %s/good.yaml --formulation exact", dir);
   expect_cli(1, "--formulation", "CLI fit: --formulation lumped -> usage error naming it",
