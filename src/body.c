@@ -56,6 +56,9 @@ wr_status wr_body_from_geometry(const wr_geometry_def *g, wr_body_def *out, wr_e
   if (!(g->mass > 0) || !isfinite(g->mass))
     return wr_error_set(err, WR_ERR_INPUT, "body.column.mass", NAN,
                         "column mass (or weight) must be positive, got %g", g->mass);
+  if (!(g->depth > 0) || !isfinite(g->depth))
+    return wr_error_set(err, WR_ERR_INPUT, "body.column.depth", NAN,
+                        "column depth must be a positive number, got %g", g->depth);
   if (g->n_blocks < 0 || g->n_blocks > WR_MAX_BLOCKS)
     return wr_error_set(err, WR_ERR_INPUT, "body.blocks", NAN, "at most %d blocks",
                         WR_MAX_BLOCKS);
@@ -67,6 +70,13 @@ wr_status wr_body_from_geometry(const wr_geometry_def *g, wr_body_def *out, wr_e
         !isfinite(bk->x_centre) || !isfinite(bk->mass))
       return wr_error_set(err, WR_ERR_INPUT, "body.blocks", NAN,
                           "block %d needs positive width, height, mass and finite position", i);
+    if (bk->depth < 0 || !isfinite(bk->depth))
+      return wr_error_set(err, WR_ERR_INPUT, "body.blocks", NAN, "block %d: depth must be positive, got %g", i + 1,
+                          bk->depth);
+    if (bk->y_bottom < 0)
+      return wr_error_set(err, WR_ERR_INPUT, "body.blocks", NAN,
+                          "block %d: its bottom (%g) is below the column's base (0): inside the foundation", i + 1,
+                          bk->y_bottom);
     m += bk->mass;
     mx += bk->mass * bk->x_centre;
     my += bk->mass * (bk->y_bottom + bk->height / 2);

@@ -138,6 +138,9 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
           "max_nonlin_iters must be 1..100");
   REQUIRE(isfinite(s->balance_tolerance) && s->balance_tolerance > 0, "solver.balance_tolerance",
           "balance tolerance must be positive");
+  REQUIRE(isfinite(d->mfrm_c) && d->mfrm_c >= 0, "rigid.mfrm_c", "MFRM c must be >= 0, got %g", d->mfrm_c);
+  REQUIRE(isfinite(d->mfrm_r) && d->mfrm_r >= 0 && d->mfrm_r <= 1, "rigid.mfrm_r",
+          "MFRM recovery r' must be in [0, 1] (a fraction, Eq 3-25), got %g", d->mfrm_r);
   REQUIRE(s->formulation == WR_FORMULATION_FULL || s->formulation == WR_FORMULATION_CONDENSED,
           "solver.formulation", "formulation must be full or condensed");
   REQUIRE(s->tangential == WR_TANGENTIAL_SPRINGS ||

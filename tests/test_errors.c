@@ -177,6 +177,23 @@ int main(void) {
     snprintf(rest, sizeof rest, "%s", w + 12);
     snprintf(w, sizeof t - (size_t)(w - t), "weight: 1e300%s", rest);
     expect_case_error(t, "pad.modulus", "a 1e300 kip weight (pressed the pad 8.5e293 in: NaN balance, 'ok')");
+    snprintf(t, sizeof t, "%s", subst("6000", "0.03"));
+    w = strstr(t, "depth: 14, weight");
+    snprintf(rest, sizeof rest, "%s", w + 9);
+    snprintf(w, sizeof t - (size_t)(w - t), "depth: -14%s", rest);
+    expect_case_error(t, "body.column.depth", "a negative column depth");
+    const char *blocks[2] = {"{width: 50, height: 12, depth: -50, weight: 2.38, bottom: 36.5}",
+                             "{width: 50, height: 12, depth: 50, weight: 2.38, bottom: -20}"};
+    const char *blabel[2] = {"a negative block depth", "a block inside the foundation (bottom -20)"};
+    for (int k = 0; k < 2; ++k) {
+      snprintf(t, sizeof t, "%s", subst("6000", "0.03"));
+      w = strstr(t, "pad:\n");
+      snprintf(rest, sizeof rest, "%s", w);
+      snprintf(w, sizeof t - (size_t)(w - t), "  blocks:\n    - %s\n%s", blocks[k], rest);
+      expect_case_error(t, "body.blocks", blabel[k]);
+    }
+    snprintf(t, sizeof t, "%srigid:\n  mfrm_c: -5\n", subst("6000", "0.03"));
+    expect_case_error(t, "rigid.mfrm_c", "a negative MFRM c");
   }
   expect_case_error("units: kip-in-s\nbody: {column: {width: 14\n", "", "YAML syntax error");
   {
