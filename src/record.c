@@ -6,6 +6,7 @@
 #include <csv.h>
 #include <ctype.h>
 #include <math.h>
+#include <stdint.h>
 #include <matio.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -209,7 +210,44 @@ static wr_status read_csv(const char *path, wr_table *tab, wr_error *err) {
  * variable; a char variable NAME_unit gives its unit (else none: the case's
  * units, seconds and radians are assumed).  All channels must have the
  * length of the time vector. */
+/* element i of a real numeric matio buffer as a double (the buffer holds the
+ * variable's class type: double, single or an integer type) */
+static double mat_elem(const matvar_t *v, size_t i) {
+  switch (v->class_type) {
+  case MAT_C_DOUBLE: return ((const double *)v->data)[i];
+  case MAT_C_SINGLE: return ((const float *)v->data)[i];
+  case MAT_C_INT8: return ((const int8_t *)v->data)[i];
+  case MAT_C_UINT8: return ((const uint8_t *)v->data)[i];
+  case MAT_C_INT16: return ((const int16_t *)v->data)[i];
+  case MAT_C_UINT16: return ((const uint16_t *)v->data)[i];
+  case MAT_C_INT32: return ((const int32_t *)v->data)[i];
+  case MAT_C_UINT32: return ((const uint32_t *)v->data)[i];
+  case MAT_C_INT64: return (double)((const int64_t *)v->data)[i];
+  case MAT_C_UINT64: return (double)((const uint64_t *)v->data)[i];
+  default: return NAN;
+  }
+}
+
+static size_t mat_class_size(enum matio_classes c) {
+  switch (c) {
+  case MAT_C_DOUBLE: case MAT_C_INT64: case MAT_C_UINT64: return 8;
+  case MAT_C_SINGLE: case MAT_C_INT32: case MAT_C_UINT32: return 4;
+  case MAT_C_INT16: case MAT_C_UINT16: return 2;
+  case MAT_C_INT8: case MAT_C_UINT8: return 1;
+  default: return 0;
+  }
+}
+
 static wr_status read_mat(const char *path, wr_table *tab, wr_error *err) {
+  /* a variable may claim more samples than the file could hold (a 255-byte
+   * file asked for 8.5 GB): its size is checked from its header, before its
+   * data are read, against 1000x the file (zlib compresses a smooth channel
+   * by far less) */
+  FILE *fsz = fopen(path, "rb");
+  if (!fsz) return wr_error_set(err, WR_ERR_IO, "", NAN, "cannot open MATLAB file '%s'", path);
+  fseek(fsz, 0, SEEK_END);
+  long fbytes = ftell(fsz);
+  fclose(fsz);
   mat_t *mat = Mat_Open(path, MAT_ACC_RDONLY);
   if (!mat) return wr_error_set(err, WR_ERR_IO, "", NAN, "cannot open MATLAB file '%s'", path);
   wr_status st = WR_OK;
@@ -219,18 +257,35 @@ static wr_status read_mat(const char *path, wr_table *tab, wr_error *err) {
   char units[WR_TABLE_MAX_COLS][WR_NAME_LEN] = {{0}};
   char names[WR_TABLE_MAX_COLS][WR_NAME_LEN] = {{0}};
   matvar_t *v;
-  /* first pass: numeric vectors */
-  while (st == WR_OK && (v = Mat_VarReadNext(mat)) != NULL) {
-    if (v->class_type == MAT_C_CHAR) {
+  /* first pass: numeric vectors (the header first, then the data) */
+  while (st == WR_OK && (v = Mat_VarReadNextInfo(mat)) != NULL) {
+    size_t esz = mat_class_size(v->class_type);
+    if (!esz || v->rank != 2 || !v->dims || (v->dims[0] != 1 && v->dims[1] != 1) || v->isComplex ||
+        v->isLogical || !v->name) {
       Mat_VarFree(v);
-      continue;
-    }
-    int numeric = v->class_type == MAT_C_DOUBLE || v->class_type == MAT_C_SINGLE;
-    if (!numeric || v->rank != 2 || (v->dims[0] != 1 && v->dims[1] != 1) || v->isComplex) {
-      Mat_VarFree(v);
-      continue; /* not a channel */
+      continue; /* not a channel (text, structure, matrix, complex) */
     }
     size_t n = v->dims[0] * v->dims[1];
+    if (v->dims[0] && n / v->dims[0] != v->dims[1]) n = SIZE_MAX;
+    if (n > (SIZE_MAX / 8) / 1000 || (double)n * (double)esz > 1000.0 * (double)fbytes + 1e6) {
+      st = wr_error_set(err, WR_ERR_DATA, v->name, NAN,
+                        "%s: channel '%s' claims %zu x %zu samples, more than the %ld-byte file can hold", path,
+                        v->name, v->dims[0], v->dims[1], fbytes);
+      Mat_VarFree(v);
+      break;
+    }
+    if (Mat_VarReadDataAll(mat, v) != 0 || !v->data || v->nbytes < n * esz) {
+      /* the info's data could not be read: read the variable by name */
+      char nm[WR_NAME_LEN];
+      snprintf(nm, sizeof nm, "%s", v->name);
+      Mat_VarFree(v);
+      v = Mat_VarRead(mat, nm);
+      if (!v || !v->data || v->nbytes < n * mat_class_size(v->class_type) || mat_class_size(v->class_type) == 0) {
+        st = wr_error_set(err, WR_ERR_DATA, nm, NAN, "%s: channel '%s': its data cannot be read", path, nm);
+        if (v) Mat_VarFree(v);
+        break;
+      }
+    }
     if (nc == WR_TABLE_MAX_COLS) {
       st = wr_error_set(err, WR_ERR_DATA, v->name ? v->name : "", NAN, "%s: too many channels", path);
     } else if (len && n != len) {
@@ -239,12 +294,11 @@ static wr_status read_mat(const char *path, wr_table *tab, wr_error *err) {
                         v->name ? v->name : "?", n, len);
     } else {
       len = n;
-      cols[nc] = malloc(n * sizeof(double));
+      cols[nc] = malloc((n ? n : 1) * sizeof(double));
       if (!cols[nc]) {
         st = wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
       } else {
-        for (size_t i = 0; i < n; ++i)
-          cols[nc][i] = v->class_type == MAT_C_DOUBLE ? ((double *)v->data)[i] : ((float *)v->data)[i];
+        for (size_t i = 0; i < n; ++i) cols[nc][i] = mat_elem(v, i);
         snprintf(names[nc], WR_NAME_LEN, "%s", v->name ? v->name : "");
         ++nc;
       }
@@ -256,8 +310,12 @@ static wr_status read_mat(const char *path, wr_table *tab, wr_error *err) {
     char uname[WR_NAME_LEN + 8];
     snprintf(uname, sizeof uname, "%.47s_unit", names[j]);
     matvar_t *u = Mat_VarRead(mat, uname);
-    if (u && u->class_type == MAT_C_CHAR && u->data) {
+    if (u && u->class_type == MAT_C_CHAR && u->data && u->rank == 2 && u->dims) {
       size_t n = u->dims[0] * u->dims[1], k = 0;
+      /* no more characters than the data hold (dims larger than the data
+       * were a heap over-read) */
+      size_t csz = u->data_type == MAT_T_UINT16 || u->data_type == MAT_T_UTF16 ? 2 : 1;
+      if (n > u->nbytes / csz) n = u->nbytes / csz;
       for (size_t i = 0; i < n && k + 1 < WR_NAME_LEN; ++i) { /* 8- or 16-bit characters */
         unsigned c = u->data_type == MAT_T_UINT16 || u->data_type == MAT_T_UTF16 ? ((const unsigned short *)u->data)[i]
                                                                                 : ((const unsigned char *)u->data)[i];

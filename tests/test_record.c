@@ -51,9 +51,9 @@ static double unif(void) {
   return ((lcg >> 11) + 0.5) / 9007199254740992.0;
 }
 static double gauss(void) { return sqrt(-2 * log(unif())) * cos(2 * M_PI * unif()); }
-static void long_record(wr_table *tab, double T, double rest, double sign, double theta0, double offset,
-                        double drift, double noise) {
-  const double p = 2.5, alpha = 0.176, fs = 120;
+static void long_record_fs(wr_table *tab, double T, double rest, double sign, double theta0, double offset,
+                           double drift, double noise, double fs) {
+  const double p = 2.5, alpha = 0.176;
   double t4 = acosh(alpha / (alpha - theta0)) / p;
   wr_table_init(tab);
   wr_table_add_col(tab, "t", "s");
@@ -66,6 +66,10 @@ static void long_record(wr_table *tab, double T, double rest, double sign, doubl
     double row[2] = {t, sign * th + offset + drift * t + noise * gauss()};
     wr_table_push(tab, row);
   }
+}
+static void long_record(wr_table *tab, double T, double rest, double sign, double theta0, double offset,
+                        double drift, double noise) {
+  long_record_fs(tab, T, rest, sign, theta0, offset, drift, noise, 120);
 }
 
 int main(void) {
@@ -381,6 +385,66 @@ int main(void) {
       printf("     %s\n", e.message);
     }
     remove("build-test-rec9.csv");
+  }
+  /* 8. .mat files: an int32 channel (integer millisecond stamps at 100 Hz, a
+   * DAQ's export) is read; a variable whose header claims 1e8 samples in a
+   * file of a few hundred bytes is refused before its data are read (it
+   * asked for gigabytes) */
+  {
+    wr_table tab;
+    long_record_fs(&tab, 3, 0.3, 1, 0.02, 2e-4, 0, 1e-5, 100);
+    mat_t *mf = Mat_CreateVer("build-test-rec10.mat", NULL, MAT_FT_MAT5);
+    size_t dims[2] = {tab.nrows, 1};
+    int32_t *ms = malloc(tab.nrows * sizeof *ms);
+    double *th = malloc(tab.nrows * sizeof *th);
+    for (size_t i = 0; i < tab.nrows; ++i) ms[i] = (int32_t)(10 * i), th[i] = wr_table_at(&tab, i, 1);
+    matvar_t *v = Mat_VarCreate("t", MAT_C_INT32, MAT_T_INT32, 2, dims, ms, 0);
+    Mat_VarWrite(mf, v, MAT_COMPRESSION_NONE);
+    Mat_VarFree(v);
+    v = Mat_VarCreate("theta", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, th, 0);
+    Mat_VarWrite(mf, v, MAT_COMPRESSION_NONE);
+    Mat_VarFree(v);
+    const char *tu = "ms", *au = "rad";
+    size_t u1[2] = {1, 2}, u2[2] = {1, 3};
+    v = Mat_VarCreate("t_unit", MAT_C_CHAR, MAT_T_UINT8, 2, u1, (void *)tu, 0);
+    Mat_VarWrite(mf, v, MAT_COMPRESSION_NONE);
+    Mat_VarFree(v);
+    v = Mat_VarCreate("theta_unit", MAT_C_CHAR, MAT_T_UINT8, 2, u2, (void *)au, 0);
+    Mat_VarWrite(mf, v, MAT_COMPRESSION_NONE);
+    Mat_VarFree(v);
+    Mat_Close(mf);
+    free(ms);
+    free(th);
+    wr_table_free(&tab);
+    wr_record r;
+    wr_status st = wr_record_read("build-test-rec10.mat", &d, NULL, NULL, &r, &e);
+    CHECK_TRUE(st == WR_OK, ".mat with an int32 time channel in ms is read");
+    if (st == WR_OK) {
+      CHECK_NEAR(r.t_release_raw, 0.3, 0.01, "... and its release found (known 0.3 s, 100 Hz)");
+      wr_record_free(&r);
+    } else {
+      printf("     %s\n", e.message);
+    }
+    /* a small double vector whose dimensions are then patched to 1e8 x 1 */
+    mf = Mat_CreateVer("build-test-rec11.mat", NULL, MAT_FT_MAT5);
+    double small[4] = {0, 1, 2, 3};
+    size_t d4[2] = {4, 1};
+    v = Mat_VarCreate("t", MAT_C_DOUBLE, MAT_T_DOUBLE, 2, d4, small, 0);
+    Mat_VarWrite(mf, v, MAT_COMPRESSION_NONE);
+    Mat_VarFree(v);
+    Mat_Close(mf);
+    FILE *f = fopen("build-test-rec11.mat", "r+b");
+    /* 128-byte header, miMATRIX tag (8), array flags (16), dimensions tag (8): dims[0] at 160 */
+    int32_t big = 100000000;
+    fseek(f, 160, SEEK_SET);
+    fwrite(&big, sizeof big, 1, f);
+    fclose(f);
+    st = wr_record_read("build-test-rec11.mat", &d, NULL, NULL, &r, &e);
+    CHECK_TRUE(st == WR_ERR_DATA && strstr(e.message, "claims"),
+               ".mat variable claiming 1e8 samples in a tiny file -> refused, naming it");
+    if (st == WR_OK) wr_record_free(&r);
+    printf("     %s\n", st == WR_OK ? "(read)" : e.message);
+    remove("build-test-rec10.mat"), remove("build-test-rec11.mat");
   }
   remove("build-test-rec1.csv"), remove("build-test-rec2.csv"), remove("build-test-rec3.csv");
   remove("build-test-rec4.csv"), remove("build-test-rec5.csv"), remove("build-test-rec6.csv");
