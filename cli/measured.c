@@ -6,6 +6,7 @@
 
 #include "cli.h"
 #include "winkrock/analyze.h"
+#include "winkrock/atomic.h"
 #include "winkrock/diagnose.h"
 #include "winkrock/fit.h"
 #include "winkrock/record.h"
@@ -401,6 +402,7 @@ static int make_spec(const mopts *o, wr_fit_spec *s) {
 
 int cli_fit(int argc, char **argv) {
   mopts o;
+  setvbuf(stdout, NULL, _IOLBF, 0); /* lines as they come, also into a pipe */
   if (parse_mopts(argc, argv, 2, &o) != 0) return EXIT_USAGE;
   if (o.nfree == 0) {
     fprintf(stderr, "winkrock: fit needs --free p1,p2,... (e.g. --free pad.modulus,pad.damping_ratio,release.t0)\n");
@@ -432,8 +434,10 @@ int cli_fit(int argc, char **argv) {
     wr_table_free(&res);
     char path[1200];
     snprintf(path, sizeof path, "%s/fit.json", dir);
-    FILE *f = fopen(path, "w");
-    if (!f) { fprintf(stderr, "winkrock: error: cannot write '%s'\n", path); rc = EXIT_IO; }
+    wr_atomic at;
+    wr_error aerr;
+    FILE *f = wr_atomic_open(&at, path, &aerr);
+    if (!f) { cli_error(&aerr); rc = EXIT_IO; }
     else {
       fputs("{\"case\": ", f); wr_json_str(f, o.case_path);
       fputs(", \"data\": ", f); wr_json_str(f, o.data_path);
@@ -453,7 +457,7 @@ int cli_fit(int argc, char **argv) {
       fprintf(f, ", \"runs\": %d, \"failed_runs\": %d, \"seconds\": %.3f, \"optimiser\": ", fr.runs, fr.failed_runs, fr.seconds);
       wr_json_str(f, fr.nlopt_name);
       fputs("}\n", f);
-      fclose(f);
+      if (wr_atomic_commit(&at, &aerr) != WR_OK) { cli_error(&aerr); rc = EXIT_IO; }
     }
   }
   if (!o.quiet) {
@@ -480,6 +484,7 @@ static void diagnose_progress(void *ctx, const char *line) {
 
 int cli_diagnose(int argc, char **argv) {
   mopts o;
+  setvbuf(stdout, NULL, _IOLBF, 0); /* lines as they come, also into a pipe */
   if (parse_mopts(argc, argv, 2, &o) != 0) return EXIT_USAGE;
   wr_model_def d;
   int rc = load_model(&o, &d);
@@ -513,13 +518,23 @@ int cli_diagnose(int argc, char **argv) {
     rc = write_table(&dg.series, dir, "diagnose_series.csv");
     char path[1200];
     snprintf(path, sizeof path, "%s/diagnose.md", dir);
-    FILE *f = fopen(path, "w");
-    if (f) { wr_diagnosis_write_markdown(&dg, &d, o.case_path, o.data_path, f); fclose(f); }
-    else rc = EXIT_IO;
+    wr_atomic at;
+    wr_error aerr;
+    FILE *f = wr_atomic_open(&at, path, &aerr);
+    if (f) {
+      wr_diagnosis_write_markdown(&dg, &d, o.case_path, o.data_path, f);
+      if (wr_atomic_commit(&at, &aerr) != WR_OK) rc = EXIT_IO;
+    } else {
+      rc = EXIT_IO;
+    }
     snprintf(path, sizeof path, "%s/diagnose.json", dir);
-    f = fopen(path, "w");
-    if (f) { wr_diagnosis_write_json(&dg, &d, o.case_path, o.data_path, f); fclose(f); }
-    else rc = EXIT_IO;
+    f = wr_atomic_open(&at, path, &aerr);
+    if (f) {
+      wr_diagnosis_write_json(&dg, &d, o.case_path, o.data_path, f);
+      if (wr_atomic_commit(&at, &aerr) != WR_OK) rc = EXIT_IO;
+    } else {
+      rc = EXIT_IO;
+    }
     if (rc) fprintf(stderr, "winkrock: error: cannot write into '%s'\n", dir);
   }
   if (!o.quiet) {

@@ -1,5 +1,7 @@
 #include "winkrock/table.h"
 
+#include "winkrock/atomic.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
@@ -56,12 +58,13 @@ wr_status wr_table_fprint_csv(const wr_table *t, FILE *f) {
 }
 
 wr_status wr_table_write_csv(const wr_table *t, const char *path, wr_error *err) {
-  FILE *f = fopen(path, "w");
-  if (!f)
-    return wr_error_set(err, WR_ERR_IO, path, NAN, "cannot write '%s': %s", path,
-                        strerror(errno));
-  wr_status s = wr_table_fprint_csv(t, f);
-  if (fclose(f) != 0 || s != WR_OK)
-    return wr_error_set(err, WR_ERR_IO, path, NAN, "write error on '%s'", path);
-  return WR_OK;
+  /* whole or not at all (atomic.h): a full disk keeps the earlier file */
+  wr_atomic a;
+  FILE *f = wr_atomic_open(&a, path, err);
+  if (!f) return WR_ERR_IO;
+  if (wr_table_fprint_csv(t, f) != WR_OK) {
+    wr_atomic_abort(&a);
+    return wr_error_set(err, WR_ERR_IO, path, NAN, "write error on '%s': the earlier file, if any, is kept", path);
+  }
+  return wr_atomic_commit(&a, err);
 }

@@ -15,6 +15,7 @@
 #include "check.h"
 #include "common.h"
 #include "dae.h"
+#include "winkrock/atomic.h"
 #include "winkrock/case.h"
 
 static const char *base_case =
@@ -194,6 +195,44 @@ int main(void) {
     }
     snprintf(t, sizeof t, "%srigid:\n  mfrm_c: -5\n", subst("6000", "0.03"));
     expect_case_error(t, "rigid.mfrm_c", "a negative MFRM c");
+  }
+  {
+    /* outputs are written whole or not at all (atomic.h): the target is
+     * replaced only by a complete file, an aborted write leaves it as it was,
+     * and no temporary file stays behind */
+    const char *path = "build-test-atomic.csv";
+    FILE *f = fopen(path, "w");
+    fputs("old,content\n", f);
+    fclose(f);
+    wr_atomic a;
+    wr_error ae;
+    FILE *g = wr_atomic_open(&a, path, &ae);
+    CHECK_TRUE(g != NULL, "atomic: a temporary file opens beside the target");
+    if (g) {
+      fputs("half a line", g);
+      wr_atomic_abort(&a);
+    }
+    char buf[64] = {0};
+    f = fopen(path, "r");
+    if (f) { if (!fgets(buf, sizeof buf, f)) buf[0] = 0; fclose(f); }
+    CHECK_TRUE(!strcmp(buf, "old,content\n"), "atomic: an aborted write keeps the earlier file");
+    wr_table t;
+    wr_table_init(&t);
+    wr_table_add_col(&t, "t", "s");
+    double row[1] = {1.5};
+    wr_table_push(&t, row);
+    CHECK_TRUE(wr_table_write_csv(&t, path, &ae) == WR_OK, "atomic: a table written over the earlier file");
+    f = fopen(path, "r");
+    if (f) { if (!fgets(buf, sizeof buf, f)) buf[0] = 0; fclose(f); }
+    CHECK_TRUE(!strncmp(buf, "t [s]", 5), "atomic: ... and the file is the new one");
+    char tmpname[128];
+    snprintf(tmpname, sizeof tmpname, "%s.tmp.%ld", path, (long)getpid());
+    CHECK_TRUE(access(tmpname, F_OK) != 0, "atomic: no temporary file left behind");
+    CHECK_TRUE(wr_table_write_csv(&t, "build-no-such-dir/x.csv", &ae) == WR_ERR_IO &&
+                   strstr(ae.message, "build-no-such-dir/x.csv"),
+               "atomic: a folder that does not exist -> WR_ERR_IO naming the path");
+    wr_table_free(&t);
+    remove(path);
   }
   expect_case_error("units: kip-in-s\nbody: {column: {width: 14\n", "", "YAML syntax error");
   {

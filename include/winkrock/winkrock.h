@@ -1,6 +1,7 @@
 /* winkrock: rocking members on a Winkler foundation (umbrella header). */
 #ifndef WINKROCK_H
 #define WINKROCK_H
+#include "winkrock/atomic.h"
 #include "winkrock/case.h"
 #include "winkrock/model.h"
 #include "winkrock/modes.h"
