@@ -14,7 +14,8 @@ enum {
   EXIT_OVERTURN = 4,  /* the body overturned; the series up to then was written */
   EXIT_IO = 5,
   EXIT_BALANCE = 6,   /* the run finished but its energy balance error exceeds solver.balance_tolerance */
-  EXIT_PLOT = 7       /* --plot: the outputs were written, the figures were not (Python/matplotlib missing, bad input) */
+  EXIT_PLOT = 7,      /* --plot: the outputs were written, the figures were not (Python/matplotlib missing, bad input) */
+  EXIT_INTERRUPTED = 8 /* SIGINT/SIGTERM: stopped at the next output time, the rows up to then written */
 };
 
 int cli_exit_for(wr_status st);

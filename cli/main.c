@@ -2,6 +2,7 @@
  * arguments, calls it, prints and writes files. */
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <spawn.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -66,12 +67,14 @@ static const char *usage_text =
     "exit status: 0 ok, 1 usage, 2 bad input, 3 solver failure (partial series kept),\n"
     "             4 the body overturned (series up to then kept), 5 file error,\n"
     "             6 finished, but the energy balance error exceeds solver.balance_tolerance,\n"
-    "             7 --plot: the outputs were written but the figures were not\n";
+    "             7 --plot: the outputs were written but the figures were not,\n"
+    "             8 interrupted (SIGINT/SIGTERM): the rows up to then were written\n";
 
 int cli_exit_for(wr_status st) {
   switch (st) {
   case WR_OK: return EXIT_OK;
   case WR_OVERTURNED: return EXIT_OVERTURN;
+  case WR_INTERRUPTED: return EXIT_INTERRUPTED;
   case WR_ERR_INPUT:
   case WR_ERR_CASE:
   case WR_ERR_STATIC:
@@ -84,7 +87,7 @@ int cli_exit_for(wr_status st) {
 }
 
 void cli_error(const wr_error *err) {
-  fprintf(stderr, "winkrock: %s: %s", err->status == WR_OVERTURNED ? "stopped" : "error",
+  fprintf(stderr, "winkrock: %s: %s", err->status > 0 ? "stopped" : "error",
           err->message);
   if (err->field[0]) fprintf(stderr, " [field: %s]", err->field);
   fputc('\n', stderr);
@@ -983,7 +986,18 @@ static int cmd_modes(int argc, char **argv) {
   return code;
 }
 
+static void on_signal(int sig) {
+  (void)sig;
+  wr_request_interrupt(); /* the run stops at its next output time and writes what it has */
+}
+
 int main(int argc, char **argv) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
   if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
     fputs(usage_text, argc < 2 ? stderr : stdout);
     return argc < 2 ? EXIT_USAGE : EXIT_OK;

@@ -423,6 +423,10 @@ int cli_fit(int argc, char **argv) {
     wr_record_free(&rec);
     return cli_exit_for(st);
   }
+  /* interrupted (SIGINT/SIGTERM): the best fit found so far is written, its
+   * residual from one full run, and the exit status says so */
+  int interrupted = wr_interrupt_requested();
+  if (interrupted) wr_interrupt_clear();
   char dir[1024];
   default_out(&o, "fit", dir, sizeof dir);
   const wr_units *u = &d.units;
@@ -473,6 +477,11 @@ int cli_fit(int argc, char **argv) {
     printf("\nwrote %s/fit.json, fit_residual.csv\n", dir);
   }
   wr_record_free(&rec);
+  if (interrupted && rc == EXIT_OK) {
+    fprintf(stderr, "winkrock: stopped: interrupted after %d runs: the best fit found so far was written to %s\n",
+            fr.runs, dir);
+    rc = EXIT_INTERRUPTED;
+  }
   return rc;
 }
 
@@ -549,5 +558,10 @@ int cli_diagnose(int argc, char **argv) {
   }
   wr_diagnosis_free(&dg);
   wr_record_free(&rec);
+  if (wr_interrupt_requested() && rc == EXIT_OK) {
+    fprintf(stderr, "winkrock: stopped: interrupted: the report in %s holds what was found before; runs after "
+                    "the interrupt were cut short (their fits kept the best so far)\n", dir);
+    rc = EXIT_INTERRUPTED;
+  }
   return rc;
 }

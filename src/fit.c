@@ -506,6 +506,7 @@ typedef struct fit_ctx {
   double best_u[WR_FIT_MAX_PARAMS];
   wr_fit_extra best_in; /* what the best evaluation was given (its release drift) */
   wr_error last_err;
+  nlopt_opt cur;        /* the optimiser running (an interrupt stops it) */
 } fit_ctx;
 
 static double from_unit(const fit_ctx *c, int k, double u) {
@@ -536,6 +537,10 @@ static double objective(unsigned n, const double *u, double *grad, void *data) {
   wr_model_def d;
   wr_fit_extra x;
   wr_fit_metrics m;
+  if (wr_interrupt_requested()) { /* keep the best found so far: no more runs */
+    if (c->cur) nlopt_force_stop(c->cur);
+    return 10.0;
+  }
   c->runs++;
   if (apply(c, u, &d, &x, &c->last_err) != 0) {
     c->failed++;
@@ -657,7 +662,9 @@ wr_status wr_fit(const wr_model_def *def, const wr_fit_extra *extra0, const wr_r
       nlopt_set_maxeval(g, spec->global_evals);
       double ug[WR_FIT_MAX_PARAMS];
       memcpy(ug, u, sizeof u);
+      c.cur = g;
       nlopt_optimize(g, ug, &fmin);
+      c.cur = NULL;
       nlopt_destroy(g);
       memcpy(u, c.best_u, sizeof u);
     }
@@ -705,7 +712,9 @@ wr_status wr_fit(const wr_model_def *def, const wr_fit_extra *extra0, const wr_r
       double step[WR_FIT_MAX_PARAMS];
       for (int k = 0; k < os.np; ++k) step[k] = 0.1;
       nlopt_set_initial_step(o, step);
+      c.cur = o;
       nlopt_result r1 = nlopt_optimize(o, u, &fmin);
+      c.cur = NULL;
       if (l == 0 || r1 > 0) rc = r1;
       nlopt_destroy(o);
     }

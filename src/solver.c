@@ -577,6 +577,11 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
       st = wr_error_set(err, WR_ERR_NOMEM, "", tret, "out of memory at t = %g s", tret);
       break;
     }
+    if (wr_interrupt_requested() && flag != IDA_ROOT_RETURN) {
+      st = wr_error_set(err, WR_INTERRUPTED, "", tret, "interrupted at t = %.4f s: the rows up to then are kept",
+                        tret);
+      break;
+    }
     if (flag == IDA_ROOT_RETURN) {
       st = wr_error_set(err, WR_OVERTURNED, "", tret,
                         "the body overturned at t = %.4f s (theta = %.4f rad, past the tipping "

@@ -1,5 +1,12 @@
 #include "winkrock/status.h"
 
+#include <signal.h>
+
+static volatile sig_atomic_t interrupt_flag = 0;
+void wr_request_interrupt(void) { interrupt_flag = 1; }
+int wr_interrupt_requested(void) { return interrupt_flag != 0; }
+void wr_interrupt_clear(void) { interrupt_flag = 0; }
+
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -9,6 +16,7 @@ const char *wr_status_name(wr_status s) {
   switch (s) {
   case WR_OK: return "WR_OK";
   case WR_OVERTURNED: return "WR_OVERTURNED";
+  case WR_INTERRUPTED: return "WR_INTERRUPTED";
   case WR_ERR_INPUT: return "WR_ERR_INPUT";
   case WR_ERR_CASE: return "WR_ERR_CASE";
   case WR_ERR_IO: return "WR_ERR_IO";

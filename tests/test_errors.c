@@ -5,6 +5,7 @@
  * each failure (a column released beyond its slenderness angle overturns;
  * friction 0.01 cannot hold a 3% drift whose base shear needs ~0.09 W). */
 #include <math.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -353,6 +354,46 @@ int main(void) {
     char out[8192];
     int hc = run_cli_stream("fit --help", out, sizeof out, 1);
     CHECK_TRUE(hc == 0 && strstr(out, "fit CASE DATA"), "CLI: 'fit --help' prints the usage with fit's options, exit 0");
+  }
+  {
+    /* SIGINT during a run: it stops at the next output time, writes the rows
+     * it has (whole lines) and exits 8 */
+    const char *cli = getenv("WR_CLI");
+    char odir[600];
+    snprintf(odir, sizeof odir, "%s/sigint", dir);
+    pid_t pid = fork();
+    if (pid == 0) {
+      execl(cli, "winkrock", "run", "cases/system2_free_3pct_flexible.yaml", "--out", odir, "--duration", "120",
+            "--quiet", (char *)NULL);
+      _exit(127);
+    }
+    usleep(1500000);
+    kill(pid, SIGINT);
+    int ws = 0;
+    waitpid(pid, &ws, 0);
+    CHECK_TRUE(WIFEXITED(ws) && WEXITSTATUS(ws) == 8, "CLI: SIGINT during a run -> exit 8");
+    char sp[800];
+    snprintf(sp, sizeof sp, "%s/winkler_series.csv", odir);
+    FILE *f = fopen(sp, "r");
+    long rows = 0, bad = 0;
+    int ncol = 0;
+    double tlast = NAN;
+    char line[8192];
+    while (f && fgets(line, sizeof line, f)) {
+      size_t L = strlen(line);
+      int c = 1;
+      for (size_t k = 0; k < L; ++k) c += line[k] == ',';
+      if (!ncol) ncol = c;
+      else {
+        ++rows;
+        bad += c != ncol || L == 0 || line[L - 1] != '\n';
+        tlast = atof(line);
+      }
+    }
+    if (f) fclose(f);
+    char what[160];
+    snprintf(what, sizeof what, "... its series written, whole lines (%ld rows to t = %.3g s of 120)", rows, tlast);
+    CHECK_TRUE(rows >= 2 && bad == 0 && tlast < 120, what);
   }
   expect_cli(1, "--out", "CLI: --out '' -> usage error naming it", "run %s/good.yaml --out ''", dir);
   expect_cli(1, "--out", "CLI fit: --out '' -> usage error naming it",

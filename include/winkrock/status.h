@@ -14,6 +14,7 @@ extern "C" {
 typedef enum wr_status {
   WR_OK = 0,
   WR_OVERTURNED = 1,       /* the body tipped past its overturning angle */
+  WR_INTERRUPTED = 2,      /* stopped on request (wr_request_interrupt: SIGINT/SIGTERM) */
   WR_ERR_INPUT = -1,       /* a definition field is missing, NaN or out of range */
   WR_ERR_CASE = -2,        /* the case file is malformed (YAML syntax, wrong type) */
   WR_ERR_IO = -3,          /* a file could not be read or written */
@@ -32,6 +33,14 @@ typedef struct wr_error {
   char field[96];
   char message[512];
 } wr_error;
+
+/* Ask every running integration to stop at its next output time, keeping
+ * what it computed (status WR_INTERRUPTED).  Async-signal-safe: a SIGINT or
+ * SIGTERM handler may call it.  wr_interrupt_requested() reads the flag. */
+void wr_request_interrupt(void);
+int wr_interrupt_requested(void);
+/* Clear the request (to finish writing what an interrupted fit found). */
+void wr_interrupt_clear(void);
 
 /* Short stable name of a status, e.g. "WR_ERR_INPUT". */
 const char *wr_status_name(wr_status s);
