@@ -129,9 +129,11 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
           "atol must be positive, got %g", s->atol_angle);
   REQUIRE(isfinite(s->duration) && s->duration > 0, "solver.duration",
           "duration must be positive, got %g", s->duration);
+  /* at least one output interval (2 rows: fit's start-up run takes exactly 2) */
   REQUIRE(isfinite(s->output_rate) && s->output_rate > 0 && s->duration * s->output_rate < 5e7 &&
-              s->duration * s->output_rate >= 10,
-          "solver.output_rate", "output rate must give 10 to 5e7 rows over solver.duration, got %g /s over %g s",
+              s->duration * s->output_rate >= 1 - 1e-9,
+          "solver.output_rate",
+          "output rate must give 1 to 5e7 output intervals over solver.duration, got %g /s over %g s",
           s->output_rate, s->duration);
   REQUIRE(s->max_steps > 0, "solver.max_steps", "max_steps must be positive");
   REQUIRE(s->max_nonlin_iters >= 1 && s->max_nonlin_iters <= 100, "solver.max_nonlin_iters",
