@@ -326,13 +326,19 @@ wr_status wr_fit_evaluate(const wr_model_def *def_in, const wr_fit_extra *x_in, 
       wr_result r1;
       memset(&r1, 0, sizeof r1);
       wr_error e1;
-      if (wr_model_create(&d1, &m1, &e1) == WR_OK && wr_model_run(m1, &r1, &e1) == WR_OK && r1.series.nrows > 0) {
-        int c1 = wr_table_col(&r1.series, "top_disp"), c2 = wr_table_col(&r1.series, "theta");
-        if (c1 >= 0 && c2 >= 0)
-          x.top_bias = wr_theta_from_top(wr_table_at(&r1.series, 0, c1), ys, d.body.half_width) - wr_table_at(&r1.series, 0, c2);
-      }
+      wr_status s1 = wr_model_create(&d1, &m1, &e1);
+      if (s1 == WR_OK) s1 = wr_model_run(m1, &r1, &e1);
+      int c1 = wr_table_col(&r1.series, "top_disp"), c2 = wr_table_col(&r1.series, "theta");
+      if (s1 == WR_OK && r1.series.nrows > 0 && c1 >= 0 && c2 >= 0)
+        x.top_bias = wr_theta_from_top(wr_table_at(&r1.series, 0, c1), ys, d.body.half_width) - wr_table_at(&r1.series, 0, c2);
       wr_model_destroy(m1);
       wr_result_free(&r1);
+      /* its failure is the evaluation's (it was skipped silently: a
+       * refused start-up run moved test_diagnose's flexible-mode fit to EI
+       * 0.347 for 0.186) */
+      if (s1 != WR_OK)
+        return wr_error_set(err, s1 < 0 ? s1 : WR_ERR_SOLVER, e1.field, e1.time,
+                            "the start-up run for the top-displacement reading failed: %s", e1.message);
       d.initial.drift -= x.top_bias;
     }
   }
