@@ -679,8 +679,7 @@ wr_status wr_record_from_table(const wr_table *tab, const char *label, const wr_
        * looks like noise to both tests above, at several times its level
        * (test_record's 6 s top-displacement record: 4.8x) */
       if (s_tail > 0 && spread < 1.5 * s_tail && s_tail < 3 * out->noise && s_tail > out->noise / 3) {
-        k = 0;
-        for (size_t i = a; i + 1 < i_end; ++i) dif[k++] = fabs(th[i + 1] - th[i]);
+        /* dif[0..k) still holds the tail's differences (median only reorders them) */
         for (size_t i = 0; i + 1 < i0 && t[i + 1] < tr; ++i) dif[k++] = fabs(th[i + 1] - th[i]);
         out->noise = 1.4826 * median(dif, k) / sqrt(2.0);
         out->noise_from_tail = 1;

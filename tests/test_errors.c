@@ -47,6 +47,16 @@ static char *subst(const char *modulus, const char *drift) {
   return buf;
 }
 
+/* the base case with `text` put in place of `what` (the first occurrence,
+ * whose first `drop` bytes go): drop 0 inserts before it */
+static const char *edit_case(const char *anchor, size_t drop, const char *text) {
+  static char buf[4096];
+  const char *base = subst("6000", "0.03");
+  const char *p = strstr(base, anchor);
+  snprintf(buf, sizeof buf, "%.*s%s%s", (int)(p - base), base, text, p + drop);
+  return buf;
+}
+
 static wr_error last_err; /* the last expect_case_error's error */
 
 static void expect_case_error(const char *text, const char *field, const char *label) {
@@ -138,12 +148,7 @@ int main(void) {
     /* issue 11: duplicate keys, sections and documents; strings as numbers;
      * a list where a name goes */
     char t[2048];
-    snprintf(t, sizeof t, "%s", subst("6000", "0.03"));
-    char *p = strstr(t, "  thickness: 1\n");
-    char rest[2048];
-    snprintf(rest, sizeof rest, "%s", p);
-    snprintf(p, sizeof t - (size_t)(p - t), "  modulus: 3000\n%s", rest);
-    expect_case_error(t, "pad.modulus", "a second pad.modulus");
+    expect_case_error(edit_case("  thickness: 1\n", 0, "  modulus: 3000\n"), "pad.modulus", "a second pad.modulus");
     CHECK_TRUE(strstr(last_err.message, "lines 6 and 7") != NULL, "the duplicate's message names both lines");
     snprintf(t, sizeof t, "%sinitial:\n  drift: 0.01\n", subst("6000", "0.03"));
     expect_case_error(t, "initial", "a second initial section");
@@ -153,47 +158,22 @@ int main(void) {
                "the second document's message gives its line");
     expect_case_error(subst("\"6000\"", "0.03"), "pad.modulus", "a quoted number");
     expect_case_error(subst("'6000'", "0.03"), "pad.modulus", "a single-quoted number");
-    snprintf(t, sizeof t, "%s", subst("6000", "0.03"));
-    char *q = strstr(t, "name: t\n");
-    snprintf(rest, sizeof rest, "%s", q + 8);
-    snprintf(q, sizeof t - (size_t)(q - t), "name: [a, b]\n%s", rest);
-    expect_case_error(t, "name", "a list as the case name");
-    snprintf(t, sizeof t, "%s", subst("6000", "0.03"));
-    q = strstr(t, "name: t\n");
-    snprintf(rest, sizeof rest, "%s", q + 8);
-    snprintf(q, sizeof t - (size_t)(q - t), "name: ../../..\n%s", rest);
-    expect_case_error(t, "name", "a name that climbs out of out/ (../../..)");
+    expect_case_error(edit_case("name: t\n", 8, "name: [a, b]\n"), "name", "a list as the case name");
+    expect_case_error(edit_case("name: t\n", 8, "name: ../../..\n"), "name", "a name that climbs out of out/ (../../..)");
   }
   {
     char t[2048];
-    snprintf(t, sizeof t, "%s", subst("6000", "0.03"));
-    char *p = strstr(t, "  thickness: 1\n");
-    char rest[2048];
-    snprintf(rest, sizeof rest, "%s", p);
-    snprintf(p, sizeof t - (size_t)(p - t), "  depth: 0\n%s", rest);
-    expect_case_error(t, "pad.depth", "pad.depth 0 (was replaced by the column's)");
+    expect_case_error(edit_case("  thickness: 1\n", 0, "  depth: 0\n"), "pad.depth",
+                      "pad.depth 0 (was replaced by the column's)");
     snprintf(t, sizeof t, "%s  output_rate: 1e-9\n", subst("6000", "0.03"));
     expect_case_error(t, "solver.output_rate", "an output rate giving one row");
-    snprintf(t, sizeof t, "%s", subst("6000", "0.03"));
-    char *w = strstr(t, "weight: 1.18");
-    snprintf(rest, sizeof rest, "%s", w + 12);
-    snprintf(w, sizeof t - (size_t)(w - t), "weight: 1e300%s", rest);
-    expect_case_error(t, "pad.modulus", "a 1e300 kip weight (pressed the pad 8.5e293 in: NaN balance, 'ok')");
-    snprintf(t, sizeof t, "%s", subst("6000", "0.03"));
-    w = strstr(t, "depth: 14, weight");
-    snprintf(rest, sizeof rest, "%s", w + 9);
-    snprintf(w, sizeof t - (size_t)(w - t), "depth: -14%s", rest);
-    expect_case_error(t, "body.column.depth", "a negative column depth");
-    const char *blocks[2] = {"{width: 50, height: 12, depth: -50, weight: 2.38, bottom: 36.5}",
-                             "{width: 50, height: 12, depth: 50, weight: 2.38, bottom: -20}"};
-    const char *blabel[2] = {"a negative block depth", "a block inside the foundation (bottom -20)"};
-    for (int k = 0; k < 2; ++k) {
-      snprintf(t, sizeof t, "%s", subst("6000", "0.03"));
-      w = strstr(t, "pad:\n");
-      snprintf(rest, sizeof rest, "%s", w);
-      snprintf(w, sizeof t - (size_t)(w - t), "  blocks:\n    - %s\n%s", blocks[k], rest);
-      expect_case_error(t, "body.blocks", blabel[k]);
-    }
+    expect_case_error(edit_case("weight: 1.18", 12, "weight: 1e300"), "pad.modulus",
+                      "a 1e300 kip weight (pressed the pad 8.5e293 in: NaN balance, 'ok')");
+    expect_case_error(edit_case("depth: 14, weight", 9, "depth: -14"), "body.column.depth", "a negative column depth");
+    expect_case_error(edit_case("pad:\n", 0, "  blocks:\n    - {width: 50, height: 12, depth: -50, weight: 2.38, bottom: 36.5}\n"),
+                      "body.blocks", "a negative block depth");
+    expect_case_error(edit_case("pad:\n", 0, "  blocks:\n    - {width: 50, height: 12, depth: 50, weight: 2.38, bottom: -20}\n"),
+                      "body.blocks", "a block inside the foundation (bottom -20)");
     snprintf(t, sizeof t, "%srigid:\n  mfrm_c: -5\n", subst("6000", "0.03"));
     expect_case_error(t, "rigid.mfrm_c", "a negative MFRM c");
   }
