@@ -79,7 +79,15 @@ def run_one(winkrock, rec_dir, name, outroot, extra, reuse=False):
 
 
 def step_value(step, param):
-    """The fitted value of `param` in a diagnose step, whatever its layout."""
+    """The fitted value of `param` in a diagnose step, whatever its layout.
+
+    A quantity that diagnose derives from the fitted parameter (the flexible
+    mode's frequency, fitted as flexible.ei_factor, is reported in the step
+    as `frequency_hz`) is looked up by the parameter's last component first,
+    so it is never compared with a different parameter's value."""
+    derived = param.split(".")[-1]
+    if derived in step and isinstance(step[derived], (int, float)):
+        return step[derived]
     for key in ("values", "value", "fitted", "parameters"):
         v = step.get(key)
         if v is None:
