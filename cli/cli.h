@@ -15,7 +15,8 @@ enum {
   EXIT_IO = 5,
   EXIT_BALANCE = 6,   /* the run finished but its energy balance error exceeds solver.balance_tolerance */
   EXIT_PLOT = 7,      /* --plot: the outputs were written, the figures were not (Python/matplotlib missing, bad input) */
-  EXIT_INTERRUPTED = 8 /* SIGINT/SIGTERM: stopped at the next output time, the rows up to then written */
+  EXIT_INTERRUPTED = 8, /* SIGINT/SIGTERM: stopped at the next output time, the rows up to then written */
+  EXIT_BUSY = 9         /* another run holds the output folder's lock; nothing was written */
 };
 
 int cli_exit_for(wr_status st);
@@ -33,4 +34,12 @@ int cli_diagnose(int argc, char **argv);
 int cli_plot(const char *const *args, const char *outdir);
 /* mkdir -p */
 int cli_mkdirs(const char *path);
+/* the run's output folder (cli/outdir.c): created, locked, the earlier
+ * manifest removed; EXIT_OK or the exit status to return.  cli_out_end
+ * removes the earlier run's stale files, writes manifest.json and unlocks;
+ * it returns the status to exit with (EXIT_IO if the manifest failed on a
+ * run that had succeeded). */
+void cli_out_args(int argc, char **argv);
+int cli_out_begin(const char *dir, const char *case_path);
+int cli_out_end(int rc);
 #endif

@@ -438,10 +438,7 @@ static int cmd_run(int argc, char **argv) {
   if (rc) return rc;
   char dir[1024];
   out_dir(&o, &c, dir, sizeof dir);
-  if (cli_mkdirs(dir) != 0) {
-    fprintf(stderr, "winkrock: error: cannot create output folder '%s': %s\n", dir, strerror(errno));
-    return EXIT_IO;
-  }
+  if ((rc = cli_out_begin(dir, o.case_path)) != 0) return rc;
   wr_error err, werr;
   wr_status st;
   wr_table series;
@@ -534,10 +531,7 @@ static int cmd_compare(int argc, char **argv) {
   if (rc) return rc;
   char dir[1024], path[1200];
   out_dir(&o, &c, dir, sizeof dir);
-  if (cli_mkdirs(dir) != 0) {
-    fprintf(stderr, "winkrock: error: cannot create output folder '%s'\n", dir);
-    return EXIT_IO;
-  }
+  if ((rc = cli_out_begin(dir, o.case_path)) != 0) return rc;
   const wr_model_def *d = &c.model;
   wr_rigid_props p = wr_body_rigid_props(&d->body, d->units.g);
   int cr = d->n_tendons > 0, flex = d->flex.modes > 0;
@@ -726,10 +720,12 @@ static int cmd_pushover(int argc, char **argv) {
   dr[0] = dr[0] == 0 ? 1e-9 * dmax : dr[0];
   char dir[1024], path[1200];
   out_dir(&o, &c, dir, sizeof dir);
-  if (cli_mkdirs(dir) != 0) {
-    fprintf(stderr, "winkrock: error: cannot create output folder '%s'\n", dir);
-    free(dr);
-    return EXIT_IO;
+  {
+    int orc = cli_out_begin(dir, o.case_path);
+    if (orc) {
+      free(dr);
+      return orc;
+    }
   }
   wr_model *m;
   wr_error err;
@@ -796,9 +792,9 @@ static int cmd_predict(int argc, char **argv) {
     fprintf(stderr, "usage: winkrock predict CASE... [--out DIR] [--plot]   (cases with tendons)\n");
     return EXIT_USAGE;
   }
-  if (cli_mkdirs(outdir) != 0) {
-    fprintf(stderr, "winkrock: error: cannot create output folder '%s'\n", outdir);
-    return EXIT_IO;
+  {
+    int orc = cli_out_begin(outdir, NULL);
+    if (orc) return orc;
   }
   wr_table t;
   wr_table_init(&t);
@@ -955,7 +951,8 @@ static int cmd_modes(int argc, char **argv) {
   char dir[1024], path[1200];
   out_dir(&o, &c, dir, sizeof dir);
   int code = EXIT_OK;
-  if (cli_mkdirs(dir) == 0) {
+  int orc = cli_out_begin(dir, o.case_path);
+  if (orc == 0) {
     wr_table t;
     wr_table_init(&t);
     wr_table_add_col(&t, "height", u->length);
@@ -980,7 +977,7 @@ static int cmd_modes(int argc, char **argv) {
     }
     wr_table_free(&t);
   } else {
-    code = EXIT_IO;
+    code = orc;
   }
   wr_modes_free(&m);
   return code;
@@ -990,6 +987,8 @@ static void on_signal(int sig) {
   (void)sig;
   wr_request_interrupt(); /* the run stops at its next output time and writes what it has */
 }
+
+static int dispatch(int argc, char **argv);
 
 int main(int argc, char **argv) {
   struct sigaction sa;
@@ -1012,6 +1011,12 @@ int main(int argc, char **argv) {
     printf("winkrock %s\n", WINKROCK_VERSION);
     return EXIT_OK;
   }
+  cli_out_args(argc, argv);
+  return cli_out_end(dispatch(argc, argv));
+}
+
+/* the command; its output folder, if it took one, is closed by main */
+static int dispatch(int argc, char **argv) {
   if (!strcmp(argv[1], "run")) return cmd_run(argc, argv);
   if (!strcmp(argv[1], "compare")) return cmd_compare(argc, argv);
   if (!strcmp(argv[1], "info")) return cmd_info(argc, argv);

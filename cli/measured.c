@@ -238,13 +238,9 @@ static int write_table(const wr_table *t, const char *dir, const char *name) {
   return 0;
 }
 
-static int mkout(const char *dir) {
-  if (cli_mkdirs(dir) != 0) {
-    fprintf(stderr, "winkrock: error: cannot create output folder '%s'\n", dir);
-    return EXIT_IO;
-  }
-  return 0;
-}
+/* the output folder, created and locked (cli/outdir.c); a no-op when the
+ * command took it already */
+static int mkout(const mopts *o, const char *dir) { return cli_out_begin(dir, o->case_path); }
 
 /* ---- synth ---------------------------------------------------------------------------------------- */
 int cli_synth(int argc, char **argv) {
@@ -324,7 +320,7 @@ int cli_analyze(int argc, char **argv) {
   }
   char dir[1024];
   default_out(&o, "analysis", dir, sizeof dir);
-  if ((rc = mkout(dir)) == 0) {
+  if ((rc = mkout(&o, dir)) == 0) {
     rc = write_table(&a.series, dir, "analysis_series.csv");
     if (!rc) rc = write_table(&a.impacts, dir, "analysis_impacts.csv");
     if (!rc) rc = write_table(&a.half, dir, "analysis_half_cycles.csv");
@@ -413,6 +409,12 @@ int cli_fit(int argc, char **argv) {
   if (rc) return rc;
   wr_record rec;
   if ((rc = load_record(&o, &d, &rec))) return rc;
+  char dir[1024];
+  default_out(&o, "fit", dir, sizeof dir);
+  if ((rc = mkout(&o, dir)) != 0) { /* before the work: a busy folder is said at once */
+    wr_record_free(&rec);
+    return rc;
+  }
   wr_fit_spec spec;
   make_spec(&o, &spec);
   wr_fit_result fr;
@@ -427,10 +429,8 @@ int cli_fit(int argc, char **argv) {
    * residual from one full run, and the exit status says so */
   int interrupted = wr_interrupt_requested();
   if (interrupted) wr_interrupt_clear();
-  char dir[1024];
-  default_out(&o, "fit", dir, sizeof dir);
   const wr_units *u = &d.units;
-  if ((rc = mkout(dir)) == 0) {
+  if ((rc = mkout(&o, dir)) == 0) {
     wr_fit_metrics m;
     wr_table res;
     wr_fit_evaluate(&fr.def, &fr.extra, &rec, spec.use_channels, &m, &res, &err);
@@ -500,6 +500,12 @@ int cli_diagnose(int argc, char **argv) {
   if (rc) return rc;
   wr_record rec;
   if ((rc = load_record(&o, &d, &rec))) return rc;
+  char dir[1024];
+  default_out(&o, "diagnose", dir, sizeof dir);
+  if ((rc = mkout(&o, dir)) != 0) { /* before the work: a busy folder is said at once */
+    wr_record_free(&rec);
+    return rc;
+  }
   wr_diagnose_opts dopt = wr_default_diagnose_opts();
   if (o.nfree) {
     dopt.n_base = o.nfree;
@@ -521,9 +527,7 @@ int cli_diagnose(int argc, char **argv) {
     wr_record_free(&rec);
     return cli_exit_for(st);
   }
-  char dir[1024];
-  default_out(&o, "diagnose", dir, sizeof dir);
-  if ((rc = mkout(dir)) == 0) {
+  if ((rc = mkout(&o, dir)) == 0) {
     rc = write_table(&dg.series, dir, "diagnose_series.csv");
     char path[1200];
     snprintf(path, sizeof path, "%s/diagnose.md", dir);

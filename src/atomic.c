@@ -7,6 +7,14 @@
 #include <string.h>
 #include <unistd.h>
 
+static wr_atomic_observer observer;
+static void *observer_ctx;
+
+void wr_atomic_set_observer(wr_atomic_observer fn, void *ctx) {
+  observer = fn;
+  observer_ctx = ctx;
+}
+
 FILE *wr_atomic_open(wr_atomic *a, const char *path, wr_error *err) {
   memset(a, 0, sizeof *a);
   if (!path || !*path || strlen(path) >= sizeof a->path) {
@@ -38,6 +46,7 @@ wr_status wr_atomic_commit(wr_atomic *a, wr_error *err) {
     return wr_error_set(err, WR_ERR_IO, a->path, NAN, "write error on '%s' (%s): the earlier file, if any, is kept",
                         a->path, strerror(e));
   }
+  if (observer) observer(a->path, observer_ctx);
   return WR_OK;
 }
 

@@ -10,6 +10,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -18,6 +22,7 @@
 #include "dae.h"
 #include "winkrock/atomic.h"
 #include "winkrock/case.h"
+#include "winkrock/winkrock.h"
 
 static const char *base_case =
     "units: kip-in-s\n"
@@ -108,6 +113,157 @@ static void write_file(const char *path, const char *text) {
   FILE *f = fopen(path, "w");
   fputs(text, f);
   fclose(f);
+}
+
+
+/* ---- the output folder: manifest, stale files, lock, a full disk (issue 11) ---- */
+static char *slurp(const char *path, long *len) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *b = malloc((size_t)n + 1);
+  if (b && fread(b, 1, (size_t)n, f) != (size_t)n) n = 0;
+  if (b) b[n] = 0;
+  fclose(f);
+  if (len) *len = n;
+  return b;
+}
+
+static int file_exists(const char *dir, const char *name) {
+  char p[900];
+  snprintf(p, sizeof p, "%s/%s", dir, name);
+  return access(p, F_OK) == 0;
+}
+
+/* the manifest lists `name` with the file's size as stat() gives it */
+static int manifest_lists(const char *man, const char *dir, const char *name) {
+  char p[900], needle[400];
+  struct stat st;
+  snprintf(p, sizeof p, "%s/%s", dir, name);
+  if (stat(p, &st) != 0) return 0;
+  snprintf(needle, sizeof needle, "{\"name\": \"%s\", \"bytes\": %lld}", name, (long long)st.st_size);
+  return strstr(man, needle) != NULL;
+}
+
+/* the CLI with argv, optionally under a file-size limit (a full disk: each
+ * write past it fails with EFBIG, SIGXFSZ ignored as a disk gives no signal) */
+static int run_cli_argv(const char *const *argv, long fsize_limit) {
+  const char *cli = getenv("WR_CLI");
+  if (!cli) cli = "./winkrock";
+  pid_t pid = fork();
+  if (pid == 0) {
+    int devnull = open("/dev/null", O_WRONLY);
+    if (devnull >= 0) dup2(devnull, 1), dup2(devnull, 2);
+    if (fsize_limit > 0) {
+      struct rlimit rl = {(rlim_t)fsize_limit, (rlim_t)fsize_limit};
+      signal(SIGXFSZ, SIG_IGN);
+      setrlimit(RLIMIT_FSIZE, &rl);
+    }
+    execv(cli, (char *const *)argv);
+    _exit(127);
+  }
+  int ws = 0;
+  waitpid(pid, &ws, 0);
+  return WIFEXITED(ws) ? WEXITSTATUS(ws) : -1;
+}
+
+static void test_outdir(const char *dir) {
+  const char *cli = getenv("WR_CLI");
+  if (!cli) cli = "./winkrock";
+  char od[700], man[800];
+  snprintf(od, sizeof od, "%s/outdir", dir);
+  snprintf(man, sizeof man, "%s/manifest.json", od);
+  const char *c = "cases/system1_free_3pct.yaml";
+  const char *run_w[] = {cli, "run", c, "--out", od, "--quiet", "--duration", "1", NULL};
+  int code = run_cli_argv(run_w, 0);
+  char *m = slurp(man, NULL);
+  CHECK_TRUE(code == 0 && m && strstr(m, "\"status\": \"complete\"") && strstr(m, "\"exit_status\": 0"),
+             "outdir: a complete run writes manifest.json last, status complete, exit 0");
+  CHECK_TRUE(m && manifest_lists(m, od, "winkler_series.csv") && manifest_lists(m, od, "winkler_impacts.csv") &&
+                 manifest_lists(m, od, "winkler_solver.csv") && strstr(m, "\"case_fnv1a64\": \"") &&
+                 strstr(m, "\"winkrock\": \"" WINKROCK_VERSION "\""),
+             "outdir: ... listing each file with its size on disk, the case hash and the version");
+  free(m);
+  /* a user's file beside the outputs, and a temporary a killed run left */
+  char p[900];
+  snprintf(p, sizeof p, "%s/notes.txt", od);
+  write_file(p, "mine\n");
+  snprintf(p, sizeof p, "%s/winkler_series.csv.tmp.4242", od);
+  write_file(p, "t [s],theta [rad]\n0,0.0");
+  const char *run_s[] = {cli, "run", c, "--out", od, "--quiet", "--duration", "1", "--model", "srm", NULL};
+  code = run_cli_argv(run_s, 0);
+  m = slurp(man, NULL);
+  CHECK_TRUE(code == 0 && !file_exists(od, "winkler_series.csv") && !file_exists(od, "winkler_impacts.csv") &&
+                 file_exists(od, "srm_series.csv") && m && strstr(m, "\"stale_removed\": [\"winkler_series.csv\""),
+             "outdir: a re-run writing other files removes the earlier run's (manifest: stale_removed)");
+  CHECK_TRUE(file_exists(od, "notes.txt") && !file_exists(od, "winkler_series.csv.tmp.4242"),
+             "outdir: ... keeps a file no manifest named, removes a killed run's temporary");
+  free(m);
+  /* the lock: a holder (here this test) makes a second run stop at once,
+   * exit 9, without touching the folder */
+  snprintf(p, sizeof p, "%s/.winkrock.lock", od);
+  int fd = open(p, O_RDWR | O_CREAT, 0666);
+  int locked = fd >= 0 && flock(fd, LOCK_EX | LOCK_NB) == 0;
+  long l0 = 0, l1 = 0;
+  char *m0 = slurp(man, &l0);
+  code = run_cli_argv(run_w, 0);
+  char *m1 = slurp(man, &l1);
+  CHECK_TRUE(locked && code == 9 && m0 && m1 && l0 == l1 && !memcmp(m0, m1, (size_t)l0) &&
+                 !file_exists(od, "winkler_series.csv"),
+             "outdir: a second run into a locked folder exits 9 and leaves it as it was");
+  free(m0), free(m1);
+  char args[1200], msg[4096];
+  snprintf(args, sizeof args, "run %s --out %s --quiet --duration 1", c, od);
+  code = run_cli(args, msg, sizeof msg);
+  CHECK_TRUE(code == 9 && strstr(msg, "another winkrock run") && strstr(msg, ".winkrock.lock"),
+             "outdir: ... saying another run holds it");
+  if (fd >= 0) close(fd);
+  /* two runs at once into one folder: one writes, the other exits 9 (or
+   * they do not overlap and both finish); the folder holds one whole run */
+  {
+    const char *run_f[] = {cli, "run", "cases/system2_free_3pct_flexible.yaml", "--out", od, "--quiet", NULL};
+    pid_t a = fork();
+    if (a == 0) _exit(run_cli_argv(run_f, 0));
+    usleep(200000);
+    int cb = run_cli_argv(run_f, 0);
+    int ws = 0;
+    waitpid(a, &ws, 0);
+    int ca = WIFEXITED(ws) ? WEXITSTATUS(ws) : -1;
+    m = slurp(man, NULL);
+    char what[200];
+    snprintf(what, sizeof what, "outdir: two runs at once into one folder: exits %d and %d, one manifest, complete", ca,
+             cb);
+    CHECK_TRUE(((ca == 0 && cb == 9) || (ca == 0 && cb == 0)) && m && strstr(m, "\"status\": \"complete\"") &&
+                   manifest_lists(m, od, "winkler_series.csv"),
+               what);
+    free(m);
+  }
+  /* a full disk during the series' write: the earlier series is kept whole,
+   * no temporary is left, the exit status is 5 and the manifest says failed */
+  long s0 = 0, s1 = 0;
+  snprintf(p, sizeof p, "%s/winkler_series.csv", od);
+  char *a0 = slurp(p, &s0);
+  const char *run_f2[] = {cli, "run", "cases/system2_free_3pct_flexible.yaml", "--out", od, "--quiet",
+                          "--duration", "1", NULL};
+  code = run_cli_argv(run_f2, 65536);
+  char *a1 = slurp(p, &s1);
+  m = slurp(man, NULL);
+  int tmp_left = 0;
+  {
+    char cmd[1000];
+    snprintf(cmd, sizeof cmd, "ls %s | grep -q '\\.tmp\\.'", od);
+    tmp_left = system(cmd) == 0;
+  }
+  char what[240];
+  snprintf(what, sizeof what, "outdir: a full disk (64 KiB file-size limit) -> exit %d (want 5), earlier series "
+                              "kept (%ld -> %ld bytes), no temporary left, manifest failed",
+           code, s0, s1);
+  CHECK_TRUE(code == 5 && a0 && a1 && s0 > 65536 && s0 == s1 && !memcmp(a0, a1, (size_t)s0) && !tmp_left && m &&
+                 strstr(m, "\"status\": \"failed\"") && strstr(m, "\"earlier_run_files_kept\": [\"winkler_series.csv\""),
+             what);
+  free(a0), free(a1), free(m);
 }
 
 int main(void) {
@@ -374,6 +530,13 @@ int main(void) {
     char what[160];
     snprintf(what, sizeof what, "... its series written, whole lines (%ld rows to t = %.3g s of 120)", rows, tlast);
     CHECK_TRUE(rows >= 2 && bad == 0 && tlast < 120, what);
+    char mp[800];
+    snprintf(mp, sizeof mp, "%s/manifest.json", odir);
+    char *mf = slurp(mp, NULL);
+    CHECK_TRUE(mf && strstr(mf, "\"status\": \"partial\"") && strstr(mf, "\"exit_status\": 8") &&
+                   manifest_lists(mf, odir, "winkler_series.csv"),
+               "... and its manifest says partial, exit 8, listing the series");
+    free(mf);
   }
   expect_cli(1, "--out", "CLI: --out '' -> usage error naming it", "run %s/good.yaml --out ''", dir);
   expect_cli(1, "--out", "CLI fit: --out '' -> usage error naming it",
@@ -402,6 +565,7 @@ int main(void) {
   snprintf(args, sizeof args, "diagnose cases/system1_free_3pct.yaml %s", path);
   code = run_cli(args, msg, sizeof msg);
   CHECK_TRUE(code == 2 && strstr(msg, "line 4, column 'theta'"), "CLI diagnose: a non-number -> exit 2 naming line and column");
+  test_outdir(dir);
   char cmd[600];
   snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
   if (system(cmd) != 0) printf("note: could not remove %s\n", dir);

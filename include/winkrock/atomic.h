@@ -27,6 +27,12 @@ wr_status wr_atomic_commit(wr_atomic *a, wr_error *err);
 /* Drop the temporary file (the target is not touched). */
 void wr_atomic_abort(wr_atomic *a);
 
+/* Told the target's path after each successful commit (an output folder's
+ * manifest keeps the list of what a run wrote); NULL: nobody.  One
+ * observer per process; it is called from the committing thread. */
+typedef void (*wr_atomic_observer)(const char *path, void *ctx);
+void wr_atomic_set_observer(wr_atomic_observer fn, void *ctx);
+
 #ifdef __cplusplus
 }
 #endif
