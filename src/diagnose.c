@@ -216,6 +216,29 @@ static double dbic(double j_after, double j_before, double sigma_j, size_t n, in
   return (double)n * (j_after * j_after - j_before * j_before) / (sigma_j * sigma_j) + k * log((double)n);
 }
 
+/* The second criterion: the BIC when the misfit is model discrepancy, not
+ * sensor noise.  Its level is not known, so it is estimated from the
+ * residual itself (Gaussian errors of unknown variance: n ln(J_a^2 / J_b^2)),
+ * and a correlated residual holds fewer independent samples than the record:
+ * n_eff = T / (2 tau_c), tau_c the first zero of the current model's residual
+ * autocorrelation (white noise: tau_c = dt, n_eff = n / 2).  With the
+ * known-noise BIC alone, an entry that removes 5% of a residual twenty times
+ * the noise is "evidence" (the bed's scatter record: a right pad factor,
+ * NRMS 0.0187 -> 0.0182, dBIC -16300); here it is -2.7 + ln n_eff. */
+static double dbic_disc(const wr_diagnosis *out, double j_after, double j_before, int k) {
+  double ne = out->n_eff;
+  if (!(ne >= 2) || !(j_before > 0)) return NAN;
+  if (!(j_after > 0)) return -INFINITY;
+  return ne * log(j_after * j_after / (j_before * j_before)) + k * log(ne);
+}
+
+static void set_n_eff(wr_diagnosis *out, const wr_record *rec) {
+  double T = rec->n > 1 ? rec->t[rec->n - 1] - rec->t[0] : 0;
+  double tau = fmax(out->features.resid_corr_time, rec->dt);
+  double ne = tau > 0 ? T / (2 * tau) : NAN;
+  out->n_eff = fmax(2.0, fmin(ne, (double)rec->n));
+}
+
 /* RMS difference of theta between the definition at its tolerance and at a
  * tenth of it: the model's own numerical noise at the record's samples */
 /* RMS difference of the model's theta at the record's samples between two
@@ -538,7 +561,7 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
   if (fit_counted(g, &cur->def, &cur->extra, g->rec, &s, fit_out, &tr->runs, &e2) != WR_OK) {
     size_t l = strlen(tr->evidence);
     snprintf(tr->evidence + l, sizeof tr->evidence - l, "; refit failed: %.80s", e2.message);
-    tr->j_after = tr->j_before, tr->error_after = tr->error_before, tr->dbic = 0;
+    tr->j_after = tr->j_before, tr->error_after = tr->error_before, tr->dbic = 0, tr->dbic_disc = 0;
     tr->applicable = 0;
     return;
   }
@@ -547,8 +570,9 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
   for (int k = 0; k < tr->np; ++k) tr->value[k] = wr_param_get(&fit_out->def, &fit_out->extra, tr->ids[k]);
   tr->joint = 1;
   tr->dbic = dbic(tr->j_after, tr->j_before, out->sigma_j, g->rec->n, tr->np);
-  say(g, "round %d: %-38s NRMS %.4f -> %.4f, dBIC %.1f (%d runs%s)", round, en->name, tr->error_before, tr->error_after,
-      tr->dbic, tr->runs, probe ? ", start points" : "");
+  tr->dbic_disc = dbic_disc(out, tr->j_after, tr->j_before, tr->np);
+  say(g, "round %d: %-38s NRMS %.4f -> %.4f, dBIC %.1f, discrepancy dBIC %.1f (%d runs%s)", round, en->name,
+      tr->error_before, tr->error_after, tr->dbic, tr->dbic_disc, tr->runs, probe ? ", start points" : "");
 }
 
 /* Tasks 0..n-1 on the machine's cores (the screening and the refinement:
@@ -676,7 +700,9 @@ static void refine(diag *g, wr_effect_trial *tr, wr_fit_result *fit) {
   tr->error_after = fit->after.nrms_theta;
   for (int k = 0; k < tr->np; ++k) tr->value[k] = wr_param_get(&fit->def, &fit->extra, tr->ids[k]);
   tr->dbic = dbic(tr->j_after, tr->j_before, g->out->sigma_j, g->rec->n, tr->np);
-  say(g, "refined %-38s NRMS %.4f, dBIC %.1f (%s pad)", wr_effect_name(tr->effect), tr->error_after, tr->dbic,
+  tr->dbic_disc = dbic_disc(g->out, tr->j_after, tr->j_before, tr->np);
+  say(g, "refined %-38s NRMS %.4f, dBIC %.1f, discrepancy dBIC %.1f (%s pad)", wr_effect_name(tr->effect),
+      tr->error_after, tr->dbic, tr->dbic_disc,
       law_name(fit->def.pad.law));
 }
 
@@ -882,6 +908,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
   out->sigma_j = sig / thmax;
   /* 2. the residual */
   residual_features(&cur, rec, g.o.use_channels, &out->features, err);
+  set_n_eff(out, rec);
   /* 3-4. the catalogue, one effect a round */
   int ne = wr_effect_count();
   int used[64] = {0};
@@ -976,6 +1003,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
       for (int e = 0; e < ne && e < 64; ++e) {
         int t = trial_of[e];
         if (t < 0 || out->trials[t].cv_done || !(out->trials[t].dbic < g.o.bic_threshold)) continue;
+        if (!(out->trials[t].dbic_disc < g.o.bic_threshold)) continue; /* not beyond the discrepancy */
         if (best < 0 || out->trials[t].dbic < out->trials[trial_of[best]].dbic) best = e;
       }
       if (best < 0) break;
@@ -1046,6 +1074,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
     }
     free(fits);
     residual_features(&cur, rec, g.o.use_channels, &out->features, err);
+    set_n_eff(out, rec);
   }
   /* final check (backward): an effect kept after the first may only be
    * making up for a joint fit that had not converged; refit without it from
@@ -1078,7 +1107,8 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
     if (fit_counted(&g, &start, &xs, rec, &ws, &wr, NULL, &e2) != WR_OK) continue;
     tr->dbic_final = dbic(cur.after.objective, wr.after.objective, out->sigma_j, n, tr->np);
     /* still needed: by the BIC and on held-out halves, as when it was kept */
-    if (tr->dbic_final < g.o.bic_threshold) {
+    if (tr->dbic_final < g.o.bic_threshold &&
+        dbic_disc(out, cur.after.objective, wr.after.objective, tr->np) < g.o.bic_threshold) {
       double cv_with = holdout(&g, &cur, NULL), cv_without = holdout(&g, &wr, NULL);
       say(&g, "backward check: without %s, held-out J^2 %.3g -> %.3g", wr_effect_name(tr->effect), cv_with, cv_without);
       if (holdout_passes(&g, cv_with, cv_without)) continue;
@@ -1196,26 +1226,30 @@ void wr_diagnosis_write_markdown(const wr_diagnosis *d, const wr_model_def *def,
   if (isfinite(a->rms_tendon)) fprintf(f, ", tendon rms %.4g %s", a->rms_tendon, def->units.force);
   if (isfinite(a->rms_led)) fprintf(f, ", LED rms %.4g %s", a->rms_led, def->units.length);
   fprintf(f, "\n\n## Effects tried\n\nEach effect is fitted jointly with the pad's modulus and damping (and the effects "
-             "kept before it) on the whole record, from the starts its evidence implies. Two tests, both needed: "
+             "kept before it) on the whole record, from the starts its evidence implies. Three tests, all needed: "
              "(1) the BIC change for Gaussian errors of the known noise level, dBIC = n (J_after^2 - J_before^2) / sigma^2 + "
              "k ln n < -10, sigma^2 = sensor noise^2 + numerical noise^2 + discretisation noise^2 (%.3g, %.3g and %.3g rad; "
              "of the declared fit's residual, %.3g rad RMS lies along the N -> 2N change of theta and %.3g off it); "
              "(2) held out: refitted on each half of the record and scored on the other, the summed held-out J^2 above "
-             "the noise (2 sigma_J^2) must fall below %.2f of the current model's. The BIC alone counts model-form error as evidence; the held-out "
-             "test does not, since a parameter that soaks up the misfit of one half does not carry to the other. Rounds "
-             "after the first try only the first round's candidates that passed (1). %s\n\n",
+             "the noise (2 sigma_J^2) must fall below %.2f of the current model's; (3) the discrepancy BIC: the misfit "
+             "taken as model discrepancy of unknown level, n_eff ln(J_after^2 / J_before^2) + k ln n_eff < -10, with "
+             "n_eff = T / (2 tau_c) = %.1f independent samples (tau_c = %.3g s, the first zero of the residual's "
+             "autocorrelation). The known-noise BIC alone counts model-form error as evidence; the held-out "
+             "test does not, since a parameter that soaks up the misfit of one half does not carry to the other, and "
+             "(3) asks that the effect remove a material part of the residual, not 5%% of a misfit twenty times the noise. "
+             "Rounds after the first try only the first round's candidates that passed (1). %s\n\n",
           d->noise, d->numerical_noise, d->discretisation_noise, d->resid_along_disc, d->resid_beyond_disc,
-          d->holdout_gain, stages);
-  fprintf(f, "| round | effect | evidence | error before | error after | dBIC | held-out J^2 before -> after | fitted value | kept |\n"
-             "|---:|---|---|---:|---:|---:|---|---|---|\n");
+          d->holdout_gain, d->n_eff, d->features.resid_corr_time, stages);
+  fprintf(f, "| round | effect | evidence | error before | error after | dBIC | discrepancy dBIC | held-out J^2 before -> after | fitted value | kept |\n"
+             "|---:|---|---|---:|---:|---:|---:|---|---|---|\n");
   for (int t = 0; t < d->n_trials; ++t) {
     const wr_effect_trial *tr = &d->trials[t];
     char v[200], cv[80];
     fmt_values(tr, def, v, sizeof v);
     if (tr->cv_done) snprintf(cv, sizeof cv, "%.3g -> %.3g%s", tr->cv_before, tr->cv_after, tr->cv_pass ? "" : " (fails)");
     else snprintf(cv, sizeof cv, "-");
-    fprintf(f, "| %d | %s | %s | %.4f | %.4f | %.1f | %s | %s | %s |\n", tr->round, wr_effect_name(tr->effect), tr->evidence,
-            tr->error_before, tr->error_after, tr->dbic, cv, v,
+    fprintf(f, "| %d | %s | %s | %.4f | %.4f | %.1f | %.1f | %s | %s | %s |\n", tr->round, wr_effect_name(tr->effect),
+            tr->evidence, tr->error_before, tr->error_after, tr->dbic, tr->dbic_disc, cv, v,
             tr->kept ? "**yes**"
                      : (tr->dropped ? "dropped: not needed once the others were refitted"
                                     : (tr->searched ? "no" : "no (start points only: not among the best by them, its evidence weak)")));
@@ -1238,8 +1272,9 @@ void wr_diagnosis_write_json(const wr_diagnosis *d, const wr_model_def *def, con
                              const char *data_path, FILE *f) {
   fputs("{\"case\": ", f); wr_json_str(f, case_path);
   fputs(", \"data\": ", f); wr_json_str(f, data_path);
-  fprintf(f, ", \"runs\": %d, \"seconds\": %.3f, \"criterion\": \"BIC with known noise (dBIC < -10) and held-out halves "
-             "(held-out J^2 above the noise below %.2f of the current model's)\"", d->runs, d->seconds, d->holdout_gain);
+  fprintf(f, ", \"runs\": %d, \"seconds\": %.3f, \"criterion\": \"BIC with known noise (dBIC < -10), held-out halves "
+             "(held-out J^2 above the noise below %.2f of the current model's) and the discrepancy BIC "
+             "(unknown level, n_eff = T / (2 tau_c); < -10)\"", d->runs, d->seconds, d->holdout_gain);
   fputs(", \"pad_law\": ", f); wr_json_str(f, law_name(d->law));
   fprintf(f, ", \"springs\": %d, \"base_runs\": %d, \"base_seconds\": %.3f", d->springs, d->base_runs, d->base_seconds);
   fputs(", \"discretisation_noise\": ", f); wr_json_num(f, d->discretisation_noise);
@@ -1247,6 +1282,8 @@ void wr_diagnosis_write_json(const wr_diagnosis *d, const wr_model_def *def, con
   fputs(", \"resid_beyond_disc\": ", f); wr_json_num(f, d->resid_beyond_disc);
   fputs(", \"declared_over_noise\": ", f); wr_json_num(f, d->declared.after.nrms_theta / noise_nrms(d));
   fputs(", \"sensor_noise\": ", f); wr_json_num(f, d->noise);
+  fputs(", \"n_eff\": ", f); wr_json_num(f, d->n_eff);
+  fputs(", \"resid_corr_time\": ", f); wr_json_num(f, d->features.resid_corr_time);
   fputs(", \"numerical_noise\": ", f); wr_json_num(f, d->numerical_noise);
   fputs(", \"base_parameters\": [", f);
   for (int k = 0; k < d->declared.np; ++k) {
@@ -1265,6 +1302,7 @@ void wr_diagnosis_write_json(const wr_diagnosis *d, const wr_model_def *def, con
     fputs(", \"objective_before\": ", f); wr_json_num(f, tr->j_before);
     fputs(", \"objective_after\": ", f); wr_json_num(f, tr->j_after);
     fputs(", \"dbic\": ", f); wr_json_num(f, tr->dbic);
+    fputs(", \"dbic_disc\": ", f); wr_json_num(f, tr->dbic_disc);
     fputs(", \"parameter\": ", f); wr_json_str(f, tr->np ? wr_param_describe(tr->ids[0])->name : "");
     fputs(", \"value\": ", f); wr_json_num(f, tr->np ? tr->value[0] : NAN);
     fputs(", \"unit\": ", f); wr_json_str(f, tr->np ? wr_param_unit(tr->ids[0], &def->units) : "");

@@ -94,6 +94,9 @@ typedef struct wr_effect_trial {
   double error_before, error_after; /* NRMS of theta [1] */
   double j_before, j_after;         /* objective J */
   double dbic;
+  double dbic_disc; /* the BIC with the discrepancy's level estimated from the
+                       residual and n_eff = T / (2 tau_c) independent samples
+                       (tau_c: the current model's residual correlation time) */
   int np;
   wr_param_id ids[2];
   double value[2];
@@ -167,6 +170,8 @@ typedef struct wr_diagnosis {
   double noise;           /* sensor noise of theta [rad] (record.h) */
   double numerical_noise; /* RMS change of the declared model's theta at a tenth of the tolerances [rad] */
   double sigma_j;         /* the noise level in units of the objective J [1] */
+  double n_eff;           /* independent samples in the current model's residual: the record's
+                             duration over twice its correlation time (the discrepancy BIC) [1] */
   double discretisation_noise; /* RMS change of theta from N to 2N springs [rad] */
   double resid_beyond_disc; /* RMS of the declared fit's residual less its least-squares part along
                                the N -> 2N change of theta (structure the model's own
