@@ -9,6 +9,7 @@ endif()
 
 option(WR_WERROR "Treat warnings as errors" OFF)
 option(WR_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(WR_FUZZ "Build the libFuzzer harnesses (clang; scripts/fuzz.sh)" OFF)
 
 add_compile_options(-Wall -Wextra -Wshadow -Wno-unused-parameter)
 if(WR_WERROR)
@@ -17,6 +18,9 @@ endif()
 if(WR_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(WR_FUZZ)  # coverage instrumentation everywhere; the harnesses link libFuzzer's main
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 # --- dependencies (Debian: libsundials-dev, libsuitesparse-dev, libyaml-dev)
@@ -33,6 +37,7 @@ find_path(MATIO_INCLUDE_DIR matio.h REQUIRED)
 find_library(MATIO_LIBRARY matio REQUIRED)
 find_path(NLOPT_INCLUDE_DIR nlopt.h REQUIRED)
 find_library(NLOPT_LIBRARY nlopt REQUIRED)
+find_package(ZLIB REQUIRED) # a .mat file's compressed headers are checked before libmatio reads them
 find_library(LAPACK_LIBRARY lapack REQUIRED)
 find_library(BLAS_LIBRARY blas REQUIRED)
 find_package(Threads REQUIRED) # diagnose screens the catalogue on the machine's cores
@@ -48,7 +53,7 @@ target_link_libraries(winkrock PUBLIC
   SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared
   SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared
   ${KLU_LIBRARY} ${YAML_LIBRARY} ${CSV_LIBRARY} ${MATIO_LIBRARY} ${NLOPT_LIBRARY}
-  ${LAPACK_LIBRARY} ${BLAS_LIBRARY} ${MATH_LIBRARY} Threads::Threads)
+  ${LAPACK_LIBRARY} ${BLAS_LIBRARY} ${MATH_LIBRARY} ZLIB::ZLIB Threads::Threads)
 
 file(GLOB WR_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.c)
 add_executable(winkrock_cli ${WR_CLI_SOURCES})
@@ -81,9 +86,45 @@ set_tests_properties(test_diagnose PROPERTIES LABELS slow TIMEOUT 1200)
 add_test(NAME test_plots COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_plots.sh
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(test_plots PROPERTIES TIMEOUT 300 ENVIRONMENT "WR_CLI=$<TARGET_FILE:winkrock_cli>")
+# valgrind-clean (memcheck: no invalid access, no uninitialised use, no
+# definite leak) for one run and one analyze, in the release build
+find_program(VALGRIND valgrind)
+if(VALGRIND AND NOT WR_SANITIZE AND NOT WR_FUZZ)
+  set(vg ${VALGRIND} -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite)
+  add_test(NAME valgrind_run COMMAND ${vg} $<TARGET_FILE:winkrock_cli> run cases/system1_cr_5p5kip_3pct.yaml
+           --duration 0.25 --quiet --out ${CMAKE_BINARY_DIR}/valgrind-run WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  add_test(NAME valgrind_analyze COMMAND ${vg} $<TARGET_FILE:winkrock_cli> analyze fuzz/corpus/csv/cr_leds_tendon.csv
+           --case cases/system1_cr_5p5kip_3pct.yaml --out ${CMAKE_BINARY_DIR}/valgrind-analyze
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(valgrind_run valgrind_analyze PROPERTIES TIMEOUT 600)
+endif()
 if(NOT WR_SANITIZE)  # the gallery runs once, in the release build
   add_test(NAME gallery_short
            COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/gallery.sh ${CMAKE_BINARY_DIR}/gallery-short --short
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(gallery_short PROPERTIES TIMEOUT 900 ENVIRONMENT "WR_CLI=$<TARGET_FILE:winkrock_cli>")
 endif()
+
+# fuzzing (issue 11): each harness fuzz/fuzz_NAME.c is a libFuzzer target in
+# a WR_FUZZ build (clang, scripts/fuzz.sh), and in every other build a replay
+# of its corpus (the seeds and every input a fuzzer found) as a test
+file(GLOB WR_FUZZERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/fuzz/fuzz_*.c)
+foreach(src ${WR_FUZZERS})
+  get_filename_component(name ${src} NAME_WE)
+  string(REPLACE "fuzz_" "" kind ${name})
+  if(WR_FUZZ)
+    add_executable(${name} ${src})
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  else()
+    set(name replay_${kind})
+    add_executable(${name} ${src} ${CMAKE_SOURCE_DIR}/fuzz/replay.c)
+    set(corpus ${CMAKE_SOURCE_DIR}/fuzz/corpus/${kind})
+    if(kind STREQUAL "case")
+      list(APPEND corpus ${CMAKE_SOURCE_DIR}/cases)
+    endif()
+    add_test(NAME ${name} COMMAND ${name} ${corpus} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+    set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+  endif()
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src)
+  target_link_libraries(${name} PRIVATE winkrock)
+endforeach()

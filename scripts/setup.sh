@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Install winkrock's build dependencies from Debian's packages (idempotent).
 set -euo pipefail
-pkgs=(build-essential cmake libsundials-dev libsuitesparse-dev libyaml-dev liblapack-dev libnlopt-dev libmatio-dev libcsv-dev python3-matplotlib python3-numpy python3-scipy python3-yaml)
+pkgs=(build-essential cmake libsundials-dev libsuitesparse-dev libyaml-dev liblapack-dev libnlopt-dev libmatio-dev zlib1g-dev libcsv-dev clang libclang-rt-14-dev valgrind python3-matplotlib python3-numpy python3-scipy python3-yaml)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -3,6 +3,8 @@
  * The definitions are in include/winkrock/record.h. */
 #include "winkrock/record.h"
 
+#include "matcheck.h"
+
 #include <csv.h>
 #include <ctype.h>
 #include <math.h>
@@ -248,6 +250,9 @@ static wr_status read_mat(const char *path, wr_table *tab, wr_error *err) {
   fseek(fsz, 0, SEEK_END);
   long fbytes = ftell(fsz);
   fclose(fsz);
+  /* and every variable's header, before libmatio allocates what it claims */
+  wr_status pst = wr_mat_precheck(path, err);
+  if (pst != WR_OK) return pst;
   mat_t *mat = Mat_Open(path, MAT_ACC_RDONLY);
   if (!mat) return wr_error_set(err, WR_ERR_IO, "", NAN, "cannot open MATLAB file '%s'", path);
   wr_status st = WR_OK;

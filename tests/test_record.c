@@ -192,32 +192,58 @@ int main(void) {
       if (ok) wr_record_free(&r3);
       wr_table_free(&tab3);
     }
-    /* the same through a .mat file (libmatio) */
+    /* the inputs the .mat fuzzer found (fuzz/corpus/mat/regress_*): each had
+     * libmatio allocate 1.9-3.9 GB from a header field the file cannot back
+     * (an element past the end of the file, a v5 layout under a "7.3" text, a
+     * char variable's data tag claiming 1.9 GB); each is refused by the
+     * check before libmatio, naming the variable and its byte */
     {
+      const char *found[3] = {"fuzz/corpus/mat/regress_oom_element_past_end.mat",
+                              "fuzz/corpus/mat/regress_oom_v73_text_v5_layout.mat",
+                              "fuzz/corpus/mat/regress_oom_char_data_claim.mat"};
+      const char *says[3] = {"variable 3 (byte 488) claims 296 bytes, past the end",
+                             "variable 1 (byte 128) claims 288 bytes, past the end",
+                             "variable 4 (byte 792): its data claim 1912603392 bytes"};
+      for (int k = 0; k < 3; ++k) {
+        wr_record rf;
+        st = wr_record_read(found[k], &t, NULL, NULL, &rf, &e);
+        char what[200];
+        snprintf(what, sizeof what, "fuzzer's %s refused before libmatio, naming it", strrchr(found[k], '/') + 1);
+        CHECK_TRUE(st == WR_ERR_DATA && strstr(e.message, says[k]), what);
+        if (!(st == WR_ERR_DATA && strstr(e.message, says[k]))) printf("     %s\n", st == WR_OK ? "(read)" : e.message);
+        wr_record_free(&rf);
+      }
+    }
+    /* the same through a .mat file (libmatio), uncompressed and zlib-
+     * compressed (each variable's header is checked before libmatio reads it,
+     * src/matcheck.c: the check must pass every file libmatio writes) */
+    for (int zc = 0; zc < 2; ++zc) {
+      enum matio_compression comp = zc ? MAT_COMPRESSION_ZLIB : MAT_COMPRESSION_NONE;
       mat_t *mf = Mat_CreateVer("build-test-rec.mat", NULL, MAT_FT_MAT5);
       for (int c = 0; c < tab.ncols && mf; ++c) {
         size_t dims[2] = {tab.nrows, 1};
         double *col = malloc(tab.nrows * sizeof *col);
         wr_table_column(&tab, c, col);
         matvar_t *v = Mat_VarCreate(tab.names[c], MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, col, 0);
-        Mat_VarWrite(mf, v, MAT_COMPRESSION_NONE);
+        Mat_VarWrite(mf, v, comp);
         Mat_VarFree(v);
         free(col);
         char un[64];
         snprintf(un, sizeof un, "%s_unit", tab.names[c]);
         size_t ud[2] = {1, strlen(tab.units[c])};
         matvar_t *u = Mat_VarCreate(un, MAT_C_CHAR, MAT_T_UINT8, 2, ud, tab.units[c], 0);
-        Mat_VarWrite(mf, u, MAT_COMPRESSION_NONE);
+        Mat_VarWrite(mf, u, comp);
         Mat_VarFree(u);
       }
       if (mf) Mat_Close(mf);
       wr_record rm;
       st = wr_record_read("build-test-rec.mat", &t, NULL, NULL, &rm, &e);
-      CHECK_TRUE(st == WR_OK && rm.n == r.n, ".mat record read (libmatio), same samples");
+      CHECK_TRUE(st == WR_OK && rm.n == r.n, zc ? "zlib-compressed .mat record read, same samples"
+                                                 : ".mat record read (libmatio), same samples");
       if (st != WR_OK) printf("     %s\n", e.message);
       double worst = 0;
       for (size_t i = 0; st == WR_OK && i < r.n; ++i) worst = fmax(worst, fabs(rm.theta[i] - r.theta[i]));
-      CHECK_NEAR(worst, 0, 1e-12, ".mat and CSV give the same theta");
+      CHECK_NEAR(worst, 0, 1e-12, zc ? "compressed .mat and CSV give the same theta" : ".mat and CSV give the same theta");
       wr_record_free(&rm);
     }
     wr_record_free(&r);
