@@ -15,6 +15,11 @@ typedef struct parser {
   yaml_document_t doc;
   wr_error *err;
   wr_case *c;
+  /* byte offsets of the scalars that carry an explicit tag (`!!str 6000`):
+   * the document API gives an untagged plain scalar the str tag too, so
+   * only the event stream tells them apart (collect_tagged) */
+  size_t *tagged;
+  size_t n_tagged;
 } parser;
 
 static yaml_node_t *node(parser *p, int id) { return yaml_document_get_node(&p->doc, id); }
@@ -106,6 +111,15 @@ static wr_status get_num(parser *p, yaml_node_t *map, const char *section, const
     return wr_error_set(p->err, WR_ERR_CASE, f, NAN,
                         "'%s' must be a number, got the quoted string '%s' (line %lu): drop the quotes", f,
                         s, (unsigned long)n->start_mark.line + 1);
+  for (size_t k = 0; k < p->n_tagged; ++k) {
+    const char *tag = n->tag ? (const char *)n->tag : "";
+    if (p->tagged[k] != n->start_mark.index || !strcmp(tag, YAML_INT_TAG) || !strcmp(tag, YAML_FLOAT_TAG)) continue;
+    const char *yp = "tag:yaml.org,2002:";
+    int core = !strncmp(tag, yp, strlen(yp));
+    return wr_error_set(p->err, WR_ERR_CASE, f, NAN,
+                        "'%s' must be a number, got '%s' tagged %s%s (line %lu): drop the tag", f, s,
+                        core ? "!!" : "", core ? tag + strlen(yp) : tag, (unsigned long)n->start_mark.line + 1);
+  }
   char *end;
   errno = 0;
   double v = strtod(s, &end);
@@ -600,16 +614,50 @@ static wr_status parse_doc(parser *p) {
   return WR_OK;
 }
 
-static wr_status parse_with(yaml_parser_t *yp, wr_case *out, wr_error *err, const char *what) {
+/* the explicitly tagged scalars' offsets, from libyaml's event stream (a
+ * malformed stream stops the scan; the document load then reports it) */
+static void collect_tagged(const char *text, size_t len, parser *p) {
+  yaml_parser_t ep;
+  if (!yaml_parser_initialize(&ep)) return;
+  yaml_parser_set_input_string(&ep, (const unsigned char *)text, len);
+  size_t cap = 0;
+  for (;;) {
+    yaml_event_t ev;
+    if (!yaml_parser_parse(&ep, &ev)) break;
+    int done = ev.type == YAML_STREAM_END_EVENT;
+    if (ev.type == YAML_SCALAR_EVENT && ev.data.scalar.tag) {
+      if (p->n_tagged == cap) {
+        size_t nc = cap ? 2 * cap : 16;
+        size_t *nt = realloc(p->tagged, nc * sizeof *nt);
+        if (!nt) {
+          yaml_event_delete(&ev);
+          break;
+        }
+        p->tagged = nt, cap = nc;
+      }
+      p->tagged[p->n_tagged++] = ev.start_mark.index;
+    }
+    yaml_event_delete(&ev);
+    if (done) break;
+  }
+  yaml_parser_delete(&ep);
+}
+
+static wr_status parse_with(yaml_parser_t *yp, const char *text, size_t len, wr_case *out, wr_error *err,
+                            const char *what) {
   parser p = {.err = err, .c = out};
+  collect_tagged(text, len, &p);
   memset(out, 0, sizeof *out);
   out->model = wr_default_model_def();
-  if (!yaml_parser_load(yp, &p.doc))
+  if (!yaml_parser_load(yp, &p.doc)) {
+    free(p.tagged);
     return wr_error_set(err, WR_ERR_CASE, "", NAN, "%s: YAML error at line %lu: %s", what,
                         (unsigned long)yp->problem_mark.line + 1,
                         yp->problem ? yp->problem : "malformed");
+  }
   wr_status st = parse_doc(&p);
   yaml_document_delete(&p.doc);
+  free(p.tagged);
   if (st == WR_OK) {
     /* one document per case file: a second `---` would be ignored */
     yaml_document_t d2;
@@ -631,7 +679,7 @@ wr_status wr_case_parse_string(const char *text, wr_case *out, wr_error *err) {
   yaml_parser_t yp;
   if (!yaml_parser_initialize(&yp)) return wr_error_set(err, WR_ERR_NOMEM, "", NAN, "libyaml init failed");
   yaml_parser_set_input_string(&yp, (const unsigned char *)text, strlen(text));
-  wr_status st = parse_with(&yp, out, err, "case");
+  wr_status st = parse_with(&yp, text, strlen(text), out, err, "case");
   yaml_parser_delete(&yp);
   return st;
 }
@@ -642,14 +690,40 @@ wr_status wr_case_load(const char *path, wr_case *out, wr_error *err) {
   if (!f)
     return wr_error_set(err, WR_ERR_IO, path, NAN, "cannot open case file '%s': %s", path,
                         strerror(errno));
+  /* read whole (the tag scan and the document load each read it) */
+  size_t cap = 1 << 16, len = 0, got;
+  char *text = malloc(cap + 1);
+  while (text && (got = fread(text + len, 1, cap - len, f)) > 0) {
+    len += got;
+    if (len == cap) {
+      if (cap >= (size_t)1 << 26) { /* 64 MB: no case file is that long */
+        free(text), fclose(f);
+        return wr_error_set(err, WR_ERR_CASE, path, NAN, "case file '%s' is over 64 MB", path);
+      }
+      char *nt = realloc(text, 2 * cap + 1);
+      if (!nt) {
+        free(text), fclose(f);
+        return wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory reading '%s'", path);
+      }
+      text = nt, cap *= 2;
+    }
+  }
+  int rerr = ferror(f);
+  fclose(f);
+  if (!text) return wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory reading '%s'", path);
+  if (rerr) {
+    free(text);
+    return wr_error_set(err, WR_ERR_IO, path, NAN, "cannot read case file '%s'", path);
+  }
+  text[len] = 0;
   yaml_parser_t yp;
   if (!yaml_parser_initialize(&yp)) {
-    fclose(f);
+    free(text);
     return wr_error_set(err, WR_ERR_NOMEM, "", NAN, "libyaml init failed");
   }
-  yaml_parser_set_input_file(&yp, f);
-  wr_status st = parse_with(&yp, out, err, path);
+  yaml_parser_set_input_string(&yp, (const unsigned char *)text, len);
+  wr_status st = parse_with(&yp, text, len, out, err, path);
   yaml_parser_delete(&yp);
-  fclose(f);
+  free(text);
   return st;
 }

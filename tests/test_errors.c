@@ -314,6 +314,9 @@ int main(void) {
                "the second document's message gives its line");
     expect_case_error(subst("\"6000\"", "0.03"), "pad.modulus", "a quoted number");
     expect_case_error(subst("'6000'", "0.03"), "pad.modulus", "a single-quoted number");
+    expect_case_error(subst("!!str 6000", "0.03"), "pad.modulus", "a number tagged !!str");
+    CHECK_TRUE(strstr(last_err.message, "tagged !!str") != NULL, "... saying it is tagged !!str");
+    expect_case_error(subst("!mine 6000", "0.03"), "pad.modulus", "a number with a local tag");
     expect_case_error(edit_case("name: t\n", 8, "name: [a, b]\n"), "name", "a list as the case name");
     expect_case_error(edit_case("name: t\n", 8, "name: ../../..\n"), "name", "a name that climbs out of out/ (../../..)");
   }
