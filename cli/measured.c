@@ -258,10 +258,11 @@ int cli_synth(int argc, char **argv) {
       return EXIT_INPUT;
     }
   wr_table t;
-  if (wr_synth_record(&d, &o.syn, &t, &err) != WR_OK) {
+  wr_status sst = wr_synth_record(&d, &o.syn, &t, &err);
+  if (sst != WR_OK) {
     cli_error(&err);
     wr_table_free(&t);
-    return cli_exit_for(err.status);
+    return cli_exit_for(sst); /* the status returned, not the error's (never 0 on a failure) */
   }
   const char *path = o.out ? o.out : "record.csv";
   rc = 0;

@@ -155,5 +155,7 @@ wr_status wr_analyze(const wr_record *rec, const wr_model_def *def, const wr_ana
     double e0 = 1 - pow(1 - th0 / rp.alpha, 2), en = 1 - pow(1 - thn / rp.alpha, 2);
     if (e0 > 0 && en > 0) a->cor_decay = pow(en / e0, 1.0 / nh);
   }
+  if (st != WR_OK) /* a push failed: out of memory */
+    return wr_error_set(err, st, "", NAN, "analysis of '%s': out of memory for its tables", rec->source);
   return st;
 }

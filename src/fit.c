@@ -825,6 +825,8 @@ wr_status wr_synth_record(const wr_model_def *truth, const wr_synth_opts *oin, w
     if (ctd >= 0)
       row[c++] = interp(s, ctd, 0, h, tm) + o.noise_force * gauss(&seed);
     st = wr_table_push(out, row);
+    if (st != WR_OK)
+      st = wr_error_set(err, st, "", tm, "synthetic record: out of memory after %zu of %zu samples", i, n);
   }
   wr_result_free(&r);
   return st;

@@ -339,6 +339,7 @@ static wr_status read_mat(const char *path, wr_table *tab, wr_error *err) {
   for (size_t i = 0; st == WR_OK && i < len; ++i) {
     for (int j = 0; j < nc; ++j) row[j] = cols[j][i];
     st = wr_table_push(tab, row);
+    if (st != WR_OK) st = wr_error_set(err, st, "", NAN, "%s: out of memory after %zu of %zu samples", path, i, len);
   }
   for (int j = 0; j < nc; ++j) free(cols[j]);
   return st;

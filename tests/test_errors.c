@@ -169,6 +169,43 @@ static int run_cli_argv(const char *const *argv, long fsize_limit) {
   return WIFEXITED(ws) ? WEXITSTATUS(ws) : -1;
 }
 
+/* out of memory in synth (issue 11 item 4: it exited 0 with an empty
+ * message): a 60 MB address space and a 405 000-sample record.  Not under
+ * AddressSanitizer, which cannot start in so small an address space. */
+static void test_synth_oom(const char *dir) {
+#ifndef __SANITIZE_ADDRESS__
+  const char *cli = getenv("WR_CLI");
+  if (!cli) cli = "./winkrock";
+  char out[700], errp[720];
+  snprintf(out, sizeof out, "%s/oom.csv", dir);
+  snprintf(errp, sizeof errp, "%s/oom.err", dir);
+  pid_t pid = fork();
+  if (pid == 0) {
+    int fd = open(errp, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    if (fd >= 0) dup2(fd, 2);
+    int nul = open("/dev/null", O_WRONLY);
+    if (nul >= 0) dup2(nul, 1);
+    struct rlimit rl = {60u << 20, 60u << 20};
+    setrlimit(RLIMIT_AS, &rl);
+    execl(cli, "winkrock", "synth", "cases/system1_free_3pct.yaml", "--out", out, "--duration", "20", "--rate",
+          "20000", (char *)NULL);
+    _exit(127);
+  }
+  int ws = 0;
+  waitpid(pid, &ws, 0);
+  char *msg = slurp(errp, NULL);
+  int code = WIFEXITED(ws) ? WEXITSTATUS(ws) : -1;
+  char what[300];
+  snprintf(what, sizeof what, "synth out of memory (60 MB address space) -> exit %d, non-zero, saying so: %.120s", code,
+           msg ? msg : "");
+  CHECK_TRUE(code != 0 && code != 127 && msg && strstr(msg, "out of memory"), what);
+  free(msg);
+#else
+  (void)dir;
+  printf("note: synth out-of-memory check skipped under AddressSanitizer\n");
+#endif
+}
+
 static void test_outdir(const char *dir) {
   const char *cli = getenv("WR_CLI");
   if (!cli) cli = "./winkrock";
@@ -569,6 +606,7 @@ int main(void) {
   code = run_cli(args, msg, sizeof msg);
   CHECK_TRUE(code == 2 && strstr(msg, "line 4, column 'theta'"), "CLI diagnose: a non-number -> exit 2 naming line and column");
   test_outdir(dir);
+  test_synth_oom(dir);
   char cmd[600];
   snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
   if (system(cmd) != 0) printf("note: could not remove %s\n", dir);
