@@ -561,11 +561,15 @@ int cli_diagnose(int argc, char **argv) {
     const char *args[] = {"diagnose", dir, NULL};
     rc = cli_plot(args, dir);
   }
+  int interrupted = dg.interrupted || wr_interrupt_requested();
+  int iround = dg.interrupted;
   wr_diagnosis_free(&dg);
   wr_record_free(&rec);
-  if (wr_interrupt_requested() && rc == EXIT_OK) {
-    fprintf(stderr, "winkrock: stopped: interrupted: the report in %s holds what was found before; runs after "
-                    "the interrupt were cut short (their fits kept the best so far)\n", dir);
+  if (interrupted && rc == EXIT_OK) {
+    char when[40] = "";
+    if (iround) snprintf(when, sizeof when, " in round %d", iround);
+    fprintf(stderr, "winkrock: stopped: interrupted%s: the report in %s holds the effects kept before it; nothing "
+                    "was decided on the fits the interrupt cut short\n", when, dir);
     rc = EXIT_INTERRUPTED;
   }
   return rc;

@@ -929,6 +929,11 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
   double stop_nrms = 1.5 * out->sigma_j;
   out->stop_nrms = stop_nrms;
   for (int round = 1; round <= g.o.max_effects && out->n_kept < WR_DIAG_MAX_KEPT; ++round) {
+    if (wr_interrupt_requested()) {
+      out->interrupted = round;
+      say(&g, "interrupted before round %d: the effects kept so far stand", round);
+      break;
+    }
     if (cur.after.nrms_theta < stop_nrms) {
       say(&g, "NRMS %.4f is within 1.5 x the noise (%.4f: sensor %.4f with the model's own numerical and "
           "discretisation error): nothing more to look for", cur.after.nrms_theta, out->sigma_j, rec->noise / thmax);
@@ -996,6 +1001,12 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
         if (pick >= 0) rj.e[rj.n] = pick, rj.t[rj.n] = trial_of[pick], rj.n++;
       }
       run_parallel(&g, rj.n, refine_task, &rj);
+    }
+    if (wr_interrupt_requested()) { /* its fits were cut short: decide nothing on them */
+      out->interrupted = round;
+      say(&g, "interrupted in round %d: nothing decided in it; the effects kept before it stand", round);
+      free(fits);
+      break;
     }
     int kept = -1;
     for (int attempt = 0; attempt < 3 && kept < 0; ++attempt) {
@@ -1079,7 +1090,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
   /* final check (backward): an effect kept after the first may only be
    * making up for a joint fit that had not converged; refit without it from
    * the final values and drop it unless it still beats the criterion */
-  for (int q = out->n_kept - 1; q >= 1; --q) {
+  for (int q = out->n_kept - 1; q >= 1 && !out->interrupted; --q) {
     int ti = -1;
     for (int t = 0; t < out->n_trials; ++t)
       if (out->trials[t].kept && out->trials[t].effect == out->kept[q]) ti = t;
@@ -1160,6 +1171,16 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
                out->declared.after.nrms_theta, r_final, noise_nrms,
                at_noise ? ": the residual is now at the noise level."
                         : ": a residual above the noise remains, unexplained by the catalogue.");
+  }
+  if (out->interrupted) {
+    char pre[64];
+    int lp = snprintf(pre, sizeof pre, "Interrupted in round %d (nothing decided in it). ", out->interrupted);
+    size_t lv = strlen(out->verdict), cap = sizeof out->verdict - 1;
+    if ((size_t)lp + lv > cap) lv = cap - (size_t)lp;
+    memmove(out->verdict + lp, out->verdict, lv);
+    memcpy(out->verdict, pre, (size_t)lp);
+    out->verdict[lp + lv] = 0;
+    wr_interrupt_clear(); /* the report's two runs below run whole; the caller sees out->interrupted */
   }
   /* series for the report */
   wr_table r1, r2;
@@ -1283,6 +1304,7 @@ void wr_diagnosis_write_json(const wr_diagnosis *d, const wr_model_def *def, con
   fputs(", \"declared_over_noise\": ", f); wr_json_num(f, d->declared.after.nrms_theta / noise_nrms(d));
   fputs(", \"sensor_noise\": ", f); wr_json_num(f, d->noise);
   fputs(", \"n_eff\": ", f); wr_json_num(f, d->n_eff);
+  fprintf(f, ", \"interrupted\": %d", d->interrupted);
   fputs(", \"resid_corr_time\": ", f); wr_json_num(f, d->features.resid_corr_time);
   fputs(", \"numerical_noise\": ", f); wr_json_num(f, d->numerical_noise);
   fputs(", \"base_parameters\": [", f);

@@ -15,6 +15,7 @@
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "check.h"
@@ -204,6 +205,47 @@ static void test_synth_oom(const char *dir) {
   (void)dir;
   printf("note: synth out-of-memory check skipped under AddressSanitizer\n");
 #endif
+}
+
+/* SIGINT during diagnose (issue 11 item 6): it stops the round it is in,
+ * decides nothing on the fits the interrupt cut short, writes its report
+ * (what was kept before) and exits 8 within seconds */
+static void test_diagnose_sigint(const char *dir) {
+  const char *cli = getenv("WR_CLI");
+  if (!cli) cli = "./winkrock";
+  char rec[700], od[700], jp[800], mp[800];
+  snprintf(rec, sizeof rec, "%s/incl.csv", dir);
+  snprintf(od, sizeof od, "%s/diag_int", dir);
+  snprintf(jp, sizeof jp, "%s/diagnose.json", od);
+  snprintf(mp, sizeof mp, "%s/manifest.json", od);
+  const char *syn[] = {cli, "synth", "cases/system1_free_3pct.yaml", "--out", rec, "--set", "pad.inclination=0.01",
+                       "--noise", "2e-5", "--duration", "3", "--quiet", NULL};
+  int code = run_cli_argv(syn, 0);
+  pid_t pid = fork();
+  if (pid == 0) {
+    int nul = open("/dev/null", O_WRONLY);
+    if (nul >= 0) dup2(nul, 1), dup2(nul, 2);
+    execl(cli, "winkrock", "diagnose", "cases/system1_free_3pct.yaml", rec, "--springs", "8", "--out", od,
+          (char *)NULL);
+    _exit(127);
+  }
+  usleep(6000000);
+  struct timespec t0, t1;
+  clock_gettime(CLOCK_MONOTONIC, &t0);
+  kill(pid, SIGINT);
+  int ws = 0;
+  waitpid(pid, &ws, 0);
+  clock_gettime(CLOCK_MONOTONIC, &t1);
+  double secs = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+  char *j = slurp(jp, NULL), *m = slurp(mp, NULL);
+  int st = WIFEXITED(ws) ? WEXITSTATUS(ws) : -1;
+  char what[200];
+  snprintf(what, sizeof what, "CLI diagnose: SIGINT after 6 s -> exit %d (want 8) in %.1f s, its report written", st,
+           secs);
+  CHECK_TRUE(code == 0 && st == 8 && j && strstr(j, "\"verdict\": \"Interrupted in round ") &&
+                 !strstr(j, "\"interrupted\": 0") && m && strstr(m, "\"status\": \"partial\""),
+             what);
+  free(j), free(m);
 }
 
 static void test_outdir(const char *dir) {
@@ -607,6 +649,7 @@ int main(void) {
   CHECK_TRUE(code == 2 && strstr(msg, "line 4, column 'theta'"), "CLI diagnose: a non-number -> exit 2 naming line and column");
   test_outdir(dir);
   test_synth_oom(dir);
+  test_diagnose_sigint(dir);
   char cmd[600];
   snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
   if (system(cmd) != 0) printf("note: could not remove %s\n", dir);
