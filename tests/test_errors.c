@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <dirent.h>
 #include <fcntl.h>
 #include <sys/file.h>
 #include <sys/resource.h>
@@ -246,6 +247,67 @@ static void test_diagnose_sigint(const char *dir) {
                  !strstr(j, "\"interrupted\": 0") && m && strstr(m, "\"status\": \"partial\""),
              what);
   free(j), free(m);
+}
+
+/* a kill during a write (SIGKILL: no handler runs): the target stays the
+ * earlier file, byte for byte; the folder has no manifest (the run did not
+ * finish); the next run removes the temporary */
+static int find_tmp(const char *dir, char *name, size_t n) {
+  DIR *d = opendir(dir);
+  struct dirent *e;
+  int found = 0;
+  while (d && (e = readdir(d)) != NULL)
+    if (strstr(e->d_name, "winkler_series.csv.tmp.")) {
+      snprintf(name, n, "%s", e->d_name);
+      found = 1;
+    }
+  if (d) closedir(d);
+  return found;
+}
+
+static void test_kill_during_write(const char *dir) {
+  const char *cli = getenv("WR_CLI");
+  if (!cli) cli = "./winkrock";
+  char od[700], sp[800], mp[800];
+  snprintf(od, sizeof od, "%s/killw", dir);
+  snprintf(sp, sizeof sp, "%s/winkler_series.csv", od);
+  snprintf(mp, sizeof mp, "%s/manifest.json", od);
+  const char *first[] = {cli, "run", "cases/system1_free_3pct.yaml", "--out", od, "--quiet", "--duration", "2", NULL};
+  int c1 = run_cli_argv(first, 0);
+  long n0 = 0, n1 = 0;
+  char *a0 = slurp(sp, &n0);
+  pid_t pid = fork();
+  if (pid == 0) {
+    int nul = open("/dev/null", O_WRONLY);
+    if (nul >= 0) dup2(nul, 1), dup2(nul, 2);
+    execl(cli, "winkrock", "run", "cases/system1_free_3pct.yaml", "--out", od, "--quiet", "--duration", "40",
+          (char *)NULL);
+    _exit(127);
+  }
+  char tmp[300] = "";
+  int caught = 0;
+  for (int k = 0; k < 600000 && !caught; ++k) { /* up to 60 s, every 0.1 ms */
+    caught = find_tmp(od, tmp, sizeof tmp);
+    if (!caught) {
+      int ws;
+      if (waitpid(pid, &ws, WNOHANG) == pid) break;
+      usleep(100);
+    }
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, NULL, 0);
+  char *a1 = slurp(sp, &n1);
+  int has_tmp = find_tmp(od, tmp, sizeof tmp);
+  char what[240];
+  snprintf(what, sizeof what, "SIGKILL during the series' write (caught: %d): the earlier %ld-byte series kept byte for "
+                              "byte (%ld), its temporary left, no manifest", caught, n0, n1);
+  CHECK_TRUE(c1 == 0 && caught && a0 && a1 && n0 == n1 && !memcmp(a0, a1, (size_t)n0) && has_tmp &&
+                 access(mp, F_OK) != 0,
+             what);
+  free(a0), free(a1);
+  int c3 = run_cli_argv(first, 0);
+  CHECK_TRUE(c3 == 0 && !find_tmp(od, tmp, sizeof tmp) && access(mp, F_OK) == 0,
+             "... the next run finishes, removes the temporary and writes its manifest");
 }
 
 static void test_outdir(const char *dir) {
@@ -650,6 +712,7 @@ int main(void) {
   test_outdir(dir);
   test_synth_oom(dir);
   test_diagnose_sigint(dir);
+  test_kill_during_write(dir);
   char cmd[600];
   snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
   if (system(cmd) != 0) printf("note: could not remove %s\n", dir);
