@@ -98,6 +98,7 @@ static void features(const wr_record *rec, const wr_table *res, const wr_fit_met
     double amp = 0;
     for (size_t k = 0; k < sd.n_half; ++k) amp += fabs(sd.half[k].theta_peak);
     f->amp_mean = sd.n_half ? amp / (double)sd.n_half : th0;
+    f->n_half = (int)sd.n_half;
     /* growth of ln(|peak_model| / |peak_data|) in time: a least-squares slope */
     {
       size_t np2 = sd.n_peaks < sm.n_peaks ? sd.n_peaks : sm.n_peaks;
@@ -232,10 +233,19 @@ static double dbic_disc(const wr_diagnosis *out, double j_after, double j_before
   return ne * log(j_after * j_after / (j_before * j_before)) + k * log(ne);
 }
 
+/* n_eff is at least the record's number of half cycles: a residual whose
+ * slow part (the mean shift a lean leaves) puts the first zero of its
+ * autocorrelation far out still carries one independent piece of the
+ * misfit per half cycle, each with its own impact, peak and quarter period
+ * (the bed's free inclination record: tau_c = 1.88 s, n_eff = 2, and a base
+ * inclination cutting J 6x failed the test; with its 41 half cycles it
+ * passes, while the scatter record's right pad factor, 5% off J, fails
+ * either way) */
 static void set_n_eff(wr_diagnosis *out, const wr_record *rec) {
   double T = rec->n > 1 ? rec->t[rec->n - 1] - rec->t[0] : 0;
   double tau = fmax(out->features.resid_corr_time, rec->dt);
   double ne = tau > 0 ? T / (2 * tau) : NAN;
+  if (!(ne >= out->features.n_half)) ne = out->features.n_half;
   out->n_eff = fmax(2.0, fmin(ne, (double)rec->n));
 }
 
@@ -1254,13 +1264,13 @@ void wr_diagnosis_write_markdown(const wr_diagnosis *d, const wr_model_def *def,
              "(2) held out: refitted on each half of the record and scored on the other, the summed held-out J^2 above "
              "the noise (2 sigma_J^2) must fall below %.2f of the current model's; (3) the discrepancy BIC: the misfit "
              "taken as model discrepancy of unknown level, n_eff ln(J_after^2 / J_before^2) + k ln n_eff < -10, with "
-             "n_eff = T / (2 tau_c) = %.1f independent samples (tau_c = %.3g s, the first zero of the residual's "
-             "autocorrelation). The known-noise BIC alone counts model-form error as evidence; the held-out "
+             "n_eff = max(T / (2 tau_c), half cycles) = %.1f independent samples (tau_c = %.3g s, the first zero of the "
+             "residual's autocorrelation; %d half cycles). The known-noise BIC alone counts model-form error as evidence; the held-out "
              "test does not, since a parameter that soaks up the misfit of one half does not carry to the other, and "
              "(3) asks that the effect remove a material part of the residual, not 5%% of a misfit twenty times the noise. "
              "Rounds after the first try only the first round's candidates that passed (1). %s\n\n",
           d->noise, d->numerical_noise, d->discretisation_noise, d->resid_along_disc, d->resid_beyond_disc,
-          d->holdout_gain, d->n_eff, d->features.resid_corr_time, stages);
+          d->holdout_gain, d->n_eff, d->features.resid_corr_time, d->features.n_half, stages);
   fprintf(f, "| round | effect | evidence | error before | error after | dBIC | discrepancy dBIC | held-out J^2 before -> after | fitted value | kept |\n"
              "|---:|---|---|---:|---:|---:|---:|---|---|---|\n");
   for (int t = 0; t < d->n_trials; ++t) {

@@ -85,6 +85,7 @@ typedef struct wr_residual_features {
   double friction_demand;     /* the model's friction demand (wr_fit_metrics) [1] */
   double resid_corr_time;     /* the residual's autocorrelation time (first zero of its
                                  autocorrelation) [s] */
+  int n_half;                 /* half cycles of the record (its analysis) */
 } wr_residual_features;
 
 typedef struct wr_effect_trial {
@@ -173,7 +174,8 @@ typedef struct wr_diagnosis {
   double numerical_noise; /* RMS change of the declared model's theta at a tenth of the tolerances [rad] */
   double sigma_j;         /* the noise level in units of the objective J [1] */
   double n_eff;           /* independent samples in the current model's residual: the record's
-                             duration over twice its correlation time (the discrepancy BIC) [1] */
+                             duration over twice its correlation time, at least its number of
+                             half cycles (the discrepancy BIC) [1] */
   double discretisation_noise; /* RMS change of theta from N to 2N springs [rad] */
   double resid_beyond_disc; /* RMS of the declared fit's residual less its least-squares part along
                                the N -> 2N change of theta (structure the model's own
