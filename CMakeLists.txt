@@ -98,6 +98,13 @@ if(VALGRIND AND NOT WR_SANITIZE AND NOT WR_FUZZ)
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(valgrind_run valgrind_analyze PROPERTIES TIMEOUT 600)
 endif()
+# the FE reference's closed-form checks (issue 12, scripts/fe.py --check):
+# only where CalculiX (ccx) is installed; skipped otherwise (status 77)
+if(NOT WR_SANITIZE AND NOT WR_FUZZ)
+  add_test(NAME fe_check COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/fe.py --check
+           --out ${CMAKE_BINARY_DIR}/fe-check WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(fe_check PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+endif()
 if(NOT WR_SANITIZE)  # the gallery runs once, in the release build
   add_test(NAME gallery_short
            COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/gallery.sh ${CMAKE_BINARY_DIR}/gallery-short --short

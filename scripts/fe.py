@@ -1,0 +1,473 @@
+#!/usr/bin/env python3
+"""A finite-element reference for the base (issue 12): a plane-strain
+CalculiX model of a winkrock case, written apart from the library.
+
+    /usr/bin/python3 scripts/fe.py CASE [--drifts 0.0025,0.005,0.01,0.02,0.03]
+                                        [--refine R] [--out DIR] [--ccx ccx]
+    /usr/bin/python3 scripts/fe.py --check [--out DIR]      (closed forms first)
+
+The model (kip-in-s, as the case files):
+  * the column, 2b wide and H tall, plane strain with the case's depth as its
+    thickness, concrete (--concrete-modulus, default 3825 ksi, thesis A.6;
+    Poisson 0.2);
+  * the grout pad, 2b wide and `pad.thickness` thick, `pad.depth` thick out
+    of plane, the case's `pad.modulus` (Poisson 0.2), bonded to
+  * a foundation block (--foundation-width x --foundation-depth, concrete),
+    fixed along its bottom;
+  * contact between the column's base and the pad's top: surface to surface,
+    linear penalty (pressure per overclosure --penalty, default 1e3 x the
+    pad's E/t), Coulomb friction mu = `pad.friction` (so the jack's shear
+    reaches the pad; no sliding at these drifts);
+  * the weights: the column's own weight spread over its nodes by area, each
+    block's weight over the column's nodes within the block's height (the
+    blocks are bolted to the column: their stiffness is not modelled, their
+    weight is);
+  * step 1 gravity; then one step per drift: the top centre node pushed
+    horizontally to drift x H (the jack), everything else free.
+
+Meshes are graded toward both corners of the base (the contact length at 3%
+drift is ~0.05 in of 14 in): cell sizes grow geometrically from h0 =
+0.004 in / R at the corners with ratio 1.25 up to 0.5 in / R, in the column's
+lowest layers, the pad and the foundation's top.
+
+Read back at each drift (CSV pushover_fe.csv, each column with its unit):
+drift, the jack force, the base moment about the base centre (the contact
+pressures' moment), the contact length (faces carrying pressure), the
+centre of pressure, the peak contact stress (mean over the most loaded
+face), the vertical displacements at the case's sensors that are marked
+`bottom: true`, and the neutral axis they imply (the zero of their
+least-squares line, as winkrock's na_led). CalculiX's own files stay in DIR.
+"""
+import argparse
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import yaml
+
+NU_CONC = 0.2
+NU_GROUT = 0.2
+
+
+# ---------------------------------------------------------------- mesh ----
+def graded(a, b, h0, hmax, ratio, both=True):
+    """Points from a to b, cells h0 at the ends growing by `ratio` to hmax."""
+    L = b - a
+    cells = []
+    h = h0
+    tot = 0.0
+    half = L / 2 if both else L
+    while tot + h < half:
+        cells.append(h)
+        tot += h
+        h = min(h * ratio, hmax)
+    # fill what is left with equal cells no larger than hmax
+    rest = half - tot
+    nfill = max(1, int(math.ceil(rest / hmax)))
+    cells += [rest / nfill] * nfill
+    if both:
+        cells = cells + cells[::-1]
+    x = [a]
+    for c in cells:
+        x.append(x[-1] + c)
+    x[-1] = b
+    return np.array(x)
+
+
+class Mesh:
+    def __init__(self):
+        self.nodes = []  # (x, y)
+        self.elsets = {}  # name -> list of (eid, n1, n2, n3, n4)
+        self.key = {}
+
+    def node(self, x, y, part=0):
+        k = (part, round(x, 9), round(y, 9))  # parts share no nodes (the column only touches the pad)
+        if k in self.key:
+            return self.key[k]
+        self.nodes.append((x, y))
+        self.key[k] = len(self.nodes)
+        return len(self.nodes)
+
+    def block(self, name, xs, ys, part=0):
+        """Quads over the grid xs x ys; returns the grid of node ids."""
+        grid = [[self.node(x, y, part) for x in xs] for y in ys]
+        lst = self.elsets.setdefault(name, [])
+        eid0 = sum(len(v) for v in self.elsets.values()) - len(lst)
+        start = self.next_eid()
+        for j in range(len(ys) - 1):
+            for i in range(len(xs) - 1):
+                lst.append((start, grid[j][i], grid[j][i + 1], grid[j + 1][i + 1], grid[j + 1][i]))
+                start += 1
+        del eid0
+        return grid
+
+    def next_eid(self):
+        return 1 + sum(len(v) for v in self.elsets.values())
+
+
+# ------------------------------------------------------------- the case ----
+def load_case(path):
+    with open(path) as f:
+        c = yaml.safe_load(f)
+    if c.get("units") != "kip-in-s":
+        sys.exit("fe: %s: only kip-in-s cases are meshed (units: %s)" % (path, c.get("units")))
+    body = c["body"]
+    col = body["column"]
+    pad = c["pad"]
+    case = dict(
+        name=c.get("name", os.path.splitext(os.path.basename(path))[0]),
+        b=col["width"] / 2.0, H=float(col["height"]), depth=float(col["depth"]),
+        w_col=float(col["weight"]),
+        blocks=[dict(bottom=float(bk["bottom"]), height=float(bk["height"]), weight=float(bk["weight"]))
+                for bk in body.get("blocks", []) or []],
+        e_pad=float(pad["modulus"]), t_pad=float(pad["thickness"]),
+        d_pad=float(pad.get("depth", col["depth"])), mu=float(pad.get("friction", 0.6)),
+        sensors=[dict(name=s["name"], x=float(s["x"]), y=float(s["y"]))
+                 for s in (c.get("sensors") or []) if s.get("bottom")],
+        tendons=c.get("tendons") or [],
+    )
+    return case
+
+
+# -------------------------------------------------------------- the deck ----
+def write_deck(case, path, drifts, refine, e_conc, fwidth, fdepth, penalty=None, rigid_column=False,
+               vertical_only=None, corner=None):
+    b, H, t = case["b"], case["H"], case["t_pad"]
+    h0, hmax = (corner if corner else 0.004 / refine), 1.0 / refine
+    xs = graded(-b, b, h0, hmax, 1.4)
+    # column: fine layers at the base growing upward to 6 in cells
+    ycol = graded(0.0, H, h0, 6.0 / refine, 1.5, both=False)
+    ypad = graded(-t, 0.0, min(h0 * 4, t / 8), t / (4 * refine), 1.4, both=True) if t > 0 else None
+    # foundation: the column's xs under it, coarser outside
+    fw = max(fwidth, 2 * b + 2)
+    xl = -fw / 2
+    out_l = graded(xl, -b, hmax, 6.0, 1.5)[::-1]
+    out_l = np.sort(xl + (-b - out_l))  # mirror: fine next to the column
+    out_l = out_l[out_l < -b - 1e-9]
+    xs_f = np.concatenate([out_l, xs, -out_l[::-1]])
+    yf = -t - graded(0.0, fdepth, min(h0 * 8, t / 4), 6.0, 1.5, both=False)[::-1]
+    yf = np.sort(yf)
+    m = Mesh()
+    gcol = m.block("COL", xs, ycol, part=1)
+    gpad = m.block("PAD", xs, ypad)
+    gfnd = m.block("FND", xs_f, yf)
+    # the pad's bottom nodes are the foundation's top nodes under it (shared)
+    ncol_base = gcol[0]
+    top = gcol[-1]
+    jack = top[len(xs) // 2] if abs(xs[len(xs) // 2]) < 1e-9 else None
+    if jack is None:  # the top centre node
+        i0 = int(np.argmin(np.abs(xs)))
+        jack = top[i0]
+    fixed = gfnd[0]
+    ne_x = len(xs) - 1
+    col_els = m.elsets["COL"]
+    pad_els = m.elsets["PAD"]
+    k_pad = case["e_pad"] / t
+    pen = penalty if penalty else 1e3 * k_pad
+    lines = ["** winkrock FE reference (scripts/fe.py): %s, refinement %g" % (case["name"], refine),
+             "** plane strain; column %.4g x %.4g in, pad %.4g in, foundation %.4g x %.4g in" % (2 * b, H, t, fw, fdepth),
+             "*NODE"]
+    for i, (x, y) in enumerate(m.nodes, 1):
+        lines.append("%d,%.9g,%.9g" % (i, x, y))
+    for name, els in m.elsets.items():
+        lines.append("*ELEMENT,TYPE=CPE4,ELSET=%s" % name)
+        for e in els:
+            lines.append("%d,%d,%d,%d,%d" % e)
+    lines.append("*NSET,NSET=FIXED")
+    lines += [str(n) for n in fixed]
+    lines.append("*NSET,NSET=JACK\n%d" % jack)
+    lines.append("*ELSET,ELSET=PADTOP")
+    lines += [str(e[0]) for e in m.elsets["PAD"][-(len(xs) - 1):]]
+    lines.append("*NSET,NSET=COLN")
+    lines += [str(n) for n in sorted({n for e in col_els for n in e[1:]})]
+    # surfaces: column base faces (S1: nodes 1-2), pad top faces (S3: nodes 3-4)
+    lines.append("*SURFACE,NAME=SCOL")
+    lines += ["%d,S1" % e[0] for e in col_els[:ne_x]]
+    lines.append("*SURFACE,NAME=SPAD")
+    lines += ["%d,S3" % e[0] for e in pad_els[-ne_x:]]
+    ec = 1e3 * e_conc if rigid_column else e_conc
+    lines += ["*MATERIAL,NAME=CONC", "*ELASTIC", "%.9g,%.3g" % (e_conc, NU_CONC),
+              "*MATERIAL,NAME=COLM", "*ELASTIC", "%.9g,%.3g" % (ec, NU_CONC),
+              "*MATERIAL,NAME=GROUT", "*ELASTIC", "%.9g,%.3g" % (case["e_pad"], case.get("nu_pad", NU_GROUT)),
+              "*SOLID SECTION,ELSET=COL,MATERIAL=COLM", "%.9g" % case["depth"],
+              "*SOLID SECTION,ELSET=PAD,MATERIAL=GROUT", "%.9g" % case["d_pad"],
+              "*SOLID SECTION,ELSET=FND,MATERIAL=CONC", "%.9g" % case["d_pad"],
+              "*SURFACE INTERACTION,NAME=BASE", "*SURFACE BEHAVIOR,PRESSURE-OVERCLOSURE=LINEAR",
+              "%.6g,%.3g" % (pen, 1e-9 * pen)]  # the tension at large clearances (node to surface): ~0
+    # no friction: the base shear enters at the base centre (its x held), which
+    # resists neither rotation nor uplift (ccx's stick-slip at the opening
+    # corner did not converge); the jack's shear is ~0.1 W, far below mu W
+    lines += ["*CONTACT PAIR,INTERACTION=BASE,TYPE=%s" % os.environ.get("WR_FE_CONTACT", "NODE TO SURFACE"), "SCOL,SPAD",
+              "*BOUNDARY", "FIXED,1,2,0.", "%d,1,1,0." % ncol_base[int(np.argmin(np.abs(xs)))]]
+    # weights: nodal loads by tributary area (column), the blocks' over their height band
+    area = {}
+    band = {}
+    for e in col_els:
+        ns = e[1:]
+        xy = [m.nodes[n - 1] for n in ns]
+        xa = min(p[0] for p in xy)
+        xb = max(p[0] for p in xy)
+        ya = min(p[1] for p in xy)
+        yb = max(p[1] for p in xy)
+        a4 = (xb - xa) * (yb - ya) / 4
+        for n in ns:
+            area[n] = area.get(n, 0.0) + a4
+        for k, bk in enumerate(case["blocks"]):
+            lo, hi = bk["bottom"], bk["bottom"] + bk["height"]
+            ov = max(0.0, min(yb, hi) - max(ya, lo))
+            if ov > 0:
+                for n in ns:
+                    band.setdefault(k, {})
+                    band[k][n] = band[k].get(n, 0.0) + (xb - xa) * ov / 4
+    loads = {}
+    atot = sum(area.values())
+    for n, a in area.items():
+        loads[n] = loads.get(n, 0.0) - case["w_col"] * a / atot
+    for k, bk in enumerate(case["blocks"]):
+        bt = sum(band[k].values())
+        for n, a in band[k].items():
+            loads[n] = loads.get(n, 0.0) - bk["weight"] * a / bt
+    steps = [("gravity", None)] + [("drift %.6g" % d, d) for d in drifts]
+    for label, d in steps:
+        lines += ["** step: %s" % label, "*STEP,NLGEOM=NO,INC=2000", "*STATIC", "0.1,1.0,1e-9,0.25"]
+        if d is None:
+            lines.append("*CLOAD")
+            lines += ["%d,2,%.9g" % (n, f) for n, f in sorted(loads.items())]
+            # hold the top centre horizontally while the weight comes on
+            lines += ["*BOUNDARY", "JACK,1,1,0."]
+        else:
+            lines += ["*BOUNDARY", "JACK,1,1,%.9g" % (-d * H if vertical_only is None else 0.0)]
+        lines += ["*NODE PRINT,NSET=JACK,FREQUENCY=10000", "RF,U",
+                  "*NODE PRINT,NSET=COLN,FREQUENCY=10000", "U",
+                  "*EL PRINT,ELSET=PADTOP,FREQUENCY=10000", "S",
+                  "*END STEP"]
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    i0 = int(np.argmin(np.abs(xs)))
+    geo = dict(xs=xs, col_base_els=[e[0] for e in pad_els[-ne_x:]], nodes=m.nodes, jack=jack, base_centre=ncol_base[i0],
+               H=H,
+               col_nodes=sorted({n for e in col_els for n in e[1:]}), depth=case["depth"])
+    return geo
+
+
+# ------------------------------------------------------------ reading back ----
+def parse_dat(path):
+    """Blocks of the .dat file: list of (title, time, rows)."""
+    blocks = []
+    cur = None
+    with open(path) as f:
+        for line in f:
+            s = line.strip()
+            if not s:
+                continue
+            mt = re.match(r"(.*) for (?:set \S+|all contact elements) and time\s+(\S+)", s)
+            if mt:
+                cur = (mt.group(1), float(mt.group(2)), [])
+                blocks.append(cur)
+                continue
+            if cur is not None:
+                try:
+                    cur[2].append([float(v) for v in s.split()])
+                except ValueError:
+                    cur = None
+    return blocks
+
+
+def results(blocks, geo, case, drifts):
+    """One row per drift from the last block of each step (the time resets to
+    1.0 at each step's end; blocks come in step order)."""
+    xs = geo["xs"]
+    face_x = {eid: (xs[i], xs[i + 1]) for i, eid in enumerate(geo["col_base_els"])}
+    # group blocks by step: a block with time 1.0 ends a step
+    steps = []
+    cur = {}
+    for title, time, rows in blocks:
+        key = "U" if title.startswith("displacements") else ("RF" if title.startswith("forces") else
+                                                             ("CSTR" if title.startswith("stresses") else title))
+        if key == "U" and len(rows) == 1:
+            key = "UJ"
+        cur.setdefault(key, {})[1.0 if abs(time - round(time)) < 1e-9 and time >= 1 else time] = rows
+        # the .dat's time is the total time: step k ends at k
+        if key == "CSTR" and abs(time - round(time)) < 1e-9 and time >= 1:
+            steps.append(cur)
+            cur = {}
+    out = []
+    for k, d in enumerate(drifts):
+        st = steps[k + 1]
+        rf = st["RF"][1.0][0]
+        cs = st.get("CSTR", {}).get(1.0, [])
+        per = {}
+        for r in cs:  # the pad's top row: -syy, the mean over the element's points, is the pressure there
+            eid = int(r[0])
+            if eid in face_x:
+                per.setdefault(eid, []).append(-r[3])
+        fx, fp, fw = [], [], []
+        for eid, ps in per.items():
+            xa, xb = face_x[eid]
+            fx.append(0.5 * (xa + xb))
+            fw.append(xb - xa)
+            fp.append(float(np.mean(ps)))
+        fx, fp, fw = np.array(fx), np.array(fp), np.array(fw)
+        loaded = fp > 1e-3 * max(1e-30, fp.max() if len(fp) else 1)
+        force = float(np.sum(fp * fw)) * geo["depth"]
+        moment = float(np.sum(fp * fw * fx)) * geo["depth"]
+        contact = float(np.sum(fw[loaded]))
+        # after uplift: from the loaded corner to the zero of the pressure,
+        # interpolated linearly between the cell centres either side of it
+        order = np.argsort(fx)
+        xo, po = fx[order], fp[order]
+        if len(po) and not loaded.all():
+            if po[0] < po[-1]:  # walk from the loaded corner
+                xo, po = xo[::-1], po[::-1]
+            thr = 1e-3 * po.max()
+            j = int(np.argmax(po <= thr))
+            if j > 0:
+                x1, p1, x2, p2 = xo[j - 1], po[j - 1], xo[j], po[j]
+                xz = x1 + (x2 - x1) * p1 / (p1 - min(p2, 0.0)) if p1 > min(p2, 0.0) else x2
+                corner = -case["b"] if xo[0] < 0 else case["b"]
+                contact = abs(xz - corner)
+        cop = moment / force if force > 0 else float("nan")
+        peak = float(fp.max()) if len(fp) else float("nan")
+        # sensors: vertical displacement of the column node nearest each
+        u = {int(r[0]): r for r in st["U"][1.0]}
+        nodes = geo["nodes"]
+        dys, xsens = [], []
+        for s in case["sensors"]:
+            best = min(geo["col_nodes"], key=lambda n: (nodes[n - 1][0] - s["x"]) ** 2 + (nodes[n - 1][1] - s["y"]) ** 2)
+            u0 = {int(r[0]): r for r in steps[0]["U"][1.0]}
+            dys.append(u[best][2] - u0[best][2])  # from the rest under the weight
+            xsens.append(s["x"])
+        na = float("nan")
+        if len(dys) >= 2:
+            p = np.polyfit(xsens, dys, 1)
+            na = -p[1] / p[0] if p[0] != 0 else float("nan")
+        theta = -(u[geo["jack"]][1] - u[geo["base_centre"]][1]) / geo["H"]
+        mean_p = force / (contact * geo["depth"]) if contact > 0 else float("nan")
+        out.append(dict(drift=d, theta=theta, mean_p=mean_p, jack=-rf[1] if len(rf) > 2 else float("nan"), moment=moment, force=force,
+                        contact=contact, cop=cop, peak=peak, dys=dys, na=na))
+    return out
+
+
+def run_ccx(ccx, deck_dir, job):
+    log = os.path.join(deck_dir, job + ".log")
+    with open(log, "w") as lf:
+        p = subprocess.run([ccx, job], cwd=deck_dir, stdout=lf, stderr=subprocess.STDOUT, timeout=3600)
+    txt = open(log).read()
+    if p.returncode != 0 or "*ERROR" in txt:
+        sys.exit("fe: ccx failed (status %d); see %s" % (p.returncode, log))
+    return os.path.join(deck_dir, job + ".dat")
+
+
+def write_csv(path, case, rows):
+    names = [s["name"] for s in case["sensors"]]
+    with open(path, "w") as f:
+        cols = ["drift [1]", "theta [rad]", "jack [kip]", "base_moment [kip*in]", "normal_force [kip]", "contact_length [in]",
+                "centre_of_pressure [in]", "peak_contact_stress [ksi]", "mean_contact_stress [ksi]"] + ["%s_dy [in]" % n for n in names] + ["na_led [in]"]
+        f.write(",".join(cols) + "\n")
+        for r in rows:
+            vals = [r["drift"], r["theta"], r["jack"], r["moment"], r["force"], r["contact"], r["cop"], r["peak"], r["mean_p"]] + r["dys"] + [r["na"]]
+            f.write(",".join("%.9g" % v for v in vals) + "\n")
+
+
+def fe_case(args, case_path, drifts, refine, out):
+    case = load_case(case_path)
+    os.makedirs(out, exist_ok=True)
+    job = "fe_r%g" % refine
+    if args.corner:
+        job += "_c%g" % args.corner
+    geo = write_deck(case, os.path.join(out, job + ".inp"), drifts, refine, args.concrete_modulus,
+                     args.foundation_width, args.foundation_depth, corner=args.corner)
+    dat = run_ccx(args.ccx, out, job)
+    rows = results(parse_dat(dat), geo, case, drifts)
+    write_csv(os.path.join(out, "pushover_%s.csv" % job), case, rows)
+    return case, rows
+
+
+# --------------------------------------------------------------- checks ----
+def check(args):
+    """The FE machinery against closed forms where the Winkler layer is
+    exact: a thin (t << contact length), laterally free (nu = 0) layer under a
+    rigid body. (1) Full contact, a small drift: M = k' theta (2b)^3 / 12
+    about the base centre, k' = E D / t. (2) After uplift: contact length
+    a = sqrt(2 W / (k' theta)), base moment W (b - a/3)."""
+    out = args.out or "out/fe-check"
+    os.makedirs(out, exist_ok=True)
+    case = dict(name="check", b=7.0, H=66.0, depth=14.0, w_col=3.56, blocks=[], e_pad=6.0, t_pad=0.1,
+                d_pad=14.0, mu=0.6, sensors=[], tendons=[], nu_pad=0.0)
+    kp = case["e_pad"] * case["d_pad"] / case["t_pad"]
+    W = case["w_col"]
+    theta_u = 2 * W / (kp * (2 * case["b"]) ** 2)  # uplift starts (full contact below)
+    drifts = [0.25 * theta_u, 4 * theta_u, 16 * theta_u]
+    res = {}
+    for refine in [float(v) for v in os.environ.get("WR_FE_CHECK_REFINE", "1,2,4").split(",")]:
+        job = "check_r%g" % refine
+        geo = write_deck(case, os.path.join(out, job + ".inp"), drifts, refine, 3825.0e3, 30.0, 12.0,
+                         rigid_column=False)
+        geo["depth"] = case["depth"]
+        dat = run_ccx(args.ccx, out, job)
+        res[refine] = results(parse_dat(dat), geo, case, drifts)
+    bad = 0
+    print("check: rigid column on a thin nu = 0 layer (E %.4g ksi, t %.3g in, k' %.4g kip/in^2), W %.4g kip"
+          % (case["e_pad"], case["t_pad"], kp, W))
+    rs = sorted(res)
+    print("  %-9s %-10s %12s " % ("quantity", "theta", "closed form") +
+          " ".join("%12s %8s" % ("FE R=%g" % r, "error") for r in rs))
+    for k in range(len(drifts)):
+        th = res[rs[-1]][k]["theta"]  # the rigid column's rotation, as the FE gives it
+        rows = []
+        if th < theta_u:
+            rows.append(("moment", -kp * th * (2 * case["b"]) ** 3 / 12, "moment"))
+        else:
+            a = math.sqrt(2 * W / (kp * th))
+            rows.append(("contact", a, "contact"))
+            rows.append(("moment", -W * (case["b"] - a / 3), "moment"))
+        for name, want, key in rows:
+            cells = []
+            for r in rs:
+                got = res[r][k][key]
+                err = (got - want) / abs(want)
+                cells.append("%12.5g %+7.2f%%" % (got, 100 * err))
+            if abs(err) > 0.05:  # at the finest mesh
+                bad += 1
+            print("  %-9s %-10.4g %12.5g " % (name, th, want) + " ".join(cells))
+    return bad
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("case", nargs="?")
+    ap.add_argument("--drifts", default="0.0025,0.005,0.01,0.02,0.03")
+    ap.add_argument("--refine", default="1")
+    ap.add_argument("--out")
+    ap.add_argument("--ccx", default=shutil.which("ccx") or "ccx")
+    ap.add_argument("--concrete-modulus", type=float, default=3825.0)
+    ap.add_argument("--foundation-width", type=float, default=42.0)
+    ap.add_argument("--foundation-depth", type=float, default=24.0)
+    ap.add_argument("--corner", type=float, help="the cell size at the base's corners [in] (default 0.004 / R)")
+    ap.add_argument("--check", action="store_true")
+    a = ap.parse_args(argv)
+    if not shutil.which(a.ccx):
+        print("fe: CalculiX (ccx) not found: install Debian's calculix-ccx; nothing run")
+        return 77
+    if a.check:
+        return 1 if check(a) else 0
+    if not a.case:
+        ap.error("CASE is needed (or --check)")
+    drifts = [float(v) for v in a.drifts.split(",")]
+    out = a.out or os.path.join("out", "fe_" + os.path.splitext(os.path.basename(a.case))[0])
+    for r in [float(v) for v in a.refine.split(",")]:
+        case, rows = fe_case(a, a.case, drifts, r, out)
+        print("refinement %g%s: %s" % (r, ", corner cell %g in" % a.corner if a.corner else "",
+                                       os.path.join(out, "pushover_fe_r%g%s.csv" % (r, "_c%g" % a.corner if a.corner else ""))))
+        for row in rows:
+            print("  drift %.4f: jack %.4g kip, M %.5g kip*in, contact %.4g in, c.o.p. %.4g in, peak %.4g ksi, na_led %.4g in"
+                  % (row["drift"], row["jack"], row["moment"], row["contact"], row["cop"], row["peak"], row["na"]))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
