@@ -499,6 +499,12 @@ int cli_diagnose(int argc, char **argv) {
   wr_model_def d;
   int rc = load_model(&o, &d);
   if (rc) return rc;
+  /* the full DAE unless --formulation says otherwise: both give the same J
+   * at the same parameters, but the condensed one's local searches stop
+   * elsewhere (the bed's free control: declared fit NRMS 0.0016 against
+   * 0.0008 with the full DAE, the drift record 0.0047 against 0.0034), and
+   * the loop's verdicts follow the declared fit (docs/measured.md) */
+  if (o.formulation < 0) d.solver.formulation = WR_FORMULATION_FULL, d.solver.tangential = WR_TANGENTIAL_SPRINGS;
   wr_record rec;
   if ((rc = load_record(&o, &d, &rec))) return rc;
   char dir[1024];
