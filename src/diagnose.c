@@ -50,6 +50,7 @@ static double now_s(void) {
 static void features(const wr_record *rec, const wr_table *res, const wr_fit_metrics *m, wr_residual_features *f) {
   memset(f, 0, sizeof *f);
   size_t n = res->nrows;
+  if (n < 8 || n > rec->n) return; /* the run failed or was interrupted: no residual to read */
   int cr = wr_table_col(res, "residual"), cm = wr_table_col(res, "theta_model");
   double *r = malloc(n * sizeof *r), *thm = malloc(n * sizeof *thm);
   if (!r || !thm) {
@@ -256,6 +257,8 @@ static void set_n_eff(wr_diagnosis *out, const wr_record *rec) {
 static double theta_rms_diff(const wr_model_def *a_def, const wr_model_def *b_def, const wr_fit_extra *x,
                              const wr_record *rec) {
   wr_table a, b;
+  wr_table_init(&a); /* b is not reached when a's run fails (an interrupt: freed below all the same) */
+  wr_table_init(&b);
   wr_fit_metrics m;
   wr_error e;
   double out = NAN;
@@ -279,6 +282,8 @@ static double theta_rms_diff(const wr_model_def *a_def, const wr_model_def *b_de
 static double resid_beyond(const wr_model_def *a_def, const wr_model_def *b_def, const wr_fit_extra *x,
                            const wr_record *rec, double *along) {
   wr_table a, b;
+  wr_table_init(&a); /* b is not reached when a's run fails (an interrupt: freed below all the same) */
+  wr_table_init(&b);
   wr_fit_metrics m;
   wr_error e;
   double out = NAN;
