@@ -5,11 +5,18 @@
 # says where the input is: copy it into fuzz/corpus/NAME/ (its replay test then
 # keeps it fixed) and fix the reader.  Prints each fuzzer's figures.
 #   bash scripts/fuzz.sh [SECONDS] [case csv mat]
+#   bash scripts/fuzz.sh --ci      (what CI runs: seed 1 and a fixed number of
+#                                    runs per harness, capped at 150 s each, so
+#                                    that CI finds exactly what this machine
+#                                    finds with the same command)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+ci=0
+if [ "${1:-}" = --ci ]; then ci=1; shift; set -- 150 "$@"; fi
 secs=${1:-60}
 shift || true
 names=${*:-case csv mat}
+declare -A ci_runs=([case]=600000 [csv]=600000 [mat]=250000)
 command -v clang >/dev/null || { echo "fuzz: clang is needed (scripts/setup.sh installs it)"; exit 2; }
 cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWR_FUZZ=ON -DWR_SANITIZE=ON \
   -DWR_WERROR=ON >/dev/null
@@ -22,9 +29,11 @@ for name in $names; do
   cp fuzz/corpus/$name/* "$work"/
   [ "$name" = case ] && cp cases/*.yaml "$work"/
   log=build-fuzz/fuzz_$name.log
+  extra=()
+  [ $ci = 1 ] && extra=(-seed=1 -runs="${ci_runs[$name]}")
   set +e
   ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-    ./build-fuzz/fuzz_$name "$work" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+    ./build-fuzz/fuzz_$name "$work" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len=65536 "${extra[@]}" \
     -print_final_stats=1 -artifact_prefix=build-fuzz/findings/$name- >"$log" 2>&1
   rc=$?
   set -e
@@ -42,7 +51,7 @@ for name in $names; do
     grep -m5 -E 'ERROR|SUMMARY|runtime error' "$log" || tail -20 "$log"
     status=1
   else
-    echo "fuzz $name: ${secs} s, $execs runs, $cov edges covered ($ft features), corpus $units inputs, $filecov: no finding"
+    echo "fuzz $name: $execs runs (at most ${secs} s$([ $ci = 1 ] && echo ", seed 1")), $cov edges covered ($ft features), corpus $units inputs, $filecov: no finding"
   fi
 done
 exit $status

@@ -9,6 +9,7 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DWR_WERROR=ON -DWR_SANITIZE=O
 cmake --build build-asan -j2
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -LE slow
-# the input readers under libFuzzer (clang, ASan + UBSan), 60 s each from the
-# seed corpus; a finding fails the run and names the input (docs/fuzzing.md)
-bash scripts/fuzz.sh 60
+# the input readers under libFuzzer (clang, ASan + UBSan) from the seed
+# corpus, seed 1 and a fixed number of runs each (capped at 150 s): a finding
+# fails the run and names the input (docs/fuzzing.md)
+bash scripts/fuzz.sh --ci

@@ -173,6 +173,12 @@ wr_status wr_mat_precheck(const char *path, wr_error *err) {
     fclose(f);
     return WR_OK;
   }
+  if (version != 0x0100) { /* libmatio would try it as a level 4 file (the fuzzer: a 1.7 GB name) */
+    fclose(f);
+    return wr_error_set(err, WR_ERR_DATA, "", NAN,
+                        "%s: not a MATLAB v5/v7 file (version word 0x%04x at byte 124); level 4 files are not read",
+                        path, version);
+  }
   unsigned char *head = malloc(HEAD_BYTES), *comp = malloc(1 << 16);
   if (!head || !comp) {
     free(head), free(comp), fclose(f);

@@ -293,7 +293,7 @@ static wr_status read_mat(const char *path, wr_table *tab, wr_error *err) {
     }
     if (nc == WR_TABLE_MAX_COLS) {
       st = wr_error_set(err, WR_ERR_DATA, v->name ? v->name : "", NAN, "%s: too many channels", path);
-    } else if (len && n != len) {
+    } else if (nc > 0 && n != len) { /* (not `len &&`: a first channel of 0 samples let a longer one overrun it) */
       st = wr_error_set(err, WR_ERR_DATA, v->name ? v->name : "", NAN,
                         "%s: channel '%s' has %zu samples, the first has %zu", path,
                         v->name ? v->name : "?", n, len);

@@ -198,13 +198,19 @@ int main(void) {
      * char variable's data tag claiming 1.9 GB); each is refused by the
      * check before libmatio, naming the variable and its byte */
     {
-      const char *found[3] = {"fuzz/corpus/mat/regress_oom_element_past_end.mat",
+      /* ... and (the CI's fuzzer) a first channel of 0 samples that let the
+       * next, longer one be copied past it: a heap overflow under ASan; and a
+       * version word neither v5 nor 7.3, which libmatio reads as a level 4
+       * file (a 1.7 GB name) */
+      const char *found[5] = {"fuzz/corpus/mat/regress_oom_version_word_v4.mat","fuzz/corpus/mat/regress_oom_element_past_end.mat",
                               "fuzz/corpus/mat/regress_oom_v73_text_v5_layout.mat",
-                              "fuzz/corpus/mat/regress_oom_char_data_claim.mat"};
-      const char *says[3] = {"variable 3 (byte 488) claims 296 bytes, past the end",
+                              "fuzz/corpus/mat/regress_oom_char_data_claim.mat",
+                              "fuzz/corpus/mat/regress_overflow_empty_first_channel.mat"};
+      const char *says[5] = {"not a MATLAB v5/v7 file (version word 0x0001 at byte 124)","variable 3 (byte 488) claims 296 bytes, past the end",
                              "variable 1 (byte 128) claims 288 bytes, past the end",
-                             "variable 4 (byte 792): its data claim 1912603392 bytes"};
-      for (int k = 0; k < 3; ++k) {
+                             "variable 4 (byte 792): its data claim 1912603392 bytes",
+                             "channel 'theta' has 60 samples, the first has 0"};
+      for (int k = 0; k < 5; ++k) {
         wr_record rf;
         st = wr_record_read(found[k], &t, NULL, NULL, &rf, &e);
         char what[200];
