@@ -96,13 +96,11 @@ class Mesh:
         """Quads over the grid xs x ys; returns the grid of node ids."""
         grid = [[self.node(x, y, part) for x in xs] for y in ys]
         lst = self.elsets.setdefault(name, [])
-        eid0 = sum(len(v) for v in self.elsets.values()) - len(lst)
         start = self.next_eid()
         for j in range(len(ys) - 1):
             for i in range(len(xs) - 1):
                 lst.append((start, grid[j][i], grid[j][i + 1], grid[j + 1][i + 1], grid[j + 1][i]))
                 start += 1
-        del eid0
         return grid
 
     def next_eid(self):
@@ -135,7 +133,7 @@ def load_case(path):
 
 # -------------------------------------------------------------- the deck ----
 def write_deck(case, path, drifts, refine, e_conc, fwidth, fdepth, penalty=None, rigid_column=False,
-               vertical_only=None, corner=None):
+               corner=None):
     b, H, t = case["b"], case["H"], case["t_pad"]
     h0, hmax = (corner if corner else 0.004 / refine), 1.0 / refine
     xs = graded(-b, b, h0, hmax, 1.4)
@@ -158,10 +156,8 @@ def write_deck(case, path, drifts, refine, e_conc, fwidth, fdepth, penalty=None,
     # the pad's bottom nodes are the foundation's top nodes under it (shared)
     ncol_base = gcol[0]
     top = gcol[-1]
-    jack = top[len(xs) // 2] if abs(xs[len(xs) // 2]) < 1e-9 else None
-    if jack is None:  # the top centre node
-        i0 = int(np.argmin(np.abs(xs)))
-        jack = top[i0]
+    i0 = int(np.argmin(np.abs(xs)))  # the base's and the top's centre column of nodes
+    jack = top[i0]
     fixed = gfnd[0]
     ne_x = len(xs) - 1
     col_els = m.elsets["COL"]
@@ -202,7 +198,7 @@ def write_deck(case, path, drifts, refine, e_conc, fwidth, fdepth, penalty=None,
     # resists neither rotation nor uplift (ccx's stick-slip at the opening
     # corner did not converge); the jack's shear is ~0.1 W, far below mu W
     lines += ["*CONTACT PAIR,INTERACTION=BASE,TYPE=%s" % os.environ.get("WR_FE_CONTACT", "NODE TO SURFACE"), "SCOL,SPAD",
-              "*BOUNDARY", "FIXED,1,2,0.", "%d,1,1,0." % ncol_base[int(np.argmin(np.abs(xs)))]]
+              "*BOUNDARY", "FIXED,1,2,0.", "%d,1,1,0." % ncol_base[i0]]
     # weights: nodal loads by tributary area (column), the blocks' over their height band
     area = {}
     band = {}
@@ -240,14 +236,13 @@ def write_deck(case, path, drifts, refine, e_conc, fwidth, fdepth, penalty=None,
             # hold the top centre horizontally while the weight comes on
             lines += ["*BOUNDARY", "JACK,1,1,0."]
         else:
-            lines += ["*BOUNDARY", "JACK,1,1,%.9g" % (-d * H if vertical_only is None else 0.0)]
+            lines += ["*BOUNDARY", "JACK,1,1,%.9g" % (-d * H)]
         lines += ["*NODE PRINT,NSET=JACK,FREQUENCY=10000", "RF,U",
                   "*NODE PRINT,NSET=COLN,FREQUENCY=10000", "U",
                   "*EL PRINT,ELSET=PADTOP,FREQUENCY=10000", "S",
                   "*END STEP"]
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
-    i0 = int(np.argmin(np.abs(xs)))
     geo = dict(xs=xs, col_base_els=[e[0] for e in pad_els[-ne_x:]], nodes=m.nodes, jack=jack, base_centre=ncol_base[i0],
                H=H,
                col_nodes=sorted({n for e in col_els for n in e[1:]}), depth=case["depth"])
@@ -287,19 +282,19 @@ def results(blocks, geo, case, drifts):
     cur = {}
     for title, time, rows in blocks:
         key = "U" if title.startswith("displacements") else ("RF" if title.startswith("forces") else
-                                                             ("CSTR" if title.startswith("stresses") else title))
-        if key == "U" and len(rows) == 1:
+                                                             ("PADS" if title.startswith("stresses") else title))
+        if key == "U" and len(rows) == 1:  # the jack node's own print, kept apart from the column's
             key = "UJ"
         cur.setdefault(key, {})[1.0 if abs(time - round(time)) < 1e-9 and time >= 1 else time] = rows
         # the .dat's time is the total time: step k ends at k
-        if key == "CSTR" and abs(time - round(time)) < 1e-9 and time >= 1:
+        if key == "PADS" and abs(time - round(time)) < 1e-9 and time >= 1:
             steps.append(cur)
             cur = {}
     out = []
     for k, d in enumerate(drifts):
         st = steps[k + 1]
         rf = st["RF"][1.0][0]
-        cs = st.get("CSTR", {}).get(1.0, [])
+        cs = st.get("PADS", {}).get(1.0, [])
         per = {}
         for r in cs:  # the pad's top row: -syy, the mean over the element's points, is the pressure there
             eid = int(r[0])

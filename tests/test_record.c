@@ -72,6 +72,22 @@ static void long_record(wr_table *tab, double T, double rest, double sign, doubl
   long_record_fs(tab, T, rest, sign, theta0, offset, drift, noise, 120);
 }
 
+/* read `path` against `d`: it must be read, and its release found at 0.3 s
+ * (the rest before the release that the test wrote) within `tol` */
+static void expect_read_release(const char *path, const wr_model_def *d, double tol, const char *what_read,
+                                const char *what_release) {
+  wr_record r;
+  wr_error e;
+  wr_status st = wr_record_read(path, d, NULL, NULL, &r, &e);
+  CHECK_TRUE(st == WR_OK, what_read);
+  if (st == WR_OK) {
+    CHECK_NEAR(r.t_release_raw, 0.3, tol, what_release);
+    wr_record_free(&r);
+  } else {
+    printf("     %s\n", e.message);
+  }
+}
+
 int main(void) {
   setvbuf(stdout, NULL, _IOLBF, 0);
   wr_model_def d = sys1();
@@ -407,15 +423,9 @@ int main(void) {
     }
     fclose(f);
     wr_table_free(&tab);
-    wr_record r;
-    wr_status st = wr_record_read("build-test-rec9.csv", &d, NULL, NULL, &r, &e);
-    CHECK_TRUE(st == WR_OK, "a CSV with a UTF-8 byte-order mark and a 170-byte number is read");
-    if (st == WR_OK) {
-      CHECK_NEAR(r.t_release_raw, 0.3, 1.0 / 120, "... and its release found (known 0.3 s)");
-      wr_record_free(&r);
-    } else {
-      printf("     %s\n", e.message);
-    }
+    expect_read_release("build-test-rec9.csv", &d, 1.0 / 120,
+                        "a CSV with a UTF-8 byte-order mark and a 170-byte number is read",
+                        "... and its release found (known 0.3 s)");
     remove("build-test-rec9.csv");
   }
   /* 8. .mat files: an int32 channel (integer millisecond stamps at 100 Hz, a
@@ -448,15 +458,10 @@ int main(void) {
     free(ms);
     free(th);
     wr_table_free(&tab);
+    expect_read_release("build-test-rec10.mat", &d, 0.01, ".mat with an int32 time channel in ms is read",
+                        "... and its release found (known 0.3 s, 100 Hz)");
     wr_record r;
-    wr_status st = wr_record_read("build-test-rec10.mat", &d, NULL, NULL, &r, &e);
-    CHECK_TRUE(st == WR_OK, ".mat with an int32 time channel in ms is read");
-    if (st == WR_OK) {
-      CHECK_NEAR(r.t_release_raw, 0.3, 0.01, "... and its release found (known 0.3 s, 100 Hz)");
-      wr_record_free(&r);
-    } else {
-      printf("     %s\n", e.message);
-    }
+    wr_status st;
     /* a small double vector whose dimensions are then patched to 1e8 x 1 */
     mf = Mat_CreateVer("build-test-rec11.mat", NULL, MAT_FT_MAT5);
     double small[4] = {0, 1, 2, 3};
