@@ -324,6 +324,26 @@ static void print_props(const wr_case *c) {
          2000 * M_PI / wv, W / (kw * B), u->length, 2 * W / (kw * B * B));
 }
 
+/* the peak contact stress of the run against the pad's strength (pad.strength) */
+static void print_contact_stress(const wr_model_def *d, const wr_result *r) {
+  const wr_units *u = &d->units;
+  const wr_table *t = &r->series;
+  double fs = d->pad.strength, sp = r->stats.peak_stress;
+  printf("stress  peak contact stress %.4g %s at t = %.4f s", sp, u->stress, r->stats.peak_stress_t);
+  if (fs > 0) printf(" (%.2f x pad.strength %.4g %s)", sp / fs, fs, u->stress);
+  printf("\n");
+  if (d->pad.plastic && t->nrows) {
+    size_t L = t->nrows - 1;
+    printf("        plastic pad: permanent set %.4g %s at the end, yielding dissipated %.4g %s\n",
+           r->stats.max_set, u->length, wr_table_at(t, L, wr_table_col(t, "D_pad_plastic")), u->energy);
+  } else if (fs > 0 && sp > fs) {
+    fprintf(stderr,
+            "warning: the peak contact stress %.4g %s (t = %.4f s) is %.2f x the pad's strength %.4g %s: "
+            "the elastic pad carries a stress the pad cannot (set pad.plastic: true to cap it)\n",
+            sp, u->stress, r->stats.peak_stress_t, sp / fs, fs, u->stress);
+  }
+}
+
 static void print_summary(const wr_case *c, const wr_result *r, const analysed *a, const char *dir) {
   const wr_model_def *d = &c->model;
   const wr_units *u = &d->units;
@@ -349,6 +369,7 @@ static void print_summary(const wr_case *c, const wr_result *r, const analysed *
            r->stats.energy_ref > fabs(r->stats.energy_released)
                ? " (floored at the weight times one position tolerance)" : "",
            r->stats.max_balance_error > 1e-3 ? "  ** LARGE: tighten solver.rtol **" : " (ok)");
+    print_contact_stress(d, r);
   }
   if (a->ok) {
     printf("\n half  t_peak [s]  theta_peak [rad]  T/4 [s]   |  impact  t [s]   approach [rad/s]  depart [rad/s]  COR     dK [%s]\n", u->energy);

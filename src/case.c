@@ -311,7 +311,8 @@ static wr_status parse_pad(parser *p, yaml_node_t *pn) {
   static const char *const keys[] = {"modulus", "thickness", "depth", "springs", "spacing",
                                      "spacing_power", "integration", "damping_law", "damping_ratio", "hc_alpha",
                                      "tangential_ratio", "tangential_damping_ratio", "friction", "slip_time", "inclination",
-                                     "left_factor", "right_factor", "profile", NULL};
+                                     "left_factor", "right_factor", "profile", "strength", "plastic",
+                                     "yield_time", NULL};
   TRY(check_keys(p, pn, "pad", keys));
   TRY(get_req(p, pn, "pad", "modulus", &pd->modulus));
   TRY(get_req(p, pn, "pad", "thickness", &pd->thickness));
@@ -343,6 +344,9 @@ static wr_status parse_pad(parser *p, yaml_node_t *pn) {
   TRY(get_num(p, pn, "pad", "inclination", &pd->inclination, NULL));
   TRY(get_num(p, pn, "pad", "left_factor", &pd->left_factor, NULL));
   TRY(get_num(p, pn, "pad", "right_factor", &pd->right_factor, NULL));
+  TRY(get_num(p, pn, "pad", "strength", &pd->strength, NULL));
+  TRY(get_bool(p, pn, "pad", "plastic", &pd->plastic));
+  TRY(get_num(p, pn, "pad", "yield_time", &pd->yield_time, NULL));
   yaml_node_t *pr = map_get(p, pn, "profile");
   if (pr) {
     if (pr->type != YAML_SEQUENCE_NODE)

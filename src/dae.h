@@ -59,6 +59,11 @@ typedef struct wr_foundation {
   int lumped;         /* condensed, one base tangential element: its e at off + per n */
   long nunk;          /* the foundation's unknowns: per n + lumped */
   double kt_sum, ct_sum; /* the lumped element's stiffness and dashpot (sums over the springs) */
+  int plastic;        /* pad.plastic: a permanent set p_i per spring (differential, the last of
+                         the spring's unknowns) */
+  double *dy;         /* yield penetration of spring i, strength depth w_i / k_i [L] */
+  double tau_p;       /* the pad's yield relaxation time [s] */
+  double depth;       /* the pad's depth [L]: stress = pressure per length / depth */
 } wr_foundation;
 
 /* Kinematics of a base point at body-frame s: vector from CG to the point. */
@@ -151,6 +156,13 @@ double wr_foundation_normal_law(const wr_foundation *f, int i, double pen, doubl
  * rx(s_i) F + cos th first_moment; d_yg: dF/dyg.  Either may be NULL. */
 double wr_foundation_force(const wr_model *m, int i, const double *y, double *first_moment,
                            double *d_yg);
+/* The same at a static pose yb = (xg, yg, th, 0, 0, 0) after monotonic loading from the
+ * rest: a plastic pad's set is then p_i = max(0, d_i - d_y,i) at the node (returned in
+ * *pset when not NULL), and d_yg is the total derivative (0 for a yielded cell). */
+double wr_foundation_static_force(const wr_model *m, int i, const double *yb, double *first_moment,
+                                  double *d_yg, double *pset);
+/* Put spring i's permanent set into a state (no-op without pad.plastic). */
+void wr_foundation_set_plastic(const wr_model *m, int i, double p, double *y);
 /* Spring i's normal force in a DAE state: the unknown f_n (full formulation)
  * or the law at the state (condensed). */
 double wr_foundation_fn(const wr_model *m, int i, const double *y);
@@ -165,6 +177,9 @@ typedef struct wr_foundation_energy {
   double power_pad, power_friction; /* dissipation rates [F L/s] */
   double fh, fv, moment_base;  /* base forces on the body and moment about the base centre */
   double cop;                  /* centre of pressure (body-frame s) [L], NaN if no force */
+  double power_plastic;        /* the pad's yielding: sum F_el,i p_i' >= 0 [F L/s] */
+  double peak_stress;          /* largest contact stress on the base [F/L^2] (pressure / depth) */
+  double max_set;              /* largest permanent set of the pad [L] (0 if elastic) */
 } wr_foundation_energy;
 void wr_foundation_energy_eval(const wr_model *m, const double *y, const double *yp,
                                wr_foundation_energy *out);

@@ -132,6 +132,9 @@ wr_pad_def wr_default_pad_def(void) {
   p.inclination = 0.0;
   p.left_factor = 1.0;
   p.right_factor = 1.0;
+  p.strength = 0.0;
+  p.plastic = 0;
+  p.yield_time = 0.0;
   return p;
 }
 
@@ -168,7 +171,7 @@ wr_status wr_foundation_build(wr_model *m, wr_error *err) {
   double B = 2 * b->half_width;
   double depth = p->depth > 0 ? p->depth : b->depth;
   f->n = n;
-  f->s = calloc((size_t)8 * (size_t)n, sizeof(double));
+  f->s = calloc((size_t)9 * (size_t)n, sizeof(double));
   if (!f->s) return wr_error_set(err, WR_ERR_NOMEM, "pad.springs", NAN, "out of memory");
   f->w = f->s + n;
   f->k = f->w + n;
@@ -177,6 +180,7 @@ wr_status wr_foundation_build(wr_model *m, wr_error *err) {
   f->ct = f->kt + n;
   f->sa = f->ct + n;
   f->sb = f->sa + n;
+  f->dy = f->sb + n;
   /* node positions: cell edges of the chosen spacing, corners included */
   for (int j = 0; j < n; ++j) {
     double t = -1.0 + 2.0 * j / (n - 1), s;
@@ -242,6 +246,14 @@ wr_status wr_foundation_build(wr_model *m, wr_error *err) {
   f->lumped = f->condensed && m->def.solver.tangential == WR_TANGENTIAL_LUMPED;
   if (!f->condensed) f->per = f->tangential ? 3 : 1;
   else f->per = (f->tangential && !f->lumped) ? 1 : 0;
+  /* a plastic pad: the yield penetration at which a spring's elastic stress
+   * k_i d / (w_i depth) reaches the strength, and the set p_i as the last of
+   * the spring's unknowns */
+  f->depth = depth;
+  f->plastic = p->plastic && p->strength > 0;
+  f->tau_p = p->yield_time > 0 ? p->yield_time : (2 * M_PI / f->omega_v) / 20.0;
+  for (int j = 0; j < n; ++j) f->dy[j] = p->strength * depth * f->w[j] / f->k[j];
+  if (f->plastic) f->per += 1;
   f->nunk = (long)f->per * n + ((f->lumped && f->tangential) ? 1 : 0);
   f->kt_sum = f->ct_sum = 0;
   for (int j = 0; j < n; ++j) {
@@ -371,6 +383,7 @@ typedef struct cell_sums {
   double Fd, Fdx, Fr, Frx, Fry;      /* int p_d, p_d rx, p_r, p_r rx, p_r ry */
   double Qd, Qdx, Qr, Qrx, Qry;      /* the same with the weight (s - s_i) */
   double E, D;                       /* int k' d+^2/2, int (p - k' d+) d' */
+  double Fe;                         /* int k' d+ (the elastic part of F) */
 } cell_sums;
 
 /* interior root t in (0, 1) of the linear function with end values fa, fb */
@@ -380,10 +393,12 @@ static int lin_root(double fa, double fb, double *t) {
   return *t > 0 && *t < 1;
 }
 
+/* pset: the cell's permanent set (a plastic pad; else 0), which the bed's
+ * penetration is measured from: d(s) = -(yg + ry(s)) - pset */
 static void cell_integrate(const wr_foundation *f, const kin *k, int i, const double *y,
-                           int want_jac, cell_sums *o) {
+                           double pset, int want_jac, cell_sums *o) {
   memset(o, 0, sizeof *o);
-  double yg = y[Y_YG], vy = y[Y_VY], om = y[Y_OM];
+  double yg = y[Y_YG] + pset, vy = y[Y_VY], om = y[Y_OM];
   double sa = f->sa[i], w = f->sb[i] - sa;
   wr_basepoint pa = kin_point(k, sa), pb = kin_point(k, f->sb[i]);
   double da = -(yg + pa.ry), db = -(yg + pb.ry);
@@ -423,6 +438,7 @@ static void cell_integrate(const wr_foundation *f, const kin *k, int i, const do
       o->Q += W * ds * val;
       o->E += W * 0.5 * kp * pen * pen;
       o->D += W * (val - kp * pen) * rate;
+      o->Fe += W * kp * pen;
       if (!want_jac) continue;
       double rx = pa.rx + tg * (pb.rx - pa.rx), ry = pa.ry + tg * (pb.ry - pa.ry);
       double a1 = W * dp, a2 = W * dr;
@@ -435,23 +451,57 @@ static void cell_integrate(const wr_foundation *f, const kin *k, int i, const do
   }
 }
 
-double wr_foundation_force(const wr_model *m, int i, const double *y, double *first_moment,
-                           double *d_yg) {
+/* index of the permanent set of spring i (a plastic pad): the last of its unknowns */
+static inline long p_index(const wr_foundation *f, int i) {
+  return f->off + (long)f->per * i + f->per - 1;
+}
+static inline double set_of(const wr_foundation *f, int i, const double *y) {
+  return f->plastic ? y[p_index(f, i)] : 0.0;
+}
+
+/* the normal force of spring i with the set pset (body rows of y only) */
+static double force_with_set(const wr_model *m, int i, const double *y, double pset,
+                             double *first_moment, double *d_yg) {
   const wr_foundation *f = &m->fnd;
   kin k = kin_of(m, y);
   if (f->cell) {
     cell_sums c;
-    cell_integrate(f, &k, i, y, 1, &c);
+    cell_integrate(f, &k, i, y, pset, 1, &c);
     if (first_moment) *first_moment = c.Q;
     if (d_yg) *d_yg = -c.Fd;
     return c.F;
   }
   wr_basepoint bp = kin_point(&k, f->s[i]);
   double dp, dr;
-  double v = wr_foundation_normal_law(f, i, -(y[Y_YG] + bp.ry), -(y[Y_VY] + y[Y_OM] * bp.rx), &dp, &dr);
+  double v = wr_foundation_normal_law(f, i, -(y[Y_YG] + bp.ry) - pset, -(y[Y_VY] + y[Y_OM] * bp.rx),
+                                      &dp, &dr);
   if (first_moment) *first_moment = 0.0;
   if (d_yg) *d_yg = -dp;
   return v;
+}
+
+double wr_foundation_force(const wr_model *m, int i, const double *y, double *first_moment,
+                           double *d_yg) {
+  return force_with_set(m, i, y, set_of(&m->fnd, i, y), first_moment, d_yg);
+}
+
+double wr_foundation_static_force(const wr_model *m, int i, const double *yb, double *first_moment,
+                                  double *d_yg, double *pset) {
+  const wr_foundation *f = &m->fnd;
+  double p = 0.0;
+  if (f->plastic) {
+    /* monotonic loading from the rest: the node's set is its penetration beyond yield */
+    double dn = -(yb[Y_YG] + wr_body_point(m, f->s[i], 0.0, yb[Y_TH]).ry);
+    p = dn > f->dy[i] ? dn - f->dy[i] : 0.0;
+  }
+  if (pset) *pset = p;
+  double v = force_with_set(m, i, yb, p, first_moment, d_yg);
+  if (d_yg && p > 0) *d_yg = 0.0; /* d(yg + p)/dyg = 0 while yielded */
+  return v;
+}
+
+void wr_foundation_set_plastic(const wr_model *m, int i, double p, double *y) {
+  if (m->fnd.plastic) y[p_index(&m->fnd, i)] = p;
 }
 
 /* Spring i's normal force from the state and its partials.  The columns of
@@ -466,10 +516,10 @@ typedef struct normal_eval {
 
 static void normal_at(const wr_foundation *f, const kin *k, int i, const double *y,
                       wr_basepoint bp, int want_jac, normal_eval *o) {
-  double om = y[Y_OM];
+  double om = y[Y_OM], pset = set_of(f, i, y);
   if (f->cell) {
     cell_sums c;
-    cell_integrate(f, k, i, y, want_jac, &c);
+    cell_integrate(f, k, i, y, pset, want_jac, &c);
     o->F = c.F;
     o->Q = c.Q;
     if (!want_jac) return;
@@ -488,7 +538,7 @@ static void normal_at(const wr_foundation *f, const kin *k, int i, const double 
     return;
   }
   double pd, pr;
-  o->F = wr_foundation_normal_law(f, i, -(y[Y_YG] + bp.ry), -(y[Y_VY] + om * bp.rx), &pd, &pr);
+  o->F = wr_foundation_normal_law(f, i, -(y[Y_YG] + bp.ry) - pset, -(y[Y_VY] + om * bp.rx), &pd, &pr);
   o->Q = 0.0;
   if (!want_jac) return;
   o->G[0] = pd;
@@ -526,6 +576,15 @@ static inline long e_index(const wr_foundation *f, int i) {
   return f->off + (long)f->per * i + (f->condensed ? 0 : 2);
 }
 
+/* the set's rate max(0, d_i - p_i - d_y,i)/tau_p of a plastic pad's spring i,
+ * the node's penetration d_i = -(yg + ry_i); *active: 1 while it flows */
+static double yield_rate(const wr_foundation *f, int i, const double *y, wr_basepoint bp,
+                         int *active) {
+  double over = -(y[Y_YG] + bp.ry) - y[p_index(f, i)] - f->dy[i];
+  if (active) *active = over > 0;
+  return over > 0 ? over / f->tau_p : 0.0;
+}
+
 /* the residual of a tangential element (e at index re, its force T on the
  * body along x with the contact point's velocity xd) */
 static double tangential_row(const tpar *p, double tau, double e, double ep, double xd,
@@ -551,6 +610,10 @@ void wr_foundation_residual(const wr_model *m, const double *y, const double *yp
     sfn += fn;
     mom += bp.rx * fn;
     s1 += fn * f->s[i] + ne.Q;
+    if (f->plastic) {
+      long rp = p_index(f, i);
+      res[rp] = yp[rp] - yield_rate(f, i, y, bp, NULL);
+    }
     if (per_spring_t) {
       tpar tp = spring_tpar(f, i);
       long re = e_index(f, i);
@@ -584,7 +647,7 @@ void wr_foundation_residual(const wr_model *m, const double *y, const double *yp
  * row of e: Re = e' - H(F) X' + psi(e, F)/tau. */
 static void condensed_tangential_jac(wr_emitter *e, double cj, const tpar *p, double tau,
                                      long re, double ev, double xd, double fn, const double *G,
-                                     wr_basepoint bp, double om, double *th_entry) {
+                                     long pcol, wr_basepoint bp, double om, double *th_entry) {
   double dH, H = tracking(p, fn, &dH), pe, pf;
   (void)slip_excess(p, ev, fn, &pe, &pf);
   tforce t = tangential_force(p, ev, xd, fn);
@@ -602,6 +665,11 @@ static void condensed_tangential_jac(wr_emitter *e, double cj, const tpar *p, do
     wr_emit(e, Y_VX, NCOL[q], -t.d_fn * G[q]);
     wr_emit(e, Y_OM, NCOL[q], bp.ry * t.d_fn * G[q]);
     wr_emit(e, re, NCOL[q], -a * G[q]);
+  }
+  if (pcol >= 0) { /* a plastic pad's set moves F as yg does */
+    wr_emit(e, Y_VX, pcol, -t.d_fn * G[0]);
+    wr_emit(e, Y_OM, pcol, bp.ry * t.d_fn * G[0]);
+    wr_emit(e, re, pcol, -a * G[0]);
   }
   wr_emit(e, re, re, cj + pe / tau);
   wr_emit(e, re, Y_VX, -H);
@@ -674,9 +742,14 @@ void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const
     normal_at(f, &k, i, y, bp, 1, &ne);
     double fn = f->condensed ? ne.F : y[r];
     double th_entry = bp.ry * fn;
+    /* a plastic pad: the set p_i enters F and Q exactly as yg does (d - p_i =
+     * -(yg + p_i + ry)), so its column repeats the yg column of this cell's
+     * force; its own row Rp = p' - max(0, d_i - p_i - d_y)/tau_p */
+    long pc = f->plastic ? p_index(f, i) : -1;
     if (!f->condensed) {
       wr_emit(e, r, r, 1.0);
       for (int q = 0; q < 4; ++q) wr_emit(e, r, NCOL[q], ne.G[q]);
+      if (pc >= 0) wr_emit(e, r, pc, ne.G[0]);
       wr_emit(e, Y_VY, r, -1.0);
       wr_emit(e, Y_OM, r, -bp.rx);
     } else {
@@ -685,13 +758,26 @@ void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const
         wr_emit(e, Y_VY, NCOL[q], ne.G[q]);
         wr_emit(e, Y_OM, NCOL[q], bp.rx * ne.G[q]);
       }
+      if (pc >= 0) {
+        wr_emit(e, Y_VY, pc, ne.G[0]);
+        wr_emit(e, Y_OM, pc, bp.rx * ne.G[0]);
+      }
     }
     if (f->cell) {
       /* the cell's moment about its node, cos th Q(y), in the moment row */
       wr_emit(e, Y_OM, Y_YG, ne.MQ[0]);
       wr_emit(e, Y_OM, Y_VY, ne.MQ[2]);
       wr_emit(e, Y_OM, Y_OM, ne.MQ[3]);
+      if (pc >= 0) wr_emit(e, Y_OM, pc, ne.MQ[0]);
       th_entry += ne.MQ[1];
+    }
+    if (pc >= 0) {
+      int act;
+      (void)yield_rate(f, i, y, bp, &act);
+      double h = act ? 1.0 / f->tau_p : 0.0;
+      wr_emit(e, pc, pc, cj + h);
+      wr_emit(e, pc, Y_YG, h);
+      wr_emit(e, pc, Y_TH, h * bp.rx);
     }
     sfn += fn;
     s1 += fn * f->s[i] + ne.Q;
@@ -702,7 +788,7 @@ void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const
     if (per_spring_t && f->condensed) {
       tpar tp = spring_tpar(f, i);
       long re = e_index(f, i);
-      condensed_tangential_jac(e, cj, &tp, f->tau, re, y[re], vx - om * bp.ry, fn, ne.G, bp, om,
+      condensed_tangential_jac(e, cj, &tp, f->tau, re, y[re], vx - om * bp.ry, fn, ne.G, pc, bp, om,
                                &th_entry);
     } else if (per_spring_t) {
       tpar tp = spring_tpar(f, i);
@@ -742,20 +828,39 @@ void wr_foundation_energy_eval(const wr_model *m, const double *y, const double 
   for (int i = 0; i < f->n; ++i) {
     long r = f->off + (long)f->per * i;
     wr_basepoint bp = kin_point(&k, f->s[i]);
-    double pen = -(y[Y_YG] + bp.ry), rate = -(y[Y_VY] + om * bp.rx);
-    double pp = pen > 0 ? pen : 0.0, q = 0.0, fn;
+    double pset = set_of(f, i, y);
+    double pen = -(y[Y_YG] + bp.ry) - pset, rate = -(y[Y_VY] + om * bp.rx);
+    double pp = pen > 0 ? pen : 0.0, q = 0.0, fn, fel;
     if (f->cell) {
       cell_sums c;
-      cell_integrate(f, &k, i, y, 0, &c);
+      cell_integrate(f, &k, i, y, pset, 0, &c);
       q = c.Q;
       fn = f->condensed ? c.F : y[r];
+      fel = c.Fe;
       out->spring_n += c.E;
       out->power_pad += c.D;
+      /* the contact stress: the pressure at the cell's edges, where the
+       * elastic part (linear in s) peaks */
+      wr_basepoint pa = kin_point(&k, f->sa[i]), pb = kin_point(&k, f->sb[i]);
+      double kp = f->k[i] / f->w[i], cp = f->c[i] / f->w[i], dd, dr;
+      double va = law_eval(f->law, kp, cp, f->d_static, -(y[Y_YG] + pa.ry) - pset,
+                           -(y[Y_VY] + om * pa.rx), &dd, &dr);
+      double vb = law_eval(f->law, kp, cp, f->d_static, -(y[Y_YG] + pb.ry) - pset,
+                           -(y[Y_VY] + om * pb.rx), &dd, &dr);
+      out->peak_stress = fmax(out->peak_stress, fmax(va, vb) / f->depth);
     } else {
       double pd, pr;
       fn = f->condensed ? wr_foundation_normal_law(f, i, pen, rate, &pd, &pr) : y[r];
+      fel = f->k[i] * pp;
       out->spring_n += 0.5 * f->k[i] * pp * pp;
       out->power_pad += (fn - f->k[i] * pp) * rate;
+      out->peak_stress = fmax(out->peak_stress, fn / (f->w[i] * f->depth));
+    }
+    if (f->plastic) {
+      /* the yielding's power F_el,i p_i' (d/dt of the stored int k'(d - p)+^2/2
+       * is int k'(d - p)+ d' - F_el p') */
+      out->power_plastic += fel * yield_rate(f, i, y, bp, NULL);
+      out->max_set = fmax(out->max_set, pset);
     }
     out->fv += fn;
     fs += fn * f->s[i] + q;

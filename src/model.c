@@ -112,6 +112,16 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
           "stiffness factor must be positive, got %g", p->left_factor);
   REQUIRE(isfinite(p->right_factor) && p->right_factor > 0, "pad.right_factor",
           "stiffness factor must be positive, got %g", p->right_factor);
+  REQUIRE(isfinite(p->strength) && p->strength >= 0, "pad.strength",
+          "pad strength must be >= 0 (0: not given), got %g", p->strength);
+  REQUIRE(!p->plastic || p->strength > 0, "pad.plastic",
+          "a plastic pad needs its strength: give pad.strength (> 0, a stress [F/L^2])");
+  REQUIRE(isfinite(p->yield_time) && p->yield_time >= 0, "pad.yield_time",
+          "pad yield time must be >= 0, got %g", p->yield_time);
+  REQUIRE(!p->plastic || !(d->solver.formulation == WR_FORMULATION_CONDENSED &&
+                           d->solver.tangential == WR_TANGENTIAL_LUMPED),
+          "pad.plastic", "a plastic pad has a permanent set per spring; the lumped tangential element "
+          "(solver.tangential: lumped) is not available with it: use tangential: springs");
   REQUIRE(p->n_profile >= 0 && p->n_profile <= WR_MAX_PROFILE, "pad.profile",
           "at most %d profile points", WR_MAX_PROFILE);
   for (int i = 0; i < p->n_profile; ++i) {

@@ -21,7 +21,7 @@
 #include "winkrock/series.h"
 
 enum { Q_PAD = 0, Q_FRICTION = 1, Q_BODY = 2, Q_YIELD = 3, Q_MODAL = 4, Q_ATTACHED = 5,
-       Q_FALLING = 6, NQ = 7 };
+       Q_FALLING = 6, Q_PLASTIC = 7, NQ = 8 };
 
 typedef struct run_ctx {
   const wr_model *m;
@@ -91,6 +91,11 @@ static int ewt_fn(N_Vector yy, N_Vector ew, void *ud) {
     w[r] = 1.0 / (1e-2 * rtol * fabs(y[r]) + m->atol_force);
     if (m->tdn.yielding) w[r + 1] = 1.0 / (rtol * fabs(y[r + 1]) + m->atol_len);
   }
+  for (int i = 0; i < f->n && f->plastic; ++i) {
+    /* a plastic pad's set: a length, at the position tolerance */
+    long r = f->off + (long)f->per * i + f->per - 1;
+    w[r] = 1.0 / (rtol * fabs(y[r]) + m->atol_len);
+  }
   for (int j = 0; j < m->flx.n; ++j) {
     long r = m->flx.off + 2 * j;
     w[r] = body_scale / (rtol * fabs(y[r]) + m->atol_len);
@@ -141,6 +146,7 @@ static int quad_fn(realtype t, N_Vector yy, N_Vector yp, N_Vector rq, void *ud) 
   wr_attached_energy_eval(c->m, y, &ae);
   q[Q_ATTACHED] = ae.power;
   q[Q_FALLING] = wr_falling_power(c->m, y);
+  q[Q_PLASTIC] = fe.power_plastic;
   return 0;
 }
 
@@ -153,7 +159,8 @@ static void err_fn(int code, const char *module, const char *function, char *msg
 enum {
   C_T, C_TH, C_OM, C_TOP, C_DRIFT, C_BX, C_BY, C_CL, C_NA, C_NALED, C_COP, C_ROT,
   C_FH, C_FV, C_FT, C_MB, C_EK, C_EG, C_ESN, C_EST, C_ETD, C_EMOD, C_DPAD, C_DFR, C_DBODY,
-  C_DYLD, C_DMOD, C_EATT, C_DATT, C_DFALL, C_TOPF, C_RELROT, C_ETOT, C_BAL, C_NFIXED
+  C_DYLD, C_DMOD, C_EATT, C_DATT, C_DFALL, C_TOPF, C_RELROT, C_ETOT, C_BAL, C_PSTRESS, C_PSET,
+  C_DPLAST, C_NFIXED
 };
 
 /* the solver log: IDA's counters at each output time, cumulative from t = 0 */
@@ -225,6 +232,9 @@ static void setup_columns(const wr_model *m, wr_table *t) {
   wr_table_add_col(t, "rel_rotation", "rad");
   wr_table_add_col(t, "E_total", fl);
   wr_table_add_col(t, "balance_error", fl);
+  wr_table_add_col(t, "peak_stress", u->stress);
+  wr_table_add_col(t, "pad_set", u->length);
+  wr_table_add_col(t, "D_pad_plastic", fl);
   for (int i = 0; i < m->def.n_sensors; ++i) {
     char nm[WR_NAME_LEN];
     snprintf(nm, sizeof nm, "%s_dx", m->def.sensors[i].name);
@@ -354,6 +364,9 @@ static void fill_row(const wr_model *m, const rest_state *rest, double t, const 
   row[C_DFR] = q[Q_FRICTION];
   row[C_DBODY] = q[Q_BODY];
   row[C_DYLD] = q[Q_YIELD];
+  row[C_DPLAST] = q[Q_PLASTIC];
+  row[C_PSTRESS] = fe.peak_stress;
+  row[C_PSET] = fe.max_set;
   row[C_ETOT] =
       row[C_EK] + row[C_EG] + row[C_ESN] + row[C_EST] + row[C_ETD] + row[C_EMOD] + row[C_EATT];
   double dissipated = 0;
@@ -501,6 +514,9 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
   r->stats.energy_ref = fmax(fabs(E0), e_floor);
   if (!(r->stats.energy_ref > 0)) r->stats.energy_ref = 1e-300;
   row[C_BAL] = 0.0;
+  r->stats.peak_stress = row[C_PSTRESS];
+  r->stats.peak_stress_t = 0.0;
+  r->stats.max_set = row[C_PSET];
   if (wr_table_push(&r->series, row) != WR_OK || push_log_row(NULL, 0.0, &r->solver_log) != WR_OK) {
     st = wr_error_set(err, WR_ERR_NOMEM, "", 0.0, "out of memory");
     goto cleanup;
@@ -573,6 +589,11 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
     /* a balance that is not finite is the worst, not skipped (fmax drops a NaN) */
     double bal = fabs(row[C_BAL]) / r->stats.energy_ref;
     maxbal = isfinite(bal) ? fmax(maxbal, bal) : INFINITY;
+    if (row[C_PSTRESS] > r->stats.peak_stress) {
+      r->stats.peak_stress = row[C_PSTRESS];
+      r->stats.peak_stress_t = tret;
+    }
+    r->stats.max_set = row[C_PSET];
     if (wr_table_push(&r->series, row) != WR_OK || push_log_row(mem, tret, &r->solver_log) != WR_OK) {
       st = wr_error_set(err, WR_ERR_NOMEM, "", tret, "out of memory at t = %g s", tret);
       break;

@@ -14,9 +14,9 @@ static double vertical_residual(const wr_model *m, double th, double xg, double 
                                 int tendons_at_prestress) {
   const wr_foundation *f = &m->fnd;
   double sum = 0;
-  if (f->cell) {
+  if (f->cell || f->plastic) {
     const double yb[WR_NBODY] = {xg, yg, th, 0.0, 0.0, 0.0};
-    for (int i = 0; i < f->n; ++i) sum += wr_foundation_force(m, i, yb, NULL, NULL);
+    for (int i = 0; i < f->n; ++i) sum += wr_foundation_static_force(m, i, yb, NULL, NULL, NULL);
   } else {
     for (int i = 0; i < f->n; ++i) {
       double pen = -wr_body_point(m, f->s[i], 0.0, th).ry - yg;
@@ -55,14 +55,15 @@ double wr_static_vertical(const wr_model *m, double theta, double xg, double ext
     else hi = mid;
   }
   double yg = 0.5 * (lo + hi);
-  if (m->tdn.n == 0 && f->cell) {
-    /* cells only: Newton on the C1, piecewise quadratic force (to roundoff) */
+  if (m->tdn.n == 0 && (f->cell || f->plastic)) {
+    /* cells only: Newton on the C1, piecewise quadratic force (to roundoff);
+     * a plastic pad's yielded cells add no stiffness */
     double load = -m->def.body.mass * m->gy + extra;
     for (int pass = 0; pass < 4; ++pass) {
       const double yb[WR_NBODY] = {xg, yg, theta, 0.0, 0.0, 0.0};
       double F = 0, dF = 0, dfi;
       for (int i = 0; i < f->n; ++i) {
-        F += wr_foundation_force(m, i, yb, NULL, &dfi);
+        F += wr_foundation_static_force(m, i, yb, NULL, &dfi, NULL);
         dF += dfi;
       }
       if (dF < 0) yg -= (F - load) / dF;
@@ -163,10 +164,12 @@ wr_status wr_static_initial(const wr_model *m, double theta, double *y, double *
   for (int i = 0; i < f->n; ++i) {
     double q;
     wr_basepoint bp = wr_body_point(m, f->s[i], 0.0, theta);
-    fn[i] = wr_foundation_force(m, i, y, &q, NULL); /* velocities are 0 here */
+    double pset;
+    fn[i] = wr_foundation_static_force(m, i, y, &q, NULL, &pset); /* velocities are 0 here */
     A += bp.rx * fn[i] + cos(theta) * q;
     sfn += fn[i];
     wr_foundation_set_static(m, i, fn[i], 0.0, 0.0, y);
+    wr_foundation_set_plastic(m, i, pset, y);
   }
   A += tmom;
   if (m->att.on) {
@@ -260,7 +263,7 @@ wr_status wr_model_static_tilt(const wr_model *m, double theta, double extra_loa
   for (int i = 0; i < f->n; ++i) {
     double q;
     wr_basepoint bp = wr_body_point(m, f->s[i], 0.0, theta);
-    double fn = wr_foundation_force(m, i, y, &q, NULL);
+    double fn = wr_foundation_static_force(m, i, y, &q, NULL, NULL);
     sfn += fn;
     sfs += fn * f->s[i] + q;
     mom += (bp.rx - c0.rx) * fn + cos(theta) * q;

@@ -107,6 +107,51 @@ int main(void) {
       wr_model_destroy(m);
     }
   }
+  /* A plastic pad (pad.plastic, docs/pad-strength.md): released from 3%
+   * (the corner yielded by the jack), moving, with the sets moved off the
+   * flow rule's kink so that some springs flow (d - p - d_y > 0) and some
+   * are elastic with a set (loaded or lifted): the set's own row and its
+   * column in the force rows (it enters F and Q as yg does). */
+  for (int form = 0; form <= 1; ++form)
+  for (int integ = 0; integ <= 1; ++integ)
+  for (int law = 1; law <= 2; ++law) {
+    wr_model_def d = system1_def(0.03, 24);
+    d.solver.formulation = form ? WR_FORMULATION_CONDENSED : WR_FORMULATION_FULL;
+    d.pad.integration = (wr_pad_integration)integ;
+    d.pad.law = (wr_dashpot_law)law;
+    d.pad.damping_ratio = 0.1;
+    d.pad.strength = 6.0;
+    d.pad.plastic = 1;
+    wr_model *m;
+    wr_error err;
+    if (wr_model_create(&d, &m, &err) != WR_OK) { printf("create: %s\n", err.message); return 1; }
+    double *y = calloc((size_t)m->neq, sizeof *y), *yp = calloc((size_t)m->neq, sizeof *yp);
+    wr_static_solution sol;
+    CHECK_TRUE(wr_static_initial(m, 0.03, y, yp, &sol, &err) == WR_OK, "plastic pad: static state at 3%");
+    perturb_state(m, y, yp);
+    int flowing = 0, set_elastic = 0;
+    for (int i = 0; i < m->fnd.n; ++i) {
+      long rp = m->fnd.off + (long)m->fnd.per * i + m->fnd.per - 1;
+      double dn = -(y[Y_YG] + wr_body_point(m, m->fnd.s[i], 0.0, y[Y_TH]).ry);
+      double over = dn - m->fnd.dy[i];
+      if (over > 0) {
+        /* flowing (set 0.6 of the excess) or elastic with a set past it (1.5) */
+        y[rp] = (i % 2 ? 0.6 : 1.5) * over;
+        yp[rp] = 0.01;
+        flowing += i % 2;
+        set_elastic += !(i % 2);
+      }
+    }
+    printf("     plastic pad: %d spring(s) flowing, %d with a set and elastic\n", flowing, set_elastic);
+    CHECK_TRUE(flowing >= 1 && set_elastic >= 1, "plastic pad: the state has flowing and elastic sets");
+    double scale, err_rel = max_jac_error(m, y, yp, 1e3, &scale);
+    char what[112];
+    snprintf(what, sizeof what, "Jacobian vs difference quotient (plastic pad, %s, %s, %s)",
+             form_name[form], integ_name[integ], law_name[law]);
+    CHECK_NEAR(err_rel, 0.0, 1e-5, what);
+    free(y); free(yp);
+    wr_model_destroy(m);
+  }
   /* Pattern: the arrow structure has O(N) non-zeros (the cost of a KLU
    * factorisation with AMD is O(N) for it). */
   for (int form = 0; form <= 1; ++form) {

@@ -137,6 +137,11 @@ typedef struct wr_pad_def {
   int n_profile;         /* optional piecewise-linear factor along the base: */
   double profile_s[WR_MAX_PROFILE];      /* positions s/b in [-1, 1], increasing */
   double profile_factor[WR_MAX_PROFILE]; /* multipliers (> 0) */
+  double strength;       /* compressive strength of the pad [F/L^2]; 0: not given.  The peak
+                            contact stress is reported in every run and checked against it */
+  int plastic;           /* 1: the pad yields at `strength` (elastic-perfectly plastic bed with
+                            a permanent set per spring, viscoplastic; docs/pad-strength.md) */
+  double yield_time;     /* relaxation time of the pad's yielding [s]; <= 0: T_v / 20 */
 } wr_pad_def;
 wr_pad_def wr_default_pad_def(void);
 
@@ -258,6 +263,9 @@ typedef struct wr_stats {
   double energy_ref; /* what the balance is relative to: the released energy, at least the
                         weight times one position tolerance [F L] */
   double max_balance_error; /* max |E(t) - E(0)| / energy_ref */
+  double peak_stress;      /* largest contact stress on the base over the outputs [F/L^2] */
+  double peak_stress_t;    /* when [s] */
+  double max_set;          /* a plastic pad's largest permanent set at the end [L] */
 } wr_stats;
 
 typedef struct wr_result {
