@@ -840,14 +840,22 @@ void wr_foundation_energy_eval(const wr_model *m, const double *y, const double 
       out->spring_n += c.E;
       out->power_pad += c.D;
       /* the contact stress: the pressure at the cell's edges, where the
-       * elastic part (linear in s) peaks */
-      wr_basepoint pa = kin_point(&k, f->sa[i]), pb = kin_point(&k, f->sb[i]);
+       * elastic part (linear in s) peaks; with a plastic pad at the nodes
+       * instead: the set is uniform over a cell, so a yielded cell's edges
+       * (and a neighbour's edge next to it) read up to k' sin th w/2 above
+       * the node, an artefact of the discretisation (the resultant is
+       * second-order accurate: the halves cancel), while the node is where
+       * the flow rule holds the stress at the strength */
       double kp = f->k[i] / f->w[i], cp = f->c[i] / f->w[i], dd, dr;
-      double va = law_eval(f->law, kp, cp, f->d_static, -(y[Y_YG] + pa.ry) - pset,
-                           -(y[Y_VY] + om * pa.rx), &dd, &dr);
-      double vb = law_eval(f->law, kp, cp, f->d_static, -(y[Y_YG] + pb.ry) - pset,
-                           -(y[Y_VY] + om * pb.rx), &dd, &dr);
-      out->peak_stress = fmax(out->peak_stress, fmax(va, vb) / f->depth);
+      const double at[2] = {f->sa[i], f->sb[i]};
+      const double at_node[1] = {f->s[i]};
+      const double *pts = f->plastic ? at_node : at;
+      for (int j = 0; j < (f->plastic ? 1 : 2); ++j) {
+        wr_basepoint pq = kin_point(&k, pts[j]);
+        double v = law_eval(f->law, kp, cp, f->d_static, -(y[Y_YG] + pq.ry) - pset,
+                            -(y[Y_VY] + om * pq.rx), &dd, &dr);
+        out->peak_stress = fmax(out->peak_stress, v / f->depth);
+      }
     } else {
       double pd, pr;
       fn = f->condensed ? wr_foundation_normal_law(f, i, pen, rate, &pd, &pr) : y[r];

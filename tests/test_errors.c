@@ -476,6 +476,17 @@ int main(void) {
                       "body.blocks", "a block inside the foundation (bottom -20)");
     snprintf(t, sizeof t, "%srigid:\n  mfrm_c: -5\n", subst("6000", "0.03"));
     expect_case_error(t, "rigid.mfrm_c", "a negative MFRM c");
+    /* the pad's strength (docs/pad-strength.md) */
+    expect_case_error(edit_case("  thickness: 1\n", 0, "  strength: -6\n"), "pad.strength", "a negative pad strength");
+    expect_case_error(edit_case("  thickness: 1\n", 0, "  strength: .nan\n"), "pad.strength", "a NaN pad strength");
+    expect_case_error(edit_case("  thickness: 1\n", 0, "  plastic: true\n"), "pad.plastic",
+                      "a plastic pad without its strength");
+    expect_case_error(edit_case("  thickness: 1\n", 0, "  plastic: maybe\n"), "pad.plastic", "pad.plastic not a boolean");
+    expect_case_error(edit_case("  thickness: 1\n", 0, "  strength: 6\n  plastic: true\n  yield_time: -1\n"),
+                      "pad.yield_time", "a negative yield time");
+    snprintf(t, sizeof t, "%s  formulation: condensed\n  tangential: lumped\n",
+             edit_case("  thickness: 1\n", 0, "  strength: 6\n  plastic: true\n"));
+    expect_case_error(t, "pad.plastic", "a plastic pad with the lumped tangential element");
   }
   {
     /* outputs are written whole or not at all (atomic.h): the target is
