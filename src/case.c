@@ -556,12 +556,15 @@ static wr_status parse_doc(parser *p) {
   TRY(get_num(p, rn, "rigid", "r_pt", &d->r_pt, NULL));
   yaml_node_t *fx = map_get(p, root, "flexible");
   if (fx) {
-    static const char *const fk[] = {"modulus", "ei_factor", "elements", "modes", "damping", NULL};
+    static const char *const fk[] = {"modulus", "ei_factor", "elements", "modes", "damping",
+                                     "axial_modes", "axial_damping", NULL};
     TRY(check_keys(p, fx, "flexible", fk));
     TRY(get_req(p, fx, "flexible", "modulus", &d->flex.modulus));
     TRY(get_num(p, fx, "flexible", "ei_factor", &d->flex.ei_factor, NULL));
     TRY(get_int(p, fx, "flexible", "elements", &d->flex.elements));
     TRY(get_int(p, fx, "flexible", "modes", &d->flex.modes));
+    TRY(get_int(p, fx, "flexible", "axial_modes", &d->flex.axial_modes));
+    TRY(get_num(p, fx, "flexible", "axial_damping", &d->flex.axial_damping, NULL));
     yaml_node_t *dl = map_get(p, fx, "damping");
     if (dl) {
       if (dl->type == YAML_SCALAR_NODE) {

@@ -101,6 +101,9 @@ typedef struct wr_flex {
   double phi_anchor[WR_MAX_TENDONS][WR_MAX_MODES];             /* at each tendon's body anchor */
   int n_nodes;
   double *height, *shape;      /* node shapes for the sensors (owned) */
+  int nb;                      /* the first nb modes bend (body x); the rest are axial (body y) */
+  int axial[WR_MAX_MODES];     /* mode k is axial */
+  double *ashape;              /* axial modes' node shapes (owned; the same heights) */
 } wr_flex;
 
 /* ---- attached mass on a flexible connection (src/attached.c) ------------- */
@@ -221,6 +224,8 @@ typedef struct wr_flex_energy {
 void wr_flex_energy_eval(const wr_model *m, const double *y, wr_flex_energy *out);
 /* lateral deflection (body x) at height h and the top rotation of the column */
 double wr_flex_deflection(const wr_model *m, const double *y, double h);
+/* axial displacement (body y, up positive) at height h (axial modes; 0 without) */
+double wr_flex_axial_displacement(const wr_model *m, const double *y, double h);
 /* static deflection under the jack (horizontal force at the top) and gravity,
  * then consistent accelerations of the coupled body and modes */
 wr_status wr_flex_initial(const wr_model *m, double jack, double *y, double *yp, wr_error *err);

@@ -1,4 +1,5 @@
-/* Flexible column: fixed-base bending modes coupled to the rocking body.
+/* Flexible column: fixed-base bending modes coupled to the rocking body
+ * (and axial modes: below, and docs/axial.md).
  *
  * The column deflects laterally (body x) by u(y, t) = sum phi_k(y) q_k(t),
  * the fixed-base modes of src/modes.c (phi_k(0) = phi_k'(0) = 0: the base, and
@@ -27,6 +28,19 @@
  *   Rr: vx S_k (cj e_x + om e'_x); vy S_k (cj e_y + om e'_y);
  *       th S_k (v'.e' - (v.e) om) - (g.e') S_k; om S_k (v.e') + cj c_k;
  *       r_k cj m_k + d_k; q_k k_k */
+/*
+ * Axial modes (flexible.axial_modes): the column's fixed-base axial modes
+ * u = psi_k(y) q_k along e' (body y).  The kinetic and potential energies are
+ * the bending ones with e -> e' for that mode: T gains (v . e')(S_k r_k) +
+ * om c_k r_k, c_k = int (x - x_cg) psi_k dm, V gains -(g . e') S_k q_k.  With
+ * u_k the mode's direction (e bending, e' axial) and w_k = du_k/dth (e',
+ * -e; dw_k/dth = -u_k), every term above holds per mode with e -> u_k,
+ * e' -> w_k, and that is how the code below is written:
+ *   R3 += S_k (u_x r_k' + w_x om r_k),  R4 likewise
+ *   R5 += c_k r_k' - (v . w) S_k r_k - (g . w) S_k q_k
+ *   Rr_k = S_k (v' . u + (v . w) om) + c_k om' + m_k r_k' + d_k r_k + k_k q_k - (g . u) S_k
+ * Jacobian: the header's entries with the same substitution (th derivatives
+ * use dw/dth = -u). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -37,32 +51,57 @@
 void wr_flex_free(wr_flex *f) {
   free(f->height);
   free(f->shape);
-  f->height = f->shape = NULL;
+  free(f->ashape);
+  f->height = f->shape = f->ashape = NULL;
 }
 
 wr_status wr_flex_build(wr_model *m, wr_error *err) {
   wr_flex *f = &m->flx;
   const wr_model_def *d = &m->def;
-  f->n = d->flex.modes;
-  if (f->n == 0) return WR_OK;
-  wr_modes md;
-  wr_status st = wr_column_modes_cg(&d->geometry, &d->flex, f->n, d->body.cg_y, &md, err);
-  if (st != WR_OK) return st;
-  f->n = md.n_modes;
-  for (int k = 0; k < f->n; ++k) {
-    f->S[k] = md.s_trans[k];
-    f->c[k] = md.c_rot[k];
-    f->mk[k] = md.modal_mass[k];
-    f->kk[k] = md.omega[k] * md.omega[k] * md.modal_mass[k];
-    f->dk[k] = 2 * d->flex.damping[k] * md.omega[k] * md.modal_mass[k];
-    f->phi_top[k] = md.shape[k * md.n_nodes + md.n_nodes - 1];
-    f->slope_top[k] = md.slope[k * md.n_nodes + md.n_nodes - 1];
+  f->n = f->nb = 0;
+  if (d->flex.modes == 0 && d->flex.axial_modes == 0) return WR_OK;
+  wr_modes md, ma;
+  memset(&md, 0, sizeof md);
+  memset(&ma, 0, sizeof ma);
+  if (d->flex.modes > 0) {
+    wr_status st = wr_column_modes_cg(&d->geometry, &d->flex, d->flex.modes, d->body.cg_y, &md, err);
+    if (st != WR_OK) return st;
   }
-  f->n_nodes = md.n_nodes;
-  f->height = md.height;
-  f->shape = md.shape;
+  if (d->flex.axial_modes > 0) {
+    wr_status st = wr_column_axial_modes(&d->geometry, &d->flex, d->flex.axial_modes, d->body.cg_x, &ma, err);
+    if (st != WR_OK) {
+      wr_modes_free(&md);
+      return st;
+    }
+  }
+  f->nb = md.n_modes;
+  f->n = md.n_modes + ma.n_modes;
+  for (int k = 0; k < f->n; ++k) {
+    int ax = k >= f->nb;
+    const wr_modes *src = ax ? &ma : &md;
+    int j = ax ? k - f->nb : k;
+    f->axial[k] = ax;
+    f->S[k] = src->s_trans[j];
+    f->c[k] = src->c_rot[j];
+    f->mk[k] = src->modal_mass[j];
+    f->kk[k] = src->omega[j] * src->omega[j] * src->modal_mass[j];
+    double zeta = ax ? d->flex.axial_damping : d->flex.damping[k];
+    f->dk[k] = 2 * zeta * src->omega[j] * src->modal_mass[j];
+    f->phi_top[k] = src->shape[j * src->n_nodes + src->n_nodes - 1];
+    f->slope_top[k] = ax ? 0.0 : src->slope[j * src->n_nodes + src->n_nodes - 1];
+  }
+  /* the node heights are the same for both (wr_column_modes' layout) */
+  f->n_nodes = md.n_modes ? md.n_nodes : ma.n_nodes;
+  f->height = md.n_modes ? md.height : ma.height;
+  f->shape = md.n_modes ? md.shape : NULL;
+  f->ashape = ma.n_modes ? ma.shape : NULL;
+  if (!md.n_modes) free(md.height), free(md.shape);
+  if (md.n_modes && ma.n_modes) free(ma.height);
+  if (!ma.n_modes) free(ma.height), free(ma.shape);
   free(md.slope);
-  /* the shapes at the tendons' body anchors (linear between nodes; exact at a node) */
+  free(ma.slope);
+  /* the bending shapes at the tendons' body anchors (linear between nodes;
+   * exact at a node); axial modes with tendons are refused (model.c) */
   for (int j = 0; j < d->n_tendons; ++j) {
     double q1[WR_MAX_MODES + 2 * WR_MAX_MODES] = {0};
     for (int k = 0; k < f->n; ++k) {
@@ -78,78 +117,72 @@ wr_status wr_flex_build(wr_model *m, wr_error *err) {
   return WR_OK;
 }
 
+/* Mode k's direction u_k (e for bending, e' for axial) and w_k = du_k/dth
+ * (e' and -e; d w_k/dth = -u_k for both): the terms of the header with
+ * e -> u_k, e' -> w_k (docs/axial.md) */
 typedef struct fk {
-  double ex, ey, dx, dy;   /* e, e' */
-  double Sr, Srp, Sq;      /* S.r, S.r', S.q */
-  double ve, vd, ge, gd;   /* v.e, v.e', g.e, g.e' */
+  double ux, uy, wx, wy;   /* u_k, w_k */
+  double vu, vw, gu, gw;   /* v.u, v.w, g.u, g.w */
+  double au, aw;           /* v'.u, v'.w */
 } fk;
 
-static fk kin(const wr_model *m, const double *y, const double *yp) {
-  const wr_flex *f = &m->flx;
-  fk k;
-  double th = y[Y_TH];
-  k.ex = cos(th);
-  k.ey = sin(th);
-  k.dx = -k.ey;
-  k.dy = k.ex;
-  k.Sr = k.Srp = k.Sq = 0;
-  for (int j = 0; j < f->n; ++j) {
-    long q = f->off + 2 * j;
-    k.Sq += f->S[j] * y[q];
-    k.Sr += f->S[j] * y[q + 1];
-    k.Srp += yp ? f->S[j] * yp[q + 1] : 0.0;
+static fk kin(const wr_model *m, const double *y, const double *yp, int k) {
+  fk q;
+  double th = y[Y_TH], c = cos(th), s = sin(th);
+  if (m->flx.axial[k]) {
+    q.ux = -s, q.uy = c, q.wx = -c, q.wy = -s;
+  } else {
+    q.ux = c, q.uy = s, q.wx = -s, q.wy = c;
   }
-  k.ve = y[Y_VX] * k.ex + y[Y_VY] * k.ey;
-  k.vd = y[Y_VX] * k.dx + y[Y_VY] * k.dy;
-  k.ge = m->gx * k.ex + m->gy * k.ey;
-  k.gd = m->gx * k.dx + m->gy * k.dy;
-  return k;
+  q.vu = y[Y_VX] * q.ux + y[Y_VY] * q.uy;
+  q.vw = y[Y_VX] * q.wx + y[Y_VY] * q.wy;
+  q.gu = m->gx * q.ux + m->gy * q.uy;
+  q.gw = m->gx * q.wx + m->gy * q.wy;
+  q.au = yp ? yp[Y_VX] * q.ux + yp[Y_VY] * q.uy : 0.0;
+  q.aw = yp ? yp[Y_VX] * q.wx + yp[Y_VY] * q.wy : 0.0;
+  return q;
 }
 
 void wr_flex_residual(const wr_model *m, const double *y, const double *yp, double *res) {
   const wr_flex *f = &m->flx;
-  if (f->n == 0) return;
-  fk k = kin(m, y, yp);
-  double om = y[Y_OM], cr = 0;
-  for (int j = 0; j < f->n; ++j) cr += f->c[j] * yp[f->off + 2 * j + 1];
-  res[Y_VX] += k.ex * k.Srp + k.dx * om * k.Sr;
-  res[Y_VY] += k.ey * k.Srp + k.dy * om * k.Sr;
-  res[Y_OM] += cr - k.vd * k.Sr - k.gd * k.Sq;
-  double ae = yp[Y_VX] * k.ex + yp[Y_VY] * k.ey;
+  double om = y[Y_OM];
   for (int j = 0; j < f->n; ++j) {
     long q = f->off + 2 * j;
-    res[q] += yp[q] - y[q + 1];
-    res[q + 1] += f->S[j] * (ae + k.vd * om) + f->c[j] * yp[Y_OM] + f->mk[j] * yp[q + 1] +
-                 f->dk[j] * y[q + 1] + f->kk[j] * y[q] - k.ge * f->S[j];
+    fk k = kin(m, y, yp, j);
+    double S = f->S[j], r = y[q + 1], rp = yp[q + 1];
+    res[Y_VX] += S * (k.ux * rp + k.wx * om * r);
+    res[Y_VY] += S * (k.uy * rp + k.wy * om * r);
+    res[Y_OM] += f->c[j] * rp - k.vw * S * r - k.gw * S * y[q];
+    res[q] += yp[q] - r;
+    res[q + 1] += S * (k.au + k.vw * om) + f->c[j] * yp[Y_OM] + f->mk[j] * rp + f->dk[j] * r +
+                 f->kk[j] * y[q] - k.gu * S;
   }
 }
 
 void wr_flex_jacobian(const wr_model *m, double cj, const double *y, const double *yp, wr_emitter *e) {
   const wr_flex *f = &m->flx;
-  if (f->n == 0) return;
-  fk k = kin(m, y, yp);
   double om = y[Y_OM];
-  double aed = yp[Y_VX] * k.dx + yp[Y_VY] * k.dy; /* v' . e' */
-  wr_emit(e, Y_VX, Y_TH, k.dx * k.Srp - k.ex * om * k.Sr);
-  wr_emit(e, Y_VX, Y_OM, k.dx * k.Sr);
-  wr_emit(e, Y_VY, Y_TH, k.dy * k.Srp - k.ey * om * k.Sr);
-  wr_emit(e, Y_VY, Y_OM, k.dy * k.Sr);
-  wr_emit(e, Y_OM, Y_VX, -k.dx * k.Sr);
-  wr_emit(e, Y_OM, Y_VY, -k.dy * k.Sr);
-  wr_emit(e, Y_OM, Y_TH, k.ve * k.Sr + k.ge * k.Sq);
   for (int j = 0; j < f->n; ++j) {
     long q = f->off + 2 * j, r = q + 1;
-    double S = f->S[j];
-    wr_emit(e, Y_VX, r, S * (k.dx * om + cj * k.ex));
-    wr_emit(e, Y_VY, r, S * (k.dy * om + cj * k.ey));
-    wr_emit(e, Y_OM, r, cj * f->c[j] - k.vd * S);
-    wr_emit(e, Y_OM, q, -k.gd * S);
+    fk k = kin(m, y, yp, j);
+    double S = f->S[j], rv = y[r], rp = yp[r];
+    wr_emit(e, Y_VX, Y_TH, S * (k.wx * rp - k.ux * om * rv));
+    wr_emit(e, Y_VX, Y_OM, S * k.wx * rv);
+    wr_emit(e, Y_VY, Y_TH, S * (k.wy * rp - k.uy * om * rv));
+    wr_emit(e, Y_VY, Y_OM, S * k.wy * rv);
+    wr_emit(e, Y_OM, Y_VX, -k.wx * S * rv);
+    wr_emit(e, Y_OM, Y_VY, -k.wy * S * rv);
+    wr_emit(e, Y_OM, Y_TH, k.vu * S * rv + k.gu * S * y[q]);
+    wr_emit(e, Y_VX, r, S * (k.wx * om + cj * k.ux));
+    wr_emit(e, Y_VY, r, S * (k.wy * om + cj * k.uy));
+    wr_emit(e, Y_OM, r, cj * f->c[j] - k.vw * S);
+    wr_emit(e, Y_OM, q, -k.gw * S);
     wr_emit(e, q, q, cj);
     wr_emit(e, q, r, -1.0);
-    wr_emit(e, r, Y_VX, S * (cj * k.ex + om * k.dx));
-    wr_emit(e, r, Y_VY, S * (cj * k.ey + om * k.dy));
-    wr_emit(e, r, Y_TH, S * (aed - k.ve * om) - k.gd * S);
-    wr_emit(e, r, Y_OM, S * k.vd + cj * f->c[j]);
+    wr_emit(e, r, Y_VX, S * (cj * k.ux + om * k.wx));
+    wr_emit(e, r, Y_VY, S * (cj * k.uy + om * k.wy));
+    wr_emit(e, r, Y_TH, S * (k.aw - k.vu * om) - k.gw * S);
+    wr_emit(e, r, Y_OM, S * k.vw + cj * f->c[j]);
     wr_emit(e, r, r, cj * f->mk[j] + f->dk[j]);
     wr_emit(e, r, q, f->kk[j]);
   }
@@ -158,44 +191,54 @@ void wr_flex_jacobian(const wr_model *m, double cj, const double *y, const doubl
 void wr_flex_energy_eval(const wr_model *m, const double *y, wr_flex_energy *out) {
   const wr_flex *f = &m->flx;
   memset(out, 0, sizeof *out);
-  if (f->n == 0) return;
-  fk k = kin(m, y, NULL);
-  double cr = 0;
   for (int j = 0; j < f->n; ++j) {
     long q = f->off + 2 * j;
-    cr += f->c[j] * y[q + 1];
-    out->modal += 0.5 * f->mk[j] * y[q + 1] * y[q + 1] + 0.5 * f->kk[j] * y[q] * y[q];
-    out->power += f->dk[j] * y[q + 1] * y[q + 1];
+    fk k = kin(m, y, NULL, j);
+    double r = y[q + 1];
+    out->modal += 0.5 * f->mk[j] * r * r + 0.5 * f->kk[j] * y[q] * y[q] + k.vu * f->S[j] * r +
+                  y[Y_OM] * f->c[j] * r;
+    out->power += f->dk[j] * r * r;
+    out->gravity -= k.gu * f->S[j] * y[q];
   }
-  out->modal += k.ve * k.Sr + y[Y_OM] * cr;
-  out->gravity = -k.ge * k.Sq;
 }
 
-double wr_flex_deflection(const wr_model *m, const double *y, double h) {
-  const wr_flex *f = &m->flx;
-  if (f->n == 0 || f->n_nodes < 2) return 0.0;
-  /* linear interpolation of the node shapes */
+/* linear interpolation of node shapes `shape` (modes k0 .. k1-1 of the
+ * unknowns, rows k - k0 of the array) at height h */
+static double interp_modes(const wr_flex *f, const double *shape, int k0, int k1, const double *y, double h) {
+  if (!shape || k1 <= k0 || f->n_nodes < 2) return 0.0;
   int i = 1;
   while (i < f->n_nodes - 1 && f->height[i] < h) ++i;
   double h0 = f->height[i - 1], h1 = f->height[i];
   double a = h <= h0 ? 0.0 : (h >= h1 ? 1.0 : (h - h0) / (h1 - h0));
   double u = 0;
-  for (int j = 0; j < f->n; ++j) {
-    double s = (1 - a) * f->shape[j * f->n_nodes + i - 1] + a * f->shape[j * f->n_nodes + i];
-    u += s * y[f->off + 2 * j];
+  for (int j = k0; j < k1; ++j) {
+    const double *sh = shape + (size_t)(j - k0) * f->n_nodes;
+    u += ((1 - a) * sh[i - 1] + a * sh[i]) * y[f->off + 2 * j];
   }
   return u;
+}
+
+double wr_flex_deflection(const wr_model *m, const double *y, double h) {
+  const wr_flex *f = &m->flx;
+  return interp_modes(f, f->shape, 0, f->nb, y, h);
+}
+
+double wr_flex_axial_displacement(const wr_model *m, const double *y, double h) {
+  const wr_flex *f = &m->flx;
+  return interp_modes(f, f->ashape, f->nb, f->n, y, h);
 }
 
 wr_status wr_flex_initial(const wr_model *m, double jack, double *y, double *yp, wr_error *err) {
   const wr_flex *f = &m->flx;
   if (f->n == 0) return WR_OK;
-  /* static deflection: k_k q_k = (g . e) S_k + jack cos(th) phi_k(H)
-   *   + sum_j T_j (u_j . e) phi_k(anchor_j)   (the strands' lateral pull) */
-  double th = y[Y_TH], ge = m->gx * cos(th) + m->gy * sin(th);
+  /* static deflection: k_k q_k = (g . u_k) S_k + jack u_k,x phi_k(H)
+   *   + sum_j T_j (u_j . e) phi_k(anchor_j)   (the strands' lateral pull;
+   * u_k = e bending, e' axial: the jack is horizontal) */
+  double th = y[Y_TH];
   for (int j = 0; j < f->n; ++j) {
     long q = f->off + 2 * j;
-    double Q = ge * f->S[j] + jack * cos(th) * f->phi_top[j];
+    fk k = kin(m, y, NULL, j);
+    double Q = k.gu * f->S[j] + jack * k.ux * f->phi_top[j];
     for (int t = 0; t < m->tdn.n; ++t) {
       wr_tendon_geom g = wr_tendon_geometry(m, t, y[Y_XG], y[Y_YG], th);
       Q += y[m->tdn.off + (long)m->tdn.per * t] * (g.ux * cos(th) + g.uy * sin(th)) *

@@ -34,6 +34,8 @@ wr_model_def wr_default_model_def(void) {
   d.flex.ei_factor = 1.0;
   d.flex.elements = 40;
   for (int k = 0; k < WR_MAX_MODES; ++k) d.flex.damping[k] = 0.02;
+  d.flex.axial_modes = 0;
+  d.flex.axial_damping = 0.02;
   d.attached = wr_default_attached_def();
   d.initial.drift = 0.0;
   d.cor_rigid = 0.0;
@@ -180,10 +182,24 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
       REQUIRE(isfinite(d->flex.damping[k]) && d->flex.damping[k] >= 0, "flexible.damping",
               "modal damping ratio %d must be >= 0", k + 1);
   }
+  REQUIRE(d->flex.axial_modes >= 0 && d->flex.modes + d->flex.axial_modes <= WR_MAX_MODES,
+          "flexible.axial_modes", "flexible.axial_modes must be >= 0, with flexible.modes at most %d in all",
+          WR_MAX_MODES);
+  if (d->flex.axial_modes > 0) {
+    REQUIRE(d->has_geometry, "flexible.axial_modes",
+            "axial modes need the body by geometry (body.column and blocks)");
+    REQUIRE(isfinite(d->flex.modulus) && d->flex.modulus > 0, "flexible.modulus",
+            "flexible.modulus must be positive, got %g", d->flex.modulus);
+    REQUIRE(isfinite(d->flex.axial_damping) && d->flex.axial_damping >= 0, "flexible.axial_damping",
+            "axial modal damping ratio must be >= 0, got %g", d->flex.axial_damping);
+    REQUIRE(d->n_tendons == 0, "flexible.axial_modes",
+            "axial modes with tendons are not modelled yet (the strand's anchor would ride on the "
+            "axial deflection): leave out flexible.axial_modes or the tendons");
+  }
   if (d->attached.enabled) {
     const wr_attached_def *a = &d->attached;
     int given = isfinite(a->mass) || isfinite(a->x) || isfinite(a->y);
-    REQUIRE(d->flex.modes == 0, "attached",
+    REQUIRE(d->flex.modes == 0 && d->flex.axial_modes == 0, "attached",
             "an attached mass cannot be combined with flexible.modes: the block's mass is in the "
             "column's fixed-base modes, and a mass riding on the deflection is not modelled");
     if (a->block != 0) {

@@ -22,6 +22,8 @@ wr_flex_def wr_default_flex_def(void) {
   f.elements = 40;
   f.modes = 0;
   for (int k = 0; k < WR_MAX_MODES; ++k) f.damping[k] = 0.02;
+  f.axial_modes = 0;
+  f.axial_damping = 0.02;
   return f;
 }
 
@@ -38,34 +40,30 @@ static int cmp_d(const void *a, const void *b) {
   return (x > y) - (x < y);
 }
 
-wr_status wr_column_modes(const wr_geometry_def *g, const wr_flex_def *f, int n_modes,
-                          wr_modes *out, wr_error *err) {
-  return wr_column_modes_cg(g, f, n_modes, g ? g->height / 2 : 0.0, out, err);
-}
-
-wr_status wr_column_modes_cg(const wr_geometry_def *g, const wr_flex_def *f, int n_modes,
-                             double cg_y, wr_modes *out, wr_error *err) {
-  memset(out, 0, sizeof *out);
+/* the column and mode count a modal analysis needs (field: the count's name) */
+static wr_status check_column(const wr_geometry_def *g, const wr_flex_def *f, int n_modes,
+                              const char *field, wr_error *err) {
   if (!g || !f) return wr_error_set(err, WR_ERR_INPUT, "", NAN, "null argument");
   if (!(f->modulus > 0) || !isfinite(f->modulus))
     return wr_error_set(err, WR_ERR_INPUT, "flexible.modulus", NAN,
                         "column modulus must be positive, got %g", f->modulus);
-  if (!(f->ei_factor > 0) || !isfinite(f->ei_factor))
-    return wr_error_set(err, WR_ERR_INPUT, "flexible.ei_factor", NAN,
-                        "EI factor must be positive, got %g", f->ei_factor);
   if (f->elements < 1 || f->elements > 2000)
     return wr_error_set(err, WR_ERR_INPUT, "flexible.elements", NAN, "need 1 to 2000 elements");
   if (n_modes < 1 || n_modes > WR_MAX_MODES)
-    return wr_error_set(err, WR_ERR_INPUT, "flexible.modes", NAN, "need 1 to %d modes", WR_MAX_MODES);
+    return wr_error_set(err, WR_ERR_INPUT, field, NAN, "need 1 to %d modes", WR_MAX_MODES);
   if (!(g->height > 0) || !(g->width > 0) || !(g->depth > 0) || !(g->mass > 0))
     return wr_error_set(err, WR_ERR_INPUT, "body.column", NAN,
                         "the column needs positive width, depth, height and mass");
-  double H = g->height, EI = f->ei_factor * f->modulus * g->depth * pow(g->width, 3) / 12.0;
-  double mu = g->mass / H;
-  /* node heights */
+  return WR_OK;
+}
+
+/* node heights: uniform over H, plus each block's centroid on the column
+ * (merged within 1e-9 H); NULL when out of memory */
+static double *column_nodes(const wr_geometry_def *g, const wr_flex_def *f, int *nn_out) {
+  double H = g->height;
   int nmax = f->elements + 1 + g->n_blocks;
   double *z = malloc((size_t)nmax * sizeof *z);
-  if (!z) return wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
+  if (!z) return NULL;
   int nz = 0;
   for (int i = 0; i <= f->elements; ++i) z[nz++] = H * i / f->elements;
   for (int b = 0; b < g->n_blocks; ++b) {
@@ -77,6 +75,46 @@ wr_status wr_column_modes_cg(const wr_geometry_def *g, const wr_flex_def *f, int
   int nn = 0;
   for (int i = 0; i < nz; ++i)
     if (nn == 0 || z[i] - z[nn - 1] > 1e-9 * H) z[nn++] = z[i];
+  *nn_out = nn;
+  return z;
+}
+
+/* K phi = omega^2 M phi by LAPACK dsygv (K gets the M-orthonormal vectors,
+ * w the eigenvalues), and out's node arrays for n_modes modes on the nn
+ * heights z */
+static wr_status eigen_into(int n, double *K, double *M, double *w, double *work, int lwork, int n_modes,
+                            int nn, const double *z, wr_modes *out, wr_error *err) {
+  int itype = 1, info = 0;
+  dsygv_(&itype, "V", "U", &n, K, &n, M, &n, w, work, &lwork, &info);
+  if (info != 0) return wr_error_set(err, WR_ERR_SOLVER, "flexible", NAN, "LAPACK dsygv failed (info %d)", info);
+  out->n_modes = n_modes;
+  out->n_nodes = nn;
+  out->height = malloc((size_t)nn * sizeof *out->height);
+  out->shape = calloc((size_t)n_modes * nn, sizeof *out->shape);
+  out->slope = calloc((size_t)n_modes * nn, sizeof *out->slope);
+  if (!out->height || !out->shape || !out->slope) return wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
+  memcpy(out->height, z, (size_t)nn * sizeof *z);
+  return WR_OK;
+}
+
+wr_status wr_column_modes(const wr_geometry_def *g, const wr_flex_def *f, int n_modes,
+                          wr_modes *out, wr_error *err) {
+  return wr_column_modes_cg(g, f, n_modes, g ? g->height / 2 : 0.0, out, err);
+}
+
+wr_status wr_column_modes_cg(const wr_geometry_def *g, const wr_flex_def *f, int n_modes,
+                             double cg_y, wr_modes *out, wr_error *err) {
+  memset(out, 0, sizeof *out);
+  wr_status st0 = check_column(g, f, n_modes, "flexible.modes", err);
+  if (st0 != WR_OK) return st0;
+  if (!(f->ei_factor > 0) || !isfinite(f->ei_factor))
+    return wr_error_set(err, WR_ERR_INPUT, "flexible.ei_factor", NAN,
+                        "EI factor must be positive, got %g", f->ei_factor);
+  double H = g->height, EI = f->ei_factor * f->modulus * g->depth * pow(g->width, 3) / 12.0;
+  double mu = g->mass / H;
+  int nn;
+  double *z = column_nodes(g, f, &nn);
+  if (!z) return wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
   if (n_modes > 2 * (nn - 1)) n_modes = 2 * (nn - 1);
   /* assemble over the free DOFs (node 0 fixed): dof 2(i-1) = w_i, 2(i-1)+1 = t_i */
   int n = 2 * (nn - 1), nf = 2 * nn;
@@ -123,25 +161,9 @@ wr_status wr_column_modes_cg(const wr_geometry_def *g, const wr_flex_def *f, int
     Mf[(dw + 2) * nf + dw + 2] += bk->mass;
     Mf[(dt + 2) * nf + dt + 2] += Jb;
   }
-  {
-    int itype = 1, info = 0;
-    dsygv_(&itype, "V", "U", &n, K, &n, M, &n, w, work, &lwork, &info);
-    if (info != 0) {
-      st = wr_error_set(err, WR_ERR_SOLVER, "flexible", NAN, "LAPACK dsygv failed (info %d)", info);
-      goto cleanup;
-    }
-  }
-  /* K now holds the M-orthonormal eigenvectors in its columns (column-major = rows here) */
-  out->n_modes = n_modes;
-  out->n_nodes = nn;
-  out->height = malloc((size_t)nn * sizeof *out->height);
-  out->shape = calloc((size_t)n_modes * nn, sizeof *out->shape);
-  out->slope = calloc((size_t)n_modes * nn, sizeof *out->slope);
-  if (!out->height || !out->shape || !out->slope) {
-    st = wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
-    goto cleanup;
-  }
-  memcpy(out->height, z, (size_t)nn * sizeof *z);
+  /* K then holds the M-orthonormal eigenvectors in its columns (column-major = rows here) */
+  st = eigen_into(n, K, M, w, work, lwork, n_modes, nn, z, out, err);
+  if (st != WR_OK) goto cleanup;
   for (int k = 0; k < n_modes; ++k) {
     const double *v = K + (size_t)k * n; /* eigenvector k (LAPACK column-major) */
     double top = v[2 * (nn - 2)];
@@ -170,6 +192,78 @@ wr_status wr_column_modes_cg(const wr_geometry_def *g, const wr_flex_def *f, int
     }
     out->s_trans[k] = sum_t;
     out->c_rot[k] = sum_c;
+  }
+cleanup:
+  free(z);
+  free(K);
+  free(M);
+  free(w);
+  free(work);
+  free(Mf);
+  if (st != WR_OK) wr_modes_free(out);
+  return st;
+}
+
+wr_status wr_column_axial_modes(const wr_geometry_def *g, const wr_flex_def *f, int n_modes,
+                                double cg_x, wr_modes *out, wr_error *err) {
+  memset(out, 0, sizeof *out);
+  wr_status st0 = check_column(g, f, n_modes, "flexible.axial_modes", err);
+  if (st0 != WR_OK) return st0;
+  double H = g->height, EA = f->modulus * g->depth * g->width, mu = g->mass / H;
+  int nn; /* the nodes of wr_column_modes */
+  double *z = column_nodes(g, f, &nn);
+  if (!z) return wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
+  if (n_modes > nn - 1) n_modes = nn - 1;
+  /* free dofs: the axial displacement of nodes 1..nn-1 (node 0, the base, fixed) */
+  int n = nn - 1;
+  double *K = calloc((size_t)n * n, sizeof *K), *M = calloc((size_t)n * n, sizeof *M);
+  double *Mf = calloc((size_t)nn * nn, sizeof *Mf);
+  double *w = malloc((size_t)n * sizeof *w);
+  int lwork = 64 * n + 64;
+  double *work = malloc((size_t)lwork * sizeof *work);
+  wr_status st = WR_OK;
+  if (!K || !M || !w || !work || !Mf) {
+    st = wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
+    goto cleanup;
+  }
+  for (int e = 0; e + 1 < nn; ++e) {
+    /* bar element: K = EA/l [1 -1; -1 1], M = mu l/6 [2 1; 1 2] */
+    double l = z[e + 1] - z[e];
+    const double ke[2][2] = {{1, -1}, {-1, 1}}, me[2][2] = {{2, 1}, {1, 2}};
+    int nd[2] = {e, e + 1};
+    for (int a = 0; a < 2; ++a)
+      for (int c = 0; c < 2; ++c) {
+        Mf[nd[a] * nn + nd[c]] += mu * l / 6.0 * me[a][c];
+        if (nd[a] == 0 || nd[c] == 0) continue;
+        K[(nd[a] - 1) * n + nd[c] - 1] += EA / l * ke[a][c];
+        M[(nd[a] - 1) * n + nd[c] - 1] += mu * l / 6.0 * me[a][c];
+      }
+  }
+  for (int b = 0; b < g->n_blocks; ++b) {
+    const wr_block_def *bk = &g->blocks[b];
+    double yc = bk->y_bottom + bk->height / 2;
+    for (int i = 1; i < nn; ++i)
+      if (fabs(z[i] - yc) <= 1e-9 * H) {
+        M[(i - 1) * n + i - 1] += bk->mass;
+        Mf[i * nn + i] += bk->mass;
+      }
+  }
+  /* K then holds the M-orthonormal eigenvectors in its columns (column-major = rows here) */
+  st = eigen_into(n, K, M, w, work, lwork, n_modes, nn, z, out, err);
+  if (st != WR_OK) goto cleanup;
+  for (int k = 0; k < n_modes; ++k) {
+    const double *v = K + (size_t)k * n;
+    double top = v[n - 1];
+    double s = fabs(top) > 0 ? 1.0 / top : 1.0;
+    out->omega[k] = sqrt(fmax(w[k], 0.0));
+    out->modal_mass[k] = s * s;
+    for (int i = 1; i < nn; ++i) out->shape[k * nn + i] = s * v[i - 1];
+    /* int psi dm = psi^T Mf 1 (the base node's consistent mass included) */
+    double sum_t = 0;
+    for (int i = 1; i < nn; ++i)
+      for (int j = 0; j < nn; ++j) sum_t += out->shape[k * nn + i] * Mf[i * nn + j];
+    out->s_trans[k] = sum_t;
+    out->c_rot[k] = -cg_x * sum_t;
   }
 cleanup:
   free(z);

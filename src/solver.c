@@ -242,9 +242,11 @@ static void setup_columns(const wr_model *m, wr_table *t) {
     snprintf(nm, sizeof nm, "%s_dy", m->def.sensors[i].name);
     wr_table_add_col(t, nm, u->length);
   }
-  for (int j = 0; j < m->def.flex.modes; ++j) {
+  for (int j = 0; j < m->flx.n; ++j) {
     char nm[WR_NAME_LEN];
-    snprintf(nm, sizeof nm, "q%d", j + 1);
+    /* bending modes q1.., then the axial modes qa1.. (top displacement) */
+    if (j < m->flx.nb) snprintf(nm, sizeof nm, "q%d", j + 1);
+    else snprintf(nm, sizeof nm, "qa%d", j - m->flx.nb + 1);
     wr_table_add_col(t, nm, u->length);
   }
   for (int j = 0; j < m->def.n_tendons; ++j) {
@@ -389,9 +391,9 @@ static void fill_row(const wr_model *m, const rest_state *rest, double t, const 
   for (int i = 0; i < m->def.n_sensors; ++i) {
     const wr_sensor_def *s = &m->def.sensors[i];
     wr_basepoint p = wr_body_point(m, s->x, s->y, th);
-    double us = wr_flex_deflection(m, y, s->y);
-    row[C_NFIXED + 2 * i] = y[Y_XG] + p.rx + us * cos(th) - (rest->xg + s->x - b->cg_x);
-    row[C_NFIXED + 2 * i + 1] = y[Y_YG] + p.ry + us * sin(th) - (rest->yg + s->y - b->cg_y);
+    double us = wr_flex_deflection(m, y, s->y), ua = wr_flex_axial_displacement(m, y, s->y);
+    row[C_NFIXED + 2 * i] = y[Y_XG] + p.rx + us * cos(th) - ua * sin(th) - (rest->xg + s->x - b->cg_x);
+    row[C_NFIXED + 2 * i + 1] = y[Y_YG] + p.ry + us * sin(th) + ua * cos(th) - (rest->yg + s->y - b->cg_y);
   }
 }
 

@@ -23,6 +23,30 @@ static inline wr_model_def system1_def(double drift, int n_springs) {
   return d;
 }
 
+/* a column (14 x 66 x 14 in, 1.18 kip) with the 50 x 12 x 50 in, 2.38 kip
+ * block at `block_bottom` (System 1: 36.5; System 2: 54), by geometry, on the
+ * grout pad (N = 32), with `modes` bending and `axial` axial modes of a
+ * column of modulus E */
+static inline wr_model_def column_block_def(double block_bottom, int modes, int axial, double modulus) {
+  wr_model_def d = wr_default_model_def();
+  double g = d.units.g;
+  wr_geometry_def ge;
+  memset(&ge, 0, sizeof ge);
+  ge.width = 14; ge.height = 66; ge.depth = 14; ge.mass = 1.18 / g;
+  ge.n_blocks = 1;
+  ge.blocks[0] = (wr_block_def){50, 12, 50, 2.38 / g, 0.0, block_bottom};
+  wr_error err;
+  if (wr_body_from_geometry(&ge, &d.body, &err) != WR_OK) abort();
+  d.has_geometry = 1;
+  d.geometry = ge;
+  d.pad.modulus = 6000; d.pad.thickness = 1; d.pad.depth = 14; d.pad.n_springs = 32;
+  d.initial.drift = 0.02;
+  d.flex.modulus = modulus;
+  d.flex.modes = modes;
+  d.flex.axial_modes = axial;
+  return d;
+}
+
 #include <stdio.h>
 
 #include "winkrock/case.h"

@@ -102,4 +102,24 @@ static inline void perturb_state(wr_model *m, double *y, double *yp) {
     (void)sfn;
   }
 }
+/* a moving, deflected state of a model with column modes, from the static
+ * state at `drift`: perturb_state, then each mode at q = amp/(k+1), rates
+ * +-0.05, modal and body accelerations set (the caller frees y, yp) */
+static inline int modal_state(wr_model *m, double drift, double amp, double **y_out, double **yp_out) {
+  double *y = calloc((size_t)m->neq, sizeof *y), *yp = calloc((size_t)m->neq, sizeof *yp);
+  wr_static_solution sol;
+  wr_error err;
+  if (!y || !yp || wr_static_initial(m, drift, y, yp, &sol, &err) != WR_OK) return -1;
+  perturb_state(m, y, yp);
+  for (int j = 0; j < m->flx.n; ++j) {
+    y[m->flx.off + 2 * j] = amp / (j + 1);
+    y[m->flx.off + 2 * j + 1] = 0.05 * (j % 2 ? -1 : 1);
+    yp[m->flx.off + 2 * j + 1] = 3.0;
+  }
+  yp[Y_VX] = 2.0; yp[Y_VY] = -1.0; yp[Y_OM] = 0.5;
+  *y_out = y;
+  *yp_out = yp;
+  return 0;
+}
+
 #endif

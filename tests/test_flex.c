@@ -11,24 +11,7 @@
 #include "jacobian_check.h"
 
 /* System 2 (block at the column top), by geometry */
-static wr_model_def system2_flex(int modes, double modulus) {
-  wr_model_def d = wr_default_model_def();
-  double g = d.units.g;
-  wr_geometry_def ge;
-  memset(&ge, 0, sizeof ge);
-  ge.width = 14; ge.height = 66; ge.depth = 14; ge.mass = 1.18 / g;
-  ge.n_blocks = 1;
-  ge.blocks[0] = (wr_block_def){50, 12, 50, 2.38 / g, 0.0, 54.0};
-  wr_error err;
-  if (wr_body_from_geometry(&ge, &d.body, &err) != WR_OK) abort();
-  d.has_geometry = 1;
-  d.geometry = ge;
-  d.pad.modulus = 6000; d.pad.thickness = 1; d.pad.depth = 14; d.pad.n_springs = 32;
-  d.initial.drift = 0.02;
-  d.flex.modulus = modulus;
-  d.flex.modes = modes;
-  return d;
-}
+static wr_model_def system2_flex(int modes, double modulus) { return column_block_def(54.0, modes, 0, modulus); }
 
 static double first_quarter(wr_model_def d, double *peak2, double *bal) {
   wr_model *m;
@@ -63,16 +46,8 @@ int main(void) {
     wr_model *m;
     wr_error err;
     if (wr_model_create(&d, &m, &err) != WR_OK) { printf("%s\n", err.message); return 1; }
-    double *y = calloc((size_t)m->neq, sizeof *y), *yp = calloc((size_t)m->neq, sizeof *yp);
-    wr_static_solution sol;
-    wr_static_initial(m, 0.02, y, yp, &sol, &err);
-    perturb_state(m, y, yp);
-    for (int j = 0; j < m->flx.n; ++j) {
-      y[m->flx.off + 2 * j] = 1e-3 / (j + 1);
-      y[m->flx.off + 2 * j + 1] = 0.05 * (j % 2 ? -1 : 1);
-      yp[m->flx.off + 2 * j + 1] = 3.0;
-    }
-    yp[Y_VX] = 2.0; yp[Y_VY] = -1.0; yp[Y_OM] = 0.5;
+    double *y, *yp;
+    if (modal_state(m, 0.02, 1e-3, &y, &yp) != 0) { printf("static state failed\n"); return 1; }
     double scale, e = max_jac_error(m, y, yp, 1e3, &scale);
     CHECK_NEAR(e, 0.0, 1e-5, "Jacobian with 3 coupled modes vs difference quotients");
     free(y); free(yp);

@@ -169,6 +169,8 @@ typedef struct wr_flex_def {
   int elements;       /* beam elements over the height (default 40) */
   int modes;          /* modes kept (default 0 = rigid) */
   double damping[WR_MAX_MODES]; /* modal damping ratios (default 0.02) */
+  int axial_modes;    /* fixed-base axial modes of the column kept (default 0; docs/axial.md) */
+  double axial_damping; /* their modal damping ratio (default 0.02) */
 } wr_flex_def;
 
 /* ---- attached mass on a flexible connection (src/attached.c) ----------- */

@@ -43,6 +43,17 @@ wr_status wr_column_modes_cg(const wr_geometry_def *g, const wr_flex_def *f, int
                              double cg_y, wr_modes *out, wr_error *err);
 void wr_modes_free(wr_modes *m);
 
+/* Fixed-base axial modes of the column with its blocks (docs/axial.md): a bar
+ * of axial rigidity EA = E w d (the section uncracked: flexible.ei_factor is
+ * for bending) with consistent mass, each block a point mass at its centroid
+ * height; the nodes are wr_column_modes'.  shape: the axial displacement
+ * (along the body's y axis, up positive) of mode k at node i, top = 1; slope
+ * is 0.  s_trans = int psi dm (coupling with the body's translation along its
+ * axis); c_rot = int (x - cg_x) psi dm = -cg_x s_trans (every mass on the
+ * column's axis, x = 0). */
+wr_status wr_column_axial_modes(const wr_geometry_def *g, const wr_flex_def *f, int n_modes,
+                                double cg_x, wr_modes *out, wr_error *err);
+
 #ifdef __cplusplus
 }
 #endif
