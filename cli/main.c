@@ -234,7 +234,47 @@ static void out_dir(const opts *o, const wr_case *c, char *dir, size_t n) {
 typedef struct analysed {
   wr_series_summary s;
   int ok;
+  /* from the series' energy and base-force columns (NaN without them):
+   * E_total at each half cycle's peak, and the time every spring is open
+   * (Fv <= 0) from each impact to the next peak (a bounce) */
+  double *e_peak, *flight;
 } analysed;
+
+static void analysed_free(analysed *a) {
+  wr_series_summary_free(&a->s);
+  free(a->e_peak);
+  free(a->flight);
+  a->e_peak = a->flight = NULL;
+}
+
+/* the energy at the peaks and the flights after the impacts (see analysed) */
+static void energy_and_flight(const wr_table *t, analysed *a) {
+  int ce = wr_table_col(t, "E_total"), cf = wr_table_col(t, "Fv");
+  size_t n = t->nrows, nh = a->s.n_half, ni = a->s.n_impacts;
+  a->e_peak = malloc((nh + 1) * sizeof *a->e_peak);
+  a->flight = malloc((ni + 1) * sizeof *a->flight);
+  if (!a->e_peak || !a->flight) return;
+  size_t j = 0;
+  for (size_t i = 0; i < nh; ++i) {
+    a->e_peak[i] = NAN;
+    if (ce < 0) continue;
+    while (j + 1 < n && wr_table_at(t, j + 1, 0) <= a->s.half[i].t_peak) ++j;
+    size_t k = (j + 1 < n && fabs(wr_table_at(t, j + 1, 0) - a->s.half[i].t_peak) <
+                                 fabs(wr_table_at(t, j, 0) - a->s.half[i].t_peak)) ? j + 1 : j;
+    a->e_peak[i] = wr_table_at(t, k, ce);
+  }
+  for (size_t i = 0; i < ni; ++i) {
+    a->flight[i] = NAN;
+    if (cf < 0) continue;
+    double t0 = a->s.impacts[i].t, t1 = i + 1 < nh ? a->s.half[i + 1].t_peak : INFINITY, fl = 0;
+    for (size_t r = 1; r < n; ++r) {
+      double ta = wr_table_at(t, r - 1, 0), tb = wr_table_at(t, r, 0);
+      if (ta < t0 || tb > t1) continue;
+      if (wr_table_at(t, r - 1, cf) <= 0 && wr_table_at(t, r, cf) <= 0) fl += tb - ta;
+    }
+    a->flight[i] = fl;
+  }
+}
 
 /* impacts of a model's output: velocities extrapolated from outside the
  * impact (wr_series_impacts_fitted, windows from the case's pad) */
@@ -257,6 +297,7 @@ static analysed analyse(const wr_table *t, const wr_model_def *d, double I_o, do
                                                window, &a.s, err)
                     : wr_series_impacts(tt, th, NULL, n, I_o, 0.01 * fabs(theta0), &a.s, err)) ==
            WR_OK;
+    if (a.ok) energy_and_flight(t, &a);
   }
   free(tt);
   free(th);
@@ -274,9 +315,11 @@ static int write_analysis(const analysed *a, const char *dir, const char *model,
   wr_table_add_col(&t, "theta_dot_depart", "rad/s");
   wr_table_add_col(&t, "cor", "1");
   wr_table_add_col(&t, "dK", u->energy);
+  wr_table_add_col(&t, "flight", "s");
   for (size_t i = 0; i < a->s.n_impacts; ++i) {
     const wr_impact *m = &a->s.impacts[i];
-    double row[5] = {m->t, m->theta_dot_approach, m->theta_dot_depart, m->cor, m->dK};
+    double row[6] = {m->t, m->theta_dot_approach, m->theta_dot_depart, m->cor, m->dK,
+                     a->flight ? a->flight[i] : NAN};
     wr_table_push(&t, row);
   }
   snprintf(path, sizeof path, "%s/%s_impacts.csv", dir, model);
@@ -288,9 +331,12 @@ static int write_analysis(const analysed *a, const char *dir, const char *model,
   wr_table_add_col(&t, "theta_peak", "rad");
   wr_table_add_col(&t, "t_zero", "s");
   wr_table_add_col(&t, "quarter_period", "s");
+  wr_table_add_col(&t, "E_peak", u->energy);
+  wr_table_add_col(&t, "E_ratio", "1");
   for (size_t i = 0; i < a->s.n_half; ++i) {
     const wr_half_cycle *h = &a->s.half[i];
-    double row[4] = {h->t_peak, h->theta_peak, h->t_zero, h->quarter_period};
+    double e = a->e_peak ? a->e_peak[i] : NAN, ep = i > 0 && a->e_peak ? a->e_peak[i - 1] : NAN;
+    double row[6] = {h->t_peak, h->theta_peak, h->t_zero, h->quarter_period, e, e / ep};
     wr_table_push(&t, row);
   }
   snprintf(path, sizeof path, "%s/%s_half_cycles.csv", dir, model);
@@ -391,6 +437,15 @@ static void print_summary(const wr_case *c, const wr_result *r, const analysed *
       }
     }
     printf(" (%zu half cycles, %zu impacts in all)\n", a->s.n_half, a->s.n_impacts);
+    double fl_max = 0;
+    size_t fl_n = 0;
+    for (size_t i = 0; a->flight && i < a->s.n_impacts; ++i)
+      if (a->flight[i] > 0) fl_max = fmax(fl_max, a->flight[i]), ++fl_n;
+    if (fl_n > 0)
+      printf(" the body flew after %zu impact(s) (every spring open, up to %.1f ms): their COR, fitted in the\n"
+             " flight, is not the energy lost; read E_ratio in the half cycles' CSV (the energy at a peak over\n"
+             " the one before)\n",
+             fl_n, 1e3 * fl_max);
   }
   printf("\nwrote %s/winkler_series.csv, winkler_impacts.csv, winkler_half_cycles.csv, winkler_solver.csv\n", dir);
 }
@@ -519,7 +574,7 @@ static int cmd_run(int argc, char **argv) {
     fprintf(stderr, "winkrock: the %zu rows computed up to t = %.6g s were written to %s\n",
             series.nrows, series.nrows ? wr_table_at(&series, series.nrows - 1, 0) : 0.0, path);
   }
-  wr_series_summary_free(&a.s);
+  analysed_free(&a);
   wr_table_free(&series);
   if (st == WR_OK && !strcmp(o.model, "winkler") &&
       r.stats.max_balance_error > c.model.solver.balance_tolerance) {
@@ -692,7 +747,7 @@ static int cmd_compare(int argc, char **argv) {
       cli_error(&err[k]);
       if (code == EXIT_OK) code = cli_exit_for(st[k]);
     }
-    wr_series_summary_free(&an[k].s);
+    analysed_free(&an[k]);
     wr_table_free(&series[k]);
   }
   return with_plot(code, o.plot, "all", dir, dir);

@@ -11,6 +11,8 @@
  *  - bad input named: axial modes with tendons, negative damping. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "check.h"
 #include "common.h"
@@ -43,6 +45,62 @@ static double run_first_quarter(wr_model_def d, double *bal, double *dmodal) {
   wr_result_free(&r);
   wr_model_destroy(m);
   return tz;
+}
+
+
+/* column `name` (its header's name before " [") of a CSV the CLI wrote: up to
+ * nmax values; returns the count, -1 if the file or column is missing */
+static int csv_column(const char *path, const char *name, double *out, int nmax) {
+  FILE *f = fopen(path, "r");
+  if (!f) return -1;
+  char line[8192];
+  int col = -1, n = 0;
+  if (fgets(line, sizeof line, f)) {
+    int k = 0;
+    for (char *tok = strtok(line, ",\n"); tok; tok = strtok(NULL, ",\n"), ++k)
+      if (!strncmp(tok, name, strlen(name)) && (tok[strlen(name)] == ' ' || !tok[strlen(name)])) col = k;
+  }
+  while (col >= 0 && n < nmax && fgets(line, sizeof line, f)) {
+    char *p = line;
+    for (int k = 0; k < col && p; ++k) p = strchr(p, ','), p = p ? p + 1 : NULL;
+    if (!p) break;
+    out[n++] = strtod(p, NULL);
+  }
+  fclose(f);
+  return col >= 0 ? n : -1;
+}
+
+/* `winkrock run` of System 1 free at 3% (the bundled case, ALPHA 0, 1.3 s)
+ * with `pad_extra` and `solver_extra` in those sections (replacing the keys
+ * they set) and `flexible` before its initial section, into dir/out */
+static int run_cli_case(const char *dir, const char *pad_extra, const char *solver_extra, const char *flexible) {
+  const char *cli = getenv("WR_CLI");
+  if (!cli) return -1;
+  char path[600], cmd[2000];
+  snprintf(path, sizeof path, "%s/case.yaml", dir);
+  FILE *in = fopen("cases/system1_free_3pct.yaml", "r"), *out = fopen(path, "w");
+  if (!in || !out) return -1;
+  char line[1024];
+  while (fgets(line, sizeof line, in)) {
+    if (!strncmp(line, "  rayleigh_alpha:", 17)) continue;
+    /* a pad key the extra lines set replaces the case's */
+    const char *colon = strchr(line, ':');
+    if (colon && line[0] == ' ' && line[1] == ' ' && line[2] != ' ') {
+      char key[64];
+      snprintf(key, sizeof key, "%.*s:", (int)(colon - line), line);
+      if (strstr(pad_extra, key) || strstr(solver_extra, key)) continue;
+    }
+    if (!strncmp(line, "  duration:", 11)) snprintf(line, sizeof line, "  duration: 1.3\n");
+    if (!strncmp(line, "  output_rate:", 14)) snprintf(line, sizeof line, "  output_rate: 5000\n");
+    if (!strncmp(line, "initial:", 8)) fputs(flexible, out);
+    fputs(line, out);
+    if (!strncmp(line, "pad:", 4)) fputs(pad_extra, out);
+    if (!strncmp(line, "solver:", 7)) fputs(solver_extra, out);
+  }
+  fclose(in);
+  fclose(out);
+  snprintf(cmd, sizeof cmd, "'%s' run '%s' --out '%s/out' --quiet > /dev/null 2>&1", cli, path, dir);
+  return system(cmd);
 }
 
 int main(void) {
@@ -130,6 +188,50 @@ int main(void) {
     printf("     T/4 rigid %.6f s, EA x 1e6 %.6f s, concrete %.6f s; D_modal %.4g kip in, balance %.3g\n", t0, t1, t2, dm,
            bal);
     CHECK_TRUE(dm > 0 && bal < 1e-3, "concrete column: the damped axial modes dissipate, balance closed");
+  }
+  /* ---- the CLI's bounce and energy columns (cli/main.c: flight, E_ratio) ---- */
+  {
+    char dir[] = "/tmp/wr_test_axial_XXXXXX";
+    if (!mkdtemp(dir)) return 1;
+    char p_imp[700], p_half[700], p_ser[700];
+    snprintf(p_imp, sizeof p_imp, "%s/out/winkler_impacts.csv", dir);
+    snprintf(p_half, sizeof p_half, "%s/out/winkler_half_cycles.csv", dir);
+    snprintf(p_ser, sizeof p_ser, "%s/out/winkler_series.csv", dir);
+    static double fl[64], er[64], ti[64], tp[64], ts[20000], fv[20000];
+    int ni;
+    /* a conservative model (no pad damping, no friction, no ALPHA; rtol
+     * 1e-10, as test_energy): every half cycle keeps its energy, the
+     * conservation law, whatever the body does between (this one bounces on
+     * its undamped pad) */
+    CHECK_TRUE(run_cli_case(dir, "  damping_law: none\n  friction: 0\n  tangential_ratio: 0\n",
+                            "  rtol: 1.0e-10\n  atol: 1.0e-12\n", "") == 0,
+               "CLI: a conservative System 1 runs (balance within its tolerance)");
+    int nh = csv_column(p_half, "E_ratio", er, 64);
+    double worst = 0;
+    for (int i = 1; i < nh; ++i) worst = fmax(worst, fabs(er[i] - 1));
+    printf("     conservative: %d half cycles, max |E_ratio - 1| %.3g\n", nh, worst);
+    CHECK_TRUE(nh >= 4 && worst < 1e-4, "CLI: E_ratio = 1 per half cycle for a conservative model (rtol 1e-10)");
+    /* the axial mode: the flight column is the time with Fv <= 0 from each
+     * impact to the next peak, recomputed here from the series */
+    CHECK_TRUE(run_cli_case(dir, "", "", "flexible:\n  modulus: 3825\n  axial_modes: 1\n") == 0,
+               "CLI: System 1 with an axial mode runs");
+    ni = csv_column(p_imp, "flight", fl, 64);
+    int nt = csv_column(p_imp, "t", ti, 64);
+    nh = csv_column(p_half, "t_peak", tp, 64);
+    int ns = csv_column(p_ser, "t", ts, 20000), nf = csv_column(p_ser, "Fv", fv, 20000);
+    CHECK_TRUE(ni >= 2 && nt == ni && nh >= ni && ns > 100 && nf == ns, "CLI: the tables read back");
+    double mism = 0;
+    for (int i = 0; i < ni && i + 1 < nh; ++i) {
+      double f = 0;
+      for (int r = 1; r < ns; ++r)
+        if (ts[r - 1] >= ti[i] && ts[r] <= tp[i + 1] && fv[r - 1] <= 0 && fv[r] <= 0) f += ts[r] - ts[r - 1];
+      mism = fmax(mism, fabs(f - fl[i]));
+    }
+    printf("     axial mode: flight after impact 1 %.4f s; largest mismatch with the series %.3g s\n", fl[0], mism);
+    CHECK_TRUE(fl[0] > 0.005 && mism < 1e-9, "CLI: flight = the time every spring is open after the impact (the series' Fv)");
+    char cmd[700];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    if (system(cmd) != 0) printf("     (could not remove %s)\n", dir);
   }
   /* ---- bad input ---- */
   {
