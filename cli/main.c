@@ -290,7 +290,9 @@ static analysed analyse(const wr_table *t, const wr_model_def *d, double I_o, do
     wr_table_column(t, 0, tt);
     wr_table_column(t, ct, th);
     if (cw >= 0) wr_table_column(t, cw, om);
-    /* noise gate: half cycles below 1% of the release drift are bounce ripples */
+    /* noise gate: half cycles below 1% of the release drift (or of the
+     * largest rotation, under a ground motion from rest) are bounce ripples */
+    for (size_t i = 0; i < n; ++i) theta0 = fmax(fabs(theta0), fabs(th[i]));
     double guard, window;
     wr_model_impact_windows(d, &guard, &window);
     a.ok = (cw >= 0 ? wr_series_impacts_fitted(tt, th, om, n, I_o, 0.01 * fabs(theta0), guard,
@@ -411,8 +413,13 @@ static void print_summary(const wr_case *c, const wr_result *r, const analysed *
            r->stats.energy_released, u->energy, wr_table_at(t, L, 0),
            wr_table_at(t, L, wr_table_col(t, "D_pad")), wr_table_at(t, L, wr_table_col(t, "D_friction")),
            wr_table_at(t, L, wr_table_col(t, "D_body")));
-    printf("        max balance error %.3g of the released energy%s%s\n", r->stats.max_balance_error,
-           r->stats.energy_ref > fabs(r->stats.energy_released)
+    int gm = d->ground.h.kind != WR_MOTION_NONE || d->ground.v.kind != WR_MOTION_NONE;
+    if (gm)
+      printf("        ground motion: input work %.5g %s at the end\n",
+             wr_table_at(t, L, wr_table_col(t, "W_input")), u->energy);
+    printf("        max balance error %.3g of the %s%s%s\n", r->stats.max_balance_error,
+           gm ? "larger of the released energy and the input work" : "released energy",
+           !gm && r->stats.energy_ref > fabs(r->stats.energy_released)
                ? " (floored at the weight times one position tolerance)" : "",
            r->stats.max_balance_error > 1e-3 ? "  ** LARGE: tighten solver.rtol **" : " (ok)");
     print_contact_stress(d, r);
@@ -527,6 +534,11 @@ static int cmd_run(int argc, char **argv) {
     series = r.series;
   } else {
     wr_rigid_def rd;
+    if (c.model.ground.h.kind != WR_MOTION_NONE || c.model.ground.v.kind != WR_MOTION_NONE) {
+      fprintf(stderr, "winkrock: error: the rigid models do not run under a ground motion yet (issue 14): "
+                      "use --model winkler [field: ground]\n");
+      return EXIT_USAGE;
+    }
     if (rigid_model_def(&c.model, o.model, &rd) != 0) {
       fprintf(stderr, "winkrock: unknown model '%s' (winkler, srm, srm-linear, mfrm, srm-cr, "
                       "srm-cr-linear, srm-cr-rpt, srm-cr-scor)\n", o.model);
@@ -623,6 +635,13 @@ static int cmd_compare(int argc, char **argv) {
   analysed an[NM];
   wr_status st[NM];
   int have[NM] = {1, 1, cr || d->mfrm_c > 0, cr, flex};
+  int gm = d->ground.h.kind != WR_MOTION_NONE || d->ground.v.kind != WR_MOTION_NONE;
+  if (gm) {
+    /* the rigid models do not take a ground motion yet (issue 14): only the Winkler model(s) */
+    fprintf(stderr, "winkrock: compare: the rigid models (SRM, MFRM, SRM-CR) do not run under a ground motion yet; "
+                    "the Winkler model alone\n");
+    have[1] = have[2] = have[3] = 0;
+  }
   wr_error err[NM];
   wr_result r;
   memset(&r, 0, sizeof r);

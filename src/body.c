@@ -147,7 +147,7 @@ double wr_body_kinetic(const wr_model *m, const double *y) {
 }
 
 double wr_body_gravity(const wr_model *m, const double *y) {
-  return -m->def.body.mass * (m->gx * y[Y_XG] + m->gy * y[Y_YG]);
+  return -m->def.body.mass * (m->gx0 * y[Y_XG] + m->gy0 * y[Y_YG]); /* gravity's, not the ground's load */
 }
 
 double wr_body_power(const wr_model *m, const double *y) {

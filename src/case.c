@@ -2,6 +2,7 @@
  * docs/case-format.md; each section's allowed keys are listed here once and
  * any other key is an error naming it. */
 #include "winkrock/case.h"
+#include "winkrock/record.h"
 
 #include <errno.h>
 #include <math.h>
@@ -20,6 +21,7 @@ typedef struct parser {
    * only the event stream tells them apart (collect_tagged) */
   size_t *tagged;
   size_t n_tagged;
+  const char *path;  /* the case file (relative record paths are from its folder), or NULL */
 } parser;
 
 static yaml_node_t *node(parser *p, int id) { return yaml_document_get_node(&p->doc, id); }
@@ -494,6 +496,93 @@ static wr_status parse_tendons(parser *p, yaml_node_t *tn) {
   return WR_OK;
 }
 
+/* one ground motion (docs/ground.md) */
+static wr_status parse_motion(parser *p, yaml_node_t *n, const char *sec, wr_motion_def *m) {
+  static const char *const keys[] = {"record", "csv", "pulse", "amplitude", "amplitude_unit", "frequency",
+                                     "frequency_unit", "cycles", "scale", "start", "sign", NULL};
+  if (n->type != YAML_MAPPING_NODE)
+    return wr_error_set(p->err, WR_ERR_CASE, sec, NAN, "'%s' must be a mapping (record:, csv: or pulse:)", sec);
+  TRY(check_keys(p, n, sec, keys));
+  const wr_model_def *d = &p->c->model;
+  const char *rec = scalar(map_get(p, n, "record")), *csv = scalar(map_get(p, n, "csv"));
+  yaml_node_t *pn = map_get(p, n, "pulse");
+  char f[128];
+  if ((rec != NULL) + (csv != NULL) + (pn != NULL) != 1)
+    return wr_error_set(p->err, WR_ERR_CASE, sec, NAN, "'%s' needs exactly one of record: (a PEER .AT2 file), "
+                        "csv: (t, a columns) or pulse: (one-sine, one-cosine, ricker)", sec);
+  TRY(get_num(p, n, sec, "scale", &m->scale, NULL));
+  TRY(get_num(p, n, sec, "start", &m->start, NULL));
+  TRY(get_num(p, n, sec, "sign", &m->sign, NULL));
+  if (rec || csv) {
+    const char *file = rec ? rec : csv;
+    m->kind = WR_MOTION_SAMPLES;
+    m->csv = csv != NULL;
+    /* relative to the case file's folder */
+    const char *slash = p->path ? strrchr(p->path, '/') : NULL;
+    if (file[0] != '/' && slash)
+      snprintf(m->path, sizeof m->path, "%.*s/%s", (int)(slash - p->path), p->path, file);
+    else
+      snprintf(m->path, sizeof m->path, "%s", file);
+    m->to_accel = d->units.g; /* .AT2 files are in g; a CSV says its unit in its header */
+    if (csv) {
+      wr_table t;
+      wr_error e2;
+      snprintf(f, sizeof f, "%s.csv", sec);
+      if (wr_csv_read_table(m->path, &t, &e2) != WR_OK)
+        return wr_error_set(p->err, e2.status, f, NAN, "%s", e2.message);
+      char acc[64];
+      snprintf(acc, sizeof acc, "%s/s^2", d->units.length);
+      const char *un = t.ncols >= 2 ? t.units[1] : "";
+      int ok_t = t.ncols >= 2 && !strcmp(t.units[0], "s");
+      wr_table_free(&t);
+      if (!ok_t)
+        return wr_error_set(p->err, WR_ERR_DATA, f, NAN, "'%s': the first column must be t [s], the second a [g] or a [%s]",
+                            m->path, acc);
+      if (!strcmp(un, "g")) m->to_accel = d->units.g;
+      else if (!strcmp(un, acc)) m->to_accel = 1.0;
+      else
+        return wr_error_set(p->err, WR_ERR_DATA, f, NAN, "'%s': acceleration unit '%s' is neither g nor %s", m->path,
+                            un, acc);
+    }
+    return WR_OK;
+  }
+  m->kind = WR_MOTION_PULSE;
+  static const char *const shapes[] = {"one-sine", "one-cosine", "ricker", NULL};
+  int v = 0;
+  TRY(parse_enum(p, n, sec, "pulse", shapes, &v));
+  m->shape = (wr_pulse_shape)v;
+  snprintf(f, sizeof f, "%s.amplitude", sec);
+  if (!map_get(p, n, "amplitude") || !map_get(p, n, "frequency"))
+    return wr_error_set(p->err, WR_ERR_CASE, sec, NAN, "a pulse needs amplitude: and frequency:");
+  TRY(get_num(p, n, sec, "amplitude", &m->amplitude, NULL));
+  TRY(get_num(p, n, sec, "frequency", &m->frequency, NULL));
+  TRY(get_num(p, n, sec, "cycles", &m->cycles, NULL));
+  static const char *const aunits[] = {"g", "g_tan_alpha", "accel", NULL};
+  static const char *const funits[] = {"Hz", "p", NULL};
+  int au = 0, fu = 0;
+  TRY(parse_enum(p, n, sec, "amplitude_unit", aunits, &au));
+  TRY(parse_enum(p, n, sec, "frequency_unit", funits, &fu));
+  wr_rigid_props rp = wr_body_rigid_props(&d->body, d->units.g);
+  /* amplitude in g, in g tan(alpha) (the rigid block's uplift acceleration), or in L/s^2 */
+  m->amplitude *= au == 0 ? d->units.g : (au == 1 ? d->units.g * tan(rp.alpha) : 1.0);
+  /* frequency in Hz or as a multiple of the block's p (Eq 2-11) */
+  if (fu == 1) m->frequency *= rp.p / (2 * M_PI);
+  snprintf(m->path, sizeof m->path, "%s", "");
+  return WR_OK;
+}
+
+static wr_status parse_ground(parser *p, yaml_node_t *gn) {
+  static const char *const keys[] = {"horizontal", "vertical", NULL};
+  if (gn->type != YAML_MAPPING_NODE)
+    return wr_error_set(p->err, WR_ERR_CASE, "ground", NAN, "'ground' must be a mapping (horizontal:, vertical:)");
+  TRY(check_keys(p, gn, "ground", keys));
+  yaml_node_t *h = map_get(p, gn, "horizontal"), *v = map_get(p, gn, "vertical");
+  if (!h) return wr_error_set(p->err, WR_ERR_CASE, "ground.horizontal", NAN, "'ground' needs a horizontal motion");
+  TRY(parse_motion(p, h, "ground.horizontal", &p->c->model.ground.h));
+  if (v) TRY(parse_motion(p, v, "ground.vertical", &p->c->model.ground.v));
+  return WR_OK;
+}
+
 static wr_status parse_doc(parser *p) {
   wr_case *c = p->c;
   wr_model_def *d = &c->model;
@@ -502,7 +591,7 @@ static wr_status parse_doc(parser *p) {
     return wr_error_set(p->err, WR_ERR_CASE, "", NAN, "the case file must be a YAML mapping");
   static const char *const keys[] = {"units", "name", "source", "body", "pad", "initial",
                                      "solver", "sensors", "rigid", "tendons", "flexible", "attached",
-                                     NULL};
+                                     "ground", NULL};
   TRY(check_duplicates(p, root, "", 0));
   TRY(check_keys(p, root, "", keys));
   static const char *const text_keys[] = {"units", "name", "source", NULL};
@@ -594,6 +683,8 @@ static wr_status parse_doc(parser *p) {
   if (tn) TRY(parse_tendons(p, tn));
   yaml_node_t *an = map_get(p, root, "attached");
   if (an) TRY(parse_attached(p, an));
+  yaml_node_t *gn = map_get(p, root, "ground");
+  if (gn) TRY(parse_ground(p, gn));
   yaml_node_t *se = map_get(p, root, "sensors");
   if (se) {
     if (se->type != YAML_SEQUENCE_NODE)
@@ -652,7 +743,7 @@ static void collect_tagged(const char *text, size_t len, parser *p) {
 
 static wr_status parse_with(yaml_parser_t *yp, const char *text, size_t len, wr_case *out, wr_error *err,
                             const char *what) {
-  parser p = {.err = err, .c = out};
+  parser p = {.err = err, .c = out, .path = strcmp(what, "case") ? what : NULL};
   collect_tagged(text, len, &p);
   memset(out, 0, sizeof *out);
   out->model = wr_default_model_def();

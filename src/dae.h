@@ -133,6 +133,14 @@ struct wr_model {
   wr_attached att;
   wr_falling fall;
   double rest_xg, rest_yg;     /* upright rest pose on the springs (tendons at F_PT) */
+  /* ground motion (docs/ground.md): gx, gy above are the effective gravity
+   * g0 - a_g(t) in the foundation frame, set by wr_model_set_time before each
+   * evaluation; gx0, gy0 the gravity itself (the potential energy's) */
+  double gx0, gy0;
+  int ground;                  /* a ground motion is given */
+  wr_motion_def gm[2];         /* horizontal, vertical (samples in gbuf, owned) */
+  double *gbuf[2];
+  double ag_h, ag_v;           /* the current ground acceleration, world frame [L/s^2] */
   long neq;
   /* CSC pattern built once from the elements' connectivity */
   long nnz;
@@ -144,6 +152,9 @@ struct wr_model {
   double atol_vel_xy;          /* CG velocity (energy-consistent with atol_len in the pad mode) */
   double atol_e;               /* tangential deformation (force-consistent with atol_len) */
 };
+
+/* model.c: the ground's acceleration at t into the effective gravity (no-op without one) */
+void wr_model_set_time(wr_model *m, double t);
 
 /* foundation.c */
 wr_status wr_foundation_build(wr_model *m, wr_error *err);
@@ -224,6 +235,9 @@ typedef struct wr_flex_energy {
 void wr_flex_energy_eval(const wr_model *m, const double *y, wr_flex_energy *out);
 /* lateral deflection (body x) at height h and the top rotation of the column */
 double wr_flex_deflection(const wr_model *m, const double *y, double h);
+/* the body's momentum in the foundation frame: M v + sum_k S_k r_k u_k (the
+ * modes' share); what a ground motion's inertial load -a_g works on */
+void wr_model_momentum(const wr_model *m, const double *y, double *px, double *py);
 /* axial displacement (body y, up positive) at height h (axial modes; 0 without) */
 double wr_flex_axial_displacement(const wr_model *m, const double *y, double h);
 /* static deflection under the jack (horizontal force at the top) and gravity,

@@ -198,7 +198,21 @@ void wr_flex_energy_eval(const wr_model *m, const double *y, wr_flex_energy *out
     out->modal += 0.5 * f->mk[j] * r * r + 0.5 * f->kk[j] * y[q] * y[q] + k.vu * f->S[j] * r +
                   y[Y_OM] * f->c[j] * r;
     out->power += f->dk[j] * r * r;
-    out->gravity -= k.gu * f->S[j] * y[q];
+    /* the potential of gravity itself (a ground motion's load is input work) */
+    out->gravity -= (m->gx0 * k.ux + m->gy0 * k.uy) * f->S[j] * y[q];
+  }
+}
+
+void wr_model_momentum(const wr_model *m, const double *y, double *px, double *py) {
+  const wr_flex *f = &m->flx;
+  double M = m->def.body.mass;
+  *px = M * y[Y_VX];
+  *py = M * y[Y_VY];
+  for (int j = 0; j < f->n; ++j) {
+    fk k = kin(m, y, NULL, j);
+    double sr = f->S[j] * y[f->off + 2 * j + 1];
+    *px += sr * k.ux;
+    *py += sr * k.uy;
   }
 }
 

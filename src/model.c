@@ -6,6 +6,7 @@
 
 #include "dae.h"
 #include "winkrock/modes.h"
+#include "winkrock/record.h"
 
 wr_solver_def wr_default_solver_def(void) {
   wr_solver_def s;
@@ -37,6 +38,8 @@ wr_model_def wr_default_model_def(void) {
   d.flex.axial_modes = 0;
   d.flex.axial_damping = 0.02;
   d.attached = wr_default_attached_def();
+  d.ground.h = wr_default_motion_def();
+  d.ground.v = wr_default_motion_def();
   d.initial.drift = 0.0;
   d.cor_rigid = 0.0;
   d.mfrm_r = 0.0;
@@ -196,6 +199,27 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
             "axial modes with tendons are not modelled yet (the strand's anchor would ride on the "
             "axial deflection): leave out flexible.axial_modes or the tendons");
   }
+  for (int c = 0; c < 2; ++c) {
+    const wr_motion_def *g = c ? &d->ground.v : &d->ground.h;
+    const char *fld = c ? "ground.vertical" : "ground.horizontal";
+    if (g->kind == WR_MOTION_NONE) continue;
+    REQUIRE(g->kind == WR_MOTION_SAMPLES || g->kind == WR_MOTION_PULSE, fld, "unknown kind of ground motion");
+    REQUIRE(isfinite(g->scale), fld, "ground motion scale must be finite, got %g", g->scale);
+    REQUIRE(g->sign == 1 || g->sign == -1, fld, "ground motion sign must be 1 or -1, got %g", g->sign);
+    REQUIRE(isfinite(g->start) && g->start >= 0, fld, "ground motion start must be >= 0 s, got %g", g->start);
+    if (g->kind == WR_MOTION_PULSE) {
+      REQUIRE(isfinite(g->amplitude), fld, "pulse amplitude must be finite, got %g", g->amplitude);
+      REQUIRE(isfinite(g->frequency) && g->frequency > 0, fld, "pulse frequency must be > 0 Hz, got %g",
+              g->frequency);
+      REQUIRE(isfinite(g->cycles) && g->cycles > 0, fld, "pulse cycles must be > 0, got %g", g->cycles);
+      REQUIRE(g->shape >= WR_PULSE_ONE_SINE && g->shape <= WR_PULSE_RICKER, fld, "unknown pulse shape");
+    } else if (!g->path[0]) {
+      REQUIRE(g->a && g->n >= 2 && isfinite(g->dt) && g->dt > 0, fld,
+              "a sampled ground motion needs >= 2 samples at a step > 0");
+    }
+  }
+  if (d->ground.h.kind != WR_MOTION_NONE || d->ground.v.kind != WR_MOTION_NONE)
+    REQUIRE(!d->attached.enabled, "ground", "ground motion with an attached mass is not modelled yet");
   if (d->attached.enabled) {
     const wr_attached_def *a = &d->attached;
     int given = isfinite(a->mass) || isfinite(a->x) || isfinite(a->y);
@@ -254,6 +278,79 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
   return WR_OK;
 }
 
+/* the ground motion's samples into the model (read from its file if it has one) */
+static wr_status load_ground(wr_model *m, wr_error *err) {
+  for (int c = 0; c < 2; ++c) {
+    wr_motion_def *g = &m->gm[c];
+    *g = c ? m->def.ground.v : m->def.ground.h;
+    const char *fld = c ? "ground.vertical" : "ground.horizontal";
+    if (g->kind == WR_MOTION_NONE) continue;
+    m->ground = 1;
+    if (g->kind != WR_MOTION_SAMPLES) continue;
+    double *a = NULL;
+    size_t n = 0;
+    double dt = 0, to = g->path[0] ? g->to_accel : 1.0;
+    if (g->path[0] && !g->csv) {
+      wr_status st = wr_at2_read(g->path, &a, &n, &dt, err);
+      if (st != WR_OK) {
+        snprintf(err->field, sizeof err->field, "%s.record", fld);
+        return st;
+      }
+    } else if (g->path[0]) {
+      wr_table t;
+      wr_status st = wr_csv_read_table(g->path, &t, err);
+      if (st == WR_OK && (t.ncols < 2 || t.nrows < 2))
+        st = wr_error_set(err, WR_ERR_DATA, "", NAN, "'%s': a ground motion CSV needs t and a columns and >= 2 rows",
+                          g->path);
+      if (st == WR_OK) {
+        n = t.nrows;
+        dt = (wr_table_at(&t, n - 1, 0) - wr_table_at(&t, 0, 0)) / (double)(n - 1);
+        a = malloc(n * sizeof *a);
+        if (!a) st = wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
+        for (size_t i = 0; st == WR_OK && i < n; ++i) {
+          double ti = wr_table_at(&t, i, 0), ai = wr_table_at(&t, i, 1);
+          double want = wr_table_at(&t, 0, 0) + (double)i * dt;
+          if (!isfinite(ti) || !isfinite(ai) || !(dt > 0) || fabs(ti - want) > 1e-6 * dt + 1e-9 * fabs(want))
+            st = wr_error_set(err, WR_ERR_DATA, "", ti, "'%s' row %zu: t = %g s: the samples must be finite and "
+                              "at one uniform step (%g s)", g->path, i + 1, ti, dt);
+          else
+            a[i] = ai;
+        }
+      }
+      wr_table_free(&t);
+      if (st != WR_OK) {
+        free(a);
+        snprintf(err->field, sizeof err->field, "%s.csv", fld);
+        return st;
+      }
+    } else {
+      n = g->n;
+      dt = g->dt;
+      a = malloc(n * sizeof *a);
+      if (!a) return wr_error_set(err, WR_ERR_NOMEM, fld, NAN, "out of memory");
+      memcpy(a, g->a, n * sizeof *a);
+    }
+    for (size_t i = 0; i < n; ++i) a[i] *= to;
+    m->gbuf[c] = a;
+    g->a = a;
+    g->n = n;
+    g->dt = dt;
+  }
+  return WR_OK;
+}
+
+void wr_model_set_time(wr_model *m, double t) {
+  if (!m->ground) return;
+  double ah = wr_motion_acc(&m->gm[0], t), av = wr_motion_acc(&m->gm[1], t);
+  double beta = m->def.pad.inclination, g = m->def.units.g;
+  /* the foundation frame is the world's turned by beta (gravity (0, -g) ->
+   * (-g sin beta, -g cos beta)); the inertial load -a_g joins gravity */
+  m->ag_h = ah;
+  m->ag_v = av;
+  m->gx = -ah * cos(beta) - (g + av) * sin(beta);
+  m->gy = ah * sin(beta) - (g + av) * cos(beta);
+}
+
 wr_status wr_model_create(const wr_model_def *def, wr_model **out, wr_error *err) {
   wr_error_clear(err);
   if (!def || !out) return wr_error_set(err, WR_ERR_INPUT, "", NAN, "null argument");
@@ -264,8 +361,10 @@ wr_status wr_model_create(const wr_model_def *def, wr_model **out, wr_error *err
   if (!m) return wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
   m->def = *def;
   double beta = def->pad.inclination, g = def->units.g;
-  m->gx = -g * sin(beta);
-  m->gy = -g * cos(beta);
+  m->gx = m->gx0 = -g * sin(beta);
+  m->gy = m->gy0 = -g * cos(beta);
+  st = load_ground(m, err);
+  if (st != WR_OK) goto fail;
   st = wr_foundation_build(m, err);
   if (st != WR_OK) goto fail;
   /* the upright rest pose, with the tendons pulling exactly F_PT; it defines
@@ -295,6 +394,9 @@ wr_status wr_model_create(const wr_model_def *def, wr_model **out, wr_error *err
   double aL = atan2(b->half_width + b->cg_x, b->cg_y), aR = atan2(b->half_width - b->cg_x, b->cg_y);
   m->theta_over_pos = aL - beta + 0.25 * aL;
   m->theta_over_neg = aR + beta + 0.25 * aR;
+  /* under a ground motion a body can come back from beyond its static
+   * tipping angle: it has overturned when it lies past pi/2 (docs/ground.md) */
+  if (m->ground) m->theta_over_pos = m->theta_over_neg = M_PI / 2;
   *out = m;
   return WR_OK;
 fail:
@@ -304,6 +406,8 @@ fail:
 
 void wr_model_destroy(wr_model *m) {
   if (!m) return;
+  free(m->gbuf[0]);
+  free(m->gbuf[1]);
   wr_foundation_free(&m->fnd);
   wr_flex_free(&m->flx);
   free(m->colptr);

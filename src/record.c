@@ -207,6 +207,11 @@ static wr_status read_csv(const char *path, wr_table *tab, wr_error *err) {
   return c.st;
 }
 
+wr_status wr_csv_read_table(const char *path, wr_table *tab, wr_error *err) {
+  wr_table_init(tab);
+  return read_csv(path, tab, err);
+}
+
 /* ---- .mat via libmatio ---------------------------------------------------- */
 /* Every real numeric vector of the file is a channel named after its
  * variable; a char variable NAME_unit gives its unit (else none: the case's

@@ -21,15 +21,19 @@
 #include "winkrock/series.h"
 
 enum { Q_PAD = 0, Q_FRICTION = 1, Q_BODY = 2, Q_YIELD = 3, Q_MODAL = 4, Q_ATTACHED = 5,
-       Q_FALLING = 6, Q_PLASTIC = 7, NQ = 8 };
+       Q_FALLING = 6, Q_PLASTIC = 7, Q_INPUT = 8, NQ = 9 };
+/* Q_INPUT is the work of the ground motion's inertial load (docs/ground.md),
+ * not a dissipation: the balance takes it apart */
 
 typedef struct run_ctx {
   const wr_model *m;
+  wr_model *mut;      /* the same model: its effective gravity follows the ground (set_time) */
   char last_msg[400];
 } run_ctx;
 
 static int res_fn(realtype t, N_Vector yy, N_Vector yp, N_Vector rr, void *ud) {
   const run_ctx *c = ud;
+  wr_model_set_time(c->mut, t);
   return wr_dae_residual(c->m, N_VGetArrayPointer(yy), N_VGetArrayPointer(yp),
                          N_VGetArrayPointer(rr));
 }
@@ -38,6 +42,7 @@ static int jac_fn(realtype t, realtype cj, N_Vector yy, N_Vector yp, N_Vector rr
                   void *ud, N_Vector t1, N_Vector t2, N_Vector t3) {
   const run_ctx *c = ud;
   const wr_model *m = c->m;
+  wr_model_set_time(c->mut, t);
   sunindextype *cp = SUNSparseMatrix_IndexPointers(J), *ri = SUNSparseMatrix_IndexValues(J);
   double *data = SUNSparseMatrix_Data(J);
   for (long i = 0; i <= m->neq; ++i) cp[i] = m->colptr[i];
@@ -147,6 +152,11 @@ static int quad_fn(realtype t, N_Vector yy, N_Vector yp, N_Vector rq, void *ud) 
   q[Q_ATTACHED] = ae.power;
   q[Q_FALLING] = wr_falling_power(c->m, y);
   q[Q_PLASTIC] = fe.power_plastic;
+  /* the ground's inertial load -a_g on the body's momentum (rigid + modal) */
+  wr_model_set_time(c->mut, t);
+  double px, py;
+  wr_model_momentum(c->m, y, &px, &py);
+  q[Q_INPUT] = -((c->m->gx0 - c->m->gx) * px + (c->m->gy0 - c->m->gy) * py);
   return 0;
 }
 
@@ -160,7 +170,7 @@ enum {
   C_T, C_TH, C_OM, C_TOP, C_DRIFT, C_BX, C_BY, C_CL, C_NA, C_NALED, C_COP, C_ROT,
   C_FH, C_FV, C_FT, C_MB, C_EK, C_EG, C_ESN, C_EST, C_ETD, C_EMOD, C_DPAD, C_DFR, C_DBODY,
   C_DYLD, C_DMOD, C_EATT, C_DATT, C_DFALL, C_TOPF, C_RELROT, C_ETOT, C_BAL, C_PSTRESS, C_PSET,
-  C_DPLAST, C_NFIXED
+  C_DPLAST, C_WIN, C_AGX, C_AGY, C_NFIXED
 };
 
 /* the solver log: IDA's counters at each output time, cumulative from t = 0 */
@@ -235,6 +245,11 @@ static void setup_columns(const wr_model *m, wr_table *t) {
   wr_table_add_col(t, "peak_stress", u->stress);
   wr_table_add_col(t, "pad_set", u->length);
   wr_table_add_col(t, "D_pad_plastic", fl);
+  char acc[WR_NAME_LEN];
+  snprintf(acc, sizeof acc, "%s/s^2", u->length);
+  wr_table_add_col(t, "W_input", fl);
+  wr_table_add_col(t, "ag_x", acc);
+  wr_table_add_col(t, "ag_y", acc);
   for (int i = 0; i < m->def.n_sensors; ++i) {
     char nm[WR_NAME_LEN];
     snprintf(nm, sizeof nm, "%s_dx", m->def.sensors[i].name);
@@ -372,8 +387,12 @@ static void fill_row(const wr_model *m, const rest_state *rest, double t, const 
   row[C_ETOT] =
       row[C_EK] + row[C_EG] + row[C_ESN] + row[C_EST] + row[C_ETD] + row[C_EMOD] + row[C_EATT];
   double dissipated = 0;
-  for (int j = 0; j < NQ; ++j) dissipated += q[j];
-  row[C_BAL] = row[C_ETOT] + dissipated - E0;
+  for (int j = 0; j < NQ; ++j)
+    if (j != Q_INPUT) dissipated += q[j];
+  row[C_WIN] = q[Q_INPUT];
+  row[C_AGX] = m->ag_h;
+  row[C_AGY] = m->ag_v;
+  row[C_BAL] = row[C_ETOT] + dissipated - E0 - q[Q_INPUT];
   for (int j = 0; j < m->flx.n; ++j) row[C_NFIXED + 2 * m->def.n_sensors + j] = y[m->flx.off + 2 * j];
   /* tendons: base forces include them; r_PT = elongation / (b theta) (Eq 4-16) */
   int base = C_NFIXED + 2 * m->def.n_sensors + m->flx.n;
@@ -452,7 +471,7 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
   SUNLinearSolver LS = NULL;
   void *mem = NULL;
   double *row = NULL;
-  run_ctx rc = {.m = m};
+  run_ctx rc = {.m = m, .mut = m};
   double t0w = wall_now();
   long neq = m->neq;
 
@@ -488,8 +507,14 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
   }
   double *y = N_VGetArrayPointer(yy), *ypd = N_VGetArrayPointer(yp);
   wr_static_solution sol;
+  wr_model_set_time(m, -1.0); /* the static state under gravity alone: the ground at rest */
   st = wr_static_initial(m, m->def.initial.drift, y, ypd, &sol, err);
   if (st == WR_OK) st = wr_flex_initial(m, sol.jack_is_couple ? 0.0 : sol.jack, y, ypd, err);
+  if (st == WR_OK && m->ground) {
+    /* released into the ground's motion at t = 0: its acceleration then */
+    wr_model_set_time(m, 0.0);
+    st = wr_dae_accelerations(m, y, ypd, err);
+  }
   if (st != WR_OK) goto cleanup;
 
   /* upright rest on the springs: reference for displacements and energies */
@@ -567,7 +592,7 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
   IDA_CHECK(IDAQuadSStolerances(mem, sd->rtol, 1e-6 * r->stats.energy_ref), "IDAQuadSStolerances");
 
   long nout = (long)ceil(sd->duration * sd->output_rate - 1e-9);
-  double tret = 0.0, maxbal = 0.0;
+  double tret = 0.0, maxbal = 0.0, win_max = 0.0;
   for (long k = 1; k <= nout; ++k) {
     double tout = fmin(k / sd->output_rate, sd->duration);
     int flag = IDASolve(mem, tout, &tret, yy, yp, IDA_NORMAL);
@@ -587,9 +612,13 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
       st = wr_error_set(err, WR_ERR_SOLVER, "", tret, "IDAGetQuad failed at t = %.6g s", tret);
       break;
     }
+    wr_model_set_time(m, tret);
     fill_row(m, &rest, tret, y, ypd, qv, E0, row);
-    /* a balance that is not finite is the worst, not skipped (fmax drops a NaN) */
-    double bal = fabs(row[C_BAL]) / r->stats.energy_ref;
+    /* a balance that is not finite is the worst, not skipped (fmax drops a NaN);
+     * relative (below) to the larger of the energy released and the largest
+     * input work of a ground motion */
+    win_max = fmax(win_max, fabs(row[C_WIN]));
+    double bal = fabs(row[C_BAL]);
     maxbal = isfinite(bal) ? fmax(maxbal, bal) : INFINITY;
     if (row[C_PSTRESS] > r->stats.peak_stress) {
       r->stats.peak_stress = row[C_PSTRESS];
@@ -606,15 +635,23 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
       break;
     }
     if (flag == IDA_ROOT_RETURN) {
+      /* impacts before it: sign changes of theta in the rows so far */
+      int impacts = 0;
+      for (size_t i = 1; i < r->series.nrows; ++i)
+        impacts += wr_table_at(&r->series, i, C_TH) * wr_table_at(&r->series, i - 1, C_TH) < 0;
       st = wr_error_set(err, WR_OVERTURNED, "", tret,
-                        "the body overturned at t = %.4f s (theta = %.4f rad, past the tipping "
-                        "angle)",
-                        tret, y[Y_TH]);
+                        "the body overturned at t = %.4f s toward %s (theta = %.4f rad, past %s), %s", tret,
+                        y[Y_TH] > 0 ? "-x" : "+x", y[Y_TH],
+                        m->ground ? "pi/2: under a ground motion it may come back from beyond its tipping angle"
+                                  : "the tipping angle",
+                        impacts ? "after an impact" : "without an impact");
+      r->overturn_impacts = impacts;
       break;
     }
   }
   r->t_end = tret;
-  r->stats.max_balance_error = maxbal;
+  r->stats.energy_ref = fmax(r->stats.energy_ref, win_max);
+  r->stats.max_balance_error = maxbal / r->stats.energy_ref;
   IDAGetNumSteps(mem, &r->stats.steps);
   IDAGetNumResEvals(mem, &r->stats.res_evals);
   IDAGetNumJacEvals(mem, &r->stats.jac_evals);
@@ -623,6 +660,7 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
   IDAGetNumNonlinSolvConvFails(mem, &r->stats.conv_fails);
 
 cleanup:
+  wr_model_set_time(m, -1.0); /* gravity alone again (static solutions after the run) */
   r->stats.nnz = m->nnz;
   r->stats.neq = neq;
   r->stats.wall_seconds = wall_now() - t0w;

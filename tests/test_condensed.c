@@ -194,6 +194,14 @@ int main(void) {
     snprintf(path, sizeof path, "%s/%s", dir, names[i]);
     wr_model_def d = load_case_def(path);
     d.solver.duration = DURATION;
+    if (d.ground.h.kind != WR_MOTION_NONE) {
+      /* a record's first second is below its rocking: this release contract
+       * (peaks, T/4, COR of free decay) does not apply; test_ground compares
+       * the two formulations over the record */
+      printf("     %s: a ground motion, compared in test_ground\n", names[i]);
+      free(names[i]);
+      continue;
+    }
     compare(names[i], &d);
     free(names[i]);
   }

@@ -22,6 +22,7 @@
 
 #include <stddef.h>
 
+#include "winkrock/ground.h"
 #include "winkrock/status.h"
 #include "winkrock/table.h"
 
@@ -245,6 +246,7 @@ typedef struct wr_model_def {
   double mfrm_r;         /* MFRM recovery r' (Eq 3-25) */
   double r_pt;           /* r_PT for the modified SRM-CR (Eq 4-16/4-17); <= 0: the Winkler
                             model's static value at the initial drift (compare) */
+  wr_ground_def ground;  /* ground motion (include/winkrock/ground.h); none by default */
   char name[64];
 } wr_model_def;
 wr_model_def wr_default_model_def(void);
@@ -279,6 +281,7 @@ typedef struct wr_result {
                           to see where a run spends its steps (docs/performance.md) */
   wr_stats stats;
   double t_end;      /* last time reached */
+  int overturn_impacts; /* WR_OVERTURNED: the sign changes of theta before it (0: without an impact) */
 } wr_result;
 void wr_result_free(wr_result *r);
 

@@ -135,6 +135,10 @@ double wr_theta_from_top(double u, double y_s, double b);
  * 'A' angle, 'L' length, 'F' force. */
 int wr_unit_factor(const char *unit, char kind, wr_unit_system sys, double *factor);
 
+/* A CSV file (libcsv) as a table: a header "name [unit]" per column, '#'
+ * comment lines and blank lines skipped.  Errors name the file and line. */
+wr_status wr_csv_read_table(const char *path, wr_table *tab, wr_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -1,0 +1,230 @@
+/* Ground motion (issue 14; docs/ground.md).  Independent answers:
+ *  - the PEER records' own headers and values (El Centro 1940, 8F10.5; Northridge
+ *    Arleta, E-format): NPTS, DT, first and last samples; bad files named;
+ *  - the pulses' closed forms (one-sine, Ricker's peak);
+ *  - rocking initiation: a horizontal acceleration ramped to 0.95 g tan(alpha)
+ *    and held leaves the Winkler body at the static tilt of a rigid base on the
+ *    bed under the load M a at the CG (closed form below); at 1.05 g tan(alpha)
+ *    it rocks;
+ *  - energy: on El Centro the balance with the input work closes to 1e-3 of
+ *    the input work; the same samples given as a CSV give the same run;
+ *  - overturning: a one-sine pulse of 3 g tan(alpha) at 2 Hz overturns System 1
+ *    (status, time, direction); one of 6 g tan(alpha) takes it past its tipping
+ *    angle alpha and it comes back (the non-monotonic overturning spectrum of
+ *    Zhang & Makris 2001, here on the Winkler model). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+#include "common.h"
+#include "winkrock/ground.h"
+
+static double max_abs_theta(const wr_result *r, double *t_at) {
+  int ct = wr_table_col(&r->series, "theta");
+  double m = 0;
+  for (size_t i = 0; i < r->series.nrows; ++i) {
+    double v = fabs(wr_table_at(&r->series, i, ct));
+    if (v > m) {
+      m = v;
+      if (t_at) *t_at = wr_table_at(&r->series, i, 0);
+    }
+  }
+  return m;
+}
+
+static wr_status run_def(const wr_model_def *d, wr_result *r, wr_error *err) {
+  wr_model *m;
+  wr_status st = wr_model_create(d, &m, err);
+  if (st != WR_OK) {
+    memset(r, 0, sizeof *r);
+    return st;
+  }
+  st = wr_model_run(m, r, err);
+  wr_model_destroy(m);
+  return st;
+}
+
+int main(void) {
+  /* ---- records ---- */
+  {
+    double *a;
+    size_t n;
+    double dt;
+    wr_error err;
+    CHECK_TRUE(wr_at2_read("cases/ground/elCentro.AT2", &a, &n, &dt, &err) == WR_OK, "El Centro read");
+    CHECK_TRUE(n == 1559 && fabs(dt - 0.02) < 1e-12, "El Centro: NPTS 1559, DT 0.02 s (its header)");
+    CHECK_TRUE(a[0] == 0.00630 && a[1] == 0.00364 && a[8] == -0.00128 && a[n - 2] == -0.00006 && a[n - 1] == 0.0,
+               "El Centro: 8F10.5 rows, first, ninth and last values as printed");
+    free(a);
+    CHECK_TRUE(wr_at2_read("cases/ground/ARL360.at2", &a, &n, &dt, &err) == WR_OK, "Arleta read");
+    CHECK_TRUE(n == 2000 && fabs(dt - 0.02) < 1e-12 && a[0] == 0.1297983E-02 && a[n - 1] == -.1822073E-03,
+               "Arleta: NPTS 2000, DT 0.02 s, E-format first and last values");
+    free(a);
+    const char *bad[][2] = {
+        {"h1\nh2\nh3\nNPTS=    5, DT= .01 SEC\n 0.1 0.2 0.3 0.4\n", "4 values, NPTS says 5"},
+        {"h1\nh2\nh3\nNPTS=    3, DT= .01 SEC\n 0.1 0.2 0.3 0.4\n", "more values than NPTS"},
+        {"h1\nh2\nh3\n 0.1 0.2 0.3 0.4\n", "no 'NPTS= n, DT= dt'"},
+        {"h1\nh2\nh3\nNPTS= 3, DT= .01\n 0.1 zz 0.3\n", "is not a number"},
+        {"h1\nh2\n", "4 header lines"},
+    };
+    for (int k = 0; k < 5; ++k) {
+      char path[] = "/tmp/wr_test_ground_XXXXXX";
+      int fd = mkstemp(path);
+      FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
+      if (!f) return 1;
+      fputs(bad[k][0], f);
+      fclose(f);
+      wr_status st = wr_at2_read(path, &a, &n, &dt, &err);
+      char what[700];
+      snprintf(what, sizeof what, "a bad record is refused, naming it: \"%s\" (%.500s)", bad[k][1], err.message);
+      CHECK_TRUE(st == WR_ERR_DATA && strstr(err.message, bad[k][1]) && strstr(err.message, path), what);
+      remove(path);
+    }
+  }
+  /* ---- pulses ---- */
+  {
+    wr_motion_def m = wr_default_motion_def();
+    m.kind = WR_MOTION_PULSE;
+    m.shape = WR_PULSE_ONE_SINE;
+    m.amplitude = 100;
+    m.frequency = 2;
+    m.start = 0.5;
+    CHECK_NEAR(wr_motion_acc(&m, 0.5 + 0.1), 100 * sin(2 * M_PI * 2 * 0.1), 1e-12, "one-sine a_p sin(w t')");
+    CHECK_NEAR(wr_motion_acc(&m, 0.4), 0.0, 0.0, "nothing before the start");
+    CHECK_NEAR(wr_motion_acc(&m, 1.01), 0.0, 0.0, "nothing after one cycle");
+    m.shape = WR_PULSE_RICKER;
+    CHECK_NEAR(wr_motion_acc(&m, 0.5 + 0.5), 100.0, 1e-12, "Ricker: its peak a_p at t' = 1/f");
+  }
+  wr_model_def base = load_case_def("cases/system1_free_3pct.yaml");
+  base.initial.drift = 0.0;
+  wr_rigid_props rp = wr_body_rigid_props(&base.body, base.units.g);
+  double g = base.units.g, ga = g * tan(rp.alpha);
+  /* ---- initiation: a ramp to 0.95 g tan(alpha), held ---- */
+  {
+    static double acc[400];
+    double dt = 0.01;
+    for (int i = 0; i < 400; ++i) acc[i] = (i * dt < 1.5 ? i * dt / 1.5 : 1.0) * 0.95 * ga;
+    wr_model_def d = base;
+    d.ground.h.kind = WR_MOTION_SAMPLES;
+    d.ground.h.a = acc;
+    d.ground.h.n = 400;
+    d.ground.h.dt = dt;
+    d.solver.duration = 3.5;
+    /* a body damping that settles the ramp's rocking transient by the
+     * evaluation (ALPHA 0.5/s decays it over 4 s; it does not act at rest) */
+    d.body.rayleigh_alpha = 10.0;
+    wr_result r;
+    wr_error err;
+    wr_status st = run_def(&d, &r, &err);
+    CHECK_TRUE(st == WR_OK, "0.95 g tan(alpha): runs");
+    /* closed form: the body tips toward -x (the load -M a at the CG); with
+     * contact a = sqrt(2W/(k_w th)) from the corner, the bed's resultant W
+     * sits a/3 from it, and moments about the base centre give
+     *   W (b - a/3) = M a_g h + W h th      (h the CG height; P-Delta) */
+    double W = d.body.mass * g, b = d.body.half_width, h = d.body.cg_y;
+    double kw = d.pad.modulus * d.pad.depth / d.pad.thickness, F = d.body.mass * 0.95 * ga;
+    double lo = 1e-12, hi = 0.1;
+    for (int it = 0; it < 200; ++it) {
+      double th = sqrt(lo * hi), a = sqrt(2 * W / (kw * th));
+      if (W * (b - a / 3) - F * h - W * h * th < 0) lo = th; else hi = th;
+    }
+    double th_ex = sqrt(lo * hi);
+    int ct = wr_table_col(&r.series, "theta");
+    double mean = 0;
+    int nm = 0;
+    for (size_t i = 0; i < r.series.nrows; ++i)
+      if (wr_table_at(&r.series, i, 0) > 3.0) mean += wr_table_at(&r.series, i, ct), ++nm;
+    mean /= nm > 0 ? nm : 1;
+    printf("     0.95 g tan(alpha): tilt %.6g rad (closed form %.6g), max |theta| %.3g rad\n", mean, th_ex,
+           max_abs_theta(&r, NULL));
+    CHECK_REL(mean, th_ex, 5e-3, "0.95 g tan(alpha): the static tilt W(b - a/3) = M a h + W h th (0.5%)");
+    CHECK_TRUE(max_abs_theta(&r, NULL) < 0.05 * rp.alpha, "0.95 g tan(alpha): no rocking (|theta| < 0.05 alpha)");
+    wr_result_free(&r);
+    for (int i = 0; i < 400; ++i) acc[i] *= 1.05 / 0.95;
+    d.body.rayleigh_alpha = base.body.rayleigh_alpha;
+    st = run_def(&d, &r, &err);
+    double mx = max_abs_theta(&r, NULL);
+    printf("     1.05 g tan(alpha): status %s, max |theta| %.3g rad\n", wr_status_name(st), mx);
+    CHECK_TRUE((st == WR_OK || st == WR_OVERTURNED) && mx > 0.5 * rp.alpha, "1.05 g tan(alpha): it rocks (past alpha/2)");
+    wr_result_free(&r);
+  }
+  /* ---- El Centro: energy with the input work; the same samples as a CSV ---- */
+  {
+    wr_model_def d = base;
+    d.ground.h = wr_default_motion_def();
+    d.ground.h.kind = WR_MOTION_SAMPLES;
+    snprintf(d.ground.h.path, sizeof d.ground.h.path, "cases/ground/elCentro.AT2");
+    d.ground.h.to_accel = g;
+    d.solver.duration = 8.0;
+    wr_result r;
+    wr_error err;
+    CHECK_TRUE(run_def(&d, &r, &err) == WR_OK, "El Centro x 1: runs");
+    double t1, m1 = max_abs_theta(&r, &t1);
+    int cw = wr_table_col(&r.series, "W_input");
+    double win = wr_table_at(&r.series, r.series.nrows - 1, cw);
+    printf("     El Centro: max |theta| %.4f rad at %.2f s, input work %.4g kip in, balance %.3g\n", m1, t1, win,
+           r.stats.max_balance_error);
+    CHECK_TRUE(r.stats.max_balance_error < 1e-3 && win > 0, "El Centro: balance with the input work below 1e-3 of it");
+    CHECK_TRUE(m1 > 0.05 * rp.alpha && m1 < rp.alpha, "El Centro x 1: it rocks and does not overturn");
+    wr_result_free(&r);
+    /* the same samples as a CSV (t [s], a [g]) */
+    double *a;
+    size_t n;
+    double dt;
+    wr_at2_read("cases/ground/elCentro.AT2", &a, &n, &dt, &err);
+    char path[] = "/tmp/wr_test_ground_XXXXXX";
+    int fd = mkstemp(path);
+    FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
+    if (!f) return 1;
+    fprintf(f, "t [s],a [g]\n");
+    for (size_t i = 0; i < n; ++i) fprintf(f, "%.10g,%.10g\n", i * dt, a[i]);
+    fclose(f);
+    free(a);
+    snprintf(d.ground.h.path, sizeof d.ground.h.path, "%s", path);
+    d.ground.h.csv = 1;
+    CHECK_TRUE(run_def(&d, &r, &err) == WR_OK, "El Centro as a CSV: runs");
+    double m2 = max_abs_theta(&r, NULL);
+    CHECK_REL(m2, m1, 1e-9, "El Centro: the CSV of the same samples gives the same peak");
+    wr_result_free(&r);
+    remove(path);
+    /* the two formulations under the record (test_condensed's contract is
+     * for releases; a record's first second is below its rocking) */
+    d.solver.formulation = d.solver.formulation == WR_FORMULATION_FULL ? WR_FORMULATION_CONDENSED : WR_FORMULATION_FULL;
+    snprintf(d.ground.h.path, sizeof d.ground.h.path, "cases/ground/elCentro.AT2");
+    d.ground.h.csv = 0;
+    CHECK_TRUE(run_def(&d, &r, &err) == WR_OK, "El Centro, the other formulation: runs");
+    double t3, m3 = max_abs_theta(&r, &t3);
+    printf("     El Centro, the other formulation: max |theta| %.6f rad at %.3f s (%.6f at %.3f)\n", m3, t3, m1, t1);
+    CHECK_REL(m3, m1, 5e-3, "El Centro: full and condensed peaks within 0.5%");
+    wr_result_free(&r);
+  }
+  /* ---- overturning and coming back ---- */
+  {
+    wr_model_def d = base;
+    d.ground.h = wr_default_motion_def();
+    d.ground.h.kind = WR_MOTION_PULSE;
+    d.ground.h.shape = WR_PULSE_ONE_SINE;
+    d.ground.h.frequency = 2.0;
+    d.ground.h.amplitude = 3 * ga;
+    d.solver.duration = 4.0;
+    wr_result r;
+    wr_error err;
+    wr_status st = run_def(&d, &r, &err);
+    printf("     one-sine 3 g tan(alpha), 2 Hz: %s (%s)\n", wr_status_name(st), err.message);
+    CHECK_TRUE(st == WR_OVERTURNED && err.time > 0.5 && strstr(err.message, "pi/2") &&
+                   (strstr(err.message, "-x") || strstr(err.message, "+x")),
+               "one-sine 3 g tan(alpha): WR_OVERTURNED, its time and direction");
+    CHECK_TRUE(r.series.nrows > 100 && fabs(wr_table_at(&r.series, r.series.nrows - 1, 0) - err.time) < 2e-3,
+               "overturned: the series up to that time is kept");
+    wr_result_free(&r);
+    d.ground.h.amplitude = 6 * ga;
+    st = run_def(&d, &r, &err);
+    double mx = max_abs_theta(&r, NULL);
+    printf("     one-sine 6 g tan(alpha): %s, max |theta| %.4f rad (alpha %.4f)\n", wr_status_name(st), mx, rp.alpha);
+    CHECK_TRUE(st == WR_OK && mx > rp.alpha, "one-sine 6 g tan(alpha): past alpha and back (no overturning)");
+    wr_result_free(&r);
+  }
+  CHECK_DONE();
+}
