@@ -504,6 +504,21 @@ static int rigid_model_def(const wr_model_def *d, const char *name, wr_rigid_def
   return 0;
 }
 
+/* the case's ground motion into a rigid model's definition: its samples read
+ * into gm/buf (the caller frees buf[0], buf[1]); 0, or -1 after printing */
+static int rigid_ground(const wr_model_def *d, wr_rigid_def *rd, wr_motion_def gm[2], double *buf[2]) {
+  buf[0] = buf[1] = NULL;
+  wr_error e;
+  if (wr_motion_load(&d->ground.h, "ground.horizontal", &gm[0], &buf[0], &e) != WR_OK ||
+      wr_motion_load(&d->ground.v, "ground.vertical", &gm[1], &buf[1], &e) != WR_OK) {
+    cli_error(&e);
+    return -1;
+  }
+  rd->ground_h = gm[0].kind != WR_MOTION_NONE ? &gm[0] : NULL;
+  rd->ground_v = gm[1].kind != WR_MOTION_NONE ? &gm[1] : NULL;
+  return 0;
+}
+
 /* --plot after a command: its exit status unless the run was clean and the
  * figures failed (EXIT_PLOT).  FIGURE and INPUT are wrplot's arguments. */
 static int with_plot(int code, int plot, const char *figure, const char *input, const char *outdir) {
@@ -534,17 +549,17 @@ static int cmd_run(int argc, char **argv) {
     series = r.series;
   } else {
     wr_rigid_def rd;
-    if (c.model.ground.h.kind != WR_MOTION_NONE || c.model.ground.v.kind != WR_MOTION_NONE) {
-      fprintf(stderr, "winkrock: error: the rigid models do not run under a ground motion yet (issue 14): "
-                      "use --model winkler [field: ground]\n");
-      return EXIT_USAGE;
-    }
     if (rigid_model_def(&c.model, o.model, &rd) != 0) {
       fprintf(stderr, "winkrock: unknown model '%s' (winkler, srm, srm-linear, mfrm, srm-cr, "
                       "srm-cr-linear, srm-cr-rpt, srm-cr-scor)\n", o.model);
       return EXIT_USAGE;
     }
+    wr_motion_def gm[2];
+    double *gbuf[2];
+    if (rigid_ground(&c.model, &rd, gm, gbuf) != 0) return EXIT_IO;
     st = wr_rigid_run(&rd, &series, &err);
+    free(gbuf[0]);
+    free(gbuf[1]);
   }
   char path[1200];
   snprintf(path, sizeof path, "%s/%s_series.csv", dir, mname);
@@ -636,12 +651,7 @@ static int cmd_compare(int argc, char **argv) {
   wr_status st[NM];
   int have[NM] = {1, 1, cr || d->mfrm_c > 0, cr, flex};
   int gm = d->ground.h.kind != WR_MOTION_NONE || d->ground.v.kind != WR_MOTION_NONE;
-  if (gm) {
-    /* the rigid models do not take a ground motion yet (issue 14): only the Winkler model(s) */
-    fprintf(stderr, "winkrock: compare: the rigid models (SRM, MFRM, SRM-CR) do not run under a ground motion yet; "
-                    "the Winkler model alone\n");
-    have[1] = have[2] = have[3] = 0;
-  }
+
   wr_error err[NM];
   wr_result r;
   memset(&r, 0, sizeof r);
@@ -666,7 +676,12 @@ static int cmd_compare(int argc, char **argv) {
     wr_rigid_def rd;
     rigid_model_def(d, names[k], &rd);
     if (!strcmp(names[k], "srm-cr-rpt")) rpt_used = rd.r_pt;
+    wr_motion_def gmk[2];
+    double *gbuf[2];
+    if (rigid_ground(d, &rd, gmk, gbuf) != 0) return EXIT_IO;
     st[k] = wr_rigid_run(&rd, &series[k], &err[k]);
+    free(gbuf[0]);
+    free(gbuf[1]);
   }
   for (int k = 0; k < NM; ++k) {
     memset(&an[k], 0, sizeof an[k]);
@@ -693,13 +708,16 @@ static int cmd_compare(int argc, char **argv) {
     printf("\nWinkler model vs Housner's SRM (nonlinear Eq 2-6, COR %.4f%s)%s\n", cor,
            d->cor_rigid > 0 ? " from the case" : " from Eq 2-15",
            have[2] ? " vs MFRM (Eq 3-24..3-30)" : "");
-    printf("linear closed forms: T/4 by Eq %s for the SRM peak, peak by Eq 3-7 (level base)\n\n",
-           d->pad.inclination != 0 ? "3-10" : "2-12");
+    if (gm)
+      printf("under the ground motion (docs/ground.md): the free-decay closed forms do not apply\n\n");
+    else
+      printf("linear closed forms: T/4 by Eq %s for the SRM peak, peak by Eq 3-7 (level base)\n\n",
+             d->pad.inclination != 0 ? "3-10" : "2-12");
   }
   printf(" half |");
   for (int k = 0; k < NM; ++k)
     if (have[k]) printf(" %12s  T/4 [s] |", labels[k]);
-  printf(cr ? "  Eq 4-15 T/4\n" : " Eq 3-7 peak  Eq 2-12/3-10 T/4\n");
+  printf(gm ? "\n" : (cr ? "  Eq 4-15 T/4\n" : " Eq 3-7 peak  Eq 2-12/3-10 T/4\n"));
   double a0 = d->initial.drift / p.alpha;
   for (size_t i = 0; i < 16; ++i) {
     int any = 0;
@@ -714,7 +732,9 @@ static int cmd_compare(int argc, char **argv) {
         printf(" %12s  %7s |", "-", "-");
     }
     double srm_pk = an[1].ok && i < an[1].s.n_half ? fabs(an[1].s.half[i].theta_peak) : NAN;
-    if (cr) {
+    if (gm) {
+      printf("\n");
+    } else if (cr) {
       double bpt = p.R * sin(p.alpha);
       printf("  %10.4f\n", wr_srm_cr_quarter_period(p.I_o, p.mass, d->units.g, p.R, p.alpha, r1.k_pt,
                                                      r1.f_pt, bpt, 1.0, srm_pk));

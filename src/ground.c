@@ -1,5 +1,6 @@
 /* Ground motion: records and pulses (include/winkrock/ground.h, docs/ground.md). */
 #include "winkrock/ground.h"
+#include "winkrock/record.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -136,5 +137,62 @@ done:
   *a_out = a;
   *n_out = n;
   *dt_out = dt;
+  return WR_OK;
+}
+
+wr_status wr_motion_load(const wr_motion_def *in, const char *field, wr_motion_def *out, double **owned,
+                         wr_error *err) {
+  *out = *in;
+  *owned = NULL;
+  if (in->kind != WR_MOTION_SAMPLES) return WR_OK;
+  double *a = NULL;
+  size_t n = 0;
+  double dt = 0, to = in->path[0] ? in->to_accel : 1.0;
+  if (in->path[0] && !in->csv) {
+    wr_status st = wr_at2_read(in->path, &a, &n, &dt, err);
+    if (st != WR_OK) {
+      snprintf(err->field, sizeof err->field, "%s.record", field);
+      return st;
+    }
+  } else if (in->path[0]) {
+    wr_table t;
+    wr_status st = wr_csv_read_table(in->path, &t, err);
+    if (st == WR_OK && (t.ncols < 2 || t.nrows < 2))
+      st = wr_error_set(err, WR_ERR_DATA, "", NAN, "'%s': a ground motion CSV needs t and a columns and >= 2 rows",
+                        in->path);
+    if (st == WR_OK) {
+      n = t.nrows;
+      dt = (wr_table_at(&t, n - 1, 0) - wr_table_at(&t, 0, 0)) / (double)(n - 1);
+      a = malloc(n * sizeof *a);
+      if (!a) st = wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
+      for (size_t i = 0; st == WR_OK && i < n; ++i) {
+        double ti = wr_table_at(&t, i, 0), ai = wr_table_at(&t, i, 1);
+        double want = wr_table_at(&t, 0, 0) + (double)i * dt;
+        if (!isfinite(ti) || !isfinite(ai) || !(dt > 0) || fabs(ti - want) > 1e-6 * dt + 1e-9 * fabs(want))
+          st = wr_error_set(err, WR_ERR_DATA, "", ti,
+                            "'%s' row %zu: t = %g s: the samples must be finite and at one uniform step (%g s)",
+                            in->path, i + 1, ti, dt);
+        else
+          a[i] = ai;
+      }
+    }
+    wr_table_free(&t);
+    if (st != WR_OK) {
+      free(a);
+      snprintf(err->field, sizeof err->field, "%s.csv", field);
+      return st;
+    }
+  } else {
+    n = in->n;
+    dt = in->dt;
+    a = malloc(n * sizeof *a);
+    if (!a) return wr_error_set(err, WR_ERR_NOMEM, field, NAN, "out of memory");
+    memcpy(a, in->a, n * sizeof *a);
+  }
+  for (size_t i = 0; i < n; ++i) a[i] *= to;
+  *owned = a;
+  out->a = a;
+  out->n = n;
+  out->dt = dt;
   return WR_OK;
 }

@@ -281,60 +281,10 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
 /* the ground motion's samples into the model (read from its file if it has one) */
 static wr_status load_ground(wr_model *m, wr_error *err) {
   for (int c = 0; c < 2; ++c) {
-    wr_motion_def *g = &m->gm[c];
-    *g = c ? m->def.ground.v : m->def.ground.h;
-    const char *fld = c ? "ground.vertical" : "ground.horizontal";
-    if (g->kind == WR_MOTION_NONE) continue;
-    m->ground = 1;
-    if (g->kind != WR_MOTION_SAMPLES) continue;
-    double *a = NULL;
-    size_t n = 0;
-    double dt = 0, to = g->path[0] ? g->to_accel : 1.0;
-    if (g->path[0] && !g->csv) {
-      wr_status st = wr_at2_read(g->path, &a, &n, &dt, err);
-      if (st != WR_OK) {
-        snprintf(err->field, sizeof err->field, "%s.record", fld);
-        return st;
-      }
-    } else if (g->path[0]) {
-      wr_table t;
-      wr_status st = wr_csv_read_table(g->path, &t, err);
-      if (st == WR_OK && (t.ncols < 2 || t.nrows < 2))
-        st = wr_error_set(err, WR_ERR_DATA, "", NAN, "'%s': a ground motion CSV needs t and a columns and >= 2 rows",
-                          g->path);
-      if (st == WR_OK) {
-        n = t.nrows;
-        dt = (wr_table_at(&t, n - 1, 0) - wr_table_at(&t, 0, 0)) / (double)(n - 1);
-        a = malloc(n * sizeof *a);
-        if (!a) st = wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
-        for (size_t i = 0; st == WR_OK && i < n; ++i) {
-          double ti = wr_table_at(&t, i, 0), ai = wr_table_at(&t, i, 1);
-          double want = wr_table_at(&t, 0, 0) + (double)i * dt;
-          if (!isfinite(ti) || !isfinite(ai) || !(dt > 0) || fabs(ti - want) > 1e-6 * dt + 1e-9 * fabs(want))
-            st = wr_error_set(err, WR_ERR_DATA, "", ti, "'%s' row %zu: t = %g s: the samples must be finite and "
-                              "at one uniform step (%g s)", g->path, i + 1, ti, dt);
-          else
-            a[i] = ai;
-        }
-      }
-      wr_table_free(&t);
-      if (st != WR_OK) {
-        free(a);
-        snprintf(err->field, sizeof err->field, "%s.csv", fld);
-        return st;
-      }
-    } else {
-      n = g->n;
-      dt = g->dt;
-      a = malloc(n * sizeof *a);
-      if (!a) return wr_error_set(err, WR_ERR_NOMEM, fld, NAN, "out of memory");
-      memcpy(a, g->a, n * sizeof *a);
-    }
-    for (size_t i = 0; i < n; ++i) a[i] *= to;
-    m->gbuf[c] = a;
-    g->a = a;
-    g->n = n;
-    g->dt = dt;
+    const wr_motion_def *g = c ? &m->def.ground.v : &m->def.ground.h;
+    wr_status st = wr_motion_load(g, c ? "ground.vertical" : "ground.horizontal", &m->gm[c], &m->gbuf[c], err);
+    if (st != WR_OK) return st;
+    if (g->kind != WR_MOTION_NONE) m->ground = 1;
   }
   return WR_OK;
 }

@@ -43,8 +43,16 @@ typedef struct rigid_sim {
   double peak;          /* |theta| at the preceding displacement peak */
   double sqrt_cor;      /* velocity ratio at an impact */
   double e_impact;      /* cumulative impact loss */
+  const wr_motion_def *gh, *gv; /* ground motion (NULL: none) */
+  double gg;            /* g [L/s^2], to read the ground's accelerations in g */
   char solver_msg[256]; /* last CVODE error message (the library never prints) */
 } rigid_sim;
+
+/* the ground's accelerations at t over g: horizontal (toward +x) and vertical (up) */
+static void ground_over_g(const rigid_sim *s, double t, double *ah, double *av) {
+  *ah = s->gh ? wr_motion_acc(s->gh, t) / s->gg : 0.0;
+  *av = s->gv ? wr_motion_acc(s->gv, t) / s->gg : 0.0;
+}
 
 /* ---------------------------------------------------------------- closed forms */
 
@@ -302,6 +310,9 @@ static wr_status validate(const wr_rigid_def *d, double *cor, wr_error *err) {
  *                    = C cos(x + phi) + Fb,     C = hypot(A, B), phi = atan2(-B, A)
  *   linear (A-3):  m = MgR a_s + Fb + (K - MgR) x */
 static double tipping_angle(const rigid_sim *s) {
+  /* under a ground motion the block can come back from beyond a_s: it has
+   * overturned past pi/2 (docs/ground.md) */
+  if (s->gh || s->gv) return 0.5 * WR_PI;
   if (!s->tendon) return s->a_s;
   double x = 0.5 * WR_PI;
   if (s->linear) {
@@ -371,13 +382,30 @@ static double energy(const rigid_sim *s, double th, double w) {
   return s->tendon ? E + tendon_potential(s, th) : E;
 }
 
+/* The ground motion's share of theta'' (docs/ground.md): the vertical
+ * acceleration scales gravity by (1 + a_v/g), the horizontal one's inertial
+ * load -M a_h at the CG turns the block by p^2 (a_h/g) cos(a_s - S theta)
+ * (Zhang & Makris 2001; theta > 0 rocks on the corner the load -M a_h, a_h > 0,
+ * pushes it onto), linearised p^2 a_h/g. */
+static double ground_acc(const rigid_sim *s, double t, double th, double *d_th) {
+  double ah, av;
+  ground_over_g(s, t, &ah, &av);
+  double x = s->a_s - s->S * th;
+  if (s->linear) {
+    *d_th = s->p2 * av;
+    return -s->p2 * s->S * av * x + s->p2 * ah;
+  }
+  *d_th = s->p2 * av * cos(x) + s->p2 * ah * s->S * sin(x);
+  return -s->p2 * s->S * av * sin(x) + s->p2 * ah * cos(x);
+}
+
 static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user) {
-  (void)t;
   const rigid_sim *s = user;
   const sunrealtype *Y = N_VGetArrayPointer(y);
   sunrealtype *D = N_VGetArrayPointer(ydot);
-  double th = Y[IY_TH], w = Y[IY_W];
+  double th = Y[IY_TH], w = Y[IY_W], dg;
   double acc = gravity_acc(s, th), power = 0.0;
+  if (s->gh || s->gv) acc += ground_acc(s, t, th, &dg);
   if (s->tendon) acc += tendon_acc(s, th);
   if (s->kind == WR_RIGID_MFRM) {
     if (approaching(s, w)) { /* Eq 3-24: + c theta_dot */
@@ -396,13 +424,18 @@ static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user) {
 
 static int jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user,
                N_Vector t1, N_Vector t2, N_Vector t3) {
-  (void)t, (void)fy, (void)t1, (void)t2, (void)t3;
+  (void)fy, (void)t1, (void)t2, (void)t3;
   const rigid_sim *s = user;
   const sunrealtype *Y = N_VGetArrayPointer(y);
   double th = Y[IY_TH], w = Y[IY_W];
   SUNMatZero(J);
   SM_ELEMENT_D(J, IY_TH, IY_W) = 1.0;
   SM_ELEMENT_D(J, IY_W, IY_TH) = s->linear ? s->p2 : s->p2 * cos(s->a_s - s->S * th);
+  if (s->gh || s->gv) {
+    double dg;
+    (void)ground_acc(s, t, th, &dg);
+    SM_ELEMENT_D(J, IY_W, IY_TH) += dg;
+  }
   if (s->tendon) SM_ELEMENT_D(J, IY_W, IY_TH) += tendon_jac(s, th);
   if (s->kind == WR_RIGID_MFRM) {
     if (approaching(s, w)) {
@@ -455,6 +488,7 @@ static double simplified_ratio(const rigid_sim *s) {
 
 /* What the tipping angle is, for the messages. */
 static const char *tip_what(const rigid_sim *s) {
+  if (s->gh || s->gv) return "pi/2: under a ground motion it may come back from beyond alpha";
   if (!s->tendon) return "alpha - S*beta";
   if (s->tip >= 0.5 * WR_PI) return "pi/2, the end of the model's range";
   return "restoring moment of gravity and strand zero";
@@ -483,7 +517,9 @@ static void scale_atol(const rigid_sim *s, double E, double E0, double rtol,
   }
   if (!(amp <= s->tip)) amp = s->tip;
   if (amp < floor_amp) amp = floor_amp;
+  if ((s->gh || s->gv) && amp < s->a_s) amp = s->a_s; /* driven: its scale is alpha, not its energy */
   double wsc = sqrt(2.0 * E / s->I_o);
+  if ((s->gh || s->gv) && wsc < sqrt(s->p2) * s->a_s) wsc = sqrt(s->p2) * s->a_s;
   if (!(wsc >= sqrt(s->p2) * floor_amp)) wsc = sqrt(s->p2) * floor_amp;
   A[IY_TH] = rtol * amp;
   A[IY_W] = rtol * wsc;
@@ -500,6 +536,52 @@ static void scale_atol(const rigid_sim *s, double E, double E0, double rtol,
       goto cleanup;                                                              \
     }                                                                            \
   } while (0)
+
+/* At rest on its base at time t: the angular acceleration it would take on
+ * either corner; > 0 returned (and *S set) when the ground's overturning
+ * moment exceeds the restoring one on corner S (rocking initiates:
+ * |a_h| > (g + a_v) tan(alpha) for a symmetric block), else <= 0. */
+static double initiation(const rigid_sim *s0, double t, double *S) {
+  double best = -INFINITY;
+  for (int k = 0; k < 2; ++k) {
+    rigid_sim s = *s0;
+    double side = k ? -1.0 : 1.0, dg;
+    set_side(&s, side);
+    double acc = gravity_acc(&s, 0.0) + ground_acc(&s, t, 0.0, &dg);
+    if (s.tendon) acc += tendon_acc(&s, 0.0);
+    if (side * acc > best) {
+      best = side * acc;
+      *S = side;
+    }
+  }
+  return best;
+}
+
+/* the step of the rest phase's search for initiation: a quarter of the
+ * record's sample step, 1/200 of a pulse's period, at most the output step */
+static double rest_step(const rigid_sim *s, double dt_out) {
+  double h = dt_out;
+  const wr_motion_def *m[2] = {s->gh, s->gv};
+  for (int k = 0; k < 2; ++k) {
+    if (!m[k]) continue;
+    if (m[k]->kind == WR_MOTION_SAMPLES && m[k]->dt > 0) h = fmin(h, 0.25 * m[k]->dt);
+    if (m[k]->kind == WR_MOTION_PULSE && m[k]->frequency > 0) h = fmin(h, 0.005 / m[k]->frequency);
+  }
+  return h;
+}
+
+/* Output times at (or a hair after) tnow are represented by its rows (and
+ * CVODE refuses a tout too close to a restart time): move tout past tnow.
+ * Returns 1 when the run's end has been reached. */
+static int skip_outputs(long *k, double *tout, double dt, double T, double tnow) {
+  while (*tout <= tnow + 1e-9 * dt) {
+    if (*tout >= T) return 1;
+    ++*k;
+    *tout = (double)*k * dt;
+    if (*tout > T * (1.0 - 1e-12)) *tout = T;
+  }
+  return 0;
+}
 
 wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err) {
   wr_status st = WR_OK;
@@ -551,6 +633,10 @@ wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err) {
     sim.b_pt = b;
     sim.h_pt = isnan(def->h_pt) ? 2.0 * def->R * cos(def->alpha) : def->h_pt;
   }
+  sim.gh = def->ground_h && def->ground_h->kind != WR_MOTION_NONE ? def->ground_h : NULL;
+  sim.gv = def->ground_v && def->ground_v->kind != WR_MOTION_NONE ? def->ground_v : NULL;
+  sim.gg = def->g;
+  const int driven = sim.gh || sim.gv;
   sim.peak = fabs(def->theta0);
   set_side(&sim, def->theta0 >= 0.0 ? 1.0 : -1.0);
   /* The phase switch at theta_dot = 0 only has a kink to restart at when
@@ -562,7 +648,7 @@ wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err) {
   const double floor_amp = 0.01 * def->stop_below;
   st = push_row(out, &sim, 0.0, th0, 0.0, 0.0, err);
   if (st != WR_OK) goto cleanup;
-  if (fabs(th0) < def->stop_below) goto cleanup; /* at rest */
+  if (!driven && fabs(th0) < def->stop_below) goto cleanup; /* at rest */
   if (sim.S * th0 >= sim.tip) {
     st = wr_error_set(err, WR_OVERTURNED, "theta0", 0.0,
                       "overturned at t = 0 s: |theta0| = %g rad is not below the tipping "
@@ -607,7 +693,44 @@ wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err) {
   double tnow = 0.0;
   long k = 1;
   double tout = dt < T ? dt : T;
+  int resting = driven && fabs(th0) < def->stop_below;
   for (;;) {
+    if (resting) {
+      /* on its base: wait for the ground to tip it (rows at the output times) */
+      double h = rest_step(&sim, dt), S = 1.0, ta = tnow, fa = initiation(&sim, ta, &S);
+      for (;;) {
+        double tb = fa > 0 ? ta : fmin(ta + h, T), Sb = S, fb = fa > 0 ? fa : initiation(&sim, tb, &Sb);
+        /* the onset between ta and tb (fa <= 0 < fb), by bisection */
+        for (int it = 0; fb > 0 && it < 60 && tb - ta > 1e-12; ++it) {
+          double tm = 0.5 * (ta + tb), Sm = Sb;
+          if (initiation(&sim, tm, &Sm) > 0) tb = tm, Sb = Sm; else ta = tm;
+        }
+        /* rows at rest up to it (or to tb) */
+        while (tout < tb || (fb <= 0 && tout <= tb)) {
+          st = push_row(out, &sim, tout, 0.0, 0.0, Y[IY_E], err);
+          if (st != WR_OK || tout >= T) goto cleanup;
+          ++k;
+          tout = (double)k * dt;
+          if (tout > T * (1.0 - 1e-12)) tout = T;
+        }
+        if (fb > 0) {
+          tnow = tb;
+          set_side(&sim, Sb);
+          st = push_row(out, &sim, tnow, 0.0, 0.0, Y[IY_E], err); /* the onset */
+          if (st != WR_OK) goto cleanup;
+          if (skip_outputs(&k, &tout, dt, T, tnow)) goto cleanup;
+          break;
+        }
+        if (tb >= T) goto cleanup;
+        ta = tb, fa = fb, S = Sb;
+      }
+      Y[IY_TH] = 0.0;
+      Y[IY_W] = 0.0;
+      CV_CHECK(CVodeReInit(mem, tnow, y), tnow);
+      scale_atol(&sim, 0.0, E0, def->rtol, floor_amp, atol);
+      CV_CHECK(CVodeSVtolerances(mem, def->rtol, atol), tnow);
+      resting = 0;
+    }
     sunrealtype tret = tnow;
     int flag = CVode(mem, tout, y, &tret, CV_NORMAL);
     if (flag < 0) {
@@ -658,7 +781,12 @@ wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err) {
       sim.e_impact += 0.5 * sim.I_o * (w1 * w1 - w2 * w2); /* Eq 3-15 */
       set_side(&sim, -sim.S);
       st = push_row(out, &sim, tnow, 0.0, w2, ec, err);
-      if (st != WR_OK || w2 == 0.0) goto cleanup; /* no rate left: at rest on its base */
+      if (st != WR_OK) goto cleanup;
+      if (w2 == 0.0) { /* no rate left: at rest on its base (until the ground tips it again) */
+        if (!driven) goto cleanup;
+        resting = 1;
+        continue;
+      }
       Y[IY_TH] = 0.0;
       Y[IY_W] = w2;
       CV_CHECK(CVodeReInit(mem, tnow, y), tnow);
@@ -667,7 +795,13 @@ wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err) {
     } else if (found[IR_PEAK]) {
       sim.peak = fabs(Y[IY_TH]);
       st = push_row(out, &sim, tnow, Y[IY_TH], Y[IY_W], Y[IY_E], err);
-      if (st != WR_OK || fabs(Y[IY_TH]) < def->stop_below) goto cleanup;
+      if (st != WR_OK) goto cleanup;
+      if (fabs(Y[IY_TH]) < def->stop_below) {
+        if (!driven) goto cleanup;
+        resting = 1; /* settled: on its base again, waiting for the ground */
+        if (skip_outputs(&k, &tout, dt, T, tnow)) goto cleanup;
+        continue;
+      }
       if (restart_at_peaks) { /* MFRM phase switch (Eq 3-24 -> 3-25) */
         Y[IY_W] = 0.0;
         CV_CHECK(CVodeReInit(mem, tnow, y), tnow);
@@ -677,12 +811,7 @@ wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err) {
     }
     /* Output times at (or a hair after) a root are represented by its rows;
      * CVODE also refuses a tout too close to a restart time. */
-    while (tout <= tnow + 1e-9 * dt) {
-      if (tout >= T) goto cleanup;
-      ++k;
-      tout = (double)k * dt;
-      if (tout > T * (1.0 - 1e-12)) tout = T;
-    }
+    if (skip_outputs(&k, &tout, dt, T, tnow)) goto cleanup;
   }
 
 cleanup:

@@ -4,8 +4,10 @@
  *  - the pulses' closed forms (one-sine, Ricker's peak);
  *  - rocking initiation: a horizontal acceleration ramped to 0.95 g tan(alpha)
  *    and held leaves the Winkler body at the static tilt of a rigid base on the
- *    bed under the load M a at the CG (closed form below); at 1.05 g tan(alpha)
- *    it rocks;
+ *    bed under the load M a at the CG (closed form below) and the SRM at rest;
+ *    at 1.05 g tan(alpha) both rock, onto the same corner, the SRM from the
+ *    instant a_h = g tan(alpha);
+ *  - the linearised SRM under a one-sine pulse against its closed form;
  *  - energy: on El Centro the balance with the input work closes to 1e-3 of
  *    the input work; the same samples given as a CSV give the same run;
  *  - overturning: a one-sine pulse of 3 g tan(alpha) at 2 Hz overturns System 1
@@ -20,6 +22,7 @@
 #include "check.h"
 #include "common.h"
 #include "winkrock/ground.h"
+#include "winkrock/rigid.h"
 
 static double max_abs_theta(const wr_result *r, double *t_at) {
   int ct = wr_table_col(&r->series, "theta");
@@ -142,13 +145,41 @@ int main(void) {
     CHECK_REL(mean, th_ex, 5e-3, "0.95 g tan(alpha): the static tilt W(b - a/3) = M a h + W h th (0.5%)");
     CHECK_TRUE(max_abs_theta(&r, NULL) < 0.05 * rp.alpha, "0.95 g tan(alpha): no rocking (|theta| < 0.05 alpha)");
     wr_result_free(&r);
+    /* the SRM under the same ramp: at rest all along (its initiation is at g tan(alpha)) */
+    wr_rigid_def rd = wr_model_rigid_def(&d, WR_RIGID_SRM);
+    rd.duration = 3.5;
+    rd.ground_h = &d.ground.h;
+    wr_table rs;
+    CHECK_TRUE(wr_rigid_run(&rd, &rs, &err) == WR_OK, "SRM, 0.95 g tan(alpha): runs");
+    double srm_max = 0;
+    int cts = wr_table_col(&rs, "theta");
+    for (size_t i = 0; i < rs.nrows; ++i) srm_max = fmax(srm_max, fabs(wr_table_at(&rs, i, cts)));
+    CHECK_TRUE(srm_max == 0.0 && rs.nrows > 3000, "SRM, 0.95 g tan(alpha): at rest on its base (theta = 0 in every row)");
+    wr_table_free(&rs);
+    wr_result_free(&r);
     for (int i = 0; i < 400; ++i) acc[i] *= 1.05 / 0.95;
     d.body.rayleigh_alpha = base.body.rayleigh_alpha;
     st = run_def(&d, &r, &err);
-    double mx = max_abs_theta(&r, NULL);
+    double mx = max_abs_theta(&r, NULL), t_on = NAN, sgn_w = 0;
+    for (size_t i = 0; i < r.series.nrows && sgn_w == 0; ++i)
+      if (fabs(wr_table_at(&r.series, i, ct)) > 0.01 * rp.alpha) sgn_w = copysign(1.0, wr_table_at(&r.series, i, ct));
     printf("     1.05 g tan(alpha): status %s, max |theta| %.3g rad\n", wr_status_name(st), mx);
     CHECK_TRUE((st == WR_OK || st == WR_OVERTURNED) && mx > 0.5 * rp.alpha, "1.05 g tan(alpha): it rocks (past alpha/2)");
     wr_result_free(&r);
+    /* the SRM starts when a_h reaches g tan(alpha) on the ramp: t = 1.5 s / 1.05,
+     * toward the same side (theta > 0: the load -M a_h, a_h > 0, tips it onto the -x corner) */
+    CHECK_TRUE(wr_rigid_run(&rd, &rs, &err) == WR_OK || err.status == WR_OVERTURNED, "SRM, 1.05 g tan(alpha): runs");
+    double sgn_s = 0;
+    for (size_t i = 0; i < rs.nrows; ++i) {
+      double th = wr_table_at(&rs, i, cts);
+      if (isnan(t_on) && th != 0.0) t_on = wr_table_at(&rs, i > 0 ? i - 1 : 0, 0);
+      if (sgn_s == 0 && fabs(th) > 0.01 * rp.alpha) sgn_s = copysign(1.0, th);
+    }
+    printf("     SRM, 1.05 g tan(alpha): onset %.4f s (a_h = g tan(alpha) at %.4f s), side %+g (Winkler %+g)\n", t_on,
+           1.5 / 1.05, sgn_s, sgn_w);
+    CHECK_NEAR(t_on, 1.5 / 1.05, 2e-3, "SRM: rocking starts when a_h = g tan(alpha) (to the output step)");
+    CHECK_TRUE(sgn_s == sgn_w && sgn_s > 0, "SRM and Winkler rock onto the same corner (theta > 0 for a_h > 0)");
+    wr_table_free(&rs);
   }
   /* ---- El Centro: energy with the input work; the same samples as a CSV ---- */
   {
@@ -199,6 +230,44 @@ int main(void) {
     printf("     El Centro, the other formulation: max |theta| %.6f rad at %.3f s (%.6f at %.3f)\n", m3, t3, m1, t1);
     CHECK_REL(m3, m1, 5e-3, "El Centro: full and condensed peaks within 0.5%");
     wr_result_free(&r);
+  }
+  /* ---- the linearised SRM under a one-sine pulse: its closed form ----
+   * On corner S = +1 with theta'' = -p^2 (alpha - theta) + p^2 a(t)/g,
+   * a = A sin(w t), from rest at the onset t_i (A sin(w t_i) = g alpha, the
+   * linear initiation): theta = alpha + B sin(w t) + c1 cosh p(t - t_i) +
+   * c2 sinh p(t - t_i), B = -p^2 (A/g)/(w^2 + p^2), c1 = -(alpha + B sin w t_i),
+   * c2 = -B w cos(w t_i)/p (derived in docs/ground.md), until the first impact. */
+  {
+    wr_rigid_def rd = wr_model_rigid_def(&base, WR_RIGID_SRM_LINEAR);
+    wr_motion_def m = wr_default_motion_def();
+    m.kind = WR_MOTION_PULSE;
+    m.shape = WR_PULSE_ONE_SINE;
+    m.frequency = 1.0;
+    m.amplitude = 2.0 * g * rp.alpha; /* twice the linear uplift acceleration */
+    rd.ground_h = &m;
+    rd.duration = 1.0;
+    rd.output_dt = 1e-3;
+    wr_table rs;
+    wr_error err;
+    wr_status st = wr_rigid_run(&rd, &rs, &err);
+    CHECK_TRUE(st == WR_OK || st == WR_OVERTURNED, "linear SRM under a one-sine pulse: runs");
+    double p = rp.p, w = 2 * M_PI, A = m.amplitude, al = rp.alpha, ti = asin(g * al / A) / w;
+    double B = -p * p * (A / g) / (w * w + p * p), c1 = -(al + B * sin(w * ti)), c2 = -B * w * cos(w * ti) / p;
+    int ct = wr_table_col(&rs, "theta");
+    double worst = 0;
+    int n = 0;
+    for (size_t i = 0; i < rs.nrows; ++i) {
+      double t = wr_table_at(&rs, i, 0), th = wr_table_at(&rs, i, ct);
+      if (t <= ti + 1e-6) continue;
+      if (th <= 0) break; /* the first impact */
+      double ex = al + B * sin(w * t) + c1 * cosh(p * (t - ti)) + c2 * sinh(p * (t - ti));
+      worst = fmax(worst, fabs(th - ex));
+      ++n;
+    }
+    printf("     linear SRM, one-sine 2 g alpha at 1 Hz: onset %.4f s, %d rows against the closed form, worst %.3g rad\n",
+           ti, n, worst);
+    CHECK_TRUE(n > 50 && worst < 1e-6, "linear SRM under a one-sine pulse: the closed form to 1e-6 rad");
+    wr_table_free(&rs);
   }
   /* ---- overturning and coming back ---- */
   {

@@ -61,6 +61,13 @@ double wr_motion_end(const wr_motion_def *m);
  * count that differs from NPTS. */
 wr_status wr_at2_read(const char *path, double **a, size_t *n, double *dt, wr_error *err);
 
+/* A motion with its samples in memory: *out = *in with a file read (.AT2 or
+ * CSV) or the caller's samples copied, in L/s^2, into *owned (the caller
+ * frees it; NULL for a pulse or none).  Errors name `field` (".record",
+ * ".csv"). */
+wr_status wr_motion_load(const wr_motion_def *in, const char *field, wr_motion_def *out, double **owned,
+                         wr_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -34,6 +34,7 @@
 #ifndef WINKROCK_RIGID_H
 #define WINKROCK_RIGID_H
 
+#include "winkrock/ground.h"
 #include "winkrock/status.h"
 #include "winkrock/table.h"
 
@@ -85,6 +86,12 @@ typedef struct wr_rigid_def {
   double stop_below; /* stop at a displacement peak with |theta| < stop_below [rad];
                         > 0 (prevents the Zeno pile-up of impacts); default 1e-6 */
   const char *energy_unit; /* unit label of the energy columns; default "kip*in" */
+  /* ground motion (docs/ground.md): horizontal (toward +x) and vertical (up)
+   * accelerations [L/s^2], samples loaded (wr_motion_load); NULL: none.  Then the
+   * block starts from rest (or theta0), rocks when the overturning moment
+   * exceeds the restoring one, comes to rest again, and has overturned only
+   * past pi/2. */
+  const wr_motion_def *ground_h, *ground_v;
 } wr_rigid_def;
 
 /* Defaults as documented above; the body properties and theta0 are NaN and
