@@ -113,6 +113,25 @@ int main(void) {
     CHECK_REL(c, sqrt(2 * W / (kw * sn)), 1e-9, "a strength far above the stress leaves the elastic contact length");
   }
 
+  /* 1. in the pushover table too: the elastic corner stress at each drift */
+  {
+    wr_model_def dq = system1_def(0.0, 64);
+    wr_model *m;
+    wr_error err;
+    if (wr_model_create(&dq, &m, &err) != WR_OK) return 1;
+    const double drifts[2] = {0.01, 0.03};
+    wr_table po;
+    CHECK_TRUE(wr_model_pushover(m, drifts, 2, &po, &err) == WR_OK, "pushover runs");
+    int cps = wr_table_col(&po, "peak_stress");
+    for (int k = 0; k < 2; ++k) {
+      char what[96];
+      snprintf(what, sizeof what, "pushover at %g: peak_stress sqrt(2 W k_w sin th)/depth", drifts[k]);
+      CHECK_REL(wr_table_at(&po, (size_t)k, cps), sqrt(2 * W * kw * sin(drifts[k])) / depth, 1e-3, what);
+    }
+    wr_table_free(&po);
+    wr_model_destroy(m);
+  }
+
   /* 1. and 3., 4.: short runs (two impacts) of the bundled case (damped pad,
    * Rayleigh ALPHA: an undamped pad's ringing is a balance error of its own) */
   wr_model_def d = load_case_def("cases/system1_free_3pct.yaml");
