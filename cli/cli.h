@@ -29,6 +29,8 @@ int cli_synth(int argc, char **argv);
 int cli_analyze(int argc, char **argv);
 int cli_fit(int argc, char **argv);
 int cli_diagnose(int argc, char **argv);
+/* overturning spectra under pulses (cli/spectrum.c) */
+int cli_spectrum(int argc, char **argv);
 /* --plot: run plots/wrplot with ARGS (NULL-terminated) after the outputs are
  * written; 0 when the figures were made, EXIT_PLOT otherwise (after printing) */
 int cli_plot(const char *const *args, const char *outdir);

@@ -609,6 +609,49 @@ def fig_pushover(args):
     return save(fig, args, out_dir_of(path), "pushover")
 
 
+def fig_spectrum(args):
+    """Overturning spectrum under a pulse: the cells of `winkrock spectrum` (Zhang & Makris 2001, thesis Fig 1-4)."""
+    inp = args.inputs[0]
+    files = []
+    if os.path.isdir(inp):
+        for m in ("srm", "srm-linear", "winkler"):
+            f = os.path.join(inp, f"spectrum_{m}.csv")
+            if os.path.exists(f):
+                files.append((m, f))
+    else:
+        files.append((os.path.basename(inp)[len("spectrum_"):-4] if os.path.basename(inp).startswith("spectrum_")
+                      else "model", inp))
+    if not files:
+        raise InputError(f"{inp}: no spectrum_MODEL.csv in this folder")
+    fig, axs = new_figure(SIZE_WIDE)
+    ax = axs[0, 0]
+    style = {"srm": ("tab:gray", "SRM"), "srm-linear": ("tab:gray", "linear SRM"), "winkler": ("k", "Winkler")}
+    for k, (m, f) in enumerate(files):
+        t = Table(f).require("freq_ratio", "accel_ratio", "max_theta_over_alpha", "overturned",
+                             "overturned_after_impact")
+        fr, ar, ov, oi = t.col("freq_ratio"), t.col("accel_ratio"), t.col("overturned"), t.col("overturned_after_impact")
+        col, lab = style.get(m, ("tab:blue", m))
+        safe = ov == 0
+        if k == 0:
+            sc = ax.scatter(fr[safe], ar[safe], c=np.minimum(t.col("max_theta_over_alpha")[safe], 1.5), cmap="viridis",
+                            vmin=0, vmax=1.5, s=18, marker="s", label=f"{lab}: safe (colour: max |theta|/alpha)")
+            fig.colorbar(sc, ax=ax, label=r"max $|\theta|/\alpha$ (safe cells)")
+            ax.scatter(fr[(ov == 1) & (oi == 0)], ar[(ov == 1) & (oi == 0)], marker="x", color=col, s=16,
+                       label=f"{lab}: overturned, no impact")
+            ax.scatter(fr[oi == 1], ar[oi == 1], marker="+", color="tab:red", s=22, label=f"{lab}: overturned after an impact")
+        # the boundary: per frequency the least acceleration that overturns
+        fs = np.unique(fr)
+        bnd = [ar[(fr == f0) & (ov == 1)].min() if ((fr == f0) & (ov == 1)).any() else np.nan for f0 in fs]
+        ax.plot(fs, bnd, color=col, lw=1.4, ls="-" if m == "winkler" else "--",
+                label=f"{lab}: least overturning a_p")
+    ax.set_xscale("log")
+    ax.set_xlabel(r"pulse frequency ratio $\omega_p / p$")
+    ax.set_ylabel(r"pulse acceleration $a_p / (g \tan\alpha)$")
+    ax.legend(loc="upper left", fontsize=6)
+    title(fig, args, f"Overturning spectrum — {os.path.basename(os.path.normpath(inp))}")
+    return save(fig, args, inp if os.path.isdir(inp) else os.path.dirname(inp) or ".", "spectrum")
+
+
 def value_text(step):
     u = str(step["unit"])
     return f"{float(step['value']):.4g}" + ("" if u in ("", "1") else f" {fmt_unit(u)}")
@@ -713,7 +756,7 @@ FIGURES = {
     "history": fig_history, "phase": fig_phase, "neutral-axis": fig_neutral_axis,
     "tendon": fig_tendon, "rpt": fig_rpt, "quarter-period": fig_quarter_period,
     "impacts": fig_impacts, "energy": fig_energy, "pushover": fig_pushover,
-    "diagnose": fig_diagnose, "all": fig_all,
+    "diagnose": fig_diagnose, "spectrum": fig_spectrum, "all": fig_all,
 }
 
 INPUTS_HELP = {
@@ -727,6 +770,7 @@ INPUTS_HELP = {
     "energy": "a run/compare output folder or winkler_series.csv",
     "pushover": "a pushover output folder or pushover.csv",
     "diagnose": "a diagnose folder (diagnose.json, diagnose_series.csv) or its diagnose.json",
+    "spectrum": "a `winkrock spectrum` folder or a spectrum_MODEL.csv",
     "all": "output folders: every figure their files allow",
 }
 

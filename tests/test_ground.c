@@ -49,6 +49,27 @@ static wr_status run_def(const wr_model_def *d, wr_result *r, wr_error *err) {
   return st;
 }
 
+/* a CLI spectrum's CSV: its rows' (freq, accel, peak, overturned) */
+static int read_spectrum(const char *path, double rows[][4], int nmax) {
+  FILE *f = fopen(path, "r");
+  if (!f) return -1;
+  char line[512];
+  int n = 0;
+  if (!fgets(line, sizeof line, f)) n = -1;
+  while (n >= 0 && n < nmax && fgets(line, sizeof line, f))
+    if (sscanf(line, "%lf,%lf,%lf,%lf", &rows[n][0], &rows[n][1], &rows[n][2], &rows[n][3]) == 4) ++n;
+  fclose(f);
+  return n;
+}
+
+static int run_spectrum(const char *case_path, const char *args, const char *dir) {
+  const char *cli = getenv("WR_CLI");
+  if (!cli) return -1;
+  char cmd[2000];
+  snprintf(cmd, sizeof cmd, "'%s' spectrum '%s' %s --out '%s' > /dev/null 2>&1", cli, case_path, args, dir);
+  return system(cmd);
+}
+
 int main(void) {
   /* ---- records ---- */
   {
@@ -294,6 +315,51 @@ int main(void) {
     printf("     one-sine 6 g tan(alpha): %s, max |theta| %.4f rad (alpha %.4f)\n", wr_status_name(st), mx, rp.alpha);
     CHECK_TRUE(st == WR_OK && mx > rp.alpha, "one-sine 6 g tan(alpha): past alpha and back (no overturning)");
     wr_result_free(&r);
+  }
+  /* ---- winkrock spectrum (CLI): the SRM below g tan(alpha) never rocks (its
+   * initiation condition); the table does not depend on the threads; the
+   * Winkler model's cells classified as the SRM's (an independent model) ---- */
+  {
+    char dir[] = "/tmp/wr_test_ground_spec_XXXXXX";
+    if (!mkdtemp(dir)) return 1;
+    char d1[700], d2[700], p1[800], p2[800], cs[800];
+    snprintf(d1, sizeof d1, "%s/j1", dir);
+    snprintf(d2, sizeof d2, "%s/j2", dir);
+    /* the bundled System 1 without ALPHA (the SRM has no continuous damping) */
+    snprintf(cs, sizeof cs, "%s/case.yaml", dir);
+    FILE *in = fopen("cases/system1_free_3pct.yaml", "r"), *out = fopen(cs, "w");
+    if (!in || !out) return 1;
+    char line[1024];
+    while (fgets(line, sizeof line, in))
+      if (strncmp(line, "  rayleigh_alpha:", 17)) fputs(line, out);
+    fclose(in);
+    fclose(out);
+    const char *grid = "--model both --freq 1:12:5 --accel 0.6:8:6 --springs 16";
+    char a1[300], a2[300];
+    snprintf(a1, sizeof a1, "%s --jobs 1", grid);
+    snprintf(a2, sizeof a2, "%s --jobs 2", grid);
+    CHECK_TRUE(run_spectrum(cs, a1, d1) == 0 && run_spectrum(cs, a2, d2) == 0, "spectrum: runs on 1 and 2 threads");
+    static double w1[64][4], w2[64][4], s1[64][4];
+    snprintf(p1, sizeof p1, "%s/spectrum_winkler.csv", d1);
+    snprintf(p2, sizeof p2, "%s/spectrum_winkler.csv", d2);
+    int nw1 = read_spectrum(p1, w1, 64), nw2 = read_spectrum(p2, w2, 64);
+    snprintf(p1, sizeof p1, "%s/spectrum_srm.csv", d1);
+    int ns = read_spectrum(p1, s1, 64);
+    CHECK_TRUE(nw1 == 30 && nw2 == 30 && ns == 30, "spectrum: 5 x 6 cells per model");
+    int same = nw1 == nw2, below = 1, agree = 0, nb = 0;
+    for (int i = 0; i < nw1 && i < nw2; ++i)
+      same &= !memcmp(w1[i], w2[i], sizeof w1[i]);
+    for (int i = 0; i < ns; ++i) {
+      if (s1[i][1] < 1.0) below &= s1[i][2] == 0.0 && s1[i][3] == 0.0, ++nb;
+      agree += i < nw1 && w1[i][3] == s1[i][3];
+    }
+    printf("     spectrum: %d SRM cells below g tan(alpha), Winkler and SRM agree on %d of %d cells\n", nb, agree, ns);
+    CHECK_TRUE(same, "spectrum: the same table on 1 and 2 threads");
+    CHECK_TRUE(nb == 5 && below, "spectrum: the SRM does not rock below a_p = g tan(alpha) (its initiation)");
+    CHECK_TRUE(agree >= 28, "spectrum: Winkler and SRM classify (overturned or not) at least 28 of 30 cells alike");
+    char cmd[800];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    if (system(cmd) != 0) printf("     (could not remove %s)\n", dir);
   }
   CHECK_DONE();
 }

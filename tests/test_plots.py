@@ -87,6 +87,9 @@ def body(tmp):
           "--springs", "16", "--cyclic", "--quiet"])
     must([CLI, "predict", "cases/system1_cr_0p18kip_3pct.yaml", "cases/system1_cr_9kip_3pct.yaml",
           "--out", pred])
+    spec = os.path.join(tmp, "spec")
+    must([CLI, "spectrum", "cases/system1_free_3pct.yaml", "--model", "both", "--freq", "1:10:4",
+          "--accel", "0.6:6:4", "--springs", "16", "--out", spec])
     # a "measured" record: the Winkler series resampled at 100 Hz, as t, theta, theta_dot
     measured = os.path.join(tmp, "measured.csv")
     with open(os.path.join(free, "winkler_series.csv")) as f:
@@ -114,6 +117,7 @@ def body(tmp):
         ("energy_cr", ["energy", cr], (8.0, 5.6)),
         ("pushover", ["pushover", push], (7.2, 5.6)),
         ("diagnose", ["diagnose", sample, "--pdf"], (7.2, 5.6)),
+        ("spectrum", ["spectrum", spec], (6.4, 3.6)),
     ]
     # one figure straight through the launcher, the rest in one batch process
     first = jobs[0]
