@@ -23,7 +23,7 @@
 #include "winkrock/rigid.h"
 
 typedef struct spec_cell {
-  double fr, ar;           /* omega_p / p, a_p / (g tan alpha) */
+  double fr, ar;           /* omega_p / p, a_p / (g tan alpha); or (ida) the record's scale, 0 */
   double peak;             /* max |theta| / alpha */
   int overturned, after_impact;
   double t_over;           /* [s], NaN if it did not */
@@ -35,6 +35,8 @@ typedef struct spec_job {
   int model;               /* 0 Winkler, 1 SRM, 2 linear SRM */
   wr_pulse_shape shape;
   double cycles, duration, p, ga;
+  int ida;                 /* cells are scale factors of the case's own ground motion */
+  wr_motion_def gm[2];     /* its motions, samples loaded */
   spec_cell *cells;
   int n;
   int next;                /* the next cell to run (under mu) */
@@ -64,14 +66,23 @@ static void run_cell(const spec_job *j, spec_cell *c) {
   wr_model_def d = *j->def;
   d.initial.drift = 0.0;
   d.solver.duration = j->duration;
-  wr_motion_def m = wr_default_motion_def();
-  m.kind = WR_MOTION_PULSE;
-  m.shape = j->shape;
-  m.cycles = j->cycles;
-  m.amplitude = c->ar * j->ga;
-  m.frequency = c->fr * j->p / (2 * M_PI);
+  wr_motion_def m = wr_default_motion_def(), mv = wr_default_motion_def();
+  if (j->ida) {
+    /* the case's record, scaled (both components by the same factor) */
+    m = j->gm[0];
+    mv = j->gm[1];
+    m.scale *= c->fr;
+    mv.scale *= c->fr;
+    m.path[0] = mv.path[0] = '\0'; /* the loaded samples, not the file again */
+  } else {
+    m.kind = WR_MOTION_PULSE;
+    m.shape = j->shape;
+    m.cycles = j->cycles;
+    m.amplitude = c->ar * j->ga;
+    m.frequency = c->fr * j->p / (2 * M_PI);
+  }
   d.ground.h = m;
-  d.ground.v = wr_default_motion_def();
+  d.ground.v = mv;
   wr_rigid_props rp = wr_body_rigid_props(&d.body, d.units.g);
   wr_error err;
   c->t_over = NAN;
@@ -94,7 +105,8 @@ static void run_cell(const spec_job *j, spec_cell *c) {
     return;
   }
   wr_rigid_def rd = wr_model_rigid_def(&d, j->model == 1 ? WR_RIGID_SRM : WR_RIGID_SRM_LINEAR);
-  rd.ground_h = &m;
+  rd.ground_h = m.kind != WR_MOTION_NONE ? &m : NULL;
+  rd.ground_v = mv.kind != WR_MOTION_NONE ? &mv : NULL;
   rd.theta0 = 0.0;
   rd.duration = j->duration;
   wr_table t;
@@ -120,11 +132,11 @@ static void *worker(void *arg) {
   }
 }
 
-static int write_cells(const char *path, const spec_cell *cells, int n, wr_error *err) {
+static int write_cells(const char *path, const spec_cell *cells, int n, int ida, wr_error *err) {
   wr_table t;
   wr_table_init(&t);
-  wr_table_add_col(&t, "freq_ratio", "1");
-  wr_table_add_col(&t, "accel_ratio", "1");
+  wr_table_add_col(&t, ida ? "scale" : "freq_ratio", "1");
+  wr_table_add_col(&t, ida ? "pga" : "accel_ratio", ida ? "g" : "1");
   wr_table_add_col(&t, "max_theta_over_alpha", "1");
   wr_table_add_col(&t, "overturned", "1");
   wr_table_add_col(&t, "overturned_after_impact", "1");
@@ -142,8 +154,8 @@ static int write_cells(const char *path, const spec_cell *cells, int n, wr_error
 
 int cli_spectrum(int argc, char **argv) {
   const char *case_path = NULL, *model = "srm", *pulse = "one-sine", *out = NULL;
-  double flo = 0.5, fhi = 8, alo = 0.5, ahi = 8, cycles = 1, duration = NAN;
-  int nf = 8, na = 8, jobs = 1, springs = 0;
+  double flo = 0.5, fhi = 8, alo = 0.5, ahi = 8, cycles = 1, duration = NAN, slo = 0, shi = 0;
+  int nf = 8, na = 8, jobs = 1, springs = 0, ns = 0;
   long nc = sysconf(_SC_NPROCESSORS_ONLN);
   if (nc > 0) jobs = (int)nc;
   for (int i = 2; i < argc; ++i) {
@@ -154,6 +166,7 @@ int cli_spectrum(int argc, char **argv) {
     else if (!strcmp(a, "--out") && v) out = v, ++i;
     else if (!strcmp(a, "--freq") && v) bad = parse_range(v, &flo, &fhi, &nf), ++i;
     else if (!strcmp(a, "--accel") && v) bad = parse_range(v, &alo, &ahi, &na), ++i;
+    else if (!strcmp(a, "--scales") && v) bad = parse_range(v, &slo, &shi, &ns), ++i;
     else if (!strcmp(a, "--cycles") && v) cycles = strtod(v, NULL), bad = !(cycles > 0), ++i;
     else if (!strcmp(a, "--duration") && v) duration = strtod(v, NULL), bad = !(duration > 0), ++i;
     else if (!strcmp(a, "--jobs") && v) jobs = atoi(v), bad = jobs < 1 || jobs > 256, ++i;
@@ -169,7 +182,8 @@ int cli_spectrum(int argc, char **argv) {
   if (!case_path) {
     fprintf(stderr, "usage: winkrock spectrum CASE [--model winkler|srm|srm-linear|both] [--pulse one-sine|one-cosine|"
                     "ricker] [--freq LO:HI:N] [--accel LO:HI:N] [--cycles C] [--jobs N] [--duration S] [--springs N] "
-                    "[--out DIR]\n");
+                    "[--out DIR]\n       winkrock spectrum CASE --scales LO:HI:N [--model ...]   (the case's ground "
+                    "motion at each scale: an IDA curve)\n");
     return EXIT_USAGE;
   }
   int models[2], nm = 0;
@@ -198,6 +212,26 @@ int cli_spectrum(int argc, char **argv) {
   if (springs) c.model.pad.n_springs = springs;
   wr_rigid_props rp = wr_body_rigid_props(&c.model.body, c.model.units.g);
   double ga = c.model.units.g * tan(rp.alpha);
+  int ida = ns > 0;
+  wr_motion_def gm[2];
+  double *gbuf[2] = {NULL, NULL};
+  double pga = 0;
+  if (ida) {
+    if (c.model.ground.h.kind == WR_MOTION_NONE && c.model.ground.v.kind == WR_MOTION_NONE) {
+      fprintf(stderr, "winkrock spectrum: --scales needs the case's ground motion (a ground: section) [field: ground]\n");
+      return EXIT_INPUT;
+    }
+    if (wr_motion_load(&c.model.ground.h, "ground.horizontal", &gm[0], &gbuf[0], &err) != WR_OK ||
+        wr_motion_load(&c.model.ground.v, "ground.vertical", &gm[1], &gbuf[1], &err) != WR_OK) {
+      free(gbuf[0]);
+      cli_error(&err);
+      return cli_exit_for(err.status);
+    }
+    for (double t = 0; t <= wr_motion_end(&gm[0]); t += gm[0].kind == WR_MOTION_SAMPLES ? gm[0].dt : 1e-3)
+      pga = fmax(pga, fabs(wr_motion_acc(&gm[0], t)));
+    nf = ns, na = 1;
+    if (!isfinite(duration)) duration = c.model.solver.duration;
+  }
   /* long enough for the pulse at the lowest frequency and the motion after it */
   if (!isfinite(duration)) duration = (shape == WR_PULSE_RICKER ? 2.0 : cycles) * 2 * M_PI / (flo * rp.p) + 3.0;
   char dir[1024];
@@ -206,20 +240,33 @@ int cli_spectrum(int argc, char **argv) {
   if (rc) return rc;
   int n = nf * na;
   spec_cell *cells = calloc((size_t)n, sizeof *cells);
-  if (!cells) return EXIT_SOLVER;
-  printf("spectrum: %s, %s pulse (%g cycles), omega_p/p %g..%g (%d, log), a_p/(g tan alpha) %g..%g (%d), "
-         "p = %.4f 1/s, g tan alpha = %.4g %s/s^2, %g s a run, %d threads\n",
-         c.model.name, pulse, cycles, flo, fhi, nf, alo, ahi, na, rp.p, ga, c.model.units.length, duration, jobs);
+  if (!cells) {
+    free(gbuf[0]), free(gbuf[1]);
+    return EXIT_SOLVER;
+  }
+  if (ida)
+    printf("spectrum: %s, its ground motion (PGA %.4g g) at scales %g..%g (%d), g tan alpha = %.4g g, %g s a run, "
+           "%d threads\n", c.model.name, pga / c.model.units.g, slo, shi, ns, tan(rp.alpha), duration, jobs);
+  else
+    printf("spectrum: %s, %s pulse (%g cycles), omega_p/p %g..%g (%d, log), a_p/(g tan alpha) %g..%g (%d), "
+           "p = %.4f 1/s, g tan alpha = %.4g %s/s^2, %g s a run, %d threads\n",
+           c.model.name, pulse, cycles, flo, fhi, nf, alo, ahi, na, rp.p, ga, c.model.units.length, duration, jobs);
   for (int mi = 0; mi < nm && rc == 0; ++mi) {
     for (int i = 0; i < nf; ++i)
       for (int k = 0; k < na; ++k) {
         spec_cell *s = &cells[i * na + k];
         memset(s, 0, sizeof *s);
+        if (ida) {
+          s->fr = ns > 1 ? slo + (shi - slo) * i / (ns - 1) : slo;
+          s->ar = s->fr * pga / c.model.units.g; /* the scaled record's PGA [g] */
+          continue;
+        }
         s->fr = nf > 1 ? flo * pow(fhi / flo, (double)i / (nf - 1)) : flo;
         s->ar = na > 1 ? alo + (ahi - alo) * k / (na - 1) : alo;
       }
     spec_job j = {.def = &c.model, .model = models[mi], .shape = shape, .cycles = cycles, .duration = duration,
-                  .p = rp.p, .ga = ga, .cells = cells, .n = n, .next = 0};
+                  .p = rp.p, .ga = ga, .ida = ida, .cells = cells, .n = n, .next = 0};
+    if (ida) j.gm[0] = gm[0], j.gm[1] = gm[1];
     pthread_mutex_init(&j.mu, NULL);
     int nt = jobs < n ? jobs : n;
     pthread_t th[256];
@@ -230,8 +277,8 @@ int cli_spectrum(int argc, char **argv) {
     pthread_mutex_destroy(&j.mu);
     const char *mn = models[mi] == 0 ? "winkler" : (models[mi] == 1 ? "srm" : "srm-linear");
     char path[1200];
-    snprintf(path, sizeof path, "%s/spectrum_%s.csv", dir, mn);
-    if (write_cells(path, cells, n, &err) != 0) {
+    snprintf(path, sizeof path, "%s/%s_%s.csv", dir, ida ? "ida" : "spectrum", mn);
+    if (write_cells(path, cells, n, ida, &err) != 0) {
       cli_error(&err);
       rc = EXIT_IO;
       break;
@@ -246,5 +293,7 @@ int cli_spectrum(int argc, char **argv) {
            failed, path);
   }
   free(cells);
+  free(gbuf[0]);
+  free(gbuf[1]);
   return rc; /* main closes the output folder */
 }

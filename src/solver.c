@@ -170,7 +170,7 @@ enum {
   C_T, C_TH, C_OM, C_TOP, C_DRIFT, C_BX, C_BY, C_CL, C_NA, C_NALED, C_COP, C_ROT,
   C_FH, C_FV, C_FT, C_MB, C_EK, C_EG, C_ESN, C_EST, C_ETD, C_EMOD, C_DPAD, C_DFR, C_DBODY,
   C_DYLD, C_DMOD, C_EATT, C_DATT, C_DFALL, C_TOPF, C_RELROT, C_ETOT, C_BAL, C_PSTRESS, C_PSET,
-  C_DPLAST, C_WIN, C_AGX, C_AGY, C_NFIXED
+  C_DPLAST, C_WIN, C_AGX, C_AGY, C_AAX, C_AAY, C_NFIXED
 };
 
 /* the solver log: IDA's counters at each output time, cumulative from t = 0 */
@@ -250,6 +250,8 @@ static void setup_columns(const wr_model *m, wr_table *t) {
   wr_table_add_col(t, "W_input", fl);
   wr_table_add_col(t, "ag_x", acc);
   wr_table_add_col(t, "ag_y", acc);
+  wr_table_add_col(t, "acc_abs_x", acc);
+  wr_table_add_col(t, "acc_abs_y", acc);
   for (int i = 0; i < m->def.n_sensors; ++i) {
     char nm[WR_NAME_LEN];
     snprintf(nm, sizeof nm, "%s_dx", m->def.sensors[i].name);
@@ -392,6 +394,13 @@ static void fill_row(const wr_model *m, const rest_state *rest, double t, const 
   row[C_WIN] = q[Q_INPUT];
   row[C_AGX] = m->ag_h;
   row[C_AGY] = m->ag_v;
+  {
+    /* the CG's absolute acceleration, world frame: its acceleration in the
+     * foundation frame turned back by beta, plus the ground's */
+    double be = m->def.pad.inclination, ax = yp[Y_VX], ay = yp[Y_VY];
+    row[C_AAX] = ax * cos(be) - ay * sin(be) + m->ag_h;
+    row[C_AAY] = ax * sin(be) + ay * cos(be) + m->ag_v;
+  }
   row[C_BAL] = row[C_ETOT] + dissipated - E0 - q[Q_INPUT];
   for (int j = 0; j < m->flx.n; ++j) row[C_NFIXED + 2 * m->def.n_sensors + j] = y[m->flx.off + 2 * j];
   /* tendons: base forces include them; r_PT = elongation / (b theta) (Eq 4-16) */

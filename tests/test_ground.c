@@ -37,6 +37,15 @@ static double max_abs_theta(const wr_result *r, double *t_at) {
   return m;
 }
 
+/* the mean of a series column over t > t0 */
+static double mean_after(const wr_result *r, const char *col, double t0) {
+  int c = wr_table_col(&r->series, col), n = 0;
+  double s = 0;
+  for (size_t i = 0; i < r->series.nrows; ++i)
+    if (wr_table_at(&r->series, i, 0) > t0) s += wr_table_at(&r->series, i, c), ++n;
+  return n > 0 ? s / n : NAN;
+}
+
 static wr_status run_def(const wr_model_def *d, wr_result *r, wr_error *err) {
   wr_model *m;
   wr_status st = wr_model_create(d, &m, err);
@@ -156,15 +165,14 @@ int main(void) {
     }
     double th_ex = sqrt(lo * hi);
     int ct = wr_table_col(&r.series, "theta");
-    double mean = 0;
-    int nm = 0;
-    for (size_t i = 0; i < r.series.nrows; ++i)
-      if (wr_table_at(&r.series, i, 0) > 3.0) mean += wr_table_at(&r.series, i, ct), ++nm;
-    mean /= nm > 0 ? nm : 1;
+    double mean = mean_after(&r, "theta", 3.0);
     printf("     0.95 g tan(alpha): tilt %.6g rad (closed form %.6g), max |theta| %.3g rad\n", mean, th_ex,
            max_abs_theta(&r, NULL));
     CHECK_REL(mean, th_ex, 5e-3, "0.95 g tan(alpha): the static tilt W(b - a/3) = M a h + W h th (0.5%)");
     CHECK_TRUE(max_abs_theta(&r, NULL) < 0.05 * rp.alpha, "0.95 g tan(alpha): no rocking (|theta| < 0.05 alpha)");
+    /* held on the ground, the body moves with it: its absolute acceleration is the ground's */
+    double amean = mean_after(&r, "acc_abs_x", 3.0);
+    CHECK_REL(amean, 0.95 * ga, 1e-3, "0.95 g tan(alpha): the CG's absolute acceleration is the ground's");
     wr_result_free(&r);
     /* the SRM under the same ramp: at rest all along (its initiation is at g tan(alpha)) */
     wr_rigid_def rd = wr_model_rigid_def(&d, WR_RIGID_SRM);
@@ -357,6 +365,37 @@ int main(void) {
     CHECK_TRUE(same, "spectrum: the same table on 1 and 2 threads");
     CHECK_TRUE(nb == 5 && below, "spectrum: the SRM does not rock below a_p = g tan(alpha) (its initiation)");
     CHECK_TRUE(agree >= 28, "spectrum: Winkler and SRM classify (overturned or not) at least 28 of 30 cells alike");
+    /* an IDA curve over El Centro's scale factors (--scales): below the scale
+     * whose PGA is g tan(alpha) (0.178 / 0.3188 g = 0.56) the SRM never rocks;
+     * at scale 1 the cell is the SRM's own run of the case */
+    char d3[700], p3[800];
+    snprintf(d3, sizeof d3, "%s/ida", dir);
+    CHECK_TRUE(run_spectrum("cases/system1_elcentro.yaml", "--model srm --scales 0.25:1:4 --duration 8", d3) == 0,
+               "spectrum --scales (an IDA curve) runs");
+    snprintf(p3, sizeof p3, "%s/ida_srm.csv", d3);
+    static double ida[8][4];
+    int ni = read_spectrum(p3, ida, 8);
+    wr_model_def de = load_case_def("cases/system1_elcentro.yaml");
+    wr_rigid_def rd = wr_model_rigid_def(&de, WR_RIGID_SRM);
+    wr_motion_def gm0;
+    double *buf = NULL;
+    wr_error e3;
+    wr_motion_load(&de.ground.h, "ground.horizontal", &gm0, &buf, &e3);
+    rd.ground_h = &gm0;
+    rd.duration = 8;
+    wr_table rs;
+    wr_rigid_run(&rd, &rs, &e3);
+    double direct = 0;
+    int cts = wr_table_col(&rs, "theta");
+    for (size_t i = 0; i < rs.nrows; ++i) direct = fmax(direct, fabs(wr_table_at(&rs, i, cts)));
+    direct /= rp.alpha;
+    wr_table_free(&rs);
+    free(buf);
+    printf("     IDA (SRM, El Centro): scales 0.25, 0.5, 0.75, 1 -> max |theta|/alpha %.3g %.3g %.3g %.4f (direct run %.4f)\n",
+           ni > 0 ? ida[0][2] : NAN, ni > 1 ? ida[1][2] : NAN, ni > 2 ? ida[2][2] : NAN, ni > 3 ? ida[3][2] : NAN, direct);
+    CHECK_TRUE(ni == 4 && ida[0][2] == 0 && ida[1][2] == 0 && ida[2][2] > 0,
+               "IDA: no rocking below the scale whose PGA is g tan(alpha), rocking above it");
+    CHECK_REL(ni == 4 ? ida[3][2] : NAN, direct, 1e-9, "IDA: the cell at scale 1 is the case's own SRM run");
     char cmd[800];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     if (system(cmd) != 0) printf("     (could not remove %s)\n", dir);
