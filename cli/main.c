@@ -255,7 +255,12 @@ static void energy_and_flight(const wr_table *t, analysed *a) {
   size_t n = t->nrows, nh = a->s.n_half, ni = a->s.n_impacts;
   a->e_peak = malloc((nh + 1) * sizeof *a->e_peak);
   a->flight = malloc((ni + 1) * sizeof *a->flight);
-  if (!a->e_peak || !a->flight) return;
+  if (!a->e_peak || !a->flight) { /* both or neither: the writers read whichever is set */
+    free(a->e_peak);
+    free(a->flight);
+    a->e_peak = a->flight = NULL;
+    return;
+  }
   size_t j = 0;
   for (size_t i = 0; i < nh; ++i) {
     a->e_peak[i] = NAN;
@@ -513,6 +518,8 @@ static int rigid_ground(const wr_model_def *d, wr_rigid_def *rd, wr_motion_def g
   wr_error e;
   if (wr_motion_load(&d->ground.h, "ground.horizontal", &gm[0], &buf[0], &e) != WR_OK ||
       wr_motion_load(&d->ground.v, "ground.vertical", &gm[1], &buf[1], &e) != WR_OK) {
+    free(buf[0]);
+    buf[0] = NULL;
     cli_error(&e);
     return -1;
   }

@@ -157,7 +157,7 @@ int cli_spectrum(int argc, char **argv) {
   double flo = 0.5, fhi = 8, alo = 0.5, ahi = 8, cycles = 1, duration = NAN, slo = 0, shi = 0;
   int nf = 8, na = 8, jobs = 1, springs = 0, ns = 0;
   long nc = sysconf(_SC_NPROCESSORS_ONLN);
-  if (nc > 0) jobs = (int)nc;
+  if (nc > 0) jobs = nc > 256 ? 256 : (int)nc;
   for (int i = 2; i < argc; ++i) {
     const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
     int bad = 0;
@@ -224,6 +224,7 @@ int cli_spectrum(int argc, char **argv) {
     if (wr_motion_load(&c.model.ground.h, "ground.horizontal", &gm[0], &gbuf[0], &err) != WR_OK ||
         wr_motion_load(&c.model.ground.v, "ground.vertical", &gm[1], &gbuf[1], &err) != WR_OK) {
       free(gbuf[0]);
+      free(gbuf[1]);
       cli_error(&err);
       return cli_exit_for(err.status);
     }
@@ -237,7 +238,10 @@ int cli_spectrum(int argc, char **argv) {
   char dir[1024];
   snprintf(dir, sizeof dir, "%s", out ? out : "out/spectrum");
   int rc = cli_out_begin(dir, case_path);
-  if (rc) return rc;
+  if (rc) {
+    free(gbuf[0]), free(gbuf[1]);
+    return rc;
+  }
   int n = nf * na;
   spec_cell *cells = calloc((size_t)n, sizeof *cells);
   if (!cells) {
@@ -271,7 +275,8 @@ int cli_spectrum(int argc, char **argv) {
     int nt = jobs < n ? jobs : n;
     pthread_t th[256];
     int started = 0;
-    for (int t = 0; t < nt; ++t) started += pthread_create(&th[t], NULL, worker, &j) == 0;
+    for (int t = 0; t < nt; ++t)
+      if (pthread_create(&th[started], NULL, worker, &j) == 0) ++started;
     if (started == 0) worker(&j);
     for (int t = 0; t < started; ++t) pthread_join(th[t], NULL);
     pthread_mutex_destroy(&j.mu);

@@ -528,8 +528,10 @@ static wr_status parse_motion(parser *p, yaml_node_t *n, const char *sec, wr_mot
       wr_table t;
       wr_error e2;
       snprintf(f, sizeof f, "%s.csv", sec);
-      if (wr_csv_read_table(m->path, &t, &e2) != WR_OK)
+      if (wr_csv_read_table(m->path, &t, &e2) != WR_OK) {
+        wr_table_free(&t);
         return wr_error_set(p->err, e2.status, f, NAN, "%s", e2.message);
+      }
       char acc[64];
       snprintf(acc, sizeof acc, "%s/s^2", d->units.length);
       const char *un = t.ncols >= 2 ? t.units[1] : "";

@@ -235,8 +235,9 @@ typedef struct wr_flex_energy {
 void wr_flex_energy_eval(const wr_model *m, const double *y, wr_flex_energy *out);
 /* lateral deflection (body x) at height h and the top rotation of the column */
 double wr_flex_deflection(const wr_model *m, const double *y, double h);
-/* the body's momentum in the foundation frame: M v + sum_k S_k r_k u_k (the
- * modes' share); what a ground motion's inertial load -a_g works on */
+/* the body's momentum in the foundation frame: M v + sum_k S_k (r_k u_k +
+ * q_k om w_k) (the rate of the modes' share of the mass moment, S_k q_k
+ * u_k(theta)); what a ground motion's inertial load -a_g works on */
 void wr_model_momentum(const wr_model *m, const double *y, double *px, double *py);
 /* axial displacement (body y, up positive) at height h (axial modes; 0 without) */
 double wr_flex_axial_displacement(const wr_model *m, const double *y, double h);

@@ -208,11 +208,13 @@ void wr_model_momentum(const wr_model *m, const double *y, double *px, double *p
   double M = m->def.body.mass;
   *px = M * y[Y_VX];
   *py = M * y[Y_VY];
+  /* d/dt of the modes' share of the mass moment, S_k q_k u_k(theta):
+   * S_k (r_k u_k + q_k om w_k) */
   for (int j = 0; j < f->n; ++j) {
     fk k = kin(m, y, NULL, j);
-    double sr = f->S[j] * y[f->off + 2 * j + 1];
-    *px += sr * k.ux;
-    *py += sr * k.uy;
+    double sr = f->S[j] * y[f->off + 2 * j + 1], sq = f->S[j] * y[f->off + 2 * j] * y[Y_OM];
+    *px += sr * k.ux + sq * k.wx;
+    *py += sr * k.uy + sq * k.wy;
   }
 }
 

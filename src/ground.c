@@ -163,6 +163,7 @@ wr_status wr_motion_load(const wr_motion_def *in, const char *field, wr_motion_d
     if (st == WR_OK) {
       n = t.nrows;
       dt = (wr_table_at(&t, n - 1, 0) - wr_table_at(&t, 0, 0)) / (double)(n - 1);
+      out->start += wr_table_at(&t, 0, 0); /* its first sample plays at its own time (after `start`) */
       a = malloc(n * sizeof *a);
       if (!a) st = wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
       for (size_t i = 0; st == WR_OK && i < n; ++i) {

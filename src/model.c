@@ -216,6 +216,9 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
     } else if (!g->path[0]) {
       REQUIRE(g->a && g->n >= 2 && isfinite(g->dt) && g->dt > 0, fld,
               "a sampled ground motion needs >= 2 samples at a step > 0");
+    } else {
+      REQUIRE(isfinite(g->to_accel) && g->to_accel > 0, fld,
+              "a ground motion file needs its acceleration unit (to_accel: g for .AT2, g or 1 for a CSV)");
     }
   }
   if (d->ground.h.kind != WR_MOTION_NONE || d->ground.v.kind != WR_MOTION_NONE)

@@ -307,8 +307,8 @@ static void fill_row(const wr_model *m, const rest_state *rest, double t, const 
   row[C_T] = t;
   row[C_TH] = th;
   row[C_OM] = y[Y_OM];
-  double u_top = wr_flex_deflection(m, y, b->height);
-  row[C_TOP] = y[Y_XG] + top.rx + u_top * cos(th) - top_rest_x;
+  double u_top = wr_flex_deflection(m, y, b->height), ua_top = wr_flex_axial_displacement(m, y, b->height);
+  row[C_TOP] = y[Y_XG] + top.rx + u_top * cos(th) - ua_top * sin(th) - top_rest_x;
   row[C_DRIFT] = row[C_TOP] / b->height;
   row[C_BX] = y[Y_XG] + c0.rx - base_rest_x;
   row[C_BY] = y[Y_YG] + c0.ry - base_rest_y;

@@ -298,6 +298,36 @@ int main(void) {
     CHECK_TRUE(n > 50 && worst < 1e-6, "linear SRM under a one-sine pulse: the closed form to 1e-6 rad");
     wr_table_free(&rs);
   }
+  /* ---- the input work with column modes: -a_g on the rate of the mass
+   * moment M r_G + sum S_k q_k u_k(theta), whose modal part has the term
+   * S_k q_k om w_k (without it the balance missed by 6e-5; review of this
+   * session) ---- */
+  {
+    wr_model_def d = column_block_def(36.5, 2, 1, 300.0); /* a soft column: large modal coordinates */
+    d.pad.law = WR_DASHPOT_HUNT_CROSSLEY;
+    d.pad.damping_ratio = 0.05; /* (friction stays: the ground's push reaches the body through it) */
+    d.flex.damping[0] = d.flex.damping[1] = 0.0;
+    d.flex.axial_damping = 0.0;
+    d.initial.drift = 0.0;
+    d.solver.rtol = 1e-10;
+    d.solver.atol_angle = 1e-12;
+    d.solver.duration = 1.5;
+    wr_rigid_props rq = wr_body_rigid_props(&d.body, d.units.g);
+    d.ground.h = wr_default_motion_def();
+    d.ground.h.kind = WR_MOTION_PULSE;
+    d.ground.h.shape = WR_PULSE_ONE_SINE;
+    d.ground.h.frequency = 2.0;
+    d.ground.h.amplitude = 2.5 * g * tan(rq.alpha);
+    wr_result r;
+    wr_error err;
+    wr_status st = run_def(&d, &r, &err);
+    printf("     modes under a pulse (rtol 1e-10): %s, max |theta| %.3g rad, input work %.4g, balance %.3g of it\n",
+           wr_status_name(st), max_abs_theta(&r, NULL),
+           wr_table_at(&r.series, r.series.nrows - 1, wr_table_col(&r.series, "W_input")), r.stats.max_balance_error);
+    CHECK_TRUE((st == WR_OK || st == WR_OVERTURNED) && r.stats.max_balance_error < 1e-6,
+               "2 bending + 1 axial modes under a pulse: the balance with the input work closes (1e-6)");
+    wr_result_free(&r);
+  }
   /* ---- overturning and coming back ---- */
   {
     wr_model_def d = base;
