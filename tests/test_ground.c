@@ -298,6 +298,72 @@ int main(void) {
     CHECK_TRUE(n > 50 && worst < 1e-6, "linear SRM under a one-sine pulse: the closed form to 1e-6 rad");
     wr_table_free(&rs);
   }
+  /* ---- sliding: on a pad of friction mu = 0.05 a held ground acceleration
+   * of 0.1 g (below g tan(alpha) = 0.178 g: no rocking) exceeds what
+   * friction can carry, so the body slides and its absolute acceleration is
+   * the Coulomb limit mu g (Coulomb's law; the pad's tangential springs
+   * saturate) ---- */
+  {
+    static double acc[300];
+    for (int i = 0; i < 300; ++i) acc[i] = (i < 50 ? i / 50.0 : 1.0) * 0.1 * g;
+    wr_model_def d = base;
+    d.pad.friction = 0.05;
+    /* Rayleigh ALPHA acts on the velocity relative to the foundation frame: it
+     * drags a sliding body (0.5/s x 25 in/s: +55% here); off for this check */
+    d.body.rayleigh_alpha = 0.0;
+    d.ground.h = wr_default_motion_def();
+    d.ground.h.kind = WR_MOTION_SAMPLES;
+    d.ground.h.a = acc;
+    d.ground.h.n = 300;
+    d.ground.h.dt = 0.01;
+    d.solver.duration = 2.5;
+    wr_result r;
+    wr_error err;
+    wr_status st = run_def(&d, &r, &err);
+    double a_abs = mean_after(&r, "acc_abs_x", 1.5);
+    int cbx = wr_table_col(&r.series, "base_x");
+    double slip = wr_table_at(&r.series, r.series.nrows - 1, cbx);
+    printf("     sliding (mu 0.05, a_g 0.1 g): %s, absolute acceleration %.5g (mu g = %.5g), base moved %.4g in\n",
+           wr_status_name(st), a_abs, 0.05 * g, slip);
+    CHECK_TRUE(st == WR_OK && max_abs_theta(&r, NULL) < 0.05 * rp.alpha, "sliding: runs, no rocking");
+    CHECK_REL(a_abs, 0.05 * g, 1e-3, "sliding: the absolute acceleration is the Coulomb limit mu g (0.1%)");
+    CHECK_TRUE(slip < -1.0, "sliding: the base slides back relative to the foundation (> 1 in by 2.5 s)");
+    wr_result_free(&r);
+  }
+  /* ---- SRM-CR under a horizontal acceleration: rocking starts when the
+   * overturning moment M a_h R cos(alpha) exceeds gravity's M g R sin(alpha)
+   * plus the prestress's F_PT b (Eq A-2 at theta = 0, b = R sin(alpha)): a_h >
+   * g tan(alpha) + F_PT b / (M R cos(alpha)) ---- */
+  {
+    wr_model_def dc = load_case_def("cases/system1_cr_5p5kip_3pct.yaml");
+    dc.initial.drift = 0.0;
+    wr_rigid_props pc = wr_body_rigid_props(&dc.body, dc.units.g);
+    wr_rigid_def rd = wr_model_rigid_def(&dc, WR_RIGID_SRM_CR);
+    double Fb = rd.f_pt * pc.R * sin(pc.alpha);
+    double a_on = g * tan(pc.alpha) + Fb / (pc.mass * pc.R * cos(pc.alpha));
+    static double acc[400];
+    for (int i = 0; i < 400; ++i) acc[i] = (i * 0.01 < 3.0 ? i * 0.01 / 3.0 : 1.0) * 1.2 * a_on;
+    wr_motion_def m = wr_default_motion_def();
+    m.kind = WR_MOTION_SAMPLES;
+    m.a = acc;
+    m.n = 400;
+    m.dt = 0.01;
+    rd.ground_h = &m;
+    rd.theta0 = 0.0;
+    rd.duration = 3.5;
+    wr_table rs;
+    wr_error err;
+    wr_status st = wr_rigid_run(&rd, &rs, &err);
+    int cts = wr_table_col(&rs, "theta");
+    double t_on = NAN;
+    for (size_t i = 1; i < rs.nrows && isnan(t_on); ++i)
+      if (wr_table_at(&rs, i, cts) != 0.0) t_on = wr_table_at(&rs, i - 1, 0);
+    printf("     SRM-CR (5.5 kip): onset %.4f s, closed form %.4f s (a_h = %.4g g: g tan(alpha) %.4g g + prestress)\n", t_on,
+           3.0 / 1.2, a_on / g, tan(pc.alpha));
+    CHECK_TRUE(st == WR_OK || st == WR_OVERTURNED, "SRM-CR under a ramp: runs");
+    CHECK_NEAR(t_on, 3.0 / 1.2, 2e-3, "SRM-CR: rocking starts at a_h = g tan(alpha) + F_PT b/(M R cos(alpha))");
+    wr_table_free(&rs);
+  }
   /* ---- the input work with column modes: -a_g on the rate of the mass
    * moment M r_G + sum S_k q_k u_k(theta), whose modal part has the term
    * S_k q_k om w_k (without it the balance missed by 6e-5; review of this
