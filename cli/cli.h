@@ -31,6 +31,8 @@ int cli_fit(int argc, char **argv);
 int cli_diagnose(int argc, char **argv);
 /* overturning spectra under pulses (cli/spectrum.c) */
 int cli_spectrum(int argc, char **argv);
+/* an ensemble of runs on the machine's cores (cli/sweep.c, docs/sweep.md) */
+int cli_sweep(int argc, char **argv);
 /* --plot: run plots/wrplot with ARGS (NULL-terminated) after the outputs are
  * written; 0 when the figures were made, EXIT_PLOT otherwise (after printing) */
 int cli_plot(const char *const *args, const char *outdir);

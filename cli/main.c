@@ -30,6 +30,8 @@ static const char *usage_text =
     "  modes CASE    fixed-base bending frequencies and shapes of the column [--modes N]\n"
     "  spectrum CASE overturning spectra under pulses (docs/ground.md) [--model winkler|srm|srm-linear|both]\n"
     "                [--pulse one-sine|one-cosine|ricker] [--freq LO:HI:N] [--accel LO:HI:N] [--jobs N]\n"
+    "  sweep SPEC    an ensemble (models x records x scales) on the cores, runs.csv row by row\n"
+    "                (docs/sweep.md) [--jobs N] [--out DIR] [--resume]\n"
     "  bench         cost of System 1 at 3% drift for N = 16 ... 4096 springs\n"
     "                (bench [--springs 16,64] [--integration point|cell] [--repeat R] [--case CASE]\n"
     "                [--rtol R]; bench --anatomy: where the steps go, around each impact)\n"
@@ -1153,6 +1155,7 @@ static int dispatch(int argc, char **argv) {
   if (!strcmp(argv[1], "fit")) return cli_fit(argc, argv);
   if (!strcmp(argv[1], "diagnose")) return cli_diagnose(argc, argv);
   if (!strcmp(argv[1], "spectrum")) return cli_spectrum(argc, argv);
+  if (!strcmp(argv[1], "sweep")) return cli_sweep(argc, argv);
   fprintf(stderr, "winkrock: unknown command '%s'\n\n%s", argv[1], usage_text);
   return EXIT_USAGE;
 }

@@ -63,4 +63,27 @@ static inline wr_model_def load_case_def(const char *path) {
   c.model.geometry = c.geometry;
   return c.model;
 }
+#include "winkrock/rigid.h"
+
+/* max |theta| / alpha of Housner's SRM (upright at rest) under the model's
+ * horizontal ground motion, its samples loaded from its file */
+static inline double srm_ground_peak(const wr_model_def *d, double duration) {
+  wr_rigid_def rd = wr_model_rigid_def(d, WR_RIGID_SRM);
+  wr_motion_def gm;
+  double *buf = NULL;
+  wr_error e;
+  if (wr_motion_load(&d->ground.h, "ground.horizontal", &gm, &buf, &e) != WR_OK) return NAN;
+  rd.ground_h = &gm;
+  rd.theta0 = 0.0;
+  rd.duration = duration;
+  wr_table t;
+  wr_rigid_run(&rd, &t, &e);
+  double pk = 0;
+  int ct = wr_table_col(&t, "theta");
+  for (size_t i = 0; ct >= 0 && i < t.nrows; ++i) pk = fmax(pk, fabs(wr_table_at(&t, i, ct)));
+  wr_table_free(&t);
+  free(buf);
+  return pk / wr_body_rigid_props(&d->body, d->units.g).alpha;
+}
+
 #endif

@@ -472,21 +472,7 @@ int main(void) {
     static double ida[8][4];
     int ni = read_spectrum(p3, ida, 8);
     wr_model_def de = load_case_def("cases/system1_elcentro.yaml");
-    wr_rigid_def rd = wr_model_rigid_def(&de, WR_RIGID_SRM);
-    wr_motion_def gm0;
-    double *buf = NULL;
-    wr_error e3;
-    wr_motion_load(&de.ground.h, "ground.horizontal", &gm0, &buf, &e3);
-    rd.ground_h = &gm0;
-    rd.duration = 8;
-    wr_table rs;
-    wr_rigid_run(&rd, &rs, &e3);
-    double direct = 0;
-    int cts = wr_table_col(&rs, "theta");
-    for (size_t i = 0; i < rs.nrows; ++i) direct = fmax(direct, fabs(wr_table_at(&rs, i, cts)));
-    direct /= rp.alpha;
-    wr_table_free(&rs);
-    free(buf);
+    double direct = srm_ground_peak(&de, 8.0);
     printf("     IDA (SRM, El Centro): scales 0.25, 0.5, 0.75, 1 -> max |theta|/alpha %.3g %.3g %.3g %.4f (direct run %.4f)\n",
            ni > 0 ? ida[0][2] : NAN, ni > 1 ? ida[1][2] : NAN, ni > 2 ? ida[2][2] : NAN, ni > 3 ? ida[3][2] : NAN, direct);
     CHECK_TRUE(ni == 4 && ida[0][2] == 0 && ida[1][2] == 0 && ida[2][2] > 0,
