@@ -13,7 +13,8 @@
  * horizontal ground motion.  Each finished run is a row of DIR/runs.csv,
  * written and flushed as it finishes (a crash loses the runs in flight only);
  * --resume skips the ids already there.  A run that fails is a row with its
- * status and message. */
+ * status and message.  SIGINT/SIGTERM: no new run starts, the runs it stops
+ * in flight are not rows (exit 8); --resume runs them and the rest. */
 #include <errno.h>
 #include <glob.h>
 #include <math.h>
@@ -44,7 +45,7 @@ typedef struct sw_ctx {
   const wr_model_def *def;
   double duration;
   sw_run *runs;
-  int n, next, done, failed;
+  int n, next, done, failed, interrupted;
   FILE *table;
   pthread_mutex_t mu;
 } sw_ctx;
@@ -169,11 +170,19 @@ static void *worker(void *arg) {
   sw_ctx *c = arg;
   char row[1024];
   for (;;) {
+    /* SIGINT/SIGTERM: no new run; a run it stopped is not a row (--resume redoes it) */
+    if (wr_interrupt_requested()) return NULL;
     pthread_mutex_lock(&c->mu);
     int k = c->next++;
     pthread_mutex_unlock(&c->mu);
     if (k >= c->n) return NULL;
     run_one(c, &c->runs[k], row, sizeof row);
+    if (strstr(row, ",WR_INTERRUPTED,")) {
+      pthread_mutex_lock(&c->mu);
+      c->interrupted++;
+      pthread_mutex_unlock(&c->mu);
+      continue;
+    }
     pthread_mutex_lock(&c->mu);
     fputs(row, c->table);
     fflush(c->table); /* a crash loses the runs in flight only */
@@ -380,6 +389,11 @@ int cli_sweep(int argc, char **argv) {
   pthread_mutex_destroy(&cx.mu);
   if (fclose(tf) != 0) rc = EXIT_IO;
   printf("sweep: %d runs done (%d failed: their rows say why); wrote %s\n", cx.done, cx.failed, table);
+  if (wr_interrupt_requested() || cx.interrupted) {
+    fprintf(stderr, "winkrock: sweep interrupted: %d of %d runs in %s (%d stopped in flight, not written); "
+                    "--resume runs the rest\n", cx.done, m, table, cx.interrupted);
+    rc = EXIT_INTERRUPTED;
+  }
   free(runs);
 done_doc:
   yaml_document_delete(&doc);

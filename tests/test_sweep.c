@@ -1,7 +1,7 @@
 /* winkrock sweep (issue 15, first part; docs/sweep.md), through the CLI.
  * Independent answers: the same spec on 1 and 2 threads gives the same table
  * (sorted by id, wall time aside); a sweep cut short and resumed gives the same
- * rows, none twice, none missing; a run whose record is malformed is a row with
+ * rows, none twice, none missing (also after a SIGTERM); a run whose record is malformed is a row with
  * its status while the rest complete; bad specs fail before any run, naming the
  * field; each row equals the case's own run of that record and scale. */
 #include <math.h>
@@ -123,6 +123,46 @@ int main(void) {
   same = rc3 == 0 && n3 == 12;
   for (int i = 0; same && i < n3; ++i) same = !strcmp(r1[i].text, r3[i].text);
   CHECK_TRUE(same, "sweep: cut after 5 runs and resumed: the same 12 rows, none twice, none missing");
+  /* SIGTERM mid-sweep (the CLI's handler): no new run, the runs it stopped are
+   * not rows, exit 8; --resume then completes the table: every id once */
+  {
+    char sp2[800], o4[800], t4[900], rcf[800], cmd[3000];
+    snprintf(sp2, sizeof sp2, "%s/spec2.yaml", dir);
+    snprintf(text, sizeof text,
+             "case: %s/cases/system1_free_3pct.yaml\nmodels: [winkler]\n"
+             "records: [%s/cases/ground/elCentro.AT2, %s/cases/ground/ARL360.at2]\nscales: 0.5:2:12\nduration: 6\n",
+             root, root, root);
+    write_file(sp2, text);
+    snprintf(o4, sizeof o4, "%s/term", dir);
+    snprintf(t4, sizeof t4, "%s/runs.csv", o4);
+    snprintf(rcf, sizeof rcf, "%s/term.rc", dir);
+    snprintf(cmd, sizeof cmd,
+             "sh -c '\"%s\" sweep \"%s\" --out \"%s\" --jobs 2 > /dev/null 2>&1 & p=$!; sleep 1.5; "
+             "kill -TERM $p; wait $p; echo $? > \"%s\"'",
+             getenv("WR_CLI") ? getenv("WR_CLI") : "winkrock", sp2, o4, rcf);
+    int shell_rc = system(cmd);
+    FILE *f = fopen(rcf, "r");
+    int rc_term = -1;
+    if (f) {
+      if (fscanf(f, "%d", &rc_term) != 1) rc_term = -1;
+      fclose(f);
+    }
+    static row r4[MAXR];
+    int n4 = read_rows(t4, r4), interrupted = 0;
+    for (int i = 0; i < n4; ++i) interrupted += strstr(r4[i].text, "INTERRUPTED") != NULL;
+    printf("     SIGTERM after 1.5 s: exit %d, %d of 24 rows, %d interrupted rows\n", rc_term, n4, interrupted);
+    CHECK_TRUE(shell_rc == 0 && rc_term == 8 && n4 >= 0 && n4 < 24 && interrupted == 0,
+               "sweep: SIGTERM stops it (exit 8) with only finished runs in the table");
+    int rc5 = sweep(sp2, o4, "--jobs 2 --resume", err, sizeof err);
+    n4 = read_rows(t4, r4);
+    int dups = 0, bad = 0;
+    for (int i = 0; i < n4; ++i) {
+      dups += i > 0 && !strcmp(r4[i].id, r4[i - 1].id);
+      bad += !strstr(r4[i].text, ",WR_OK,") && !strstr(r4[i].text, ",WR_OVERTURNED,");
+    }
+    CHECK_TRUE(rc5 == 0 && n4 == 24 && dups == 0 && bad == 0,
+               "sweep: resumed after SIGTERM: all 24 runs, none twice, none missing, none interrupted");
+  }
   /* a row is the case's own run: El Centro x 1.5 on the SRM */
   {
     wr_model_def d = load_case_def("cases/system1_free_3pct.yaml");
