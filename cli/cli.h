@@ -31,6 +31,12 @@ int cli_fit(int argc, char **argv);
 int cli_diagnose(int argc, char **argv);
 /* overturning spectra under pulses (cli/spectrum.c) */
 int cli_spectrum(int argc, char **argv);
+/* n tasks task(ctx, k, pool), k = 0..n-1, on up to `jobs` threads (at most 256;
+ * cli/pool.c); cli_pool_lock/unlock guard what the tasks share */
+typedef struct cli_pool cli_pool;
+void cli_parallel(int n, int jobs, void (*task)(void *ctx, int k, cli_pool *p), void *ctx);
+void cli_pool_lock(cli_pool *p);
+void cli_pool_unlock(cli_pool *p);
 /* an ensemble of runs on the machine's cores (cli/sweep.c, docs/sweep.md) */
 int cli_sweep(int argc, char **argv);
 /* --plot: run plots/wrplot with ARGS (NULL-terminated) after the outputs are

@@ -12,7 +12,6 @@
  * model (spectrum_MODEL.csv).  The cells run on N threads (each its own
  * model; the library keeps no shared state between runs). */
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -38,9 +37,6 @@ typedef struct spec_job {
   int ida;                 /* cells are scale factors of the case's own ground motion */
   wr_motion_def gm[2];     /* its motions, samples loaded */
   spec_cell *cells;
-  int n;
-  int next;                /* the next cell to run (under mu) */
-  pthread_mutex_t mu;
 } spec_job;
 
 static int parse_range(const char *s, double *lo, double *hi, int *n) {
@@ -121,15 +117,10 @@ static void run_cell(const spec_job *j, spec_cell *c) {
   wr_table_free(&t);
 }
 
-static void *worker(void *arg) {
-  spec_job *j = arg;
-  for (;;) {
-    pthread_mutex_lock(&j->mu);
-    int k = j->next++;
-    pthread_mutex_unlock(&j->mu);
-    if (k >= j->n) return NULL;
-    run_cell(j, &j->cells[k]);
-  }
+static void cell_task(void *ctx, int k, cli_pool *p) {
+  (void)p; /* each cell its own: nothing shared to lock */
+  spec_job *j = ctx;
+  run_cell(j, &j->cells[k]);
 }
 
 static int write_cells(const char *path, const spec_cell *cells, int n, int ida, wr_error *err) {
@@ -269,17 +260,9 @@ int cli_spectrum(int argc, char **argv) {
         s->ar = na > 1 ? alo + (ahi - alo) * k / (na - 1) : alo;
       }
     spec_job j = {.def = &c.model, .model = models[mi], .shape = shape, .cycles = cycles, .duration = duration,
-                  .p = rp.p, .ga = ga, .ida = ida, .cells = cells, .n = n, .next = 0};
+                  .p = rp.p, .ga = ga, .ida = ida, .cells = cells};
     if (ida) j.gm[0] = gm[0], j.gm[1] = gm[1];
-    pthread_mutex_init(&j.mu, NULL);
-    int nt = jobs < n ? jobs : n;
-    pthread_t th[256];
-    int started = 0;
-    for (int t = 0; t < nt; ++t)
-      if (pthread_create(&th[started], NULL, worker, &j) == 0) ++started;
-    if (started == 0) worker(&j);
-    for (int t = 0; t < started; ++t) pthread_join(th[t], NULL);
-    pthread_mutex_destroy(&j.mu);
+    cli_parallel(n, jobs, cell_task, &j);
     const char *mn = models[mi] == 0 ? "winkler" : (models[mi] == 1 ? "srm" : "srm-linear");
     char path[1200];
     snprintf(path, sizeof path, "%s/%s_%s.csv", dir, ida ? "ida" : "spectrum", mn);

@@ -18,7 +18,6 @@
 #include <errno.h>
 #include <glob.h>
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -45,9 +44,8 @@ typedef struct sw_ctx {
   const wr_model_def *def;
   double duration;
   sw_run *runs;
-  int n, next, done, failed, interrupted;
+  int done, failed, interrupted; /* under the pool's lock, with the table */
   FILE *table;
-  pthread_mutex_t mu;
 } sw_ctx;
 
 /* FNV-1a 64 of the run's parameters: its stable id */
@@ -166,30 +164,23 @@ static void run_one(const sw_ctx *c, const sw_run *r, char *row, size_t n) {
            st == WR_OVERTURNED && impacts > 0, t_over, resid, steps, bal, wall, msg);
 }
 
-static void *worker(void *arg) {
-  sw_ctx *c = arg;
+static void run_task(void *ctx, int k, cli_pool *p) {
+  sw_ctx *c = ctx;
   char row[1024];
-  for (;;) {
-    /* SIGINT/SIGTERM: no new run; a run it stopped is not a row (--resume redoes it) */
-    if (wr_interrupt_requested()) return NULL;
-    pthread_mutex_lock(&c->mu);
-    int k = c->next++;
-    pthread_mutex_unlock(&c->mu);
-    if (k >= c->n) return NULL;
-    run_one(c, &c->runs[k], row, sizeof row);
-    if (strstr(row, ",WR_INTERRUPTED,")) {
-      pthread_mutex_lock(&c->mu);
-      c->interrupted++;
-      pthread_mutex_unlock(&c->mu);
-      continue;
-    }
-    pthread_mutex_lock(&c->mu);
+  /* SIGINT/SIGTERM: no new run; a run it stopped is not a row (--resume redoes it) */
+  if (wr_interrupt_requested()) return;
+  run_one(c, &c->runs[k], row, sizeof row);
+  int stopped = strstr(row, ",WR_INTERRUPTED,") != NULL;
+  cli_pool_lock(p);
+  if (stopped) {
+    c->interrupted++;
+  } else {
     fputs(row, c->table);
     fflush(c->table); /* a crash loses the runs in flight only */
     c->done++;
     c->failed += strstr(row, ",WR_ERR_") != NULL;
-    pthread_mutex_unlock(&c->mu);
   }
+  cli_pool_unlock(p);
 }
 
 int cli_sweep(int argc, char **argv) {
@@ -378,15 +369,8 @@ int cli_sweep(int argc, char **argv) {
   fflush(tf);
   printf("sweep: %s: %d models x %d records x %d scales = %d runs (%d already in %s), %d threads\n", spec, nm, nrec,
          ns, n, skipped, table, jobs);
-  sw_ctx cx = {.def = &c.model, .duration = duration, .runs = runs, .n = m, .table = tf};
-  pthread_mutex_init(&cx.mu, NULL);
-  pthread_t th[256];
-  int started = 0, nt = jobs < m ? jobs : m;
-  for (int t = 0; t < nt; ++t)
-    if (pthread_create(&th[started], NULL, worker, &cx) == 0) ++started;
-  if (started == 0 && m > 0) worker(&cx);
-  for (int t = 0; t < started; ++t) pthread_join(th[t], NULL);
-  pthread_mutex_destroy(&cx.mu);
+  sw_ctx cx = {.def = &c.model, .duration = duration, .runs = runs, .table = tf};
+  cli_parallel(m, jobs, run_task, &cx);
   if (fclose(tf) != 0) rc = EXIT_IO;
   printf("sweep: %d runs done (%d failed: their rows say why); wrote %s\n", cx.done, cx.failed, table);
   if (wr_interrupt_requested() || cx.interrupted) {

@@ -79,6 +79,33 @@ static double *column_nodes(const wr_geometry_def *g, const wr_flex_def *f, int 
   return z;
 }
 
+/* the eigenproblem's arrays: K, M (n x n, free dofs), Mf (nf x nf, every
+ * dof), the eigenvalues w and dsygv's workspace */
+typedef struct eigen_ws {
+  double *K, *M, *Mf, *w, *work;
+  int lwork;
+} eigen_ws;
+
+static void eigen_ws_free(eigen_ws *ws) {
+  free(ws->K);
+  free(ws->M);
+  free(ws->Mf);
+  free(ws->w);
+  free(ws->work);
+  memset(ws, 0, sizeof *ws);
+}
+
+static wr_status eigen_ws_alloc(eigen_ws *ws, int n, int nf, wr_error *err) {
+  ws->lwork = 64 * n + 64;
+  ws->K = calloc((size_t)n * n, sizeof *ws->K);
+  ws->M = calloc((size_t)n * n, sizeof *ws->M);
+  ws->Mf = calloc((size_t)nf * nf, sizeof *ws->Mf);
+  ws->w = malloc((size_t)n * sizeof *ws->w);
+  ws->work = malloc((size_t)ws->lwork * sizeof *ws->work);
+  if (ws->K && ws->M && ws->Mf && ws->w && ws->work) return WR_OK;
+  return wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
+}
+
 /* K phi = omega^2 M phi by LAPACK dsygv (K gets the M-orthonormal vectors,
  * w the eigenvalues), and out's node arrays for n_modes modes on the nn
  * heights z */
@@ -118,16 +145,10 @@ wr_status wr_column_modes_cg(const wr_geometry_def *g, const wr_flex_def *f, int
   if (n_modes > 2 * (nn - 1)) n_modes = 2 * (nn - 1);
   /* assemble over the free DOFs (node 0 fixed): dof 2(i-1) = w_i, 2(i-1)+1 = t_i */
   int n = 2 * (nn - 1), nf = 2 * nn;
-  double *K = calloc((size_t)n * n, sizeof *K), *M = calloc((size_t)n * n, sizeof *M);
-  double *Mf = calloc((size_t)nf * nf, sizeof *Mf); /* all dofs, node 0 included */
-  double *w = malloc((size_t)n * sizeof *w);
-  int lwork = 64 * n + 64;
-  double *work = malloc((size_t)lwork * sizeof *work);
-  wr_status st = WR_OK;
-  if (!K || !M || !w || !work || !Mf) {
-    st = wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
-    goto cleanup;
-  }
+  eigen_ws ws; /* Mf: all dofs, node 0 included */
+  wr_status st = eigen_ws_alloc(&ws, n, nf, err);
+  double *K = ws.K, *M = ws.M, *Mf = ws.Mf;
+  if (st != WR_OK) goto cleanup;
   for (int e = 0; e + 1 < nn; ++e) {
     double l = z[e + 1] - z[e];
     double ke[4][4] = {{12, 6 * l, -12, 6 * l},
@@ -162,13 +183,13 @@ wr_status wr_column_modes_cg(const wr_geometry_def *g, const wr_flex_def *f, int
     Mf[(dt + 2) * nf + dt + 2] += Jb;
   }
   /* K then holds the M-orthonormal eigenvectors in its columns (column-major = rows here) */
-  st = eigen_into(n, K, M, w, work, lwork, n_modes, nn, z, out, err);
+  st = eigen_into(n, K, M, ws.w, ws.work, ws.lwork, n_modes, nn, z, out, err);
   if (st != WR_OK) goto cleanup;
   for (int k = 0; k < n_modes; ++k) {
     const double *v = K + (size_t)k * n; /* eigenvector k (LAPACK column-major) */
     double top = v[2 * (nn - 2)];
     double s = fabs(top) > 0 ? 1.0 / top : 1.0;
-    out->omega[k] = sqrt(fmax(w[k], 0.0));
+    out->omega[k] = sqrt(fmax(ws.w[k], 0.0));
     out->modal_mass[k] = s * s; /* v^T M v = 1 before scaling */
     for (int i = 1; i < nn; ++i) {
       out->shape[k * nn + i] = s * v[2 * (i - 1)];
@@ -195,11 +216,7 @@ wr_status wr_column_modes_cg(const wr_geometry_def *g, const wr_flex_def *f, int
   }
 cleanup:
   free(z);
-  free(K);
-  free(M);
-  free(w);
-  free(work);
-  free(Mf);
+  eigen_ws_free(&ws);
   if (st != WR_OK) wr_modes_free(out);
   return st;
 }
@@ -216,16 +233,10 @@ wr_status wr_column_axial_modes(const wr_geometry_def *g, const wr_flex_def *f, 
   if (n_modes > nn - 1) n_modes = nn - 1;
   /* free dofs: the axial displacement of nodes 1..nn-1 (node 0, the base, fixed) */
   int n = nn - 1;
-  double *K = calloc((size_t)n * n, sizeof *K), *M = calloc((size_t)n * n, sizeof *M);
-  double *Mf = calloc((size_t)nn * nn, sizeof *Mf);
-  double *w = malloc((size_t)n * sizeof *w);
-  int lwork = 64 * n + 64;
-  double *work = malloc((size_t)lwork * sizeof *work);
-  wr_status st = WR_OK;
-  if (!K || !M || !w || !work || !Mf) {
-    st = wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
-    goto cleanup;
-  }
+  eigen_ws ws;
+  wr_status st = eigen_ws_alloc(&ws, n, nn, err);
+  double *K = ws.K, *M = ws.M, *Mf = ws.Mf;
+  if (st != WR_OK) goto cleanup;
   for (int e = 0; e + 1 < nn; ++e) {
     /* bar element: K = EA/l [1 -1; -1 1], M = mu l/6 [2 1; 1 2] */
     double l = z[e + 1] - z[e];
@@ -249,13 +260,13 @@ wr_status wr_column_axial_modes(const wr_geometry_def *g, const wr_flex_def *f, 
       }
   }
   /* K then holds the M-orthonormal eigenvectors in its columns (column-major = rows here) */
-  st = eigen_into(n, K, M, w, work, lwork, n_modes, nn, z, out, err);
+  st = eigen_into(n, K, M, ws.w, ws.work, ws.lwork, n_modes, nn, z, out, err);
   if (st != WR_OK) goto cleanup;
   for (int k = 0; k < n_modes; ++k) {
     const double *v = K + (size_t)k * n;
     double top = v[n - 1];
     double s = fabs(top) > 0 ? 1.0 / top : 1.0;
-    out->omega[k] = sqrt(fmax(w[k], 0.0));
+    out->omega[k] = sqrt(fmax(ws.w[k], 0.0));
     out->modal_mass[k] = s * s;
     for (int i = 1; i < nn; ++i) out->shape[k * nn + i] = s * v[i - 1];
     /* int psi dm = psi^T Mf 1 (the base node's consistent mass included) */
@@ -267,11 +278,7 @@ wr_status wr_column_axial_modes(const wr_geometry_def *g, const wr_flex_def *f, 
   }
 cleanup:
   free(z);
-  free(K);
-  free(M);
-  free(w);
-  free(work);
-  free(Mf);
+  eigen_ws_free(&ws);
   if (st != WR_OK) wr_modes_free(out);
   return st;
 }
