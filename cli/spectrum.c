@@ -283,5 +283,10 @@ int cli_spectrum(int argc, char **argv) {
   free(cells);
   free(gbuf[0]);
   free(gbuf[1]);
+  if (rc == 0 && wr_interrupt_requested()) {
+    /* the cells it stopped carry status 2 (WR_INTERRUPTED) in the tables */
+    fprintf(stderr, "winkrock: spectrum interrupted: the cells it stopped have status 2 in the tables\n");
+    rc = EXIT_INTERRUPTED;
+  }
   return rc; /* main closes the output folder */
 }
