@@ -124,30 +124,12 @@ static int load_bench_case(const char *case_path, const bench_opts *o, wr_case *
   return EXIT_OK;
 }
 
-/* impacts of a model run's series (wr_series_impacts_fitted, the case's
- * windows, noise floor 1% of the release drift) */
+/* impacts of a model run's series (cli_impacts: the case's windows, noise
+ * floor 1% of the release drift) */
 static wr_status run_impacts(const wr_model_def *d, const wr_table *t, wr_series_summary *s,
                              wr_error *err) {
-  size_t n = t->nrows;
-  memset(s, 0, sizeof *s);
-  double *tt = malloc(n * sizeof *tt), *th = malloc(n * sizeof *th), *om = malloc(n * sizeof *om);
-  wr_status st;
-  if (!tt || !th || !om) {
-    st = wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
-  } else {
-    wr_table_column(t, 0, tt);
-    wr_table_column(t, wr_table_col(t, "theta"), th);
-    wr_table_column(t, wr_table_col(t, "theta_dot"), om);
-    wr_rigid_props p = wr_body_rigid_props(&d->body, d->units.g);
-    double guard, window;
-    wr_model_impact_windows(d, &guard, &window);
-    st = wr_series_impacts_fitted(tt, th, om, n, p.I_o, 0.01 * fabs(d->initial.drift), guard,
-                                  window, s, err);
-  }
-  free(tt);
-  free(th);
-  free(om);
-  return st;
+  wr_rigid_props p = wr_body_rigid_props(&d->body, d->units.g);
+  return cli_impacts(t, d, p.I_o, d->initial.drift, s, err);
 }
 
 /* run d `repeat` times: the last run's result in r (free with wr_result_free)

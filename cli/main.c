@@ -291,28 +291,9 @@ static analysed analyse(const wr_table *t, const wr_model_def *d, double I_o, do
                         wr_error *err) {
   analysed a;
   memset(&a, 0, sizeof a);
-  int ct = wr_table_col(t, "theta"), cw = wr_table_col(t, "theta_dot");
-  size_t n = t->nrows;
-  if (n < 3 || ct < 0) return a;
-  double *tt = malloc(n * sizeof *tt), *th = malloc(n * sizeof *th), *om = malloc(n * sizeof *om);
-  if (tt && th && om) {
-    wr_table_column(t, 0, tt);
-    wr_table_column(t, ct, th);
-    if (cw >= 0) wr_table_column(t, cw, om);
-    /* noise gate: half cycles below 1% of the release drift (or of the
-     * largest rotation, under a ground motion from rest) are bounce ripples */
-    for (size_t i = 0; i < n; ++i) theta0 = fmax(fabs(theta0), fabs(th[i]));
-    double guard, window;
-    wr_model_impact_windows(d, &guard, &window);
-    a.ok = (cw >= 0 ? wr_series_impacts_fitted(tt, th, om, n, I_o, 0.01 * fabs(theta0), guard,
-                                               window, &a.s, err)
-                    : wr_series_impacts(tt, th, NULL, n, I_o, 0.01 * fabs(theta0), &a.s, err)) ==
-           WR_OK;
-    if (a.ok) energy_and_flight(t, &a);
-  }
-  free(tt);
-  free(th);
-  free(om);
+  if (t->nrows < 3 || wr_table_col(t, "theta") < 0) return a;
+  a.ok = cli_impacts(t, d, I_o, theta0, &a.s, err) == WR_OK;
+  if (a.ok) energy_and_flight(t, &a);
   return a;
 }
 

@@ -1,62 +1,41 @@
-/* winkrock sweep: an ensemble of runs on the machine's cores (issue 15, first
- * part; docs/sweep.md).
+/* winkrock sweep: an ensemble of runs on the machine's cores, or on MPI ranks
+ * (issue 15; docs/sweep.md).
  *
  *   winkrock sweep SPEC.yaml [--jobs N] [--out DIR] [--resume]
+ *   mpirun -np K winkrock sweep SPEC.yaml [--out DIR] [--resume]   (built with -DWR_MPI=ON)
  *
  * The spec (YAML, paths relative to it):
  *   case: ../cases/system1_free_3pct.yaml   # the base case
  *   models: [winkler, srm]                   # winkler, srm, srm-linear, mfrm, srm-cr
- *   records: [../cases/ground/elCentro.AT2]  # PEER .AT2 files, or globs ("set59" + "/" + "*.AT2")
+ *   records: [../cases/ground/elCentro.AT2]  # PEER .AT2 files, or globs; none: free rocking
  *   scales: [0.5, 1, 2]                      # or "LO:HI:N"
+ *   vary:                                    # any parameter fit names, and initial.drift
+ *     pad.modulus: [3000, 6000]              #   a list, "LO:HI:N", "log:LO:HI:N"
+ *   samples: 20                              # or a Latin hypercube of vary's "LO:HI" / "log:LO:HI"
+ *   seed: 1
+ *   metrics: [max_theta_over_alpha, overturned]   # which to keep (default all)
  *   duration: 10                             # optional [s]
- * One run per (model, record, scale), the record replacing the case's
- * horizontal ground motion.  Each finished run is a row of DIR/runs.csv,
- * written and flushed as it finishes (a crash loses the runs in flight only);
- * --resume skips the ids already there.  A run that fails is a row with its
- * status and message.  SIGINT/SIGTERM: no new run starts, the runs it stops
- * in flight are not rows (exit 8); --resume runs them and the rest. */
+ *   output_rate: 1000                        # optional [1/s]
+ * One run per (model, record, scale, point of vary), the record replacing the
+ * case's horizontal ground motion.  Each finished run is a row of
+ * DIR/runs.csv, written and flushed as it finishes (a crash loses the runs in
+ * flight only); --resume skips the ids already there.  A run that fails is a
+ * row with its status and message.  SIGINT/SIGTERM: no new run starts, the
+ * runs it stops in flight are not rows (exit 8); --resume runs them and the
+ * rest. */
 #include <errno.h>
 #include <glob.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 #include <yaml.h>
 
 #include "cli.h"
-#include "winkrock/case.h"
-#include "winkrock/rigid.h"
+#include "sweep.h"
 
 #define SW_MAX_ITEMS 4096
-
-typedef struct sw_run {
-  char id[17];
-  int model;            /* index into MODELS */
-  const char *record;
-  double scale;
-} sw_run;
-
-static const char *const MODELS[] = {"winkler", "srm", "srm-linear", "mfrm", "srm-cr", NULL};
-
-typedef struct sw_ctx {
-  const wr_model_def *def;
-  double duration;
-  sw_run *runs;
-  int done, failed, interrupted; /* under the pool's lock, with the table */
-  FILE *table;
-} sw_ctx;
-
-/* FNV-1a 64 of the run's parameters: its stable id */
-static void run_id(sw_run *r) {
-  char key[1200];
-  const char *base = strrchr(r->record, '/');
-  snprintf(key, sizeof key, "%s|%.1000s|%.9g", MODELS[r->model], base ? base + 1 : r->record, r->scale);
-  unsigned long long h = 1469598103934665603ULL;
-  for (const char *p = key; *p; ++p) h = (h ^ (unsigned char)*p) * 1099511628211ULL;
-  snprintf(r->id, sizeof r->id, "%016llx", h);
-}
 
 static const char *scalar_of(yaml_document_t *doc, yaml_node_t *n) {
   (void)doc;
@@ -94,82 +73,495 @@ static int fail_spec(const char *spec, const char *field, const char *msg) {
   return EXIT_INPUT;
 }
 
-/* one run: its summary row (the caller holds no lock) */
-static void run_one(const sw_ctx *c, const sw_run *r, char *row, size_t n) {
-  wr_model_def d = *c->def;
-  d.initial.drift = 0.0;
-  if (c->duration > 0) d.solver.duration = c->duration;
-  d.ground.h = wr_default_motion_def();
-  d.ground.h.kind = WR_MOTION_SAMPLES;
-  snprintf(d.ground.h.path, sizeof d.ground.h.path, "%s", r->record);
-  d.ground.h.to_accel = d.units.g;
-  d.ground.h.scale = r->scale;
-  d.ground.v = wr_default_motion_def();
-  wr_rigid_props rp = wr_body_rigid_props(&d.body, d.units.g);
-  struct timespec t0, t1;
-  clock_gettime(CLOCK_MONOTONIC, &t0);
+/* FNV-1a 64 of the run's parameters: its stable id */
+static void run_id(const sw_spec *sp, sw_run *r) {
+  char key[2000];
+  size_t k = (size_t)snprintf(key, sizeof key, "%s|%.600s|%.9g", sw_model_names[r->model],
+                              r->rec >= 0 ? sp->recs[r->rec].base : "-", r->scale);
+  for (int q = 0; q < sp->nvary && k < sizeof key; ++q)
+    k += (size_t)snprintf(key + k, sizeof key - k, "|%s=%.9g", sp->vname[q], r->val[q]);
+  unsigned long long h = 1469598103934665603ULL;
+  for (const char *p = key; *p; ++p) h = (h ^ (unsigned char)*p) * 1099511628211ULL;
+  snprintf(r->id, sizeof r->id, "%016llx", h);
+}
+
+/* splitmix64: the Latin hypercube's permutations and jitter, from the seed */
+static unsigned long long next_u64(unsigned long long *s) {
+  unsigned long long z = (*s += 0x9E3779B97F4A7C15ULL);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+static double next_unit(unsigned long long *s) { return (double)(next_u64(s) >> 11) * 0x1.0p-53; }
+
+static int parse_num(const char *s, double *v) {
+  char *e;
+  if (!s || !*s) return -1;
+  *v = strtod(s, &e);
+  return *e || !isfinite(*v) ? -1 : 0;
+}
+
+/* a vary entry: a list of numbers, "LO:HI:N" or "log:LO:HI:N" (grid), or
+ * "LO:HI" / "log:LO:HI" (samples); values into v (nv), bounds into lo, hi */
+static int vary_values(yaml_document_t *doc, yaml_node_t *n, int lhs, double *v, int *nv, double *lo, double *hi,
+                       int *logscale) {
+  *nv = 0;
+  *logscale = 0;
+  const char *s = scalar_of(doc, n);
+  if (n && n->type == YAML_SEQUENCE_NODE) {
+    if (lhs) return -1;
+    const char *it[SW_MAX_ITEMS];
+    int k = items(doc, n, it, SW_MAX_ITEMS);
+    if (k <= 0) return -1;
+    for (int i = 0; i < k; ++i)
+      if (parse_num(it[i], &v[i])) return -1;
+    *nv = k;
+    return 0;
+  }
+  if (!s) return -1;
+  if (!strncmp(s, "log:", 4)) *logscale = 1, s += 4;
+  double a, b;
+  int cnt;
+  char tail;
+  if (lhs) {
+    if (sscanf(s, "%lf:%lf%c", &a, &b, &tail) != 2) return -1;
+    cnt = 0;
+  } else if (sscanf(s, "%lf:%lf:%d%c", &a, &b, &cnt, &tail) == 3) {
+    if (cnt < 1 || cnt > SW_MAX_ITEMS) return -1;
+  } else if (!*logscale && parse_num(s, &v[0]) == 0) {
+    *nv = 1;
+    *lo = *hi = v[0];
+    return 0;
+  } else {
+    return -1;
+  }
+  if (!isfinite(a) || !isfinite(b) || b < a || (*logscale && !(a > 0))) return -1;
+  *lo = a, *hi = b;
+  for (int i = 0; i < cnt; ++i) {
+    double u = cnt > 1 ? (double)i / (cnt - 1) : 0.0;
+    v[i] = *logscale ? exp(log(a) + u * log(b / a)) : a + u * (b - a);
+  }
+  *nv = cnt;
+  return 0;
+}
+
+/* a value of a varied parameter, tried on the base case before any run: the
+ * model (or the rigid model's definition) must accept it */
+static int check_value(const sw_spec *sp, int param, const char *name, double v, int winkler, const char *spec) {
+  wr_model_def d = sp->c.model;
   wr_error err;
   memset(&err, 0, sizeof err);
-  wr_status st;
-  double peak = 0, resid = NAN, t_over = NAN, steps = NAN, bal = NAN;
-  int impacts = 0;
-  if (r->model == 0) {
+  wr_status st = WR_OK;
+  if (param == SW_VAR_DRIFT) {
+    d.initial.drift = v;
+  } else {
+    wr_fit_extra x;
+    memset(&x, 0, sizeof x);
+    st = wr_param_set(&d, &x, (wr_param_id)param, v, &err);
+  }
+  if (st == WR_OK && winkler) {
+    d.solver.duration = 1e-3;
     wr_model *m;
     st = wr_model_create(&d, &m, &err);
-    if (st == WR_OK) {
-      wr_result res;
-      st = wr_model_run(m, &res, &err);
-      int ct = wr_table_col(&res.series, "theta");
-      for (size_t i = 0; ct >= 0 && i < res.series.nrows; ++i) {
-        double th = wr_table_at(&res.series, i, ct);
-        peak = fmax(peak, fabs(th));
-        if (i > 0) impacts += th * wr_table_at(&res.series, i - 1, ct) < 0;
-      }
-      if (res.series.nrows && ct >= 0) resid = wr_table_at(&res.series, res.series.nrows - 1, ct);
-      steps = (double)res.stats.steps;
-      bal = res.stats.max_balance_error;
-      wr_result_free(&res);
-      wr_model_destroy(m);
-    }
-  } else {
-    wr_rigid_kind kinds[] = {WR_RIGID_SRM, WR_RIGID_SRM, WR_RIGID_SRM_LINEAR, WR_RIGID_MFRM, WR_RIGID_SRM_CR};
-    wr_rigid_def rd = wr_model_rigid_def(&d, kinds[r->model]);
-    rd.theta0 = 0.0;
-    wr_motion_def gm;
-    double *buf = NULL;
-    st = wr_motion_load(&d.ground.h, "ground.horizontal", &gm, &buf, &err);
-    if (st == WR_OK) {
-      rd.ground_h = &gm;
-      wr_table t;
-      st = wr_rigid_run(&rd, &t, &err);
-      int ct = wr_table_col(&t, "theta"), ce = wr_table_col(&t, "e_impact");
-      for (size_t i = 0; ct >= 0 && i < t.nrows; ++i) peak = fmax(peak, fabs(wr_table_at(&t, i, ct)));
-      if (t.nrows && ct >= 0) resid = wr_table_at(&t, t.nrows - 1, ct);
-      impacts = ce >= 0 && t.nrows && wr_table_at(&t, t.nrows - 1, ce) > 0;
-      wr_table_free(&t);
-    }
-    free(buf);
+    if (st == WR_OK) wr_model_destroy(m);
   }
-  if (st == WR_OVERTURNED) t_over = err.time;
-  clock_gettime(CLOCK_MONOTONIC, &t1);
-  double wall = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
-  /* the message without commas or newlines (one CSV field) */
-  char msg[200];
-  snprintf(msg, sizeof msg, "%.199s", st == WR_OK ? "" : err.message);
-  for (char *p = msg; *p; ++p)
-    if (*p == ',' || *p == '\n' || *p == '"') *p = ';';
-  const char *base = strrchr(r->record, '/');
-  snprintf(row, n, "%s,%s,%s,%.9g,%s,%.6g,%d,%d,%.6g,%.6g,%.6g,%.6g,%.4f,%s\n", r->id, MODELS[r->model],
-           base ? base + 1 : r->record, r->scale, wr_status_name(st), peak / rp.alpha, st == WR_OVERTURNED,
-           st == WR_OVERTURNED && impacts > 0, t_over, resid, steps, bal, wall, msg);
+  if (st != WR_OK) {
+    char field[96], msg[700];
+    snprintf(field, sizeof field, "vary.%s", name);
+    snprintf(msg, sizeof msg, "%s = %g is refused by the case: %s", name, v, err.message);
+    return fail_spec(spec, field, msg);
+  }
+  return EXIT_OK;
 }
+
+void sw_spec_free(sw_spec *sp) {
+  for (int i = 0; i < sp->nrec; ++i) free(sp->recs[i].buf);
+  free(sp->recs);
+  free(sp->runs);
+  memset(sp, 0, sizeof *sp);
+}
+
+static int cmp_cost(const void *a, const void *b) {
+  double ca = ((const sw_run *)a)->cost, cb = ((const sw_run *)b)->cost;
+  return (ca < cb) - (ca > cb);
+}
+
+int sw_spec_load(const char *spec, sw_spec *sp) {
+  memset(sp, 0, sizeof *sp);
+  sp->duration = sp->output_rate = NAN;
+  FILE *f = fopen(spec, "rb");
+  if (!f) return fprintf(stderr, "winkrock: error: cannot open sweep spec '%s': %s\n", spec, strerror(errno)), EXIT_IO;
+  yaml_parser_t yp;
+  yaml_document_t doc;
+  yaml_parser_initialize(&yp);
+  yaml_parser_set_input_file(&yp, f);
+  int ok = yaml_parser_load(&yp, &doc);
+  fclose(f);
+  yaml_parser_delete(&yp);
+  if (!ok) return fail_spec(spec, "", "not a YAML document");
+  int rc = EXIT_OK;
+  wr_error err;
+  char dirbuf[1024], path[2048];
+  const char *slash = strrchr(spec, '/');
+  snprintf(dirbuf, sizeof dirbuf, "%.*s", slash ? (int)(slash - spec) : 1, slash ? spec : ".");
+  yaml_node_t *root = yaml_document_get_root_node(&doc);
+  static const char *const known[] = {"case", "models", "records", "scales", "duration", "vary", "samples",
+                                      "seed", "metrics", "output_rate", NULL};
+  double *vals[SW_MAX_VARY] = {0};
+  int nval[SW_MAX_VARY] = {0};
+  double vlo[SW_MAX_VARY], vhi[SW_MAX_VARY];
+  int vlog[SW_MAX_VARY];
+  if (!root || root->type != YAML_MAPPING_NODE) {
+    rc = fail_spec(spec, "", "the spec must be a mapping (case:, models:, records:, scales:, vary:)");
+    goto done;
+  }
+  for (yaml_node_pair_t *p = root->data.mapping.pairs.start; p < root->data.mapping.pairs.top; ++p) {
+    const char *k = scalar_of(&doc, yaml_document_get_node(&doc, p->key));
+    int hit = 0;
+    for (int j = 0; k && known[j]; ++j) hit |= !strcmp(k, known[j]);
+    if (!hit) {
+      rc = fail_spec(spec, k ? k : "?",
+                     "unknown key (case, models, records, scales, vary, samples, seed, metrics, duration, output_rate)");
+      goto done;
+    }
+  }
+  const char *case_rel = scalar_of(&doc, get(&doc, root, "case"));
+  if (!case_rel) {
+    rc = fail_spec(spec, "case", "missing 'case' (the base case file)");
+    goto done;
+  }
+  snprintf(path, sizeof path, "%s%s%s", case_rel[0] == '/' ? "" : dirbuf, case_rel[0] == '/' ? "" : "/", case_rel);
+  if (wr_case_load(path, &sp->c, &err) != WR_OK) {
+    cli_error(&err);
+    rc = cli_exit_for(err.status);
+    goto done;
+  }
+  sp->loaded = 1;
+  sp->c.model.has_geometry = sp->c.has_geometry; /* a flexible mode of a varied EI needs the column */
+  sp->c.model.geometry = sp->c.geometry;
+  const char *mods[16], *recs[SW_MAX_ITEMS], *scs[SW_MAX_ITEMS];
+  int nm = items(&doc, get(&doc, root, "models"), mods, 16);
+  yaml_node_t *rnode = get(&doc, root, "records"), *snode = get(&doc, root, "scales");
+  int nr = items(&doc, rnode, recs, SW_MAX_ITEMS);
+  int nsc = items(&doc, snode, scs, SW_MAX_ITEMS);
+  if (nm == 0) mods[0] = "winkler", nm = 1;
+  if (nm < 0 || (rnode && nr <= 0) || (snode && nsc <= 0) || (rnode && !snode)) {
+    rc = fail_spec(spec, nm < 0 ? "models" : (rnode && nr <= 0 ? "records" : "scales"),
+                   rnode && !snode ? "records need scales (a list, or LO:HI:N)" : "must be a non-empty list");
+    goto done;
+  }
+  if (!rnode && snode) {
+    rc = fail_spec(spec, "scales", "scales need records (without records the runs are free rocking)");
+    goto done;
+  }
+  int midx[16];
+  int any_winkler = 0;
+  for (int i = 0; i < nm; ++i) {
+    midx[i] = -1;
+    for (int j = 0; sw_model_names[j]; ++j)
+      if (!strcmp(mods[i], sw_model_names[j])) midx[i] = j;
+    if (midx[i] < 0) {
+      rc = fail_spec(spec, "models", "a model must be winkler, srm, srm-linear, mfrm or srm-cr");
+      goto done;
+    }
+    any_winkler |= midx[i] == 0;
+  }
+  sp->nmodels = nm;
+  /* scales: numbers, or one "LO:HI:N" */
+  static double scale[SW_MAX_ITEMS];
+  int ns = 0;
+  if (!rnode) {
+    scale[ns++] = 1.0;
+  } else if (nsc == 1 && strchr(scs[0], ':')) {
+    double lo, hi;
+    int n3;
+    char tail;
+    if (sscanf(scs[0], "%lf:%lf:%d%c", &lo, &hi, &n3, &tail) != 3 || !(lo > 0) || !(hi >= lo) || n3 < 1 ||
+        n3 > SW_MAX_ITEMS) {
+      rc = fail_spec(spec, "scales", "LO:HI:N needs 0 < LO <= HI and 1 <= N");
+      goto done;
+    }
+    for (int k = 0; k < n3; ++k) scale[ns++] = n3 > 1 ? lo + (hi - lo) * k / (n3 - 1) : lo;
+  } else {
+    for (int k = 0; k < nsc; ++k) {
+      if (parse_num(scs[k], &scale[ns]) || !(scale[ns] > 0)) {
+        rc = fail_spec(spec, "scales", "a scale must be a number > 0");
+        goto done;
+      }
+      ++ns;
+    }
+  }
+  const char *ds = scalar_of(&doc, get(&doc, root, "duration"));
+  if (ds && (parse_num(ds, &sp->duration) || !(sp->duration > 0))) {
+    rc = fail_spec(spec, "duration", "must be a time > 0 [s]");
+    goto done;
+  }
+  const char *os = scalar_of(&doc, get(&doc, root, "output_rate"));
+  if (os && (parse_num(os, &sp->output_rate) || !(sp->output_rate > 0) || sp->output_rate > 1e6)) {
+    rc = fail_spec(spec, "output_rate", "must be a rate in (0, 1e6] [1/s]");
+    goto done;
+  }
+  /* samples / seed: a Latin hypercube over vary's bounds */
+  const char *ss = scalar_of(&doc, get(&doc, root, "samples"));
+  double dv;
+  if (ss && (parse_num(ss, &dv) || dv < 1 || dv > 1e6 || dv != floor(dv))) {
+    rc = fail_spec(spec, "samples", "must be a whole number of samples, 1 to 1e6");
+    goto done;
+  }
+  sp->samples = ss ? (long)dv : 0;
+  const char *sd = scalar_of(&doc, get(&doc, root, "seed"));
+  if (sd && (parse_num(sd, &dv) || dv < 0 || dv != floor(dv) || dv > 9e15)) {
+    rc = fail_spec(spec, "seed", "must be a whole number >= 0");
+    goto done;
+  }
+  sp->seed = sd ? (unsigned long long)dv : 1ULL;
+  /* vary: parameter -> values */
+  yaml_node_t *vnode = get(&doc, root, "vary");
+  if (vnode && vnode->type != YAML_MAPPING_NODE) {
+    rc = fail_spec(spec, "vary", "must be a mapping of parameter: values");
+    goto done;
+  }
+  if (sp->samples && !vnode) {
+    rc = fail_spec(spec, "samples", "a Latin hypercube needs vary: parameters with LO:HI bounds");
+    goto done;
+  }
+  for (yaml_node_pair_t *p = vnode ? vnode->data.mapping.pairs.start : NULL; vnode && p < vnode->data.mapping.pairs.top;
+       ++p) {
+    const char *name = scalar_of(&doc, yaml_document_get_node(&doc, p->key));
+    char field[96];
+    snprintf(field, sizeof field, "vary.%.80s", name ? name : "?");
+    if (sp->nvary >= SW_MAX_VARY) {
+      rc = fail_spec(spec, field, "at most 8 varied parameters");
+      goto done;
+    }
+    int q = sp->nvary;
+    int id = name && !strcmp(name, "initial.drift") ? SW_VAR_DRIFT : (name ? wr_param_lookup(name) : -1);
+    if (id == WR_PAR_OFFSET || id == WR_PAR_DRIFT || id == WR_PAR_T0) {
+      rc = fail_spec(spec, field, "a record's nuisance (sensor.*, release.t0), not a parameter of the model");
+      goto done;
+    }
+    if (id == -1) {
+      rc = fail_spec(spec, field, "unknown parameter (those `winkrock fit` names, or initial.drift)");
+      goto done;
+    }
+    for (int j = 0; j < q; ++j)
+      if (sp->vparam[j] == id) {
+        rc = fail_spec(spec, field, "varied twice");
+        goto done;
+      }
+    vals[q] = malloc(SW_MAX_ITEMS * sizeof **vals);
+    if (!vals[q]) {
+      rc = EXIT_SOLVER;
+      goto done;
+    }
+    if (vary_values(&doc, yaml_document_get_node(&doc, p->value), sp->samples > 0, vals[q], &nval[q], &vlo[q],
+                    &vhi[q], &vlog[q])) {
+      rc = fail_spec(spec, field,
+                     sp->samples ? "with samples: a range \"LO:HI\" or \"log:LO:HI\" (0 < LO for log)"
+                                 : "a list of numbers, \"LO:HI:N\" or \"log:LO:HI:N\" (HI >= LO; 0 < LO for log)");
+      goto done;
+    }
+    snprintf(sp->vname[q], sizeof sp->vname[q], "%s", name);
+    sp->vparam[q] = id;
+    sp->nvary++;
+    /* each value (a grid) or both bounds (samples) tried on the base case */
+    int nchk = sp->samples ? 2 : nval[q];
+    for (int i = 0; i < nchk; ++i) {
+      double v = sp->samples ? (i ? vhi[q] : vlo[q]) : vals[q][i];
+      rc = check_value(sp, id, name, v, any_winkler, spec);
+      if (rc) goto done;
+    }
+  }
+  /* metrics: which to keep */
+  const char *mets[SW_M_COUNT + 8];
+  yaml_node_t *mnode = get(&doc, root, "metrics");
+  int nmet = items(&doc, mnode, mets, SW_M_COUNT + 8);
+  if (mnode && nmet <= 0) {
+    rc = fail_spec(spec, "metrics", "must be a non-empty list of metric names (docs/sweep.md)");
+    goto done;
+  }
+  for (int k = 0; k < SW_M_COUNT; ++k) sp->metric_on[k] = !mnode;
+  for (int i = 0; i < nmet; ++i) {
+    int hit = -1;
+    for (int k = 0; k < SW_M_COUNT; ++k)
+      if (!strcmp(mets[i], sw_metric_name(k, NULL))) hit = k;
+    if (hit < 0) {
+      char msg[200];
+      snprintf(msg, sizeof msg, "unknown metric '%.100s' (docs/sweep.md lists them)", mets[i]);
+      rc = fail_spec(spec, "metrics", msg);
+      goto done;
+    }
+    sp->metric_on[hit] = 1;
+  }
+  /* records: paths or globs, relative to the spec; each must exist, and is
+   * read once here (one that cannot be read makes failed rows, not a failed spec) */
+  sp->recs = calloc(SW_MAX_ITEMS, sizeof *sp->recs);
+  if (!sp->recs) {
+    rc = EXIT_SOLVER;
+    goto done;
+  }
+  for (int i = 0; i < nr; ++i) {
+    char pat[1200];
+    snprintf(pat, sizeof pat, "%s%s%s", recs[i][0] == '/' ? "" : dirbuf, recs[i][0] == '/' ? "" : "/", recs[i]);
+    glob_t g;
+    int gr = glob(pat, 0, NULL, &g);
+    if (gr != 0 || g.gl_pathc == 0) {
+      globfree(&g);
+      char msg[1400];
+      snprintf(msg, sizeof msg, "no record matches '%s'", pat);
+      rc = fail_spec(spec, "records", msg);
+      goto done;
+    }
+    for (size_t k = 0; k < g.gl_pathc && sp->nrec < SW_MAX_ITEMS; ++k) {
+      if (strlen(g.gl_pathv[k]) >= sizeof sp->recs[0].path) {
+        globfree(&g);
+        rc = fail_spec(spec, "records", "a record's path is longer than 511 characters");
+        goto done;
+      }
+      sw_record *r = &sp->recs[sp->nrec++];
+      snprintf(r->path, sizeof r->path, "%s", g.gl_pathv[k]);
+      const char *b = strrchr(r->path, '/');
+      r->base = b ? b + 1 : r->path;
+      wr_motion_def in = wr_default_motion_def();
+      in.kind = WR_MOTION_SAMPLES;
+      memcpy(in.path, r->path, sizeof in.path);
+      in.to_accel = sp->c.model.units.g;
+      memset(&r->err, 0, sizeof r->err);
+      r->ok = wr_motion_load(&in, "ground.horizontal", &r->m, &r->buf, &r->err) == WR_OK;
+      r->pga = NAN;
+      if (r->ok) {
+        double pga = 0;
+        for (size_t j = 0; j < r->m.n; ++j) pga = fmax(pga, fabs(r->m.a[j]));
+        r->pga = pga / sp->c.model.units.g;
+        r->length = (double)r->m.n * r->m.dt;
+      }
+    }
+    globfree(&g);
+  }
+  /* the runs: models x records x scales x (the grid of vary, or its samples) */
+  long npts = 1;
+  if (sp->samples) {
+    npts = sp->samples;
+  } else {
+    for (int q = 0; q < sp->nvary; ++q) npts *= nval[q];
+  }
+  long nrec_eff = sp->nrec ? sp->nrec : 1;
+  long n = (long)nm * nrec_eff * ns * npts;
+  if (n > 10000000L) {
+    rc = fail_spec(spec, "vary", "more than 10^7 runs");
+    goto done;
+  }
+  /* the points of vary: a grid in odometer order, or a Latin hypercube */
+  double *pts = calloc((size_t)(npts * (sp->nvary ? sp->nvary : 1)), sizeof *pts);
+  sp->runs = calloc((size_t)n, sizeof *sp->runs);
+  if (!pts || !sp->runs) {
+    free(pts);
+    rc = EXIT_SOLVER;
+    goto done;
+  }
+  if (sp->samples) {
+    unsigned long long st = sp->seed;
+    long *perm = malloc((size_t)npts * sizeof *perm);
+    if (!perm) {
+      free(pts);
+      rc = EXIT_SOLVER;
+      goto done;
+    }
+    for (int q = 0; q < sp->nvary; ++q) {
+      for (long i = 0; i < npts; ++i) perm[i] = i;
+      for (long i = npts - 1; i > 0; --i) { /* Fisher-Yates */
+        long j = (long)(next_u64(&st) % (unsigned long long)(i + 1));
+        long t = perm[i];
+        perm[i] = perm[j], perm[j] = t;
+      }
+      for (long i = 0; i < npts; ++i) {
+        double u = ((double)perm[i] + next_unit(&st)) / (double)npts; /* one sample per stratum */
+        pts[i * sp->nvary + q] = vlog[q] ? exp(log(vlo[q]) + u * log(vhi[q] / vlo[q])) : vlo[q] + u * (vhi[q] - vlo[q]);
+      }
+    }
+    free(perm);
+  } else {
+    for (long i = 0; i < npts; ++i) {
+      long rest = i;
+      for (int q = sp->nvary - 1; q >= 0; --q) {
+        pts[i * sp->nvary + q] = vals[q][rest % nval[q]];
+        rest /= nval[q];
+      }
+    }
+  }
+  long k = 0;
+  for (int i = 0; i < nm; ++i)
+    for (long j = 0; j < nrec_eff; ++j)
+      for (int q = 0; q < ns; ++q)
+        for (long v = 0; v < npts; ++v) {
+          sw_run *r = &sp->runs[k++];
+          r->model = midx[i];
+          r->rec = sp->nrec ? (int)j : -1;
+          r->scale = sp->nrec ? scale[q] : 0.0;
+          for (int c = 0; c < sp->nvary; ++c) r->val[c] = pts[v * sp->nvary + c];
+          run_id(sp, r);
+          double len = isfinite(sp->duration) ? sp->duration
+                                              : (r->rec >= 0 && sp->recs[r->rec].ok ? sp->recs[r->rec].length
+                                                                                    : sp->c.model.solver.duration);
+          r->cost = len * (r->model == 0 ? 100.0 : 1.0);
+        }
+  free(pts);
+  sp->nruns = (int)n;
+  /* longest first (a cost estimate: the duration, a Winkler run 100x a rigid one) */
+  qsort(sp->runs, (size_t)n, sizeof *sp->runs, cmp_cost);
+done:
+  for (int q = 0; q < SW_MAX_VARY; ++q) free(vals[q]);
+  yaml_document_delete(&doc);
+  if (rc) sw_spec_free(sp);
+  return rc;
+}
+
+void sw_header(const sw_spec *sp, char *buf, size_t n) {
+  const wr_units *u = &sp->c.model.units;
+  size_t k = (size_t)snprintf(buf, n, "id,model,record,scale [1],pga [g]");
+  for (int q = 0; q < sp->nvary && k < n; ++q) {
+    const char *unit = sp->vparam[q] == SW_VAR_DRIFT ? "1" : wr_param_unit((wr_param_id)sp->vparam[q], u);
+    k += (size_t)snprintf(buf + k, n - k, ",%s [%s]", sp->vname[q], unit);
+  }
+  if (k < n) k += (size_t)snprintf(buf + k, n - k, ",status");
+  for (int q = 0; q < SW_M_COUNT && k < n; ++q) {
+    if (!sp->metric_on[q]) continue;
+    char kind;
+    const char *name = sw_metric_name(q, &kind);
+    const char *unit = kind == 'r' ? "rad" : kind == 's' ? "s" : kind == 'F' ? u->force
+                     : kind == 'L' ? u->length : kind == 'M' ? u->moment : "1";
+    k += (size_t)snprintf(buf + k, n - k, ",%s [%s]", name, unit);
+  }
+  if (k < n) snprintf(buf + k, n - k, ",wall [s],message\n");
+}
+
+int sw_mark_done(sw_spec *sp, const char *path) {
+  FILE *old = fopen(path, "r");
+  if (!old) return 0;
+  int skipped = 0;
+  char line[SW_ROW];
+  while (fgets(line, sizeof line, old)) {
+    if (strlen(line) < 17 || line[16] != ',') continue;
+    for (int q = 0; q < sp->nruns; ++q)
+      if (!sp->runs[q].skip && !strncmp(line, sp->runs[q].id, 16)) sp->runs[q].skip = 1, ++skipped;
+  }
+  fclose(old);
+  return skipped;
+}
+
+typedef struct sw_ctx {
+  const sw_spec *sp;
+  const int *todo;
+  int done, failed, interrupted; /* under the pool's lock, with the table */
+  FILE *table;
+} sw_ctx;
 
 static void run_task(void *ctx, int k, cli_pool *p) {
   sw_ctx *c = ctx;
-  char row[1024];
+  char row[SW_ROW];
   /* SIGINT/SIGTERM: no new run; a run it stopped is not a row (--resume redoes it) */
   if (wr_interrupt_requested()) return;
-  run_one(c, &c->runs[k], row, sizeof row);
+  sw_run_row(c->sp, &c->sp->runs[c->todo[k]], row, sizeof row);
   int stopped = strstr(row, ",WR_INTERRUPTED,") != NULL;
   cli_pool_lock(p);
   if (stopped) {
@@ -182,6 +574,8 @@ static void run_task(void *ctx, int k, cli_pool *p) {
   }
   cli_pool_unlock(p);
 }
+
+static const char *USAGE = "usage: winkrock sweep SPEC.yaml [--jobs N] [--out DIR] [--resume]\n";
 
 int cli_sweep(int argc, char **argv) {
   const char *spec = NULL, *out = "out/sweep";
@@ -199,177 +593,60 @@ int cli_sweep(int argc, char **argv) {
     } else if (argv[i][0] != '-' && !spec) {
       spec = argv[i];
     } else {
-      fprintf(stderr, "usage: winkrock sweep SPEC.yaml [--jobs N] [--out DIR] [--resume]\n");
-      return EXIT_USAGE;
+      return fputs(USAGE, stderr), EXIT_USAGE;
     }
   }
-  if (!spec) {
-    fprintf(stderr, "usage: winkrock sweep SPEC.yaml [--jobs N] [--out DIR] [--resume]\n");
-    return EXIT_USAGE;
+  if (!spec) return fputs(USAGE, stderr), EXIT_USAGE;
+  sw_spec sp;
+  int rc = sw_spec_load(spec, &sp);
+  if (rc) return rc;
+#ifdef WR_MPI
+  if (sw_mpi_size() > 1) {
+    rc = sw_mpi_sweep(&sp, out, resume, spec);
+    sw_spec_free(&sp);
+    return rc;
   }
-  FILE *f = fopen(spec, "rb");
-  if (!f) return fprintf(stderr, "winkrock: error: cannot open sweep spec '%s': %s\n", spec, strerror(errno)), EXIT_IO;
-  yaml_parser_t yp;
-  yaml_document_t doc;
-  yaml_parser_initialize(&yp);
-  yaml_parser_set_input_file(&yp, f);
-  int ok = yaml_parser_load(&yp, &doc);
-  fclose(f);
-  yaml_parser_delete(&yp);
-  if (!ok) return fail_spec(spec, "", "not a YAML document");
-  int rc = EXIT_OK;
-  wr_case c;
-  wr_error err;
-  char dirbuf[1024], path[2048];
-  const char *slash = strrchr(spec, '/');
-  snprintf(dirbuf, sizeof dirbuf, "%.*s", slash ? (int)(slash - spec) : 1, slash ? spec : ".");
-  yaml_node_t *root = yaml_document_get_root_node(&doc);
-  static const char *const known[] = {"case", "models", "records", "scales", "duration", NULL};
-  if (!root || root->type != YAML_MAPPING_NODE) {
-    rc = fail_spec(spec, "", "the spec must be a mapping (case:, models:, records:, scales:)");
-    goto done_doc;
-  }
-  for (yaml_node_pair_t *p = root->data.mapping.pairs.start; p < root->data.mapping.pairs.top; ++p) {
-    const char *k = scalar_of(&doc, yaml_document_get_node(&doc, p->key));
-    int hit = 0;
-    for (int j = 0; k && known[j]; ++j) hit |= !strcmp(k, known[j]);
-    if (!hit) {
-      rc = fail_spec(spec, k ? k : "?", "unknown key (case, models, records, scales, duration)");
-      goto done_doc;
-    }
-  }
-  const char *case_rel = scalar_of(&doc, get(&doc, root, "case"));
-  if (!case_rel) {
-    rc = fail_spec(spec, "case", "missing 'case' (the base case file)");
-    goto done_doc;
-  }
-  snprintf(path, sizeof path, "%s%s%s", case_rel[0] == '/' ? "" : dirbuf, case_rel[0] == '/' ? "" : "/", case_rel);
-  if (wr_case_load(path, &c, &err) != WR_OK) {
-    cli_error(&err);
-    rc = cli_exit_for(err.status);
-    goto done_doc;
-  }
-  const char *mods[16], *recs[SW_MAX_ITEMS], *scs[SW_MAX_ITEMS];
-  int nm = items(&doc, get(&doc, root, "models"), mods, 16);
-  int nr = items(&doc, get(&doc, root, "records"), recs, SW_MAX_ITEMS);
-  int nsc = items(&doc, get(&doc, root, "scales"), scs, SW_MAX_ITEMS);
-  if (nm == 0) mods[0] = "winkler", nm = 1;
-  if (nm < 0 || nr <= 0 || nsc <= 0) {
-    rc = fail_spec(spec, nm < 0 ? "models" : (nr <= 0 ? "records" : "scales"), "must be a non-empty list");
-    goto done_doc;
-  }
-  int midx[16];
-  for (int i = 0; i < nm; ++i) {
-    midx[i] = -1;
-    for (int j = 0; MODELS[j]; ++j)
-      if (!strcmp(mods[i], MODELS[j])) midx[i] = j;
-    if (midx[i] < 0) {
-      rc = fail_spec(spec, "models", "a model must be winkler, srm, srm-linear, mfrm or srm-cr");
-      goto done_doc;
-    }
-  }
-  /* scales: numbers, or one "LO:HI:N" */
-  double scale[SW_MAX_ITEMS];
-  int ns = 0;
-  double lo, hi;
-  int n3;
-  char tail;
-  if (nsc == 1 && sscanf(scs[0], "%lf:%lf:%d%c", &lo, &hi, &n3, &tail) == 3) {
-    if (!(lo > 0) || !(hi >= lo) || n3 < 1 || n3 > SW_MAX_ITEMS) {
-      rc = fail_spec(spec, "scales", "LO:HI:N needs 0 < LO <= HI and 1 <= N");
-      goto done_doc;
-    }
-    for (int k = 0; k < n3; ++k) scale[ns++] = n3 > 1 ? lo + (hi - lo) * k / (n3 - 1) : lo;
-  } else {
-    for (int k = 0; k < nsc; ++k) {
-      char *e;
-      scale[ns] = strtod(scs[k], &e);
-      if (*e || !(scale[ns] > 0) || !isfinite(scale[ns])) {
-        rc = fail_spec(spec, "scales", "a scale must be a number > 0");
-        goto done_doc;
-      }
-      ++ns;
-    }
-  }
-  double duration = NAN;
-  const char *ds = scalar_of(&doc, get(&doc, root, "duration"));
-  if (ds) {
-    char *e;
-    duration = strtod(ds, &e);
-    if (*e || !(duration > 0)) {
-      rc = fail_spec(spec, "duration", "must be a time > 0 [s]");
-      goto done_doc;
-    }
-  }
-  /* records: paths or globs, relative to the spec; each must exist before any run */
-  static char recpath[SW_MAX_ITEMS][600];
-  int nrec = 0;
-  for (int i = 0; i < nr; ++i) {
-    char pat[1200];
-    snprintf(pat, sizeof pat, "%s%s%s", recs[i][0] == '/' ? "" : dirbuf, recs[i][0] == '/' ? "" : "/", recs[i]);
-    glob_t g;
-    int gr = glob(pat, 0, NULL, &g);
-    if (gr != 0 || g.gl_pathc == 0) {
-      globfree(&g);
-      char msg[1400];
-      snprintf(msg, sizeof msg, "no record matches '%s'", pat);
-      rc = fail_spec(spec, "records", msg);
-      goto done_doc;
-    }
-    for (size_t k = 0; k < g.gl_pathc && nrec < SW_MAX_ITEMS; ++k)
-      snprintf(recpath[nrec++], sizeof recpath[0], "%s", g.gl_pathv[k]);
-    globfree(&g);
-  }
-  int n = nm * nrec * ns;
-  sw_run *runs = calloc((size_t)n, sizeof *runs);
-  if (!runs) {
-    rc = EXIT_SOLVER;
-    goto done_doc;
-  }
-  int k = 0;
-  for (int i = 0; i < nm; ++i)
-    for (int j = 0; j < nrec; ++j)
-      for (int q = 0; q < ns; ++q) {
-        runs[k] = (sw_run){.model = midx[i], .record = recpath[j], .scale = scale[q]};
-        run_id(&runs[k]);
-        ++k;
-      }
-  rc = cli_out_begin(out, path);
+#endif
+  rc = cli_out_begin(out, spec);
   if (rc) {
-    free(runs);
-    goto done_doc;
+    sw_spec_free(&sp);
+    return rc;
   }
-  char table[1200];
+  char table[1200], header[SW_ROW];
   snprintf(table, sizeof table, "%s/runs.csv", out);
-  /* --resume: the ids already in the table are skipped (their rows kept) */
-  int skipped = 0;
+  sw_header(&sp, header, sizeof header);
+  /* --resume: the ids already in the table are skipped (their rows kept); the
+   * table's header must be this spec's */
   FILE *old = resume ? fopen(table, "r") : NULL;
+  int skipped = 0;
   if (old) {
-    char line[1100];
-    while (fgets(line, sizeof line, old)) {
-      if (strlen(line) < 17 || line[16] != ',') continue;
-      for (int q = 0; q < n; ++q)
-        if (runs[q].record && !strncmp(line, runs[q].id, 16)) runs[q].record = NULL, ++skipped;
-    }
+    char line[SW_ROW];
+    int same = fgets(line, sizeof line, old) && !strcmp(line, header);
     fclose(old);
+    if (!same) {
+      fprintf(stderr, "winkrock: error: --resume: %s has other columns than this spec's table; "
+                      "resume into a fresh --out\n", table);
+      sw_spec_free(&sp);
+      return EXIT_INPUT;
+    }
+    skipped = sw_mark_done(&sp, table);
   }
-  int m = 0;
-  for (int q = 0; q < n; ++q)
-    if (runs[q].record) runs[m++] = runs[q];
-  FILE *tf = fopen(table, old ? "a" : "w");
+  int *todo = malloc((size_t)(sp.nruns ? sp.nruns : 1) * sizeof *todo), m = 0;
+  for (int q = 0; todo && q < sp.nruns; ++q)
+    if (!sp.runs[q].skip) todo[m++] = q;
+  FILE *tf = todo ? fopen(table, old ? "a" : "w") : NULL;
   if (!tf) {
     fprintf(stderr, "winkrock: error: cannot write %s: %s\n", table, strerror(errno));
-    free(runs);
-    rc = EXIT_IO;
-    goto done_doc;
+    free(todo);
+    sw_spec_free(&sp);
+    return EXIT_IO;
   }
-  if (!old)
-    fputs("id,model,record,scale [1],status,max_theta_over_alpha [1],overturned [1],overturned_after_impact [1],"
-          "t_overturn [s],residual_theta [rad],steps [1],balance_error [1],wall [s],message\n", tf);
+  if (!old) fputs(header, tf);
   fflush(tf);
-  printf("sweep: %s: %d models x %d records x %d scales = %d runs (%d already in %s), %d threads\n", spec, nm, nrec,
-         ns, n, skipped, table, jobs);
-  sw_ctx cx = {.def = &c.model, .duration = duration, .runs = runs, .table = tf};
+  printf("sweep: %s: %d models x %d records x %d points = %d runs (%d already in %s), %d threads\n", spec,
+         sp.nmodels, sp.nrec, sp.nmodels && sp.nrec ? sp.nruns / sp.nmodels / sp.nrec : sp.nruns / (sp.nmodels ? sp.nmodels : 1),
+         sp.nruns, skipped, table, jobs);
+  sw_ctx cx = {.sp = &sp, .todo = todo, .table = tf};
   cli_parallel(m, jobs, run_task, &cx);
   if (fclose(tf) != 0) rc = EXIT_IO;
   printf("sweep: %d runs done (%d failed: their rows say why); wrote %s\n", cx.done, cx.failed, table);
@@ -378,8 +655,7 @@ int cli_sweep(int argc, char **argv) {
                     "--resume runs the rest\n", cx.done, m, table, cx.interrupted);
     rc = EXIT_INTERRUPTED;
   }
-  free(runs);
-done_doc:
-  yaml_document_delete(&doc);
+  free(todo);
+  sw_spec_free(&sp);
   return rc; /* main closes the output folder */
 }

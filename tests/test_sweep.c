@@ -15,25 +15,48 @@
 #define MAXR 64
 
 typedef struct row {
-  char id[17], text[600]; /* the row without its wall-time field */
+  char id[17], text[1200]; /* the row without its wall-time field */
 } row;
 
 static int cmp_row(const void *a, const void *b) { return strcmp(((const row *)a)->id, ((const row *)b)->id); }
 
-/* rows of runs.csv, sorted by id, each without the wall [s] field (the 13th) */
+/* the index of the column whose header starts with `name` (-1 if none) */
+static int header_col(const char *header, const char *name) {
+  int field = 0;
+  for (const char *p = header; *p; ++p) {
+    if (p == header || p[-1] == ',') {
+      if (!strncmp(p, name, strlen(name))) return field;
+    }
+    if (*p == ',') ++field;
+  }
+  return -1;
+}
+
+/* field k of a CSV line, as a number (NaN if absent) */
+static double field_num(const char *line, int k) {
+  const char *p = line;
+  for (int i = 0; i < k && p; ++i) p = strchr(p, ',') ? strchr(p, ',') + 1 : NULL;
+  return p ? strtod(p, NULL) : NAN;
+}
+
+static char header_of_last[4000]; /* the header of the last table read */
+
+/* rows of runs.csv, sorted by id, each without its wall [s] field */
 static int read_rows(const char *path, row *out) {
   FILE *f = fopen(path, "r");
   if (!f) return -1;
-  char line[1200];
+  char line[4000];
   int n = 0;
   if (!fgets(line, sizeof line, f)) n = -1;
+  snprintf(header_of_last, sizeof header_of_last, "%s", n < 0 ? "" : line);
+  int wall = header_col(header_of_last, "wall [s]");
   while (n >= 0 && n < MAXR && fgets(line, sizeof line, f)) {
     snprintf(out[n].id, sizeof out[n].id, "%.16s", line);
-    char *p = line, *q = out[n].text;
+    char *p = line, *q = out[n].text, *end = out[n].text + sizeof out[n].text - 1;
     int field = 0;
-    for (; *p && *p != '\n'; ++p) {
+    for (; *p && *p != '\n' && q < end; ++p) {
       if (*p == ',') ++field;
-      if (field != 12 || *p == ',') *q++ = *p;
+      if (field != wall || *p == ',') *q++ = *p;
     }
     *q = 0;
     ++n;
@@ -66,6 +89,19 @@ static void write_file(const char *path, const char *text) {
     fputs(text, f);
     fclose(f);
   }
+}
+
+/* write `text` as DIR/NAME.yaml, sweep it into DIR/NAME with `extra`
+ * options; its rows (sorted) into rows, their count returned, the exit status in *rc */
+static int run_spec(const char *dir, const char *name, const char *text, const char *extra, row *rows, int *rc) {
+  char sp[800], o[800], t[900], err[2000];
+  snprintf(sp, sizeof sp, "%s/%s.yaml", dir, name);
+  snprintf(o, sizeof o, "%s/%s", dir, name);
+  snprintf(t, sizeof t, "%s/runs.csv", o);
+  write_file(sp, text);
+  *rc = sweep(sp, o, extra, err, sizeof err);
+  if (*rc) printf("     %s: exit %d: %.300s\n", name, *rc, err);
+  return read_rows(t, rows);
 }
 
 int main(void) {
@@ -177,12 +213,125 @@ int main(void) {
     double got = NAN;
     for (int i = 0; i < n1; ++i)
       if (strstr(r1[i].text, ",srm,elCentro.AT2,1.5,")) {
-        const char *p = r1[i].text;
-        for (int k = 0; k < 5 && p; ++k) p = strchr(p + 1, ',');
-        if (p) got = strtod(p + 1, NULL);
+        got = field_num(r1[i].text, header_col(header_of_last, "max_theta_over_alpha [1]"));
       }
     printf("     srm, El Centro x 1.5: the row's max |theta|/alpha %.6g, the direct run's %.6g\n", got, direct);
     CHECK_REL(got, direct, 1e-5, "sweep: a row equals the case's own run of that record and scale");
+  }
+  /* vary (a grid): a row is the case's own run with that parameter set
+   * (pad.modulus through the case definition, free rocking from its drift) */
+  {
+    snprintf(text, sizeof text,
+             "case: %s/cases/system1_free_3pct.yaml\nmodels: [winkler]\nduration: 0.6\n"
+             "vary:\n  pad.modulus: [3000, 12000]\n  pad.damping_ratio: log:0.05:0.2:2\n", root);
+    static row r5[MAXR];
+    int rc, n5 = run_spec(dir, "vary", text, "--jobs 2", r5, &rc);
+    CHECK_TRUE(rc == 0 && n5 == 4 && header_col(header_of_last, "pad.modulus [ksi]") == 5 &&
+                   header_col(header_of_last, "pad.damping_ratio [1]") == 6,
+               "sweep vary: a 2 x 2 grid is 4 rows, the varied parameters as columns with their units");
+    int cth = header_col(header_of_last, "max_theta [rad]"), cst = header_col(header_of_last, "steps [1]");
+    int matched = 0;
+    for (int i = 0; i < n5; ++i) {
+      double E = field_num(r5[i].text, 5), z = field_num(r5[i].text, 6);
+      if (!(fabs(E - 12000) < 1e-6 && fabs(z - 0.2) < 1e-9)) continue;
+      wr_model_def d = load_case_def("cases/system1_free_3pct.yaml");
+      d.pad.modulus = 12000;
+      d.pad.damping_ratio = 0.2;
+      d.pad.hc_alpha = 0;
+      d.solver.duration = 0.6;
+      wr_model *m;
+      wr_result res;
+      wr_error e;
+      double peak = NAN, steps = NAN;
+      if (wr_model_create(&d, &m, &e) == WR_OK) {
+        if (wr_model_run(m, &res, &e) == WR_OK) {
+          int ct = wr_table_col(&res.series, "theta");
+          peak = 0;
+          for (size_t k = 0; k < res.series.nrows; ++k) peak = fmax(peak, fabs(wr_table_at(&res.series, k, ct)));
+          steps = (double)res.stats.steps;
+        }
+        wr_result_free(&res);
+        wr_model_destroy(m);
+      }
+      printf("     vary E = 12000, zeta = 0.2: row max_theta %.9g, steps %g; the direct run's %.9g, %g\n",
+             field_num(r5[i].text, cth), field_num(r5[i].text, cst), peak, steps);
+      matched = fabs(field_num(r5[i].text, cth) - peak) <= 1e-8 * peak && field_num(r5[i].text, cst) == steps;
+    }
+    CHECK_TRUE(matched, "sweep vary: the row of (12000 ksi, 0.2) is the direct run with those values (peak, steps)");
+  }
+  /* vary initial.drift on the SRM (no records: free rocking): the peak is the
+   * release, each impact's COR is Housner's closed form (1 - (M R^2 / I_o)
+   * (1 - cos 2 alpha))^2, and a release beyond alpha overturns without an impact */
+  {
+    snprintf(text, sizeof text,
+             "case: %s/cases/system1_free_3pct.yaml\nmodels: [srm]\nduration: 2\n"
+             "vary:\n  initial.drift: [0.01, 0.03, 0.2]\nmetrics: [max_theta, mean_cor, overturned, "
+             "overturned_after_impact, t_overturn]\n", root);
+    static row r6[MAXR];
+    int rc, n6 = run_spec(dir, "drift", text, "--jobs 1", r6, &rc);
+    const char *want_header = "id,model,record,scale [1],pga [g],initial.drift [1],status,max_theta [rad],"
+                              "overturned [1],overturned_after_impact [1],t_overturn [s],mean_cor [1],wall [s],message\n";
+    CHECK_TRUE(rc == 0 && n6 == 3 && !strcmp(header_of_last, want_header),
+               "sweep metrics: the table keeps the metrics asked for, in their order, with units");
+    wr_model_def d = load_case_def("cases/system1_free_3pct.yaml");
+    wr_rigid_props p = wr_body_rigid_props(&d.body, d.units.g);
+    double r1h = 1 - p.mass * p.R * p.R / p.I_o * (1 - cos(2 * p.alpha));
+    double cor = r1h * r1h;
+    int c_th = header_col(header_of_last, "max_theta"), c_cor = header_col(header_of_last, "mean_cor");
+    int c_ov = header_col(header_of_last, "overturned ["), c_oi = header_col(header_of_last, "overturned_after");
+    int c_t = header_col(header_of_last, "t_overturn");
+    for (int i = 0; i < n6; ++i) {
+      double d0 = field_num(r6[i].text, 5);
+      char what[200];
+      if (d0 < 0.1) {
+        snprintf(what, sizeof what, "sweep SRM from %g: peak |theta| = the release drift", d0);
+        CHECK_REL(field_num(r6[i].text, c_th), d0, 1e-6, what);
+        snprintf(what, sizeof what, "sweep SRM from %g: mean COR = Housner's (1 - MR^2/I_o (1 - cos 2a))^2", d0);
+        CHECK_REL(field_num(r6[i].text, c_cor), cor, 1e-3, what);
+      } else {
+        printf("     SRM released at 0.2 rad (alpha %.4f): overturned %g, after impact %g, at t = %g s\n", p.alpha,
+               field_num(r6[i].text, c_ov), field_num(r6[i].text, c_oi), field_num(r6[i].text, c_t));
+        CHECK_TRUE(strstr(r6[i].text, ",WR_OVERTURNED,") && field_num(r6[i].text, c_ov) == 1 &&
+                       field_num(r6[i].text, c_oi) == 0 && field_num(r6[i].text, c_t) >= 0,
+                   "sweep SRM released beyond alpha: overturned, without an impact (its time finite: the release "
+                   "is past the tipping angle)");
+      }
+    }
+  }
+  /* samples: a Latin hypercube (one sample in each of N equal strata of each
+   * parameter's range, linear or in log), the same for the same seed */
+  {
+    const int N = 10;
+    static row a[MAXR], b[MAXR], c2[MAXR];
+    row *tabs[3] = {a, b, c2};
+    int ns3[3], rc;
+    for (int pass = 0; pass < 3; ++pass) {
+      char name[16];
+      snprintf(name, sizeof name, "lhs%d", pass);
+      snprintf(text, sizeof text,
+               "case: %s/cases/system1_free_3pct.yaml\nmodels: [srm]\nduration: 0.3\nsamples: %d\nseed: %d\n"
+               "vary:\n  initial.drift: 0.005:0.025\n  pad.modulus: log:100:10000\nmetrics: [max_theta]\n",
+               root, N, pass == 2 ? 8 : 7);
+      ns3[pass] = run_spec(dir, name, text, "--jobs 2", tabs[pass], &rc);
+    }
+    int na = ns3[0], nb = ns3[1], nc = ns3[2];
+    int strata_d[16] = {0}, strata_e[16] = {0}, inside = 1, same_seed = na == N && nb == N, differ = nc == N;
+    for (int i = 0; i < na; ++i) {
+      double d0 = field_num(a[i].text, 5), E = field_num(a[i].text, 6);
+      int sd = (int)floor((d0 - 0.005) / 0.02 * N), se = (int)floor(log(E / 100) / log(100.0) * N);
+      inside &= d0 >= 0.005 && d0 <= 0.025 && E >= 100 && E <= 10000 && sd >= 0 && sd < N && se >= 0 && se < N;
+      if (sd >= 0 && sd < N) strata_d[sd]++;
+      if (se >= 0 && se < N) strata_e[se]++;
+      /* the srm's peak is its release: the row's drift is what ran */
+      inside &= fabs(field_num(a[i].text, header_col(header_of_last, "max_theta")) - d0) < 1e-6 * d0;
+      same_seed &= i < nb && !strcmp(a[i].text, b[i].text);
+      differ &= i < nc && strcmp(a[i].id, c2[i].id) != 0;
+    }
+    int one_each = 1;
+    for (int k = 0; k < N; ++k) one_each &= strata_d[k] == 1 && strata_e[k] == 1;
+    CHECK_TRUE(na == N && inside && one_each,
+               "sweep samples: 10 Latin-hypercube points, one in each tenth of each range (drift linear, modulus in log)");
+    CHECK_TRUE(same_seed && differ, "sweep samples: the same seed gives the same table, another seed other points");
   }
   /* bad specs: nothing runs, the field is named */
   {
@@ -196,8 +345,16 @@ int main(void) {
          "[field: scales]"},
         {"case: %s/cases/system1_free_3pct.yaml\nmodels: [opensees]\nrecords: [x]\nscales: [1]\n", "[field: models]"},
         {"models: [srm]\nrecords: [x]\nscales: [1]\n", "[field: case]"},
+        {"case: %s/cases/system1_free_3pct.yaml\nvary:\n  pad.stiffness: [1, 2]\n", "[field: vary.pad.stiffness]"},
+        {"case: %s/cases/system1_free_3pct.yaml\nvary:\n  pad.modulus: [6000, -10]\n", "[field: vary.pad.modulus]"},
+        {"case: %s/cases/system1_free_3pct.yaml\nvary:\n  sensor.offset: [0, 1e-3]\n", "[field: vary.sensor.offset]"},
+        {"case: %s/cases/system1_free_3pct.yaml\nvary:\n  tendons.ea: [100]\n", "[field: vary.tendons.ea]"},
+        {"case: %s/cases/system1_free_3pct.yaml\nsamples: 5\nvary:\n  pad.modulus: [1, 2]\n", "[field: vary.pad.modulus]"},
+        {"case: %s/cases/system1_free_3pct.yaml\nvary:\n  pad.modulus: 5:1:3\n", "[field: vary.pad.modulus]"},
+        {"case: %s/cases/system1_free_3pct.yaml\nmetrics: [max_theta, peak_fun]\n", "[field: metrics]"},
+        {"case: %s/cases/system1_free_3pct.yaml\nscales: [1, 2]\n", "[field: scales]"},
     };
-    for (int k = 0; k < 5; ++k) {
+    for (int k = 0; k < 13; ++k) {
       snprintf(text, sizeof text, cases[k][0], root, root);
       write_file(bs, text);
       char tb[900];

@@ -1,0 +1,35 @@
+/* cli_impacts: the impacts and half cycles of a model's output series, read
+ * alike by run, compare, bench and sweep (cli.h). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+
+wr_status cli_impacts(const wr_table *t, const wr_model_def *d, double I_o, double theta0, wr_series_summary *s,
+                      wr_error *err) {
+  memset(s, 0, sizeof *s);
+  int ct = wr_table_col(t, "theta"), cw = wr_table_col(t, "theta_dot");
+  size_t n = t->nrows;
+  if (n < 3 || ct < 0) return wr_error_set(err, WR_ERR_DATA, "theta", NAN, "fewer than 3 rows of theta");
+  double *tt = malloc(n * sizeof *tt), *th = malloc(n * sizeof *th), *om = malloc(n * sizeof *om);
+  wr_status st;
+  if (!tt || !th || !om) {
+    st = wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
+  } else {
+    wr_table_column(t, 0, tt);
+    wr_table_column(t, ct, th);
+    if (cw >= 0) wr_table_column(t, cw, om);
+    /* noise gate: half cycles below 1% of the release drift (or of the
+     * largest rotation, under a ground motion from rest) are bounce ripples */
+    for (size_t i = 0; i < n; ++i) theta0 = fmax(fabs(theta0), fabs(th[i]));
+    double guard, window;
+    wr_model_impact_windows(d, &guard, &window);
+    st = cw >= 0 ? wr_series_impacts_fitted(tt, th, om, n, I_o, 0.01 * fabs(theta0), guard, window, s, err)
+                 : wr_series_impacts(tt, th, NULL, n, I_o, 0.01 * fabs(theta0), s, err);
+  }
+  free(tt);
+  free(th);
+  free(om);
+  return st;
+}
