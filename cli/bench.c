@@ -129,7 +129,7 @@ static int load_bench_case(const char *case_path, const bench_opts *o, wr_case *
 static wr_status run_impacts(const wr_model_def *d, const wr_table *t, wr_series_summary *s,
                              wr_error *err) {
   wr_rigid_props p = wr_body_rigid_props(&d->body, d->units.g);
-  return cli_impacts(t, d, p.I_o, d->initial.drift, s, err);
+  return cli_impacts(t, d, p.I_o, cli_theta_floor(t, d->initial.drift), s, err);
 }
 
 /* run d `repeat` times: the last run's result in r (free with wr_result_free)

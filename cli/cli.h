@@ -38,10 +38,13 @@ void cli_parallel(int n, int jobs, void (*task)(void *ctx, int k, cli_pool *p), 
 void cli_pool_lock(cli_pool *p);
 void cli_pool_unlock(cli_pool *p);
 /* impacts and half cycles of a model's output series (cli/impacts.c):
- * wr_series_impacts_fitted with the case's windows when it has theta_dot,
- * noise floor 1% of the larger of theta0 and the largest |theta| */
-wr_status cli_impacts(const wr_table *t, const wr_model_def *d, double I_o, double theta0, wr_series_summary *s,
+ * wr_series_impacts_fitted with the case's windows when it has theta_dot;
+ * half cycles below `floor` [rad] are ignored (bounce ripples) */
+wr_status cli_impacts(const wr_table *t, const wr_model_def *d, double I_o, double floor, wr_series_summary *s,
                       wr_error *err);
+/* the usual floor: 1% of the larger of theta0 (the release drift) and the
+ * largest |theta| (under a ground motion from rest) */
+double cli_theta_floor(const wr_table *t, double theta0);
 /* an ensemble of runs on the machine's cores (cli/sweep.c, docs/sweep.md) */
 int cli_sweep(int argc, char **argv);
 /* --plot: run plots/wrplot with ARGS (NULL-terminated) after the outputs are

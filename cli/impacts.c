@@ -6,7 +6,14 @@
 
 #include "cli.h"
 
-wr_status cli_impacts(const wr_table *t, const wr_model_def *d, double I_o, double theta0, wr_series_summary *s,
+double cli_theta_floor(const wr_table *t, double theta0) {
+  int ct = wr_table_col(t, "theta");
+  double m = fabs(theta0);
+  for (size_t i = 0; ct >= 0 && i < t->nrows; ++i) m = fmax(m, fabs(wr_table_at(t, i, ct)));
+  return 0.01 * m;
+}
+
+wr_status cli_impacts(const wr_table *t, const wr_model_def *d, double I_o, double floor, wr_series_summary *s,
                       wr_error *err) {
   memset(s, 0, sizeof *s);
   int ct = wr_table_col(t, "theta"), cw = wr_table_col(t, "theta_dot");
@@ -20,13 +27,10 @@ wr_status cli_impacts(const wr_table *t, const wr_model_def *d, double I_o, doub
     wr_table_column(t, 0, tt);
     wr_table_column(t, ct, th);
     if (cw >= 0) wr_table_column(t, cw, om);
-    /* noise gate: half cycles below 1% of the release drift (or of the
-     * largest rotation, under a ground motion from rest) are bounce ripples */
-    for (size_t i = 0; i < n; ++i) theta0 = fmax(fabs(theta0), fabs(th[i]));
     double guard, window;
     wr_model_impact_windows(d, &guard, &window);
-    st = cw >= 0 ? wr_series_impacts_fitted(tt, th, om, n, I_o, 0.01 * fabs(theta0), guard, window, s, err)
-                 : wr_series_impacts(tt, th, NULL, n, I_o, 0.01 * fabs(theta0), s, err);
+    st = cw >= 0 ? wr_series_impacts_fitted(tt, th, om, n, I_o, floor, guard, window, s, err)
+                 : wr_series_impacts(tt, th, NULL, n, I_o, floor, s, err);
   }
   free(tt);
   free(th);

@@ -292,7 +292,7 @@ static analysed analyse(const wr_table *t, const wr_model_def *d, double I_o, do
   analysed a;
   memset(&a, 0, sizeof a);
   if (t->nrows < 3 || wr_table_col(t, "theta") < 0) return a;
-  a.ok = cli_impacts(t, d, I_o, theta0, &a.s, err) == WR_OK;
+  a.ok = cli_impacts(t, d, I_o, cli_theta_floor(t, theta0), &a.s, err) == WR_OK;
   if (a.ok) energy_and_flight(t, &a);
   return a;
 }

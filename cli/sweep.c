@@ -433,7 +433,7 @@ int sw_spec_load(const char *spec, sw_spec *sp) {
         double pga = 0;
         for (size_t j = 0; j < r->m.n; ++j) pga = fmax(pga, fabs(r->m.a[j]));
         r->pga = pga / sp->c.model.units.g;
-        r->length = (double)r->m.n * r->m.dt;
+        r->length = wr_motion_end(&r->m);
       }
     }
     globfree(&g);
@@ -501,8 +501,8 @@ int sw_spec_load(const char *spec, sw_spec *sp) {
           for (int c = 0; c < sp->nvary; ++c) r->val[c] = pts[v * sp->nvary + c];
           run_id(sp, r);
           double len = isfinite(sp->duration) ? sp->duration
-                                              : (r->rec >= 0 && sp->recs[r->rec].ok ? sp->recs[r->rec].length
-                                                                                    : sp->c.model.solver.duration);
+                       : (r->rec >= 0 && sp->recs[r->rec].ok ? sp->recs[r->rec].length + SW_AFTER_RECORD
+                                                             : sp->c.model.solver.duration);
           r->cost = len * (r->model == 0 ? 100.0 : 1.0);
         }
   free(pts);

@@ -10,6 +10,7 @@
 
 #define SW_MAX_VARY 8
 #define SW_ROW 2048 /* the longest row of runs.csv, with its message */
+#define SW_AFTER_RECORD 5.0 /* [s] of free motion after a record ends (without duration:) */
 #define SW_VAR_DRIFT (-2) /* vary: initial.drift (the others are wr_param_id) */
 
 /* the summary metrics of a run (docs/sweep.md); `metrics:` keeps a subset */

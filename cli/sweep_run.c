@@ -104,9 +104,11 @@ static void series_metrics(const wr_model_def *d, const wr_table *t, int winkler
   wr_error e2;
   wr_rigid_props p = wr_body_rigid_props(&d->body, d->units.g);
   /* impacts are read where the body rocks: half cycles above 1% of the
-   * largest rotation and above 0.1% of the slenderness (below that the
-   * motion is the pad's compliance, and a COR of it means nothing) */
-  if (cli_impacts(t, d, p.I_o, fmax(fabs(d->initial.drift), 0.1 * alpha), &s, &e2) == WR_OK) {
+   * largest rotation short of overturning (at most alpha) and above 0.1% of
+   * the slenderness (below that the motion is the pad's compliance, and a COR
+   * of it means nothing) */
+  double floor = 0.01 * fmax(fmin(fmax(pk, fabs(d->initial.drift)), alpha), 0.1 * alpha);
+  if (cli_impacts(t, d, p.I_o, floor, &s, &e2) == WR_OK) {
     double sum = 0;
     int n = 0;
     for (size_t i = 0; i < s.n_impacts; ++i)
@@ -138,6 +140,7 @@ void sw_run_row(const sw_spec *sp, const sw_run *r, char *row, size_t n) {
   if (isfinite(sp->duration)) d.solver.duration = sp->duration;
   if (isfinite(sp->output_rate)) d.solver.output_rate = sp->output_rate;
   const sw_record *rec = r->rec >= 0 ? &sp->recs[r->rec] : NULL;
+  if (rec && rec->ok && !isfinite(sp->duration)) d.solver.duration = rec->length + SW_AFTER_RECORD;
   if (rec) {
     if (!varies_drift) d.initial.drift = 0.0; /* upright at rest under the record */
     d.ground.v = wr_default_motion_def();
