@@ -10,6 +10,7 @@ endif()
 option(WR_WERROR "Treat warnings as errors" OFF)
 option(WR_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(WR_FUZZ "Build the libFuzzer harnesses (clang; scripts/fuzz.sh)" OFF)
+option(WR_MPI "winkrock sweep on MPI ranks (OpenMPI: Debian libopenmpi-dev)" OFF)
 
 add_compile_options(-Wall -Wextra -Wshadow -Wno-unused-parameter)
 if(WR_WERROR)
@@ -63,6 +64,14 @@ set(WR_PLOTS_DIR ${CMAKE_SOURCE_DIR}/plots)
 configure_file(${CMAKE_SOURCE_DIR}/cli/wr_paths.h.in ${CMAKE_BINARY_DIR}/generated/wr_paths.h @ONLY)
 target_include_directories(winkrock_cli PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(winkrock_cli PRIVATE winkrock)
+if(WR_MPI)  # the default build needs no MPI; cli/sweep_mpi.c only with it
+  find_package(MPI REQUIRED COMPONENTS C)
+  target_link_libraries(winkrock_cli PRIVATE MPI::MPI_C)
+  target_compile_definitions(winkrock_cli PRIVATE WR_MPI=1)
+else()
+  list(REMOVE_ITEM WR_CLI_SOURCES ${CMAKE_SOURCE_DIR}/cli/sweep_mpi.c)
+  set_property(TARGET winkrock_cli PROPERTY SOURCES ${WR_CLI_SOURCES})
+endif()
 
 enable_testing()
 file(GLOB WR_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.c)
@@ -78,6 +87,13 @@ endforeach()
 # the diagnose loop runs hundreds of models: release build only (scripts/test.sh
 # skips the label under the sanitizers)
 set_tests_properties(test_diagnose PROPERTIES LABELS slow TIMEOUT 1200)
+# the sweep on MPI ranks (issue 15): only in a -DWR_MPI=ON build (scripts/test.sh
+# builds one and runs this test in it)
+if(WR_MPI)
+  add_test(NAME sweep_mpi COMMAND test_sweep --mpi WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(sweep_mpi PROPERTIES TIMEOUT 300 ENVIRONMENT
+    "WR_CLI=$<TARGET_FILE:winkrock_cli>;WR_SOURCE_DIR=${CMAKE_SOURCE_DIR};WR_MPIRUN=${MPIEXEC_EXECUTABLE};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endif()
 
 # plots (issue 6): every figure script on small outputs, the missing-column
 # messages, --plot; and the gallery's short run, so a broken script cannot land.

@@ -181,9 +181,11 @@ void sw_spec_free(sw_spec *sp) {
   memset(sp, 0, sizeof *sp);
 }
 
+/* longest first; equal costs by id (the same order on every rank) */
 static int cmp_cost(const void *a, const void *b) {
-  double ca = ((const sw_run *)a)->cost, cb = ((const sw_run *)b)->cost;
-  return (ca < cb) - (ca > cb);
+  const sw_run *ra = a, *rb = b;
+  if (ra->cost != rb->cost) return (ra->cost < rb->cost) - (ra->cost > rb->cost);
+  return strcmp(ra->id, rb->id);
 }
 
 int sw_spec_load(const char *spec, sw_spec *sp) {
@@ -549,6 +551,44 @@ int sw_mark_done(sw_spec *sp, const char *path) {
   return skipped;
 }
 
+int sw_resume_table(sw_spec *sp, const char *table, const char *header, int resume, FILE **tf, int *skipped) {
+  *tf = NULL;
+  *skipped = 0;
+  FILE *old = resume ? fopen(table, "r+") : NULL;
+  if (old) {
+    /* the table's header must be this spec's; a last line cut short (a
+     * crash in the middle of a write) is dropped, so that its run is redone */
+    char line[SW_ROW];
+    int same = fgets(line, sizeof line, old) && !strcmp(line, header);
+    long keep = 0, pos = ftell(old);
+    while (same && fgets(line, sizeof line, old)) {
+      pos = ftell(old);
+      if (strchr(line, '\n')) keep = pos;
+    }
+    if (same && keep == 0) keep = (long)strlen(header);
+    if (same && keep < pos) {
+      fprintf(stderr, "winkrock: note: --resume: the last line of %s was cut short; its run is redone\n", table);
+      fflush(old);
+      if (ftruncate(fileno(old), keep) != 0) same = 0;
+    }
+    fclose(old);
+    if (!same) {
+      fprintf(stderr, "winkrock: error: --resume: %s has other columns than this spec's table (or could not be "
+                      "mended); resume into a fresh --out\n", table);
+      return EXIT_INPUT;
+    }
+    *skipped = sw_mark_done(sp, table);
+  }
+  *tf = fopen(table, old ? "a" : "w");
+  if (!*tf) {
+    fprintf(stderr, "winkrock: error: cannot write %s: %s\n", table, strerror(errno));
+    return EXIT_IO;
+  }
+  if (!old) fputs(header, *tf);
+  fflush(*tf);
+  return EXIT_OK;
+}
+
 typedef struct sw_ctx {
   const sw_spec *sp;
   const int *todo;
@@ -575,11 +615,11 @@ static void run_task(void *ctx, int k, cli_pool *p) {
   cli_pool_unlock(p);
 }
 
-static const char *USAGE = "usage: winkrock sweep SPEC.yaml [--jobs N] [--out DIR] [--resume]\n";
+static const char *USAGE = "usage: winkrock sweep SPEC.yaml [--jobs N] [--out DIR] [--resume] [--keep-series]\n";
 
 int cli_sweep(int argc, char **argv) {
   const char *spec = NULL, *out = "out/sweep";
-  int jobs = 1, resume = 0;
+  int jobs = 1, resume = 0, keep = 0;
   long nc = sysconf(_SC_NPROCESSORS_ONLN);
   if (nc > 0) jobs = nc > 256 ? 256 : (int)nc;
   for (int i = 2; i < argc; ++i) {
@@ -590,6 +630,8 @@ int cli_sweep(int argc, char **argv) {
       out = argv[++i];
     } else if (!strcmp(argv[i], "--resume")) {
       resume = 1;
+    } else if (!strcmp(argv[i], "--keep-series")) {
+      keep = 1;
     } else if (argv[i][0] != '-' && !spec) {
       spec = argv[i];
     } else {
@@ -600,6 +642,7 @@ int cli_sweep(int argc, char **argv) {
   sw_spec sp;
   int rc = sw_spec_load(spec, &sp);
   if (rc) return rc;
+  if (keep) snprintf(sp.series_dir, sizeof sp.series_dir, "%.1000s/series", out);
 #ifdef WR_MPI
   if (sw_mpi_size() > 1) {
     rc = sw_mpi_sweep(&sp, out, resume, spec);
@@ -608,6 +651,10 @@ int cli_sweep(int argc, char **argv) {
   }
 #endif
   rc = cli_out_begin(out, spec);
+  if (!rc && keep && cli_mkdirs(sp.series_dir) != 0) {
+    fprintf(stderr, "winkrock: error: cannot create %s\n", sp.series_dir);
+    rc = EXIT_IO;
+  }
   if (rc) {
     sw_spec_free(&sp);
     return rc;
@@ -615,37 +662,19 @@ int cli_sweep(int argc, char **argv) {
   char table[1200], header[SW_ROW];
   snprintf(table, sizeof table, "%s/runs.csv", out);
   sw_header(&sp, header, sizeof header);
-  /* --resume: the ids already in the table are skipped (their rows kept); the
-   * table's header must be this spec's */
-  FILE *old = resume ? fopen(table, "r") : NULL;
+  FILE *tf = NULL;
   int skipped = 0;
-  if (old) {
-    char line[SW_ROW];
-    int same = fgets(line, sizeof line, old) && !strcmp(line, header);
-    fclose(old);
-    if (!same) {
-      fprintf(stderr, "winkrock: error: --resume: %s has other columns than this spec's table; "
-                      "resume into a fresh --out\n", table);
-      sw_spec_free(&sp);
-      return EXIT_INPUT;
-    }
-    skipped = sw_mark_done(&sp, table);
-  }
-  int *todo = malloc((size_t)(sp.nruns ? sp.nruns : 1) * sizeof *todo), m = 0;
+  rc = sw_resume_table(&sp, table, header, resume, &tf, &skipped);
+  int *todo = rc ? NULL : malloc((size_t)(sp.nruns ? sp.nruns : 1) * sizeof *todo), m = 0;
   for (int q = 0; todo && q < sp.nruns; ++q)
     if (!sp.runs[q].skip) todo[m++] = q;
-  FILE *tf = todo ? fopen(table, old ? "a" : "w") : NULL;
-  if (!tf) {
-    fprintf(stderr, "winkrock: error: cannot write %s: %s\n", table, strerror(errno));
-    free(todo);
+  if (!todo) {
+    if (tf) fclose(tf);
     sw_spec_free(&sp);
-    return EXIT_IO;
+    return rc ? rc : EXIT_SOLVER;
   }
-  if (!old) fputs(header, tf);
-  fflush(tf);
-  printf("sweep: %s: %d models x %d records x %d points = %d runs (%d already in %s), %d threads\n", spec,
-         sp.nmodels, sp.nrec, sp.nmodels && sp.nrec ? sp.nruns / sp.nmodels / sp.nrec : sp.nruns / (sp.nmodels ? sp.nmodels : 1),
-         sp.nruns, skipped, table, jobs);
+  printf("sweep: %s: %d runs (%d models, %d records; %d already in %s), %d threads\n", spec, sp.nruns, sp.nmodels,
+         sp.nrec, skipped, table, jobs);
   sw_ctx cx = {.sp = &sp, .todo = todo, .table = tf};
   cli_parallel(m, jobs, run_task, &cx);
   if (fclose(tf) != 0) rc = EXIT_IO;

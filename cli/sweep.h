@@ -4,6 +4,7 @@
 #ifndef WR_CLI_SWEEP_H
 #define WR_CLI_SWEEP_H
 #include <stddef.h>
+#include <stdio.h>
 
 #include "winkrock/case.h"
 #include "winkrock/fit.h"
@@ -61,6 +62,7 @@ typedef struct sw_spec {
   int metric_on[SW_M_COUNT];
   long samples;       /* Latin hypercube samples (0: a grid) */
   unsigned long long seed;
+  char series_dir[1100]; /* --keep-series: each run's series as DIR/series/ID.csv ("" : none) */
 } sw_spec;
 
 extern const char *const sw_model_names[];
@@ -75,6 +77,11 @@ void sw_header(const sw_spec *sp, char *buf, size_t n);
 void sw_run_row(const sw_spec *sp, const sw_run *r, char *row, size_t n);
 /* --resume: mark the runs whose ids are in the table at `path`; returns how many */
 int sw_mark_done(sw_spec *sp, const char *path);
+
+/* the table for writing: a fresh one with its header, or (resume) the
+ * existing one checked against this header, a cut last line dropped, its
+ * runs marked; EXIT_OK or the exit status after saying why */
+int sw_resume_table(sw_spec *sp, const char *table, const char *header, int resume, FILE **tf, int *skipped);
 
 #ifdef WR_MPI
 /* under mpirun (more than one rank): rank 0 hands out the runs and writes the

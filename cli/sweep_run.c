@@ -121,6 +121,16 @@ static void series_metrics(const wr_model_def *d, const wr_table *t, int winkler
   wr_series_summary_free(&s);
 }
 
+/* --keep-series: the run's series as DIR/series/ID.csv (a failure to write
+ * it is said on stderr; the row stands) */
+static void keep_series(const sw_spec *sp, const sw_run *r, const wr_table *t) {
+  if (!sp->series_dir[0]) return;
+  char path[1200];
+  wr_error e;
+  snprintf(path, sizeof path, "%s/%s.csv", sp->series_dir, r->id);
+  if (wr_table_write_csv(t, path, &e) != WR_OK) fprintf(stderr, "winkrock: warning: %s\n", e.message);
+}
+
 void sw_run_row(const sw_spec *sp, const sw_run *r, char *row, size_t n) {
   wr_model_def d = sp->c.model;
   wr_error err;
@@ -166,6 +176,7 @@ void sw_run_row(const sw_spec *sp, const sw_run *r, char *row, size_t n) {
       wr_result res;
       st = wr_model_run(mod, &res, &err);
       series_metrics(&d, &res.series, 1, rp.alpha, m);
+      keep_series(sp, r, &res.series);
       m[SW_M_STEPS] = (double)res.stats.steps;
       m[SW_M_BALANCE] = res.stats.max_balance_error;
       impacts_before_overturn = res.overturn_impacts;
@@ -184,6 +195,7 @@ void sw_run_row(const sw_spec *sp, const sw_run *r, char *row, size_t n) {
     wr_table t;
     st = wr_rigid_run(&rd, &t, &err);
     series_metrics(&d, &t, 0, rp.alpha, m);
+    keep_series(sp, r, &t);
     int ce = wr_table_col(&t, "e_impact");
     impacts_before_overturn = ce >= 0 && t.nrows && wr_table_at(&t, t.nrows - 1, ce) > 0;
     wr_table_free(&t);

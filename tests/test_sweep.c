@@ -3,7 +3,12 @@
  * (sorted by id, wall time aside); a sweep cut short and resumed gives the same
  * rows, none twice, none missing (also after a SIGTERM); a run whose record is malformed is a row with
  * its status while the rest complete; bad specs fail before any run, naming the
- * field; each row equals the case's own run of that record and scale. */
+ * field; each row equals the case's own run of that record and scale.
+ * With --mpi (ctest's sweep_mpi, in a -DWR_MPI=ON build, WR_MPIRUN set):
+ * `mpirun -np 3 --oversubscribe` (a master and two workers on the loopback)
+ * gives the same table as --jobs 1 and --jobs 2, a malformed record's runs as
+ * rows; SIGTERM to mpirun mid-sweep, then a resume under mpirun, gives every
+ * run once, none interrupted, and the same table as --jobs 2. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -104,7 +109,106 @@ static int run_spec(const char *dir, const char *name, const char *text, const c
   return read_rows(t, rows);
 }
 
-int main(void) {
+/* the table of DIR/NAME/runs.csv, sorted, wall time aside, as one string */
+static int table_text(const char *dir, const char *name, row *rows, int *n) {
+  char t[900];
+  snprintf(t, sizeof t, "%s/%s/runs.csv", dir, name);
+  *n = read_rows(t, rows);
+  return *n;
+}
+
+static int same_rows(const row *a, int na, const row *b, int nb) {
+  if (na != nb || na < 0) return 0;
+  for (int i = 0; i < na; ++i)
+    if (strcmp(a[i].text, b[i].text)) return 0;
+  return 1;
+}
+
+/* mpirun -np 3 --oversubscribe (loopback only) of the CLI on SPEC into DIR/NAME */
+static int mpi_sweep(const char *spec, const char *dir, const char *name, const char *extra, int term_after) {
+  const char *mpirun = getenv("WR_MPIRUN"), *cli = getenv("WR_CLI");
+  char cmd[3000], rcf[900];
+  snprintf(rcf, sizeof rcf, "%s/%s.rc", dir, name);
+  const char *launch = "--oversubscribe --mca btl self,tcp --mca btl_tcp_if_include lo --mca oob_tcp_if_include lo";
+  if (term_after > 0)
+    snprintf(cmd, sizeof cmd,
+             "sh -c '\"%s\" -np 3 %s \"%s\" sweep \"%s\" --out \"%s/%s\" %s > /dev/null 2>&1 & p=$!; sleep %d; "
+             "kill -TERM $p; wait $p; echo $? > \"%s\"'",
+             mpirun, launch, cli, spec, dir, name, extra, term_after, rcf);
+  else
+    snprintf(cmd, sizeof cmd, "\"%s\" -np 3 %s \"%s\" sweep \"%s\" --out \"%s/%s\" %s > \"%s/%s.log\" 2>&1; echo $? > \"%s\"",
+             mpirun, launch, cli, spec, dir, name, extra, dir, name, rcf);
+  if (system(cmd) != 0) return -1;
+  FILE *f = fopen(rcf, "r");
+  int rc = -1;
+  if (f) {
+    if (fscanf(f, "%d", &rc) != 1) rc = -1;
+    fclose(f);
+  }
+  return rc;
+}
+
+static int mpi_checks(void) {
+  if (!getenv("WR_MPIRUN") || !getenv("WR_CLI")) {
+    printf("FAIL --mpi needs WR_MPIRUN and WR_CLI\n");
+    return 1;
+  }
+  char dir[] = "/tmp/wr_test_sweep_mpi_XXXXXX";
+  if (!mkdtemp(dir)) return 1;
+  const char *src = getenv("WR_SOURCE_DIR");
+  char root[600], text[3000], bad_rec[800], spec[800], spec2[800];
+  snprintf(root, sizeof root, "%s", src ? src : ".");
+  snprintf(bad_rec, sizeof bad_rec, "%s/broken.AT2", dir);
+  write_file(bad_rec, "h1\nh2\nh3\nNPTS=  5, DT= .02 SEC\n 0.1 0.2 0.3\n");
+  /* 12 runs: 2 models x 3 records (one malformed) x 2 scales */
+  snprintf(text, sizeof text,
+           "case: %s/cases/system1_free_3pct.yaml\nmodels: [winkler, srm]\n"
+           "records: [%s/cases/ground/elCentro.AT2, %s/cases/ground/ARL360.at2, %s]\n"
+           "scales: 0.5:1.5:2\nduration: 3\n", root, root, root, bad_rec);
+  static row m[MAXR], j1[MAXR], j2[MAXR];
+  int rc, nm, n1, n2;
+  n1 = run_spec(dir, "j1", text, "--jobs 1", j1, &rc);
+  n2 = run_spec(dir, "j2", text, "--jobs 2", j2, &rc);
+  snprintf(spec, sizeof spec, "%s/j1.yaml", dir);
+  int rcm = mpi_sweep(spec, dir, "mpi", "", 0);
+  table_text(dir, "mpi", m, &nm);
+  int failed = 0;
+  for (int i = 0; i < nm; ++i) failed += strstr(m[i].text, ",WR_ERR_DATA,") != NULL;
+  printf("     mpirun -np 3: exit %d, %d rows (%d of them the malformed record's); --jobs 1: %d, --jobs 2: %d\n", rcm,
+         nm, failed, n1, n2);
+  CHECK_TRUE(rcm == 0 && nm == 12 && failed == 4 && same_rows(m, nm, j1, n1) && same_rows(m, nm, j2, n2),
+             "sweep mpi: the table of mpirun -np 3 (a master, two workers) = that of --jobs 1 = that of --jobs 2, "
+             "sorted by id (the malformed record's 4 runs rows with their status)");
+  /* SIGTERM to mpirun mid-sweep, then resumed under mpirun */
+  snprintf(text, sizeof text,
+           "case: %s/cases/system1_free_3pct.yaml\nmodels: [winkler]\n"
+           "records: [%s/cases/ground/elCentro.AT2, %s/cases/ground/ARL360.at2]\nscales: 0.5:2:12\nduration: 6\n",
+           root, root, root);
+  static row t[MAXR], ref[MAXR];
+  int nt, nref = run_spec(dir, "ref24", text, "--jobs 2", ref, &rc);
+  snprintf(spec2, sizeof spec2, "%s/ref24.yaml", dir);
+  int rct = mpi_sweep(spec2, dir, "term", "", 2);
+  table_text(dir, "term", t, &nt);
+  int interrupted = 0;
+  for (int i = 0; i < nt; ++i) interrupted += strstr(t[i].text, "INTERRUPTED") != NULL;
+  printf("     SIGTERM to mpirun after 2 s: exit %d, %d of 24 rows, %d interrupted\n", rct, nt, interrupted);
+  CHECK_TRUE(rct != 0 && nt >= 0 && nt < 24 && interrupted == 0,
+             "sweep mpi: SIGTERM to mpirun stops the sweep (non-zero exit) with only finished runs in the table");
+  int rcr = mpi_sweep(spec2, dir, "term", "--resume", 0);
+  table_text(dir, "term", t, &nt);
+  int dups = 0;
+  for (int i = 1; i < nt; ++i) dups += !strcmp(t[i].id, t[i - 1].id);
+  printf("     resumed under mpirun: exit %d, %d rows, %d ids twice\n", rcr, nt, dups);
+  CHECK_TRUE(rcr == 0 && nt == 24 && dups == 0 && same_rows(t, nt, ref, nref),
+             "sweep mpi: resumed after SIGTERM: all 24 runs, none twice, none missing; the table of --jobs 2");
+  char cmd[900];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  if (system(cmd) != 0) printf("     (could not remove %s)\n", dir);
+  CHECK_DONE();
+}
+
+int main(int argc, char **argv) {
+  if (argc > 1 && !strcmp(argv[1], "--mpi")) return mpi_checks();
   char dir[] = "/tmp/wr_test_sweep_XXXXXX";
   if (!mkdtemp(dir)) return 1;
   const char *src = getenv("WR_SOURCE_DIR");
@@ -151,6 +255,8 @@ int main(void) {
     FILE *out = fopen(t3, "w");
     char line[1200];
     for (int k = 0; k < 6 && fgets(line, sizeof line, in); ++k) fputs(line, out);
+    /* and half of the next row, as a write cut by a crash leaves it */
+    if (fgets(line, sizeof line, in)) fprintf(out, "%.*s", (int)strlen(line) / 2, line);
     fclose(in);
     fclose(out);
   }
@@ -158,7 +264,7 @@ int main(void) {
   int n3 = read_rows(t3, r3);
   same = rc3 == 0 && n3 == 12;
   for (int i = 0; same && i < n3; ++i) same = !strcmp(r1[i].text, r3[i].text);
-  CHECK_TRUE(same, "sweep: cut after 5 runs and resumed: the same 12 rows, none twice, none missing");
+  CHECK_TRUE(same, "sweep: cut after 5 runs and half a row, resumed: the same 12 rows, none twice, none missing");
   /* SIGTERM mid-sweep (the CLI's handler): no new run, the runs it stopped are
    * not rows, exit 8; --resume then completes the table: every id once */
   {

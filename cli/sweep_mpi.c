@@ -1,0 +1,124 @@
+/* winkrock sweep on MPI ranks (built with -DWR_MPI=ON; docs/sweep.md).
+ *
+ *   mpirun -np K winkrock sweep SPEC.yaml [--out DIR] [--resume] [--keep-series]
+ *
+ * Every rank reads the spec and builds the same list of runs (the same ids,
+ * the same order: longest first).  Rank 0 is the master: it opens the
+ * output folder, skips the ids already in the table (--resume) and hands out
+ * the runs one at a time to whichever worker asks (dynamic scheduling: a
+ * worker's request carries the row of its last run); it writes each row as it
+ * arrives, flushed, exactly as the threaded sweep does.  Ranks 1..K-1 run.
+ *
+ * Messages (MPI_COMM_WORLD):
+ *   worker -> 0, TAG_ROW:  the row of the last run (a string; empty on the first request)
+ *   0 -> worker, TAG_WORK: the index of the next run, or -1: stop
+ * SIGINT/SIGTERM (mpirun forwards them to the ranks): the master hands out no
+ * new run and drops the rows of runs the signal stopped (not done: --resume
+ * redoes them); exit 8 on every rank. */
+#include <errno.h>
+#include <mpi.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "sweep.h"
+
+enum { TAG_ROW = 1, TAG_WORK = 2 };
+
+int sw_mpi_size(void) {
+  /* only under a launcher: a plain `winkrock sweep` runs on threads */
+  const char *s = getenv("OMPI_COMM_WORLD_SIZE");
+  if (!s) s = getenv("PMI_SIZE");
+  if (!s || atoi(s) <= 1) return 1;
+  int inited = 0, size = 1, provided;
+  MPI_Initialized(&inited);
+  if (!inited) MPI_Init_thread(NULL, NULL, MPI_THREAD_SINGLE, &provided);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  return size;
+}
+
+static int master(sw_spec *sp, const char *out, int resume, const char *spec, int nranks) {
+  char table[1200], header[SW_ROW];
+  snprintf(table, sizeof table, "%s/runs.csv", out);
+  sw_header(sp, header, sizeof header);
+  int rc = cli_out_begin(out, spec);
+  if (rc == EXIT_OK && sp->series_dir[0] && cli_mkdirs(sp->series_dir) != 0) {
+    fprintf(stderr, "winkrock: error: cannot create %s\n", sp->series_dir);
+    rc = EXIT_IO;
+  }
+  FILE *tf = NULL;
+  int *todo = NULL, m = 0, skipped = 0;
+  if (rc == EXIT_OK) rc = sw_resume_table(sp, table, header, resume, &tf, &skipped);
+  if (rc == EXIT_OK) {
+    todo = malloc((size_t)(sp->nruns ? sp->nruns : 1) * sizeof *todo);
+    if (!todo) rc = EXIT_SOLVER;
+  }
+  for (int q = 0; todo && q < sp->nruns; ++q)
+    if (!sp->runs[q].skip) todo[m++] = q;
+  if (rc == EXIT_OK)
+    printf("sweep: %s: %d runs (%d already in %s) on %d MPI workers\n", spec, sp->nruns, skipped, table, nranks - 1);
+  fflush(stdout);
+  /* on a failure above the workers are still stopped, one by one as they ask */
+  int next = 0, active = nranks - 1, done = 0, failed = 0, interrupted = 0;
+  char row[SW_ROW];
+  while (active > 0) {
+    MPI_Status ms;
+    MPI_Probe(MPI_ANY_SOURCE, TAG_ROW, MPI_COMM_WORLD, &ms);
+    int len = 0;
+    MPI_Get_count(&ms, MPI_CHAR, &len);
+    if (len < 0 || len >= SW_ROW) len = SW_ROW - 1;
+    MPI_Recv(row, len, MPI_CHAR, ms.MPI_SOURCE, TAG_ROW, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    row[len] = 0;
+    if (len > 0 && tf) {
+      if (strstr(row, ",WR_INTERRUPTED,")) {
+        interrupted++;
+      } else {
+        fputs(row, tf);
+        fflush(tf); /* a crash loses the runs in flight only */
+        done++;
+        failed += strstr(row, ",WR_ERR_") != NULL;
+      }
+    }
+    int work = rc == EXIT_OK && next < m && !wr_interrupt_requested() ? todo[next++] : -1;
+    MPI_Send(&work, 1, MPI_INT, ms.MPI_SOURCE, TAG_WORK, MPI_COMM_WORLD);
+    if (work < 0) --active;
+  }
+  if (tf && fclose(tf) != 0) rc = EXIT_IO;
+  if (rc == EXIT_OK) {
+    printf("sweep: %d runs done (%d failed: their rows say why); wrote %s\n", done, failed, table);
+    if (wr_interrupt_requested() || interrupted || next < m) {
+      fprintf(stderr, "winkrock: sweep interrupted: %d of %d runs in %s (%d stopped in flight, not written); "
+                      "--resume runs the rest\n", done, m, table, interrupted);
+      rc = EXIT_INTERRUPTED;
+    }
+  }
+  free(todo);
+  return rc;
+}
+
+static void worker(const sw_spec *sp) {
+  char row[SW_ROW];
+  row[0] = 0;
+  for (;;) {
+    MPI_Send(row, (int)strlen(row), MPI_CHAR, 0, TAG_ROW, MPI_COMM_WORLD);
+    int work = -1;
+    MPI_Recv(&work, 1, MPI_INT, 0, TAG_WORK, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    if (work < 0 || work >= sp->nruns) return;
+    sw_run_row(sp, &sp->runs[work], row, sizeof row);
+  }
+}
+
+int sw_mpi_sweep(sw_spec *sp, const char *out, int resume, const char *spec) {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  int rc = EXIT_OK;
+  if (rank == 0) rc = master(sp, out, resume, spec, size);
+  else worker(sp);
+  /* every rank exits with the master's status */
+  MPI_Bcast(&rc, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  if (rank != 0 && rc == EXIT_OK && wr_interrupt_requested()) rc = EXIT_INTERRUPTED;
+  MPI_Finalize();
+  return rc;
+}
