@@ -233,12 +233,16 @@ def new_figure(size, nrows=1, ncols=1, **kw):
     return fig, ax
 
 
-def save(fig, args, default_dir, name):
+def png_path(args, default_dir, name):
+    """where save() writes the figure NAME: --out as a .png, or a folder, or DEFAULT_DIR"""
     out = args.out
     if out and out.lower().endswith(".png"):
-        png = out
-    else:
-        png = os.path.join(out or default_dir, name + ".png")
+        return out
+    return os.path.join(out or default_dir, name + ".png")
+
+
+def save(fig, args, default_dir, name):
+    png = png_path(args, default_dir, name)
     os.makedirs(os.path.dirname(os.path.abspath(png)), exist_ok=True)
     fig.savefig(png, dpi=args.dpi)
     written = [png]
@@ -714,6 +718,193 @@ def fig_diagnose(args):
     return save(fig, args, folder, "diagnose")
 
 
+# ---- sweeps: IDA curves and fragility (issue 15; docs/sweep.md) --------------
+
+class Runs:
+    """A sweep's runs.csv: text columns (id, model, record, status, message) and
+    numeric ones (`name [unit]`), read by header name."""
+
+    TEXT = ("id", "model", "record", "status", "message")
+
+    def __init__(self, path):
+        if os.path.isdir(path):
+            path = os.path.join(path, "runs.csv")
+        self.path = path
+        try:
+            with open(path, newline="") as f:
+                rows = list(csv.reader(f))
+        except OSError as e:
+            raise InputError(f"{path}: cannot read: {e.strerror}")
+        if not rows:
+            raise InputError(f"{path}: empty file (no header)")
+        self.names, self.units = [], []
+        for h in rows[0]:
+            m = HEADER_RE.match(h)
+            self.names.append(m.group(1) if m else h.strip())
+            self.units.append(m.group(2) if m else "")
+        for n in ("model", "record", "status"):
+            if n not in self.names:
+                raise InputError(f"{path}: missing column '{n}' (not a winkrock sweep table)")
+        self.rows = [r for r in rows[1:] if len(r) == len(rows[0])]
+        if len(self.rows) != len(rows) - 1:
+            raise InputError(f"{path}: {len(rows) - 1 - len(self.rows)} rows with another number of fields")
+
+    def text(self, name):
+        return np.array([r[self._index(name)] for r in self.rows], dtype=object)
+
+    def col(self, name):
+        i = self._index(name)
+        try:
+            return np.array([float(r[i]) for r in self.rows])
+        except ValueError:
+            raise InputError(f"{self.path}: column '{name}' is not numeric")
+
+    def unit(self, name):
+        return self.units[self._index(name)]
+
+    def _index(self, name):
+        if name not in self.names:
+            raise InputError(f"{self.path}: missing column '{name}' (in the spec's metrics: list?)")
+        return self.names.index(name)
+
+
+def fragility_mle(im, y):
+    """Lognormal fragility P(y = 1 | im) = Phi(ln(im / median) / beta) fitted by
+    maximum likelihood to Bernoulli outcomes y (one per run; Baker 2015,
+    Earthquake Spectra 31(1)).  Returns (median, beta); (nan, nan) when every
+    outcome is alike (no fit) or an im is not positive."""
+    from scipy.optimize import minimize
+    from scipy.special import log_ndtr
+    im, y = np.asarray(im, float), np.asarray(y, float)
+    if im.size == 0 or not np.all(im > 0) or y.min() == y.max():
+        return float("nan"), float("nan")
+    x = np.log(im)
+
+    def nll(p):
+        z = (x - p[0]) / np.exp(p[1])
+        return -(np.sum(y * log_ndtr(z)) + np.sum((1 - y) * log_ndtr(-z)))
+
+    # start: the im where the outcomes switch, the spread of the log im
+    mu0 = 0.5 * (x[y == 1].min() + x[y == 0].max()) if (y == 1).any() else x.mean()
+    best = None
+    for lb0 in (np.log(0.2), np.log(0.6), np.log(1.5)):
+        r = minimize(nll, [mu0, lb0], method="L-BFGS-B", bounds=[(x.min() - 5, x.max() + 5), (np.log(1e-3), np.log(20))])
+        if best is None or r.fun < best.fun:
+            best = r
+    return float(np.exp(best.x[0])), float(np.exp(best.x[1]))
+
+
+def sweep_outcomes(runs, args):
+    """(model, record, im, exceeded) of the runs that finished; the failed ones counted."""
+    model, rec, st = runs.text("model"), runs.text("record"), runs.text("status")
+    im_name = "pga" if args.im == "pga" else "scale"
+    im = runs.col(im_name)
+    over = runs.col("overturned")
+    if args.limit is not None:
+        exceeded = (over == 1) | (runs.col("max_theta_over_alpha") > args.limit)
+    else:
+        exceeded = over == 1
+    ok = np.isin(st, ["WR_OK", "WR_OVERTURNED"]) & np.isfinite(im) & (im > 0)
+    return model, rec, im, exceeded, ok, im_name
+
+
+def fig_ida(args):
+    """IDA curves of a sweep: per record, max |theta|/alpha against the intensity (runs.csv)."""
+    runs = Runs(args.inputs[0])
+    model, rec, im, _, ok, im_name = sweep_outcomes(runs, args)
+    peak, over = runs.col("max_theta_over_alpha"), runs.col("overturned")
+    models = [m for m in dict.fromkeys(model[ok])]
+    if not models:
+        raise InputError(f"{runs.path}: no finished runs")
+    fig, ax = new_figure(SIZE_WIDE, 1, len(models), sharey=True)
+    top = 1.6
+    for k, m in enumerate(models):
+        a = ax[0, k]
+        for r in sorted(set(rec[ok & (model == m)])):
+            sel = ok & (model == m) & (rec == r)
+            o = np.argsort(im[sel])
+            x, yy, ov = im[sel][o], np.where(over[sel][o] == 1, top, np.minimum(peak[sel][o], top)), over[sel][o]
+            # a curve ends where the body first overturns
+            first = np.argmax(ov == 1) if (ov == 1).any() else len(x)
+            a.plot(x[:first + 1], yy[:first + 1], color="0.35", lw=0.6, alpha=0.7)
+            if (ov == 1).any():
+                a.plot(x[ov == 1][:1], [top], "x", color="tab:red", ms=3)
+        a.axhline(1.0, color="k", lw=0.6, ls=":")
+        a.set_title(f"{m}: {len(set(rec[ok & (model == m)]))} records", fontsize=8)
+        a.set_xlabel(f"{im_name} [{fmt_unit(runs.unit(im_name))}]")
+        a.set_ylim(0, top * 1.05)
+    ax[0, 0].set_ylabel(r"max $|\theta|/\alpha$ (x: overturned, drawn at the top)")
+    title(fig, args, f"IDA curves — {os.path.basename(os.path.dirname(os.path.abspath(runs.path)))}")
+    return save(fig, args, out_dir_of(runs.path), "ida")
+
+
+def fig_fragility(args):
+    """Fragility of a sweep: the fraction of runs that overturn (or pass --limit)
+    against the intensity, with a lognormal fitted by maximum likelihood and a
+    bootstrap band over the records (runs.csv; writes fragility.csv)."""
+    runs = Runs(args.inputs[0])
+    model, rec, im, exc, ok, im_name = sweep_outcomes(runs, args)
+    models = [m for m in dict.fromkeys(model[ok])]
+    if not models:
+        raise InputError(f"{runs.path}: no finished runs")
+    what = "overturned" if args.limit is None else f"overturned or max |theta|/alpha > {args.limit:g}"
+    rng = np.random.default_rng(1)
+    fig, ax = new_figure(SIZE_WIDE)
+    a = ax[0, 0]
+    colours = ["k", "tab:red", "tab:blue", "tab:green", "tab:purple"]
+    xs = np.geomspace(im[ok].min(), im[ok].max(), 200)
+    lines = [f"model,{im_name}_median [{runs.unit(im_name)}],beta [1],median_5pct [{runs.unit(im_name)}],median_95pct [{runs.unit(im_name)}],"
+             f"runs [1],records [1],exceeded [1],failed_runs [1]"]
+    for k, m in enumerate(models):
+        sel = ok & (model == m)
+        x, y, rr = im[sel], exc[sel].astype(float), rec[sel]
+        med, beta = fragility_mle(x, y)
+        col = colours[k % len(colours)]
+        # the empirical fraction in bins of equal counts of the intensity
+        nb = max(3, min(10, len(x) // 20))
+        edges = np.quantile(x, np.linspace(0, 1, nb + 1))
+        idx = np.clip(np.searchsorted(edges, x, side="right") - 1, 0, nb - 1)
+        bx = [np.exp(np.mean(np.log(x[idx == b]))) for b in range(nb) if (idx == b).any()]
+        by = [y[idx == b].mean() for b in range(nb) if (idx == b).any()]
+        a.plot(bx, by, "o", color=col, ms=3.5, mfc="none", label=f"{m}: fraction of runs ({len(x)})")
+        lo_m = hi_m = float("nan")
+        if np.isfinite(med):
+            from scipy.special import ndtr
+            a.plot(xs, ndtr(np.log(xs / med) / beta), color=col, lw=1.3,
+                   label=f"{m}: lognormal, median {med:.3g}, beta {beta:.2f}")
+            # bootstrap over the records (each record's runs together)
+            names = np.array(sorted(set(rr)))
+            curves, meds = [], []
+            for _ in range(200):
+                pick = rng.choice(names, size=len(names), replace=True)
+                ii = np.concatenate([np.flatnonzero(rr == n) for n in pick])
+                mb, bb = fragility_mle(x[ii], y[ii])
+                if np.isfinite(mb):
+                    curves.append(ndtr(np.log(xs / mb) / bb))
+                    meds.append(mb)
+            if curves:
+                c = np.array(curves)
+                a.fill_between(xs, np.percentile(c, 5, axis=0), np.percentile(c, 95, axis=0), color=col, alpha=0.15,
+                               lw=0, label=f"{m}: 90% band (bootstrap over records)")
+                lo_m, hi_m = np.percentile(meds, 5), np.percentile(meds, 95)
+        print(f"fragility: {m}: {int(y.sum())} of {len(x)} runs {what}; lognormal median {med:.4g} "
+              f"{runs.unit(im_name)} (90% {lo_m:.4g} .. {hi_m:.4g}), beta {beta:.3f}")
+        nfail = int(np.sum((model == m) & ~ok))
+        lines.append(f"{m},{med:.6g},{beta:.6g},{lo_m:.6g},{hi_m:.6g},{len(x)},{len(set(rr))},{int(y.sum())},{nfail}")
+    a.set_xscale("log")
+    a.set_ylim(-0.02, 1.02)
+    a.set_xlabel(f"{im_name} [{fmt_unit(runs.unit(im_name))}]")
+    a.set_ylabel(f"P({what})")
+    a.legend(loc="upper left", fontsize=6)
+    table = os.path.splitext(png_path(args, out_dir_of(runs.path), "fragility"))[0] + ".csv"
+    os.makedirs(os.path.dirname(os.path.abspath(table)), exist_ok=True)
+    with open(table, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print(f"wrote {table}")
+    title(fig, args, f"Fragility — {os.path.basename(os.path.dirname(os.path.abspath(runs.path)))}")
+    return save(fig, args, out_dir_of(runs.path), "fragility")
+
+
 # ---- `all`: every figure that a folder's files allow ----------------------------
 
 def fig_all(args):
@@ -745,6 +936,8 @@ def fig_all(args):
             todo.append(fig_rpt)
         if has("diagnose.json"):
             todo.append(fig_diagnose)
+        if has("runs.csv"):
+            todo += [fig_ida, fig_fragility]
         if not todo:
             raise InputError(f"{inp}: no winkrock outputs to plot in this folder")
         for f in todo:
@@ -756,7 +949,8 @@ FIGURES = {
     "history": fig_history, "phase": fig_phase, "neutral-axis": fig_neutral_axis,
     "tendon": fig_tendon, "rpt": fig_rpt, "quarter-period": fig_quarter_period,
     "impacts": fig_impacts, "energy": fig_energy, "pushover": fig_pushover,
-    "diagnose": fig_diagnose, "spectrum": fig_spectrum, "all": fig_all,
+    "diagnose": fig_diagnose, "spectrum": fig_spectrum, "ida": fig_ida, "fragility": fig_fragility,
+    "all": fig_all,
 }
 
 INPUTS_HELP = {
@@ -771,6 +965,8 @@ INPUTS_HELP = {
     "pushover": "a pushover output folder or pushover.csv",
     "diagnose": "a diagnose folder (diagnose.json, diagnose_series.csv) or its diagnose.json",
     "spectrum": "a `winkrock spectrum` folder or a spectrum_MODEL.csv",
+    "ida": "a `winkrock sweep` folder or its runs.csv",
+    "fragility": "a `winkrock sweep` folder or its runs.csv",
     "all": "output folders: every figure their files allow",
 }
 
@@ -803,6 +999,10 @@ def parser():
         s.add_argument("--measured-label", default="measured")
         s.add_argument("--pushover", help="pushover.csv to overlay (neutral-axis, tendon)")
         s.add_argument("--labels", help="comma-separated legend names, one per input (rpt)")
+        s.add_argument("--im", choices=["pga", "scale"], default="pga",
+                       help="intensity of a sweep's runs: pga [g] (default) or the scale factor (ida, fragility)")
+        s.add_argument("--limit", type=float, help="fragility of max |theta|/alpha > LIMIT (or overturning) "
+                                                   "instead of overturning alone (ida, fragility)")
         s.add_argument("--models", help="comma-separated models (file stems: winkler, srm, mfrm, srm-cr, "
                                         "srm-cr-rpt, ...) or 'all' (history, phase, quarter-period, impacts)")
     return p

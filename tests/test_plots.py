@@ -9,7 +9,11 @@ Independent answers:
   wrong unit) gives exit status 2 and a message naming the file and the column;
 - the launcher with no usable Python prints the apt-get hint and exits 3;
 - `winkrock compare --plot` writes the figures; with no usable Python it keeps
-  the CSVs, says why and exits 7.
+  the CSVs, says why and exits 7;
+- the fragility fit (wrplot's lognormal by maximum likelihood) on 4000
+  Bernoulli outcomes drawn from a known lognormal recovers its median and beta
+  (within 4 standard errors), and equals a probit regression on ln(im) solved
+  here by Newton's method (a separate implementation) to 1e-4.
 """
 import os
 import shutil
@@ -17,6 +21,8 @@ import struct
 import subprocess
 import sys
 import tempfile
+
+import numpy as np
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 WRPLOT = os.path.join(REPO, "plots", "wrplot")
@@ -87,6 +93,12 @@ def body(tmp):
           "--springs", "16", "--cyclic", "--quiet"])
     must([CLI, "predict", "cases/system1_cr_0p18kip_3pct.yaml", "cases/system1_cr_9kip_3pct.yaml",
           "--out", pred])
+    sweep = os.path.join(tmp, "sweep")
+    with open(os.path.join(tmp, "sweep.yaml"), "w") as f:
+        f.write(f"case: {REPO}/cases/system1_free_3pct.yaml\nmodels: [srm, srm-linear]\n"
+                f"records: [{REPO}/cases/ground/elCentro.AT2, {REPO}/cases/ground/ARL360.at2]\n"
+                "scales: 0.5:6:12\nduration: 8\n")
+    must([CLI, "sweep", os.path.join(tmp, "sweep.yaml"), "--out", sweep, "--jobs", "2"])
     spec = os.path.join(tmp, "spec")
     must([CLI, "spectrum", "cases/system1_free_3pct.yaml", "--model", "both", "--freq", "1:10:4",
           "--accel", "0.6:6:4", "--springs", "16", "--out", spec])
@@ -118,6 +130,8 @@ def body(tmp):
         ("pushover", ["pushover", push], (7.2, 5.6)),
         ("diagnose", ["diagnose", sample, "--pdf"], (7.2, 5.6)),
         ("spectrum", ["spectrum", spec], (6.4, 3.6)),
+        ("ida", ["ida", sweep], (6.4, 3.6)),
+        ("fragility", ["fragility", sweep], (6.4, 3.6)),
     ]
     # one figure straight through the launcher, the rest in one batch process
     first = jobs[0]
@@ -145,6 +159,13 @@ def body(tmp):
     check(r.returncode == 0 and made == sorted(["energy.png", "history.png", "impacts.png", "neutral_axis.png",
                                                 "phase.png", "quarter_period.png", "tendon.png"]),
           f"wrplot all on a controlled-rocking compare folder makes its 7 figures ({made})")
+
+    fr = os.path.join(figs, "fragility.csv")
+    with open(fr) if os.path.isfile(fr) else open(os.devnull) as f:
+        lines = f.read().splitlines()
+    check(len(lines) == 3 and lines[1].startswith("srm,") and lines[2].startswith("srm-linear,"),
+          f"fragility writes fragility.csv beside its PNG, a row per model ({lines[:3]})")
+    fragility_checks()
 
     # ---- bad input: the message names the file and the column ----------------
     bad = os.path.join(tmp, "bad")
@@ -212,6 +233,55 @@ def body(tmp):
     check(r.returncode == 7 and NO_PYTHON in r.stderr and "written" in r.stderr
           and os.path.isfile(os.path.join(out, "winkler_series.csv")),
           f"run --plot without Python: status 7, says why, keeps the CSVs (status {r.returncode})")
+
+
+def probit_newton(im, y):
+    """P = Phi(a + b ln im) by Newton's method on the log-likelihood (a probit
+    regression written apart from wrplot's fit): median exp(-a/b), beta 1/b"""
+    from scipy.special import ndtr
+    from scipy.stats import norm
+    x = np.log(im)
+    X = np.column_stack([np.ones_like(x), x])
+    w = np.array([0.0, 1.0])
+    for _ in range(100):
+        z = X @ w
+        p = np.clip(ndtr(z), 1e-300, 1 - 1e-16)
+        q = np.clip(1 - p, 1e-300, 1.0)
+        phi = norm.pdf(z)
+        g = X.T @ (phi * (y / p - (1 - y) / q))
+        # the expected information (Fisher scoring) for the probit link
+        W = phi ** 2 / (p * q)
+        H = X.T @ (X * W[:, None])
+        step = np.linalg.solve(H, g)
+        w = w + step
+        if np.max(np.abs(step)) < 1e-12:
+            break
+    return np.exp(-w[0] / w[1]), 1 / w[1], H
+
+
+def fragility_checks():
+    sys.path.insert(0, os.path.join(REPO, "plots"))
+    import wrplot
+    rng = np.random.default_rng(12345)
+    n, med, beta = 4000, 0.4, 0.35
+    im = np.exp(rng.uniform(np.log(0.05), np.log(3.0), n))
+    from scipy.special import ndtr
+    y = (rng.uniform(size=n) < ndtr(np.log(im / med) / beta)).astype(float)
+    m_hat, b_hat = wrplot.fragility_mle(im, y)
+    m_ref, b_ref, H = probit_newton(im, y)
+    # standard errors of (a, b) from the information, carried to ln(median) and beta
+    cov = np.linalg.inv(H)
+    a, b = -np.log(m_ref) / b_ref, 1 / b_ref
+    J = np.array([[-1 / b, a / b ** 2], [0.0, -1 / b ** 2]])  # d(ln median, beta) / d(a, b)
+    se = np.sqrt(np.diag(J @ cov @ J.T))
+    print(f"     fragility fit: median {m_hat:.5f} (true {med}, probit {m_ref:.5f}, se of ln {se[0]:.4f}), "
+          f"beta {b_hat:.5f} (true {beta}, probit {b_ref:.5f}, se {se[1]:.4f})")
+    check(abs(np.log(m_hat / med)) < 4 * se[0] and abs(b_hat - beta) < 4 * se[1],
+          "fragility_mle recovers a known lognormal's median and beta from 4000 outcomes (within 4 se)")
+    check(abs(m_hat / m_ref - 1) < 1e-4 and abs(b_hat / b_ref - 1) < 1e-4,
+          "fragility_mle equals a probit regression on ln(im) by Newton's method (1e-4)")
+    check(all(np.isnan(wrplot.fragility_mle(im, np.zeros(n)))),
+          "fragility_mle gives no fit (NaN) when no run exceeds")
 
 
 if __name__ == "__main__":
