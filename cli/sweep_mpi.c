@@ -61,6 +61,7 @@ static int master(sw_spec *sp, const char *out, int resume, const char *spec, in
   fflush(stdout);
   /* on a failure above the workers are still stopped, one by one as they ask */
   int next = 0, active = nranks - 1, done = 0, failed = 0, interrupted = 0;
+  double t0 = MPI_Wtime(), busy = 0; /* the master's own work per message (docs/sweep.md, Scale) */
   char row[SW_ROW];
   while (active > 0) {
     MPI_Status ms;
@@ -68,6 +69,7 @@ static int master(sw_spec *sp, const char *out, int resume, const char *spec, in
     int len = 0;
     MPI_Get_count(&ms, MPI_CHAR, &len);
     if (len < 0 || len >= SW_ROW) len = SW_ROW - 1;
+    double tb = MPI_Wtime();
     MPI_Recv(row, len, MPI_CHAR, ms.MPI_SOURCE, TAG_ROW, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     row[len] = 0;
     if (len > 0 && tf) {
@@ -82,11 +84,15 @@ static int master(sw_spec *sp, const char *out, int resume, const char *spec, in
     }
     int work = rc == EXIT_OK && next < m && !wr_interrupt_requested() ? todo[next++] : -1;
     MPI_Send(&work, 1, MPI_INT, ms.MPI_SOURCE, TAG_WORK, MPI_COMM_WORLD);
+    busy += MPI_Wtime() - tb;
     if (work < 0) --active;
   }
+  double span = MPI_Wtime() - t0;
   if (tf && fclose(tf) != 0) rc = EXIT_IO;
   if (rc == EXIT_OK) {
     printf("sweep: %d runs done (%d failed: their rows say why); wrote %s\n", done, failed, table);
+    printf("sweep: master: %.3f s for %d runs, %.1f us of its own work per message (receive, write, send)\n", span,
+           done, done + nranks - 1 > 0 ? 1e6 * busy / (done + nranks - 1) : 0.0);
     if (wr_interrupt_requested() || interrupted || next < m) {
       fprintf(stderr, "winkrock: sweep interrupted: %d of %d runs in %s (%d stopped in flight, not written); "
                       "--resume runs the rest\n", done, m, table, interrupted);
