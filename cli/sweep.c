@@ -152,7 +152,10 @@ static int check_value(const sw_spec *sp, int param, const char *name, double v,
   wr_error err;
   memset(&err, 0, sizeof err);
   wr_status st = WR_OK;
-  if (param == SW_VAR_DRIFT) {
+  if (param == SW_VAR_PULSE_FR || param == SW_VAR_PULSE_AR) {
+    if (!(v > 0)) st = wr_error_set(&err, WR_ERR_INPUT, name, NAN, "a pulse's ratio must be > 0");
+    winkler = 0;
+  } else if (param == SW_VAR_DRIFT) {
     d.initial.drift = v;
   } else {
     wr_fit_extra x;
@@ -337,13 +340,17 @@ int sw_spec_load(const char *spec, sw_spec *sp) {
       goto done;
     }
     int q = sp->nvary;
-    int id = name && !strcmp(name, "initial.drift") ? SW_VAR_DRIFT : (name ? wr_param_lookup(name) : -1);
+    int id = !name ? -1
+           : !strcmp(name, "initial.drift") ? SW_VAR_DRIFT
+           : !strcmp(name, "pulse.freq_ratio") ? SW_VAR_PULSE_FR
+           : !strcmp(name, "pulse.accel_ratio") ? SW_VAR_PULSE_AR : wr_param_lookup(name);
     if (id == WR_PAR_OFFSET || id == WR_PAR_DRIFT || id == WR_PAR_T0) {
       rc = fail_spec(spec, field, "a record's nuisance (sensor.*, release.t0), not a parameter of the model");
       goto done;
     }
     if (id == -1) {
-      rc = fail_spec(spec, field, "unknown parameter (those `winkrock fit` names, or initial.drift)");
+      rc = fail_spec(spec, field,
+                     "unknown parameter (those `winkrock fit` names, initial.drift, pulse.freq_ratio, pulse.accel_ratio)");
       goto done;
     }
     for (int j = 0; j < q; ++j)
@@ -372,6 +379,29 @@ int sw_spec_load(const char *spec, sw_spec *sp) {
       double v = sp->samples ? (i ? vhi[q] : vlo[q]) : vals[q][i];
       rc = check_value(sp, id, name, v, any_winkler, spec);
       if (rc) goto done;
+    }
+  }
+  /* a pulse grid: both ratios, no records; the case's pulse shape (or one sine) */
+  int nfr = 0, nar = 0;
+  for (int q = 0; q < sp->nvary; ++q) nfr += sp->vparam[q] == SW_VAR_PULSE_FR, nar += sp->vparam[q] == SW_VAR_PULSE_AR;
+  if (nfr != nar) {
+    rc = fail_spec(spec, nfr ? "vary.pulse.accel_ratio" : "vary.pulse.freq_ratio",
+                   "a pulse grid varies both pulse.freq_ratio and pulse.accel_ratio");
+    goto done;
+  }
+  if (nfr && rnode) {
+    rc = fail_spec(spec, "records", "a pulse grid (vary: pulse.*) takes no records");
+    goto done;
+  }
+  sp->pulse = nfr > 0;
+  if (sp->pulse) {
+    sp->pulse_def = wr_default_motion_def();
+    sp->pulse_def.kind = WR_MOTION_PULSE;
+    sp->pulse_def.shape = WR_PULSE_ONE_SINE;
+    sp->pulse_def.cycles = 1;
+    if (sp->c.model.ground.h.kind == WR_MOTION_PULSE) {
+      sp->pulse_def.shape = sp->c.model.ground.h.shape;
+      sp->pulse_def.cycles = sp->c.model.ground.h.cycles;
     }
   }
   /* metrics: which to keep */
@@ -522,7 +552,7 @@ void sw_header(const sw_spec *sp, char *buf, size_t n) {
   const wr_units *u = &sp->c.model.units;
   size_t k = (size_t)snprintf(buf, n, "id,model,record,scale [1],pga [g]");
   for (int q = 0; q < sp->nvary && k < n; ++q) {
-    const char *unit = sp->vparam[q] == SW_VAR_DRIFT ? "1" : wr_param_unit((wr_param_id)sp->vparam[q], u);
+    const char *unit = sp->vparam[q] < 0 ? "1" : wr_param_unit((wr_param_id)sp->vparam[q], u);
     k += (size_t)snprintf(buf + k, n - k, ",%s [%s]", sp->vname[q], unit);
   }
   if (k < n) k += (size_t)snprintf(buf + k, n - k, ",status");

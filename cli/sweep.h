@@ -13,6 +13,8 @@
 #define SW_ROW 2048 /* the longest row of runs.csv, with its message */
 #define SW_AFTER_RECORD 5.0 /* [s] of free motion after a record ends (without duration:) */
 #define SW_VAR_DRIFT (-2) /* vary: initial.drift (the others are wr_param_id) */
+#define SW_VAR_PULSE_FR (-3) /* vary: pulse.freq_ratio, omega_p / p (Eq 2-11), as `winkrock spectrum` */
+#define SW_VAR_PULSE_AR (-4) /* vary: pulse.accel_ratio, a_p / (g tan alpha) */
 
 /* the summary metrics of a run (docs/sweep.md); `metrics:` keeps a subset */
 enum {
@@ -62,6 +64,8 @@ typedef struct sw_spec {
   int metric_on[SW_M_COUNT];
   long samples;       /* Latin hypercube samples (0: a grid) */
   unsigned long long seed;
+  int pulse;          /* a pulse grid: pulse.freq_ratio and pulse.accel_ratio varied */
+  wr_motion_def pulse_def; /* its shape and cycles (the case's pulse, or one sine) */
   char series_dir[1100]; /* --keep-series: each run's series as DIR/series/ID.csv ("" : none) */
 } sw_spec;
 

@@ -136,8 +136,14 @@ void sw_run_row(const sw_spec *sp, const sw_run *r, char *row, size_t n) {
   wr_error err;
   memset(&err, 0, sizeof err);
   wr_status st = WR_OK;
+  wr_rigid_props rp = wr_body_rigid_props(&d.body, d.units.g);
+  double fr = NAN, ar = NAN;
   for (int k = 0; k < sp->nvary && st == WR_OK; ++k) {
-    if (sp->vparam[k] == SW_VAR_DRIFT) {
+    if (sp->vparam[k] == SW_VAR_PULSE_FR) {
+      fr = r->val[k];
+    } else if (sp->vparam[k] == SW_VAR_PULSE_AR) {
+      ar = r->val[k];
+    } else if (sp->vparam[k] == SW_VAR_DRIFT) {
       d.initial.drift = r->val[k];
     } else {
       wr_fit_extra x;
@@ -149,7 +155,7 @@ void sw_run_row(const sw_spec *sp, const sw_run *r, char *row, size_t n) {
   for (int k = 0; k < sp->nvary; ++k) varies_drift |= sp->vparam[k] == SW_VAR_DRIFT;
   if (isfinite(sp->duration)) d.solver.duration = sp->duration;
   if (isfinite(sp->output_rate)) d.solver.output_rate = sp->output_rate;
-  const sw_record *rec = r->rec >= 0 ? &sp->recs[r->rec] : NULL;
+  const sw_record *rec = r->rec >= 0 && !sp->pulse ? &sp->recs[r->rec] : NULL;
   if (rec && rec->ok && !isfinite(sp->duration)) d.solver.duration = rec->length + SW_AFTER_RECORD;
   if (rec) {
     if (!varies_drift) d.initial.drift = 0.0; /* upright at rest under the record */
@@ -163,7 +169,19 @@ void sw_run_row(const sw_spec *sp, const sw_run *r, char *row, size_t n) {
       st = err.status;
     }
   }
-  wr_rigid_props rp = wr_body_rigid_props(&d.body, d.units.g);
+  if (sp->pulse) {
+    /* a cell of the pulse grid, as `winkrock spectrum` makes it (from the
+     * body as varied: p and alpha of its rigid properties) */
+    rp = wr_body_rigid_props(&d.body, d.units.g);
+    d.initial.drift = 0.0;
+    d.ground.h = sp->pulse_def;
+    d.ground.h.amplitude = ar * d.units.g * tan(rp.alpha);
+    d.ground.h.frequency = fr * rp.p / (2 * M_PI);
+    d.ground.v = wr_default_motion_def();
+    if (!isfinite(sp->duration))
+      d.solver.duration = (d.ground.h.shape == WR_PULSE_RICKER ? 2.0 : d.ground.h.cycles) / d.ground.h.frequency + 3.0;
+  }
+  rp = wr_body_rigid_props(&d.body, d.units.g);
   double m[SW_M_COUNT];
   for (int k = 0; k < SW_M_COUNT; ++k) m[k] = NAN;
   struct timespec t0, t1;
@@ -187,8 +205,9 @@ void sw_run_row(const sw_spec *sp, const sw_run *r, char *row, size_t n) {
     wr_rigid_kind kinds[] = {WR_RIGID_SRM, WR_RIGID_SRM, WR_RIGID_SRM_LINEAR, WR_RIGID_MFRM, WR_RIGID_SRM_CR};
     wr_rigid_def rd = wr_model_rigid_def(&d, kinds[r->model]);
     wr_motion_def gm;
-    if (rec) {
+    if (rec || sp->pulse) {
       rd.theta0 = d.initial.drift;
+      rd.duration = d.solver.duration;
       gm = d.ground.h;
       rd.ground_h = &gm;
     }
@@ -219,7 +238,8 @@ void sw_run_row(const sw_spec *sp, const sw_run *r, char *row, size_t n) {
     if (*p == ',' || *p == '\n' || *p == '\r' || *p == '"') *p = ';';
   size_t k = 0;
   k += (size_t)snprintf(row + k, n - k, "%s,%s,%s,%.9g,%.6g", r->id, sw_model_names[r->model],
-                        rec ? rec->base : "-", r->scale, rec && rec->ok ? rec->pga * r->scale : (rec ? NAN : 0.0));
+                        rec ? rec->base : sp->pulse ? "pulse" : "-", r->scale,
+                        sp->pulse ? ar * tan(rp.alpha) : rec && rec->ok ? rec->pga * r->scale : (rec ? NAN : 0.0));
   for (int q = 0; q < sp->nvary && k < n; ++q) k += (size_t)snprintf(row + k, n - k, ",%.9g", r->val[q]);
   if (k < n) k += (size_t)snprintf(row + k, n - k, ",%s", wr_status_name(st));
   for (int q = 0; q < SW_M_COUNT && k < n; ++q)

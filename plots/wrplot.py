@@ -613,31 +613,53 @@ def fig_pushover(args):
     return save(fig, args, out_dir_of(path), "pushover")
 
 
-def fig_spectrum(args):
-    """Overturning spectrum under a pulse: the cells of `winkrock spectrum` (Zhang & Makris 2001, thesis Fig 1-4)."""
-    inp = args.inputs[0]
+def spectrum_cells(inp):
+    """(model, freq_ratio, accel_ratio, max_theta_over_alpha, overturned, after_impact) per model, from
+    `winkrock spectrum`'s spectrum_MODEL.csv files or a pulse-grid sweep's runs.csv"""
+    sweep = os.path.join(inp, "runs.csv") if os.path.isdir(inp) else inp
     files = []
     if os.path.isdir(inp):
         for m in ("srm", "srm-linear", "winkler"):
             f = os.path.join(inp, f"spectrum_{m}.csv")
             if os.path.exists(f):
                 files.append((m, f))
-    else:
+    elif not os.path.basename(inp) == "runs.csv":
         files.append((os.path.basename(inp)[len("spectrum_"):-4] if os.path.basename(inp).startswith("spectrum_")
                       else "model", inp))
-    if not files:
-        raise InputError(f"{inp}: no spectrum_MODEL.csv in this folder")
+    out = []
+    for m, f in files:
+        t = Table(f).require("freq_ratio", "accel_ratio", "max_theta_over_alpha", "overturned",
+                             "overturned_after_impact")
+        out.append((m, t.col("freq_ratio"), t.col("accel_ratio"), t.col("max_theta_over_alpha"), t.col("overturned"),
+                    t.col("overturned_after_impact")))
+    if not files and os.path.isfile(sweep):
+        r = Runs(sweep)
+        model, st = r.text("model"), r.text("status")
+        fr, ar = r.col("pulse.freq_ratio"), r.col("pulse.accel_ratio")
+        pk, ov, oi = r.col("max_theta_over_alpha"), r.col("overturned"), r.col("overturned_after_impact")
+        done = np.isin(st, ["WR_OK", "WR_OVERTURNED"])
+        order = {"srm": 0, "srm-linear": 1, "winkler": 2}
+        for m in sorted(set(model[done]), key=lambda x: order.get(x, 9)):
+            k = done & (model == m)
+            out.append((m, fr[k], ar[k], pk[k], ov[k], oi[k]))
+    if not out:
+        raise InputError(f"{inp}: no spectrum_MODEL.csv and no pulse-grid runs.csv in this folder")
+    return out
+
+
+def fig_spectrum(args):
+    """Overturning spectrum under a pulse: the cells of `winkrock spectrum`, or of a sweep
+    that varies pulse.freq_ratio and pulse.accel_ratio (Zhang & Makris 2001, thesis Fig 1-4)."""
+    inp = args.inputs[0]
+    cells = spectrum_cells(inp)
     fig, axs = new_figure(SIZE_WIDE)
     ax = axs[0, 0]
     style = {"srm": ("tab:gray", "SRM"), "srm-linear": ("tab:gray", "linear SRM"), "winkler": ("k", "Winkler")}
-    for k, (m, f) in enumerate(files):
-        t = Table(f).require("freq_ratio", "accel_ratio", "max_theta_over_alpha", "overturned",
-                             "overturned_after_impact")
-        fr, ar, ov, oi = t.col("freq_ratio"), t.col("accel_ratio"), t.col("overturned"), t.col("overturned_after_impact")
+    for k, (m, fr, ar, pk, ov, oi) in enumerate(cells):
         col, lab = style.get(m, ("tab:blue", m))
         safe = ov == 0
         if k == 0:
-            sc = ax.scatter(fr[safe], ar[safe], c=np.minimum(t.col("max_theta_over_alpha")[safe], 1.5), cmap="viridis",
+            sc = ax.scatter(fr[safe], ar[safe], c=np.minimum(pk[safe], 1.5), cmap="viridis",
                             vmin=0, vmax=1.5, s=18, marker="s", label=f"{lab}: safe (colour: max |theta|/alpha)")
             fig.colorbar(sc, ax=ax, label=r"max $|\theta|/\alpha$ (safe cells)")
             ax.scatter(fr[(ov == 1) & (oi == 0)], ar[(ov == 1) & (oi == 0)], marker="x", color=col, s=16,
@@ -964,7 +986,7 @@ INPUTS_HELP = {
     "energy": "a run/compare output folder or winkler_series.csv",
     "pushover": "a pushover output folder or pushover.csv",
     "diagnose": "a diagnose folder (diagnose.json, diagnose_series.csv) or its diagnose.json",
-    "spectrum": "a `winkrock spectrum` folder or a spectrum_MODEL.csv",
+    "spectrum": "a `winkrock spectrum` folder or a spectrum_MODEL.csv, or a pulse-grid sweep's folder or runs.csv",
     "ida": "a `winkrock sweep` folder or its runs.csv",
     "fragility": "a `winkrock sweep` folder or its runs.csv",
     "all": "output folders: every figure their files allow",

@@ -99,6 +99,11 @@ def body(tmp):
                 f"records: [{REPO}/cases/ground/elCentro.AT2, {REPO}/cases/ground/ARL360.at2]\n"
                 "scales: 0.5:6:12\nduration: 8\n")
     must([CLI, "sweep", os.path.join(tmp, "sweep.yaml"), "--out", sweep, "--jobs", "2"])
+    pulses = os.path.join(tmp, "pulses")
+    with open(os.path.join(tmp, "pulses.yaml"), "w") as f:
+        f.write(f"case: {REPO}/cases/system1_free_3pct.yaml\nmodels: [srm]\n"
+                "vary:\n  pulse.freq_ratio: log:1:10:5\n  pulse.accel_ratio: 0.6:6:5\n")
+    must([CLI, "sweep", os.path.join(tmp, "pulses.yaml"), "--out", pulses, "--jobs", "2"])
     spec = os.path.join(tmp, "spec")
     must([CLI, "spectrum", "cases/system1_free_3pct.yaml", "--model", "both", "--freq", "1:10:4",
           "--accel", "0.6:6:4", "--springs", "16", "--out", spec])
@@ -130,6 +135,7 @@ def body(tmp):
         ("pushover", ["pushover", push], (7.2, 5.6)),
         ("diagnose", ["diagnose", sample, "--pdf"], (7.2, 5.6)),
         ("spectrum", ["spectrum", spec], (6.4, 3.6)),
+        ("spectrum_sweep", ["spectrum", pulses], (6.4, 3.6)),
         ("ida", ["ida", sweep], (6.4, 3.6)),
         ("fragility", ["fragility", sweep], (6.4, 3.6)),
     ]

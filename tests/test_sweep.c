@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "winkrock/record.h"
 #include "common.h"
 
 #define MAXR 64
@@ -439,6 +440,64 @@ int main(int argc, char **argv) {
                "sweep samples: 10 Latin-hypercube points, one in each tenth of each range (drift linear, modulus in log)");
     CHECK_TRUE(same_seed && differ, "sweep samples: the same seed gives the same table, another seed other points");
   }
+  /* a pulse grid (vary: pulse.freq_ratio, pulse.accel_ratio): the cells of
+   * `winkrock spectrum` on the same grid, and no SRM cell below a_p = g tan(alpha)
+   * rocks (Housner: rocking starts when the ground's acceleration passes g tan alpha);
+   * --keep-series writes each run's series, whose peak is the row's */
+  {
+    snprintf(text, sizeof text,
+             "case: %s/cases/system1_free_3pct.yaml\nmodels: [srm]\n"
+             "vary:\n  pulse.freq_ratio: 1:10:4\n  pulse.accel_ratio: [0.6, 0.95, 2.4, 6]\n", root);
+    static row pg[MAXR];
+    int rc, npg = run_spec(dir, "pulse", text, "--jobs 2 --keep-series", pg, &rc);
+    char cmd[2000], spath[900];
+    snprintf(cmd, sizeof cmd,
+             "'%s' spectrum '%s/cases/system1_free_3pct.yaml' --model srm --freq 1:10:4 --accel 0.6:6:4 --out '%s/spec' "
+             "> /dev/null 2>&1",
+             getenv("WR_CLI"), root, dir);
+    int rs = system(cmd);
+    snprintf(spath, sizeof spath, "%s/spec/spectrum_srm.csv", dir);
+    wr_table sp;
+    wr_error e;
+    int loaded = rs == 0 && wr_csv_read_table(spath, &sp, &e) == WR_OK;
+    int cfr = header_col(header_of_last, "pulse.freq_ratio"), car = header_col(header_of_last, "pulse.accel_ratio");
+    int cpk = header_col(header_of_last, "max_theta_over_alpha"), cov = header_col(header_of_last, "overturned [");
+    int cth = header_col(header_of_last, "max_theta [rad]");
+    int matched = 0, compared = 0, below_rock = 0, below = 0, series_ok = 0;
+    for (int i = 0; i < npg; ++i) {
+      double fr = field_num(pg[i].text, cfr), ar = field_num(pg[i].text, car);
+      if (ar < 1) {
+        below++;
+        below_rock += field_num(pg[i].text, cpk) != 0;
+      }
+      for (size_t k = 0; loaded && k < sp.nrows; ++k) {
+        if (fabs(wr_table_at(&sp, k, 0) - fr) > 1e-9 || fabs(wr_table_at(&sp, k, 1) - ar) > 1e-9) continue;
+        compared++;
+        matched += fabs(wr_table_at(&sp, k, 2) - field_num(pg[i].text, cpk)) <= 1e-6 * fabs(wr_table_at(&sp, k, 2)) + 1e-12 &&
+                   wr_table_at(&sp, k, 3) == field_num(pg[i].text, cov);
+      }
+      /* the kept series of this run: its largest |theta| is the row's */
+      char sf[1000];
+      snprintf(sf, sizeof sf, "%s/pulse/series/%.16s.csv", dir, pg[i].id);
+      wr_table st;
+      if (wr_csv_read_table(sf, &st, &e) == WR_OK) {
+        int c = wr_table_col(&st, "theta");
+        double mx = 0;
+        for (size_t k = 0; c >= 0 && k < st.nrows; ++k) mx = fmax(mx, fabs(wr_table_at(&st, k, c)));
+        series_ok += fabs(mx - field_num(pg[i].text, cth)) <= 1e-8 * mx + 1e-15;
+        wr_table_free(&st);
+      }
+    }
+    if (loaded) wr_table_free(&sp);
+    printf("     pulse grid: %d rows, %d cells compared with spectrum (%d equal), %d of %d below g tan(alpha) rock, "
+           "%d kept series match their rows\n", npg, compared, matched, below_rock, below, series_ok);
+    /* spectrum's --freq grid is logarithmic (1, 2.15, 4.64, 10), the sweep's
+     * LO:HI:N linear (1, 4, 7, 10): they share 2 frequencies x 3 accelerations */
+    CHECK_TRUE(rc == 0 && npg == 16 && compared == 6 && matched == 6,
+               "sweep pulse grid: the 6 cells it shares with `winkrock spectrum` are equal (peak, overturned)");
+    CHECK_TRUE(below == 8 && below_rock == 0, "sweep pulse grid: no SRM cell below a_p = g tan(alpha) rocks");
+    CHECK_TRUE(series_ok == 16, "sweep --keep-series: each run's series is DIR/series/ID.csv, its peak the row's");
+  }
   /* bad specs: nothing runs, the field is named */
   {
     char bs[800], ob[800];
@@ -459,8 +518,13 @@ int main(int argc, char **argv) {
         {"case: %s/cases/system1_free_3pct.yaml\nvary:\n  pad.modulus: 5:1:3\n", "[field: vary.pad.modulus]"},
         {"case: %s/cases/system1_free_3pct.yaml\nmetrics: [max_theta, peak_fun]\n", "[field: metrics]"},
         {"case: %s/cases/system1_free_3pct.yaml\nscales: [1, 2]\n", "[field: scales]"},
+        {"case: %s/cases/system1_free_3pct.yaml\nvary:\n  pulse.freq_ratio: [1, 2]\n", "[field: vary.pulse.accel_ratio]"},
+        {"case: %s/cases/system1_free_3pct.yaml\nrecords: [%s/cases/ground/elCentro.AT2]\nscales: [1]\n"
+         "vary:\n  pulse.freq_ratio: [1]\n  pulse.accel_ratio: [2]\n", "[field: records]"},
+        {"case: %s/cases/system1_free_3pct.yaml\nvary:\n  pulse.freq_ratio: [1]\n  pulse.accel_ratio: [0, 2]\n",
+         "[field: vary.pulse.accel_ratio]"},
     };
-    for (int k = 0; k < 13; ++k) {
+    for (int k = 0; k < 16; ++k) {
       snprintf(text, sizeof text, cases[k][0], root, root);
       write_file(bs, text);
       char tb[900];
