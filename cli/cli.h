@@ -60,4 +60,7 @@ int cli_mkdirs(const char *path);
 void cli_out_args(int argc, char **argv);
 int cli_out_begin(const char *dir, const char *case_path);
 int cli_out_end(int rc);
+/* a file this run wrote into the folder without wr_atomic (appended tables):
+ * listed in the manifest, so not removed as the earlier run's */
+void cli_out_register(const char *path);
 #endif

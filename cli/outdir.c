@@ -121,6 +121,10 @@ static int is_temporary(const char *name) {
   return 1;
 }
 
+void cli_out_register(const char *path) {
+  if (od.active) observe(path, NULL);
+}
+
 int cli_out_begin(const char *dir, const char *case_path) {
   if (od.active) return EXIT_OK; /* one managed folder per process: the first */
   if (cli_mkdirs(dir) != 0) {

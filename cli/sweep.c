@@ -236,6 +236,7 @@ int sw_spec_load(const char *spec, sw_spec *sp) {
     goto done;
   }
   snprintf(path, sizeof path, "%s%s%s", case_rel[0] == '/' ? "" : dirbuf, case_rel[0] == '/' ? "" : "/", case_rel);
+  snprintf(sp->case_path, sizeof sp->case_path, "%s", path);
   if (wr_case_load(path, &sp->c, &err) != WR_OK) {
     cli_error(&err);
     rc = cli_exit_for(err.status);
@@ -249,6 +250,7 @@ int sw_spec_load(const char *spec, sw_spec *sp) {
   yaml_node_t *rnode = get(&doc, root, "records"), *snode = get(&doc, root, "scales");
   int nr = items(&doc, rnode, recs, SW_MAX_ITEMS);
   int nsc = items(&doc, snode, scs, SW_MAX_ITEMS);
+  if (nm == 0 && get(&doc, root, "models")) nm = -1; /* models: [] */
   if (nm == 0) mods[0] = "winkler", nm = 1;
   if (nm < 0 || (rnode && nr <= 0) || (snode && nsc <= 0) || (rnode && !snode)) {
     rc = fail_spec(spec, nm < 0 ? "models" : (rnode && nr <= 0 ? "records" : "scales"),
@@ -374,12 +376,17 @@ int sw_spec_load(const char *spec, sw_spec *sp) {
     sp->vparam[q] = id;
     sp->nvary++;
     /* each value (a grid) or both bounds (samples) tried on the base case */
-    int nchk = sp->samples ? 2 : nval[q];
+    /* (a long grid: its first and last values, the range's ends) */
+    int nchk = sp->samples ? 2 : nval[q] > 64 ? 2 : nval[q];
     for (int i = 0; i < nchk; ++i) {
-      double v = sp->samples ? (i ? vhi[q] : vlo[q]) : vals[q][i];
+      double v = sp->samples ? (i ? vhi[q] : vlo[q]) : nval[q] > 64 ? vals[q][i ? nval[q] - 1 : 0] : vals[q][i];
       rc = check_value(sp, id, name, v, any_winkler, spec);
       if (rc) goto done;
     }
+  }
+  if (sp->samples && sp->nvary == 0) {
+    rc = fail_spec(spec, "vary", "a Latin hypercube (samples:) needs at least one varied parameter");
+    goto done;
   }
   /* a pulse grid: both ratios, no records; the case's pulse shape (or one sine) */
   int nfr = 0, nar = 0;
@@ -444,15 +451,30 @@ int sw_spec_load(const char *spec, sw_spec *sp) {
       rc = fail_spec(spec, "records", msg);
       goto done;
     }
-    for (size_t k = 0; k < g.gl_pathc && sp->nrec < SW_MAX_ITEMS; ++k) {
-      if (strlen(g.gl_pathv[k]) >= sizeof sp->recs[0].path) {
+    for (size_t k = 0; k < g.gl_pathc; ++k) {
+      const char *b = strrchr(g.gl_pathv[k], '/');
+      b = b ? b + 1 : g.gl_pathv[k];
+      char msg[1400];
+      msg[0] = 0;
+      if (sp->nrec >= SW_MAX_ITEMS)
+        snprintf(msg, sizeof msg, "more than %d records", SW_MAX_ITEMS);
+      else if (strlen(g.gl_pathv[k]) >= sizeof sp->recs[0].path)
+        snprintf(msg, sizeof msg, "a record's path is longer than 511 characters");
+      else if (strpbrk(b, ",\"\n\r"))
+        snprintf(msg, sizeof msg, "a record's file name has a comma, quote or newline (a field of runs.csv): '%s'", b);
+      /* the table names a record by its file name, and its runs' ids hash it */
+      for (int q = 0; !msg[0] && q < sp->nrec; ++q)
+        if (!strcmp(sp->recs[q].base, b))
+          snprintf(msg, sizeof msg, "two records with one file name '%s' (%s, %s): the table could not tell them apart",
+                   b, sp->recs[q].path, g.gl_pathv[k]);
+      if (msg[0]) {
         globfree(&g);
-        rc = fail_spec(spec, "records", "a record's path is longer than 511 characters");
+        rc = fail_spec(spec, "records", msg);
         goto done;
       }
       sw_record *r = &sp->recs[sp->nrec++];
       snprintf(r->path, sizeof r->path, "%s", g.gl_pathv[k]);
-      const char *b = strrchr(r->path, '/');
+      b = strrchr(r->path, '/');
       r->base = b ? b + 1 : r->path;
       wr_motion_def in = wr_default_motion_def();
       in.kind = WR_MOTION_SAMPLES;
@@ -471,16 +493,19 @@ int sw_spec_load(const char *spec, sw_spec *sp) {
     globfree(&g);
   }
   /* the runs: models x records x scales x (the grid of vary, or its samples) */
+  const long max_runs = 10000000L;
   long npts = 1;
   if (sp->samples) {
     npts = sp->samples;
   } else {
-    for (int q = 0; q < sp->nvary; ++q) npts *= nval[q];
+    for (int q = 0; q < sp->nvary && npts <= max_runs; ++q) npts = npts > max_runs / nval[q] ? max_runs + 1 : npts * nval[q];
   }
   long nrec_eff = sp->nrec ? sp->nrec : 1;
-  long n = (long)nm * nrec_eff * ns * npts;
-  if (n > 10000000L) {
-    rc = fail_spec(spec, "vary", "more than 10^7 runs");
+  long n = npts;
+  long factors[3] = {nm, nrec_eff, ns};
+  for (int q = 0; q < 3 && n <= max_runs; ++q) n = n > max_runs / factors[q] ? max_runs + 1 : n * factors[q];
+  if (n > max_runs) {
+    rc = fail_spec(spec, "vary", "more than 10^7 runs (models x records x scales x the points of vary)");
     goto done;
   }
   /* the points of vary: a grid in odometer order, or a Latin hypercube */
@@ -537,8 +562,61 @@ int sw_spec_load(const char *spec, sw_spec *sp) {
                                                              : sp->c.model.solver.duration);
           r->cost = len * (r->model == 0 ? 100.0 : 1.0);
         }
+  /* the whole first and last point of vary (a grid's corners, the
+   * hypercube's first and last samples), every parameter set together as a run
+   * sets them: a combination the case refuses fails here, not in every row */
+  for (int corner = 0; corner < 2 && sp->nvary && any_winkler; ++corner) {
+    wr_model_def d = sp->c.model;
+    wr_error e2;
+    memset(&e2, 0, sizeof e2);
+    wr_status st = WR_OK;
+    const double *v = &pts[(corner ? npts - 1 : 0) * sp->nvary];
+    for (int q = 0; q < sp->nvary && st == WR_OK; ++q) {
+      if (sp->vparam[q] == SW_VAR_DRIFT) {
+        d.initial.drift = v[q];
+      } else if (sp->vparam[q] >= 0) {
+        wr_fit_extra x;
+        memset(&x, 0, sizeof x);
+        st = wr_param_set(&d, &x, (wr_param_id)sp->vparam[q], v[q], &e2);
+      }
+    }
+    wr_model *mm;
+    d.solver.duration = 1e-3;
+    if (st == WR_OK && (st = wr_model_create(&d, &mm, &e2)) == WR_OK) wr_model_destroy(mm);
+    if (st != WR_OK) {
+      char msg[700];
+      snprintf(msg, sizeof msg, "the %s point of vary together is refused by the case: %s", corner ? "last" : "first",
+               e2.message);
+      free(pts);
+      rc = fail_spec(spec, "vary", msg);
+      goto done;
+    }
+  }
   free(pts);
   sp->nruns = (int)n;
+  /* every run once: the same parameters twice (scales: [1, 1], a value
+   * listed twice) would share an id, and --resume would take one for both */
+  {
+    char (*ids)[17] = malloc((size_t)n * sizeof *ids);
+    if (!ids) {
+      rc = EXIT_SOLVER;
+      goto done;
+    }
+    for (long q = 0; q < n; ++q) memcpy(ids[q], sp->runs[q].id, 17);
+    qsort(ids, (size_t)n, sizeof *ids, (int (*)(const void *, const void *))strcmp);
+    long dup = -1;
+    for (long q = 1; q < n && dup < 0; ++q)
+      if (!strcmp(ids[q], ids[q - 1])) dup = q;
+    if (dup >= 0) {
+      char msg[300];
+      snprintf(msg, sizeof msg, "two runs with the same parameters (id %s): a scale, a record or a varied value "
+                                "listed twice", ids[dup]);
+      free(ids);
+      rc = fail_spec(spec, "scales/records/vary", msg);
+      goto done;
+    }
+    free(ids);
+  }
   /* longest first (a cost estimate: the duration, a Winkler run 100x a rigid one) */
   qsort(sp->runs, (size_t)n, sizeof *sp->runs, cmp_cost);
 done:
@@ -567,24 +645,77 @@ void sw_header(const sw_spec *sp, char *buf, size_t n) {
   if (k < n) snprintf(buf + k, n - k, ",wall [s],message\n");
 }
 
+static int cmp_run_id(const void *a, const void *b) {
+  return strcmp(((const sw_run *const *)a)[0]->id, ((const sw_run *const *)b)[0]->id);
+}
+
 int sw_mark_done(sw_spec *sp, const char *path) {
   FILE *old = fopen(path, "r");
   if (!old) return 0;
-  int skipped = 0;
+  /* the runs by id, for a binary search per line (a 10^6-run table) */
+  sw_run **by = malloc((size_t)(sp->nruns ? sp->nruns : 1) * sizeof *by);
+  if (!by) {
+    fclose(old);
+    return -1;
+  }
+  for (int q = 0; q < sp->nruns; ++q) by[q] = &sp->runs[q];
+  qsort(by, (size_t)sp->nruns, sizeof *by, cmp_run_id);
+  int skipped = 0, foreign = 0;
   char line[SW_ROW];
+  sw_run key;
+  const sw_run *kp = &key;
   while (fgets(line, sizeof line, old)) {
     if (strlen(line) < 17 || line[16] != ',') continue;
-    for (int q = 0; q < sp->nruns; ++q)
-      if (!sp->runs[q].skip && !strncmp(line, sp->runs[q].id, 16)) sp->runs[q].skip = 1, ++skipped;
+    memcpy(key.id, line, 16);
+    key.id[16] = 0;
+    sw_run **hit = bsearch(&kp, by, (size_t)sp->nruns, sizeof *by, cmp_run_id);
+    if (!hit) ++foreign;
+    else if (!(*hit)->skip) (*hit)->skip = 1, ++skipped;
   }
   fclose(old);
+  free(by);
+  if (foreign)
+    fprintf(stderr, "winkrock: note: --resume: %s holds %d rows of runs this spec does not make (kept)\n", path,
+            foreign);
   return skipped;
+}
+
+/* what changes a run's result but not its id: the case file's bytes, the
+ * duration, the output rate (FNV-1a 64; DIR/runs.key beside the table) */
+static unsigned long long spec_key(const sw_spec *sp) {
+  unsigned long long h = 1469598103934665603ULL;
+  FILE *f = fopen(sp->case_path, "rb");
+  int c;
+  while (f && (c = fgetc(f)) != EOF) h = (h ^ (unsigned char)c) * 1099511628211ULL;
+  if (f) fclose(f);
+  char more[200];
+  snprintf(more, sizeof more, "|%.17g|%.17g", sp->duration, sp->output_rate);
+  for (const char *p = more; *p; ++p) h = (h ^ (unsigned char)*p) * 1099511628211ULL;
+  return h;
 }
 
 int sw_resume_table(sw_spec *sp, const char *table, const char *header, int resume, FILE **tf, int *skipped) {
   *tf = NULL;
   *skipped = 0;
+  char keypath[1300], keytext[40];
+  snprintf(keypath, sizeof keypath, "%.1200s", table);
+  char *slash = strrchr(keypath, '/');
+  snprintf(slash ? slash + 1 : keypath, sizeof keypath - (size_t)(slash ? slash + 1 - keypath : 0), "runs.key");
+  snprintf(keytext, sizeof keytext, "%016llx\n", spec_key(sp));
   FILE *old = resume ? fopen(table, "r+") : NULL;
+  if (old) {
+    /* the table must be this case's, duration's and output rate's */
+    FILE *kf = fopen(keypath, "r");
+    char got[40] = "";
+    int same_key = kf && fgets(got, sizeof got, kf) && !strcmp(got, keytext);
+    if (kf) fclose(kf);
+    if (!same_key) {
+      fclose(old);
+      fprintf(stderr, "winkrock: error: --resume: %s was made from another case file, duration or output rate "
+                      "(%s differs or is missing); resume into a fresh --out\n", table, keypath);
+      return EXIT_INPUT;
+    }
+  }
   if (old) {
     /* the table's header must be this spec's; a last line cut short (a
      * crash in the middle of a write) is dropped, so that its run is redone */
@@ -608,21 +739,34 @@ int sw_resume_table(sw_spec *sp, const char *table, const char *header, int resu
       return EXIT_INPUT;
     }
     *skipped = sw_mark_done(sp, table);
+    if (*skipped < 0) return EXIT_SOLVER;
+  } else {
+    FILE *kf = fopen(keypath, "w");
+    if (!kf || fputs(keytext, kf) < 0 || fclose(kf) != 0) {
+      fprintf(stderr, "winkrock: error: cannot write %s: %s\n", keypath, strerror(errno));
+      return EXIT_IO;
+    }
   }
   *tf = fopen(table, old ? "a" : "w");
   if (!*tf) {
     fprintf(stderr, "winkrock: error: cannot write %s: %s\n", table, strerror(errno));
     return EXIT_IO;
   }
-  if (!old) fputs(header, *tf);
-  fflush(*tf);
+  cli_out_register(table);
+  cli_out_register(keypath);
+  if ((!old && fputs(header, *tf) < 0) || fflush(*tf) != 0) {
+    fprintf(stderr, "winkrock: error: cannot write %s: %s\n", table, strerror(errno));
+    fclose(*tf);
+    *tf = NULL;
+    return EXIT_IO;
+  }
   return EXIT_OK;
 }
 
 typedef struct sw_ctx {
   const sw_spec *sp;
   const int *todo;
-  int done, failed, interrupted; /* under the pool's lock, with the table */
+  int done, failed, interrupted, write_failed; /* under the pool's lock, with the table */
   FILE *table;
 } sw_ctx;
 
@@ -636,11 +780,15 @@ static void run_task(void *ctx, int k, cli_pool *p) {
   cli_pool_lock(p);
   if (stopped) {
     c->interrupted++;
-  } else {
-    fputs(row, c->table);
-    fflush(c->table); /* a crash loses the runs in flight only */
-    c->done++;
-    c->failed += strstr(row, ",WR_ERR_") != NULL;
+  } else if (!c->write_failed) {
+    /* a crash loses the runs in flight only; a failed write stops the sweep */
+    if (fputs(row, c->table) < 0 || fflush(c->table) != 0) {
+      c->write_failed = errno ? errno : EIO;
+      wr_request_interrupt(); /* no new run starts */
+    } else {
+      c->done++;
+      c->failed += strstr(row, ",WR_ERR_") != NULL;
+    }
   }
   cli_pool_unlock(p);
 }
@@ -707,9 +855,13 @@ int cli_sweep(int argc, char **argv) {
          sp.nrec, skipped, table, jobs);
   sw_ctx cx = {.sp = &sp, .todo = todo, .table = tf};
   cli_parallel(m, jobs, run_task, &cx);
-  if (fclose(tf) != 0) rc = EXIT_IO;
+  if (fclose(tf) != 0 && !cx.write_failed) cx.write_failed = errno ? errno : EIO;
   printf("sweep: %d runs done (%d failed: their rows say why); wrote %s\n", cx.done, cx.failed, table);
-  if (wr_interrupt_requested() || cx.interrupted) {
+  if (cx.write_failed) {
+    fprintf(stderr, "winkrock: error: writing %s failed (%s): the sweep stopped after %d runs; --resume (after "
+                    "freeing space) runs the rest\n", table, strerror(cx.write_failed), cx.done);
+    rc = EXIT_IO;
+  } else if (wr_interrupt_requested() || cx.interrupted) {
     fprintf(stderr, "winkrock: sweep interrupted: %d of %d runs in %s (%d stopped in flight, not written); "
                     "--resume runs the rest\n", cx.done, m, table, cx.interrupted);
     rc = EXIT_INTERRUPTED;

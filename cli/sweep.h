@@ -66,6 +66,7 @@ typedef struct sw_spec {
   unsigned long long seed;
   int pulse;          /* a pulse grid: pulse.freq_ratio and pulse.accel_ratio varied */
   wr_motion_def pulse_def; /* its shape and cycles (the case's pulse, or one sine) */
+  char case_path[2048];
   char series_dir[1100]; /* --keep-series: each run's series as DIR/series/ID.csv ("" : none) */
 } sw_spec;
 

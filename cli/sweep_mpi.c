@@ -60,35 +60,49 @@ static int master(sw_spec *sp, const char *out, int resume, const char *spec, in
     printf("sweep: %s: %d runs (%d already in %s) on %d MPI workers\n", spec, sp->nruns, skipped, table, nranks - 1);
   fflush(stdout);
   /* on a failure above the workers are still stopped, one by one as they ask */
-  int next = 0, active = nranks - 1, done = 0, failed = 0, interrupted = 0;
+  int next = 0, active = nranks - 1, done = 0, failed = 0, interrupted = 0, write_failed = 0;
   double t0 = MPI_Wtime(), busy = 0; /* the master's own work per message (docs/sweep.md, Scale) */
-  char row[SW_ROW];
+  char *row = NULL;
   while (active > 0) {
     MPI_Status ms;
     MPI_Probe(MPI_ANY_SOURCE, TAG_ROW, MPI_COMM_WORLD, &ms);
     int len = 0;
     MPI_Get_count(&ms, MPI_CHAR, &len);
-    if (len < 0 || len >= SW_ROW) len = SW_ROW - 1;
+    if (len < 0) len = 0;
     double tb = MPI_Wtime();
-    MPI_Recv(row, len, MPI_CHAR, ms.MPI_SOURCE, TAG_ROW, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-    row[len] = 0;
+    char *grown = realloc(row, (size_t)len + 1); /* the whole message, whatever its length */
+    if (grown) row = grown;
+    MPI_Recv(grown ? row : NULL, grown ? len : 0, MPI_CHAR, ms.MPI_SOURCE, TAG_ROW, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    if (!grown) len = 0, rc = rc ? rc : EXIT_SOLVER;
+    if (row) row[len] = 0;
+    /* a worker whose run a signal stopped is retired: it would stop every
+     * run it is given at once */
+    int retire = len > 0 && strstr(row, ",WR_INTERRUPTED,") != NULL;
     if (len > 0 && tf) {
-      if (strstr(row, ",WR_INTERRUPTED,")) {
+      if (retire) {
         interrupted++;
-      } else {
-        fputs(row, tf);
-        fflush(tf); /* a crash loses the runs in flight only */
-        done++;
-        failed += strstr(row, ",WR_ERR_") != NULL;
+      } else if (!write_failed) {
+        if (fputs(row, tf) < 0 || fflush(tf) != 0) { /* a crash loses the runs in flight only */
+          write_failed = errno ? errno : EIO;
+        } else {
+          done++;
+          failed += strstr(row, ",WR_ERR_") != NULL;
+        }
       }
     }
-    int work = rc == EXIT_OK && next < m && !wr_interrupt_requested() ? todo[next++] : -1;
+    int work = rc == EXIT_OK && !write_failed && !retire && next < m && !wr_interrupt_requested() ? todo[next++] : -1;
     MPI_Send(&work, 1, MPI_INT, ms.MPI_SOURCE, TAG_WORK, MPI_COMM_WORLD);
     busy += MPI_Wtime() - tb;
     if (work < 0) --active;
   }
   double span = MPI_Wtime() - t0;
-  if (tf && fclose(tf) != 0) rc = EXIT_IO;
+  free(row);
+  if (tf && fclose(tf) != 0 && !write_failed) write_failed = errno ? errno : EIO;
+  if (write_failed && rc == EXIT_OK) {
+    fprintf(stderr, "winkrock: error: writing %s failed (%s): the sweep stopped after %d runs; --resume (after "
+                    "freeing space) runs the rest\n", table, strerror(write_failed), done);
+    rc = EXIT_IO;
+  }
   if (rc == EXIT_OK) {
     printf("sweep: %d runs done (%d failed: their rows say why); wrote %s\n", done, failed, table);
     printf("sweep: master: %.3f s for %d runs, %.1f us of its own work per message (receive, write, send)\n", span,
@@ -115,11 +129,31 @@ static void worker(const sw_spec *sp) {
   }
 }
 
+/* FNV-1a 64 of the run list in order: every rank must have built the same */
+static unsigned long long runs_hash(const sw_spec *sp) {
+  unsigned long long h = 1469598103934665603ULL;
+  for (int q = 0; q < sp->nruns; ++q)
+    for (const char *p = sp->runs[q].id; *p; ++p) h = (h ^ (unsigned char)*p) * 1099511628211ULL;
+  return h;
+}
+
 int sw_mpi_sweep(sw_spec *sp, const char *out, int resume, const char *spec) {
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   int rc = EXIT_OK;
+  /* the ranks hand out runs by index: their lists must agree (the same
+   * records found and readable, the same order) */
+  unsigned long long h = runs_hash(sp), lo = h, hi = h;
+  MPI_Allreduce(&h, &lo, 1, MPI_UNSIGNED_LONG_LONG, MPI_MIN, MPI_COMM_WORLD);
+  MPI_Allreduce(&h, &hi, 1, MPI_UNSIGNED_LONG_LONG, MPI_MAX, MPI_COMM_WORLD);
+  if (lo != hi) {
+    if (rank == 0)
+      fprintf(stderr, "winkrock: error: %s: the MPI ranks built different lists of runs (a record found or readable "
+                      "on some machines only?); nothing was run [field: records]\n", spec);
+    MPI_Finalize();
+    return EXIT_INPUT;
+  }
   if (rank == 0) rc = master(sp, out, resume, spec, size);
   else worker(sp);
   /* every rank exits with the master's status */

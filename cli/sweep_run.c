@@ -157,6 +157,11 @@ void sw_run_row(const sw_spec *sp, const sw_run *r, char *row, size_t n) {
   if (isfinite(sp->output_rate)) d.solver.output_rate = sp->output_rate;
   const sw_record *rec = r->rec >= 0 && !sp->pulse ? &sp->recs[r->rec] : NULL;
   if (rec && rec->ok && !isfinite(sp->duration)) d.solver.duration = rec->length + SW_AFTER_RECORD;
+  if (!rec && !sp->pulse) {
+    /* free rocking: no ground motion, whatever the case's ground: says */
+    d.ground.h = wr_default_motion_def();
+    d.ground.v = wr_default_motion_def();
+  }
   if (rec) {
     if (!varies_drift) d.initial.drift = 0.0; /* upright at rest under the record */
     d.ground.v = wr_default_motion_def();
@@ -215,8 +220,15 @@ void sw_run_row(const sw_spec *sp, const sw_run *r, char *row, size_t n) {
     st = wr_rigid_run(&rd, &t, &err);
     series_metrics(&d, &t, 0, rp.alpha, m);
     keep_series(sp, r, &t);
-    int ce = wr_table_col(&t, "e_impact");
+    /* an impact before overturning: energy lost at one, or theta through
+     * zero (the rigid model's impact rows sit at theta = 0; a COR of 1 loses
+     * nothing) */
+    int ce = wr_table_col(&t, "e_impact"), ct = wr_table_col(&t, "theta");
     impacts_before_overturn = ce >= 0 && t.nrows && wr_table_at(&t, t.nrows - 1, ce) > 0;
+    for (size_t i = 1; ct >= 0 && i < t.nrows && !impacts_before_overturn; ++i) {
+      double a = wr_table_at(&t, i - 1, ct), b = wr_table_at(&t, i, ct);
+      impacts_before_overturn = a * b < 0 || (b == 0 && a != 0);
+    }
     wr_table_free(&t);
   }
   clock_gettime(CLOCK_MONOTONIC, &t1);

@@ -794,11 +794,14 @@ def fragility_mle(im, y):
     """Lognormal fragility P(y = 1 | im) = Phi(ln(im / median) / beta) fitted by
     maximum likelihood to Bernoulli outcomes y (one per run; Baker 2015,
     Earthquake Spectra 31(1)).  Returns (median, beta); (nan, nan) when every
-    outcome is alike (no fit) or an im is not positive."""
+    outcome is alike, when the outcomes are separated (every exceedance at a
+    higher im than every non-exceedance: the likelihood grows without bound as
+    beta -> 0, so no estimate exists; `separation` gives the gap), or when an im
+    is not positive."""
     from scipy.optimize import minimize
     from scipy.special import log_ndtr
     im, y = np.asarray(im, float), np.asarray(y, float)
-    if im.size == 0 or not np.all(im > 0) or y.min() == y.max():
+    if im.size == 0 or not np.all(im > 0) or y.min() == y.max() or separation(im, y) is not None:
         return float("nan"), float("nan")
     x = np.log(im)
 
@@ -814,6 +817,41 @@ def fragility_mle(im, y):
         if best is None or r.fun < best.fun:
             best = r
     return float(np.exp(best.x[0])), float(np.exp(best.x[1]))
+
+
+def separation(im, y):
+    """(highest im without, lowest im with an exceedance) when the outcomes are
+    completely separated by the im, else None"""
+    im, y = np.asarray(im, float), np.asarray(y, float)
+    if im.size == 0 or y.min() == y.max():
+        return None
+    lo, hi = im[y == 0].max(), im[y == 1].min()
+    return (float(lo), float(hi)) if lo < hi else None
+
+
+def vary_columns(runs):
+    """the sweep's varied parameters: the columns between pga and status"""
+    i, j = runs.names.index("pga") if "pga" in runs.names else 4, runs.names.index("status")
+    return runs.names[i + 1:j]
+
+
+def vary_groups(runs, sel, max_groups=6):
+    """[(label, mask)] of the runs in sel by their varied values: one group per
+    point of a grid (up to max_groups), else one pooled group (a Latin
+    hypercube's samples, or a long grid: the spread of vary is then part of the
+    fragility)"""
+    cols = vary_columns(runs)
+    if not cols:
+        return [("", sel)]
+    vals = np.column_stack([runs.col(c) for c in cols])
+    keys = sorted({tuple(v) for v in vals[sel]})
+    if len(keys) > max_groups:
+        return [(f" (pooled over {len(keys)} points of {', '.join(cols)})", sel)]
+    out = []
+    for k in keys:
+        m = sel & np.all(vals == np.array(k), axis=1)
+        out.append((" (" + ", ".join(f"{c} = {v:g}" for c, v in zip(cols, k)) + ")", m))
+    return out
 
 
 def sweep_outcomes(runs, args):
@@ -842,8 +880,11 @@ def fig_ida(args):
     top = 1.6
     for k, m in enumerate(models):
         a = ax[0, k]
-        for r in sorted(set(rec[ok & (model == m)])):
-            sel = ok & (model == m) & (rec == r)
+        cols = vary_columns(runs)
+        vals = np.column_stack([runs.col(c) for c in cols]) if cols else np.zeros((len(rec), 0))
+        curves = sorted({(r,) + tuple(v) for r, v in zip(rec[ok & (model == m)], vals[ok & (model == m)])})
+        for key in curves:
+            sel = ok & (model == m) & (rec == key[0]) & np.all(vals == np.array(key[1:], float), axis=1)
             o = np.argsort(im[sel])
             x, yy, ov = im[sel][o], np.where(over[sel][o] == 1, top, np.minimum(peak[sel][o], top)), over[sel][o]
             # a curve ends where the body first overturns
@@ -876,10 +917,11 @@ def fig_fragility(args):
     colours = ["k", "tab:red", "tab:blue", "tab:green", "tab:purple"]
     xs = np.geomspace(im[ok].min(), im[ok].max(), 200)
     lines = [f"model,{im_name}_median [{runs.unit(im_name)}],beta [1],median_5pct [{runs.unit(im_name)}],median_95pct [{runs.unit(im_name)}],"
-             f"runs [1],records [1],exceeded [1],failed_runs [1]"]
-    for k, m in enumerate(models):
-        sel = ok & (model == m)
+             f"runs [1],records [1],exceeded [1],failed_runs [1],note"]
+    groups = [(m, lab, g) for m in models for lab, g in vary_groups(runs, ok & (model == m))]
+    for k, (m, vlab, sel) in enumerate(groups):
         x, y, rr = im[sel], exc[sel].astype(float), rec[sel]
+        name = m + vlab
         med, beta = fragility_mle(x, y)
         col = colours[k % len(colours)]
         # the empirical fraction in bins of equal counts of the intensity
@@ -888,12 +930,19 @@ def fig_fragility(args):
         idx = np.clip(np.searchsorted(edges, x, side="right") - 1, 0, nb - 1)
         bx = [np.exp(np.mean(np.log(x[idx == b]))) for b in range(nb) if (idx == b).any()]
         by = [y[idx == b].mean() for b in range(nb) if (idx == b).any()]
-        a.plot(bx, by, "o", color=col, ms=3.5, mfc="none", label=f"{m}: fraction of runs ({len(x)})")
+        a.plot(bx, by, "o", color=col, ms=3.5, mfc="none", label=f"{name}: fraction of runs ({len(x)})")
         lo_m = hi_m = float("nan")
+        dropped, note = 0, ""
+        gap = separation(x, y)
+        if gap is not None:
+            note = f"separated: every exceedance above every non-exceedance ({gap[0]:.4g} .. {gap[1]:.4g}); no lognormal fit"
+            a.axvspan(gap[0], gap[1], color=col, alpha=0.15, lw=0, label=f"{name}: separated, no fit")
+        elif y.min() == y.max():
+            note = "every run alike: no fit"
         if np.isfinite(med):
             from scipy.special import ndtr
             a.plot(xs, ndtr(np.log(xs / med) / beta), color=col, lw=1.3,
-                   label=f"{m}: lognormal, median {med:.3g}, beta {beta:.2f}")
+                   label=f"{name}: lognormal, median {med:.3g}, beta {beta:.2f}")
             # bootstrap over the records (each record's runs together)
             names = np.array(sorted(set(rr)))
             curves, meds = [], []
@@ -904,15 +953,20 @@ def fig_fragility(args):
                 if np.isfinite(mb):
                     curves.append(ndtr(np.log(xs / mb) / bb))
                     meds.append(mb)
+                else:
+                    dropped += 1
             if curves:
                 c = np.array(curves)
                 a.fill_between(xs, np.percentile(c, 5, axis=0), np.percentile(c, 95, axis=0), color=col, alpha=0.15,
-                               lw=0, label=f"{m}: 90% band (bootstrap over records)")
+                               lw=0, label=f"{name}: 90% band (bootstrap over records)")
                 lo_m, hi_m = np.percentile(meds, 5), np.percentile(meds, 95)
-        print(f"fragility: {m}: {int(y.sum())} of {len(x)} runs {what}; lognormal median {med:.4g} "
-              f"{runs.unit(im_name)} (90% {lo_m:.4g} .. {hi_m:.4g}), beta {beta:.3f}")
+            if dropped:
+                note = f"{dropped} of 200 bootstrap resamples had no fit (all alike or separated): the band is narrower"
+        print(f"fragility: {name}: {int(y.sum())} of {len(x)} runs {what}; lognormal median {med:.4g} "
+              f"{runs.unit(im_name)} (90% {lo_m:.4g} .. {hi_m:.4g}), beta {beta:.3f}" + (f"; {note}" if note else ""))
         nfail = int(np.sum((model == m) & ~ok))
-        lines.append(f"{m},{med:.6g},{beta:.6g},{lo_m:.6g},{hi_m:.6g},{len(x)},{len(set(rr))},{int(y.sum())},{nfail}")
+        lines.append(f"{name.replace(',', ';')},{med:.6g},{beta:.6g},{lo_m:.6g},{hi_m:.6g},{len(x)},{len(set(rr))},"
+                     f"{int(y.sum())},{nfail},{note.replace(',', ';')}")
     a.set_xscale("log")
     a.set_ylim(-0.02, 1.02)
     a.set_xlabel(f"{im_name} [{fmt_unit(runs.unit(im_name))}]")

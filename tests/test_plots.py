@@ -288,6 +288,9 @@ def fragility_checks():
           "fragility_mle equals a probit regression on ln(im) by Newton's method (1e-4)")
     check(all(np.isnan(wrplot.fragility_mle(im, np.zeros(n)))),
           "fragility_mle gives no fit (NaN) when no run exceeds")
+    sep_im, sep_y = np.array([.1, .2, .3, .4, .5, .6]), np.array([0, 0, 0, 1, 1, 1.0])
+    check(all(np.isnan(wrplot.fragility_mle(sep_im, sep_y))) and wrplot.separation(sep_im, sep_y) == (0.3, 0.4),
+          "fragility_mle gives no fit (NaN) on separated outcomes (no MLE exists), separation names the gap")
 
 
 if __name__ == "__main__":

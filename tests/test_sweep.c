@@ -250,8 +250,9 @@ int main(int argc, char **argv) {
   /* cut short: the header and 5 rows of the full table, then --resume */
   {
     FILE *in = fopen(t1, "r");
-    char cmd[2000];
-    snprintf(cmd, sizeof cmd, "mkdir -p '%s'", o3);
+    char cmd[3000];
+    /* the folder as a crash leaves it: the key written at the start, the table cut */
+    snprintf(cmd, sizeof cmd, "mkdir -p '%s' && cp '%s/runs.key' '%s/'", o3, o1, o3);
     if (system(cmd) != 0 || !in) return 1;
     FILE *out = fopen(t3, "w");
     char line[1200];
@@ -266,6 +267,22 @@ int main(int argc, char **argv) {
   same = rc3 == 0 && n3 == 12;
   for (int i = 0; same && i < n3; ++i) same = !strcmp(r1[i].text, r3[i].text);
   CHECK_TRUE(same, "sweep: cut after 5 runs and half a row, resumed: the same 12 rows, none twice, none missing");
+  /* --resume of a table made with another duration: refused, the table untouched */
+  {
+    char sp4[800], text4[4000];
+    snprintf(sp4, sizeof sp4, "%s/spec_dur.yaml", dir);
+    snprintf(text4, sizeof text4,
+             "case: %s/cases/system1_free_3pct.yaml\nmodels: [winkler, srm]\n"
+             "records: [%s/cases/ground/elCentro.AT2, %s/cases/ground/ARL360.at2, %s]\n"
+             "scales: 0.5:1.5:2\nduration: 2\n",
+             root, root, root, bad_rec);
+    write_file(sp4, text4);
+    int rc4 = sweep(sp4, o3, "--jobs 1 --resume", err, sizeof err);
+    int n4 = read_rows(t3, r3);
+    printf("     resume with duration 2 into a duration-3 table: exit %d (%.100s)\n", rc4, err);
+    CHECK_TRUE(rc4 == 2 && strstr(err, "runs.key") && n4 == 12,
+               "sweep --resume into a table of another duration is refused (exit 2), its 12 rows kept");
+  }
   /* SIGTERM mid-sweep (the CLI's handler): no new run, the runs it stopped are
    * not rows, exit 8; --resume then completes the table: every id once */
   {
@@ -523,8 +540,16 @@ int main(int argc, char **argv) {
          "vary:\n  pulse.freq_ratio: [1]\n  pulse.accel_ratio: [2]\n", "[field: records]"},
         {"case: %s/cases/system1_free_3pct.yaml\nvary:\n  pulse.freq_ratio: [1]\n  pulse.accel_ratio: [0, 2]\n",
          "[field: vary.pulse.accel_ratio]"},
+        {"case: %s/cases/system1_free_3pct.yaml\nrecords: [%s/cases/ground/elCentro.AT2]\nscales: [1, 1]\n",
+         "[field: scales/records/vary]"},
+        {"case: %s/cases/system1_free_3pct.yaml\nmodels: []\n", "[field: models]"},
+        {"case: %s/cases/system1_free_3pct.yaml\nsamples: 3\nvary: {}\n", "[field: vary]"},
+        {"case: %s/cases/system2_free_3pct.yaml\nvary:\n  flexible.ei_factor: [0.5]\n  attached.frequency: [8]\n",
+         "[field: vary]"},
+        {"case: %s/cases/system1_free_3pct.yaml\nvary:\n  pad.modulus: 1000:1e5:4000\n  pad.damping_ratio: 0.01:1:4000\n",
+         "[field: vary]"},
     };
-    for (int k = 0; k < 16; ++k) {
+    for (int k = 0; k < (int)(sizeof cases / sizeof cases[0]); ++k) {
       snprintf(text, sizeof text, cases[k][0], root, root);
       write_file(bs, text);
       char tb[900];
@@ -535,6 +560,32 @@ int main(int argc, char **argv) {
       char what[300];
       snprintf(what, sizeof what, "bad spec %d refused before any run, naming %s (exit %d: %.120s)", k + 1, cases[k][1], rc, err);
       CHECK_TRUE(rc == 2 && strstr(err, cases[k][1]) && !f, what);
+      if (f) fclose(f);
+    }
+  }
+  /* two records with one file name (the table could not tell them apart) and a
+   * file name with a comma (a field of runs.csv): refused before any run */
+  {
+    char cmd[2000];
+    snprintf(cmd, sizeof cmd, "mkdir -p '%s/other' && cp '%s/cases/ground/ARL360.at2' '%s/other/elCentro.AT2' && "
+             "cp '%s/cases/ground/ARL360.at2' '%s/a,b.AT2'", dir, root, dir, root, dir);
+    int copied = system(cmd) == 0;
+    const char *recs[2][2] = {{"%s/cases/ground/elCentro.AT2, %s/other/elCentro.AT2", "one file name"},
+                              {"'%s/cases/ground/elCentro.AT2', '%s/a,b.AT2'", "comma"}};
+    for (int k = 0; k < 2; ++k) {
+      char list[1600], bs[800], ob[800], tb[900];
+      snprintf(list, sizeof list, recs[k][0], root, dir);
+      snprintf(text, sizeof text, "case: %s/cases/system1_free_3pct.yaml\nrecords: [%s]\nscales: [1]\n", root, list);
+      snprintf(bs, sizeof bs, "%s/names%d.yaml", dir, k);
+      snprintf(ob, sizeof ob, "%s/names%d", dir, k);
+      snprintf(tb, sizeof tb, "%s/runs.csv", ob);
+      write_file(bs, text);
+      int rc = sweep(bs, ob, "--jobs 1", err, sizeof err);
+      FILE *f = fopen(tb, "r");
+      char what[300];
+      snprintf(what, sizeof what, "records with %s refused before any run, naming [field: records] (exit %d)",
+               recs[k][1], rc);
+      CHECK_TRUE(copied && rc == 2 && strstr(err, "[field: records]") && strstr(err, recs[k][1]) && !f, what);
       if (f) fclose(f);
     }
   }
