@@ -1,7 +1,7 @@
 /* winkrock spectrum: overturning spectra under pulses (issue 14, item 5;
  * docs/ground.md).
  *
- *   winkrock spectrum CASE [--model winkler|srm|srm-linear|both] [--pulse one-sine|one-cosine|ricker]
+ *   winkrock spectrum CASE [--model winkler|srm|srm-linear|both] [--pulse one-sine|one-cosine|ricker|mavroeidis-papageorgiou]
  *                          [--freq LO:HI:N] [--accel LO:HI:N] [--cycles C] [--jobs N]
  *                          [--duration S] [--springs N] [--out DIR]
  *
@@ -33,6 +33,7 @@ typedef struct spec_job {
   const wr_model_def *def;
   int model;               /* 0 Winkler, 1 SRM, 2 linear SRM */
   wr_pulse_shape shape;
+  double gamma, phase; /* the Mavroeidis-Papageorgiou pulse's (the case's, if its pulse is one) */
   double cycles, duration, p, ga;
   int ida;                 /* cells are scale factors of the case's own ground motion */
   wr_motion_def gm[2];     /* its motions, samples loaded */
@@ -74,6 +75,8 @@ static void run_cell(const spec_job *j, spec_cell *c) {
     m.kind = WR_MOTION_PULSE;
     m.shape = j->shape;
     m.cycles = j->cycles;
+    m.gamma = j->gamma;
+    m.phase = j->phase;
     m.amplitude = c->ar * j->ga;
     m.frequency = c->fr * j->p / (2 * M_PI);
   }
@@ -172,7 +175,7 @@ int cli_spectrum(int argc, char **argv) {
   }
   if (!case_path) {
     fprintf(stderr, "usage: winkrock spectrum CASE [--model winkler|srm|srm-linear|both] [--pulse one-sine|one-cosine|"
-                    "ricker] [--freq LO:HI:N] [--accel LO:HI:N] [--cycles C] [--jobs N] [--duration S] [--springs N] "
+                    "ricker|mavroeidis-papageorgiou] [--freq LO:HI:N] [--accel LO:HI:N] [--cycles C] [--jobs N] [--duration S] [--springs N] "
                     "[--out DIR]\n       winkrock spectrum CASE --scales LO:HI:N [--model ...]   (the case's ground "
                     "motion at each scale: an IDA curve)\n");
     return EXIT_USAGE;
@@ -190,8 +193,10 @@ int cli_spectrum(int argc, char **argv) {
   if (!strcmp(pulse, "one-sine")) shape = WR_PULSE_ONE_SINE;
   else if (!strcmp(pulse, "one-cosine")) shape = WR_PULSE_ONE_COSINE;
   else if (!strcmp(pulse, "ricker")) shape = WR_PULSE_RICKER;
+  else if (!strcmp(pulse, "mavroeidis-papageorgiou")) shape = WR_PULSE_MP;
   else {
-    fprintf(stderr, "winkrock spectrum: --pulse must be one-sine, one-cosine or ricker (got '%s')\n", pulse);
+    fprintf(stderr, "winkrock spectrum: --pulse must be one-sine, one-cosine, ricker or mavroeidis-papageorgiou "
+                    "(got '%s')\n", pulse);
     return EXIT_USAGE;
   }
   wr_case c;
@@ -225,7 +230,10 @@ int cli_spectrum(int argc, char **argv) {
     if (!isfinite(duration)) duration = c.model.solver.duration;
   }
   /* long enough for the pulse at the lowest frequency and the motion after it */
-  if (!isfinite(duration)) duration = (shape == WR_PULSE_RICKER ? 2.0 : cycles) * 2 * M_PI / (flo * rp.p) + 3.0;
+  wr_motion_def shape_def = wr_default_motion_def(); /* gamma and phase of a Mavroeidis-Papageorgiou pulse */
+  if (c.model.ground.h.kind == WR_MOTION_PULSE && c.model.ground.h.shape == WR_PULSE_MP) shape_def = c.model.ground.h;
+  double periods = shape == WR_PULSE_RICKER ? 2.0 : shape == WR_PULSE_MP ? shape_def.gamma : cycles;
+  if (!isfinite(duration)) duration = periods * 2 * M_PI / (flo * rp.p) + 3.0;
   char dir[1024];
   snprintf(dir, sizeof dir, "%s", out ? out : "out/spectrum");
   int rc = cli_out_begin(dir, case_path);
@@ -260,7 +268,7 @@ int cli_spectrum(int argc, char **argv) {
         s->ar = na > 1 ? alo + (ahi - alo) * k / (na - 1) : alo;
       }
     spec_job j = {.def = &c.model, .model = models[mi], .shape = shape, .cycles = cycles, .duration = duration,
-                  .p = rp.p, .ga = ga, .ida = ida, .cells = cells};
+                  .p = rp.p, .ga = ga, .ida = ida, .cells = cells, .gamma = shape_def.gamma, .phase = shape_def.phase};
     if (ida) j.gm[0] = gm[0], j.gm[1] = gm[1];
     cli_parallel(n, jobs, cell_task, &j);
     const char *mn = models[mi] == 0 ? "winkler" : (models[mi] == 1 ? "srm" : "srm-linear");

@@ -409,6 +409,8 @@ int sw_spec_load(const char *spec, sw_spec *sp) {
     if (sp->c.model.ground.h.kind == WR_MOTION_PULSE) {
       sp->pulse_def.shape = sp->c.model.ground.h.shape;
       sp->pulse_def.cycles = sp->c.model.ground.h.cycles;
+      sp->pulse_def.gamma = sp->c.model.ground.h.gamma;
+      sp->pulse_def.phase = sp->c.model.ground.h.phase;
     }
   }
   /* metrics: which to keep */

@@ -184,7 +184,7 @@ void sw_run_row(const sw_spec *sp, const sw_run *r, char *row, size_t n) {
     d.ground.h.frequency = fr * rp.p / (2 * M_PI);
     d.ground.v = wr_default_motion_def();
     if (!isfinite(sp->duration))
-      d.solver.duration = (d.ground.h.shape == WR_PULSE_RICKER ? 2.0 : d.ground.h.cycles) / d.ground.h.frequency + 3.0;
+      d.solver.duration = wr_motion_end(&d.ground.h) + 3.0;
   }
   rp = wr_body_rigid_props(&d.body, d.units.g);
   double m[SW_M_COUNT];

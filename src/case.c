@@ -499,7 +499,7 @@ static wr_status parse_tendons(parser *p, yaml_node_t *tn) {
 /* one ground motion (docs/ground.md) */
 static wr_status parse_motion(parser *p, yaml_node_t *n, const char *sec, wr_motion_def *m) {
   static const char *const keys[] = {"record", "csv", "pulse", "amplitude", "amplitude_unit", "frequency",
-                                     "frequency_unit", "cycles", "scale", "start", "sign", NULL};
+                                     "frequency_unit", "cycles", "gamma", "phase", "scale", "start", "sign", NULL};
   if (n->type != YAML_MAPPING_NODE)
     return wr_error_set(p->err, WR_ERR_CASE, sec, NAN, "'%s' must be a mapping (record:, csv: or pulse:)", sec);
   TRY(check_keys(p, n, sec, keys));
@@ -509,7 +509,7 @@ static wr_status parse_motion(parser *p, yaml_node_t *n, const char *sec, wr_mot
   char f[128];
   if ((rec != NULL) + (csv != NULL) + (pn != NULL) != 1)
     return wr_error_set(p->err, WR_ERR_CASE, sec, NAN, "'%s' needs exactly one of record: (a PEER .AT2 file), "
-                        "csv: (t, a columns) or pulse: (one-sine, one-cosine, ricker)", sec);
+                        "csv: (t, a columns) or pulse: (one-sine, one-cosine, ricker, mavroeidis-papageorgiou)", sec);
   TRY(get_num(p, n, sec, "scale", &m->scale, NULL));
   TRY(get_num(p, n, sec, "start", &m->start, NULL));
   TRY(get_num(p, n, sec, "sign", &m->sign, NULL));
@@ -549,7 +549,7 @@ static wr_status parse_motion(parser *p, yaml_node_t *n, const char *sec, wr_mot
     return WR_OK;
   }
   m->kind = WR_MOTION_PULSE;
-  static const char *const shapes[] = {"one-sine", "one-cosine", "ricker", NULL};
+  static const char *const shapes[] = {"one-sine", "one-cosine", "ricker", "mavroeidis-papageorgiou", NULL};
   int v = 0;
   TRY(parse_enum(p, n, sec, "pulse", shapes, &v));
   m->shape = (wr_pulse_shape)v;
@@ -559,6 +559,17 @@ static wr_status parse_motion(parser *p, yaml_node_t *n, const char *sec, wr_mot
   TRY(get_num(p, n, sec, "amplitude", &m->amplitude, NULL));
   TRY(get_num(p, n, sec, "frequency", &m->frequency, NULL));
   TRY(get_num(p, n, sec, "cycles", &m->cycles, NULL));
+  double phase_deg = 0;
+  TRY(get_num(p, n, sec, "gamma", &m->gamma, NULL));
+  TRY(get_num(p, n, sec, "phase", &phase_deg, NULL));
+  if ((map_get(p, n, "gamma") || map_get(p, n, "phase")) && m->shape != WR_PULSE_MP)
+    return wr_error_set(p->err, WR_ERR_CASE, sec, NAN, "gamma: and phase: are the mavroeidis-papageorgiou pulse's");
+  snprintf(f, sizeof f, "%s.gamma", sec);
+  if (m->shape == WR_PULSE_MP && !(m->gamma > 1) )
+    return wr_error_set(p->err, WR_ERR_CASE, f, NAN, "the Mavroeidis-Papageorgiou pulse needs gamma > 1 (got %g)",
+                        m->gamma);
+  m->phase = phase_deg * M_PI / 180.0; /* phase: [deg] in the case file */
+  snprintf(f, sizeof f, "%s.amplitude", sec);
   static const char *const aunits[] = {"g", "g_tan_alpha", "accel", NULL};
   static const char *const funits[] = {"Hz", "p", NULL};
   int au = 0, fu = 0;

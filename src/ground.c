@@ -17,6 +17,7 @@ wr_motion_def wr_default_motion_def(void) {
   m.scale = 1.0;
   m.sign = 1.0;
   m.cycles = 1.0;
+  m.gamma = 2.0;
   return m;
 }
 
@@ -25,7 +26,8 @@ double wr_motion_end(const wr_motion_def *m) {
   case WR_MOTION_SAMPLES: return m->start + (m->n > 0 ? (double)(m->n - 1) * m->dt : 0.0);
   case WR_MOTION_PULSE:
     if (!(m->frequency > 0)) return m->start;
-    return m->start + (m->shape == WR_PULSE_RICKER ? 2.0 : m->cycles) / m->frequency;
+    return m->start + (m->shape == WR_PULSE_RICKER ? 2.0 : m->shape == WR_PULSE_MP ? m->gamma : m->cycles) /
+                          m->frequency;
   default: return 0.0;
   }
 }
@@ -48,6 +50,12 @@ double wr_motion_acc(const wr_motion_def *m, double t) {
   case WR_PULSE_RICKER: {
     double z = M_PI * m->frequency * (u - 1.0 / m->frequency);
     return s * m->amplitude * (1 - 2 * z * z) * exp(-z * z);
+  }
+  case WR_PULSE_MP: {
+    /* d/dt of (A/2)(1 + cos(w tau / gamma)) cos(w tau + nu), A = a_p / w */
+    double g = m->gamma, tau = u - g / (2 * m->frequency), A = m->amplitude / w;
+    return -s * 0.5 * A * w *
+           (sin(w * tau / g) / g * cos(w * tau + m->phase) + (1 + cos(w * tau / g)) * sin(w * tau + m->phase));
   }
   }
   return 0.0;

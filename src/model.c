@@ -212,7 +212,9 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
       REQUIRE(isfinite(g->frequency) && g->frequency > 0, fld, "pulse frequency must be > 0 Hz, got %g",
               g->frequency);
       REQUIRE(isfinite(g->cycles) && g->cycles > 0, fld, "pulse cycles must be > 0, got %g", g->cycles);
-      REQUIRE(g->shape >= WR_PULSE_ONE_SINE && g->shape <= WR_PULSE_RICKER, fld, "unknown pulse shape");
+      REQUIRE(g->shape >= WR_PULSE_ONE_SINE && g->shape <= WR_PULSE_MP, fld, "unknown pulse shape");
+      REQUIRE(g->shape != WR_PULSE_MP || (isfinite(g->gamma) && g->gamma > 1 && isfinite(g->phase)), fld,
+              "the Mavroeidis-Papageorgiou pulse needs gamma > 1 and a finite phase, got %g, %g", g->gamma, g->phase);
     } else if (!g->path[0]) {
       REQUIRE(g->a && g->n >= 2 && isfinite(g->dt) && g->dt > 0, fld,
               "a sampled ground motion needs >= 2 samples at a step > 0");

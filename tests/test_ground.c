@@ -129,11 +129,88 @@ int main(void) {
     CHECK_NEAR(wr_motion_acc(&m, 1.01), 0.0, 0.0, "nothing after one cycle");
     m.shape = WR_PULSE_RICKER;
     CHECK_NEAR(wr_motion_acc(&m, 0.5 + 0.5), 100.0, 1e-12, "Ricker: its peak a_p at t' = 1/f");
+    /* Mavroeidis & Papageorgiou (2003, Eq 1) define the pulse by its velocity,
+     * v = (A/2)(1 + cos(2 pi f tau / gamma)) cos(2 pi f tau + nu), |tau| <= gamma/(2f):
+     * the acceleration, integrated (Simpson, 20000 panels), gives it back */
+    m.shape = WR_PULSE_MP;
+    m.gamma = 2.3;
+    m.phase = 0.7;
+    double f = m.frequency, A = m.amplitude / (2 * M_PI * f), T = m.gamma / f, worst = 0, v = 0, prev = 0.5;
+    int np = 20000;
+    double h = T / np;
+    for (int k = 1; k <= np; ++k) {
+      double t0 = 0.5 + (k - 1) * h, t1 = t0 + h;
+      v += h / 6 * (wr_motion_acc(&m, t0) + 4 * wr_motion_acc(&m, t0 + h / 2) + wr_motion_acc(&m, t1));
+      double tau = t1 - 0.5 - T / 2;
+      double want = 0.5 * A * (1 + cos(2 * M_PI * f * tau / m.gamma)) * cos(2 * M_PI * f * tau + m.phase);
+      worst = fmax(worst, fabs(v - want));
+      prev = t1;
+    }
+    printf("     Mavroeidis-Papageorgiou: velocity from the acceleration vs Eq 1: worst %.2e of A = %.4g (to t = %.4g)\n",
+           worst / A, A, prev);
+    CHECK_TRUE(worst < 1e-9 * A, "Mavroeidis-Papageorgiou: the acceleration integrates to the published velocity (1e-9 A)");
+    CHECK_NEAR(wr_motion_acc(&m, 0.5 + T + 1e-9), 0.0, 0.0, "Mavroeidis-Papageorgiou: nothing after gamma / f_p");
+    CHECK_NEAR(wr_motion_end(&m), 0.5 + T, 1e-15, "Mavroeidis-Papageorgiou: it lasts gamma / f_p");
+  }
+  /* the case file's pulse: gamma and phase [deg], refused where they do not belong */
+  {
+    /* System 1's case file with a ground: section added */
+    static char head[8000];
+    FILE *cf = fopen("cases/system1_free_3pct.yaml", "r");
+    size_t hn = cf ? fread(head, 1, sizeof head - 200, cf) : 0;
+    if (cf) fclose(cf);
+    snprintf(head + hn, sizeof head - hn, "ground:\n  horizontal: ");
+    const char *tails[][2] = {
+        {"{pulse: mavroeidis-papageorgiou, amplitude: 0.3, frequency: 2, gamma: 2.5, phase: 90}", ""},
+        {"{pulse: mavroeidis-papageorgiou, amplitude: 0.3, frequency: 2, gamma: 0.5}", "ground.horizontal.gamma"},
+        {"{pulse: one-sine, amplitude: 0.3, frequency: 2, gamma: 2}", "ground.horizontal"},
+    };
+    for (int k = 0; k < 3; ++k) {
+      static char text[9000];
+      snprintf(text, sizeof text, "%s%s\n", head, tails[k][0]);
+      wr_case c;
+      wr_error e;
+      wr_status st = wr_case_parse_string(text, &c, &e);
+      char what[300];
+      if (!tails[k][1][0]) {
+        snprintf(what, sizeof what, "a Mavroeidis-Papageorgiou pulse in a case file: gamma 2.5, phase 90 deg (%.100s)",
+                 st == WR_OK ? "read" : e.message);
+        CHECK_TRUE(st == WR_OK && c.model.ground.h.shape == WR_PULSE_MP && fabs(c.model.ground.h.gamma - 2.5) < 1e-15 &&
+                       fabs(c.model.ground.h.phase - M_PI / 2) < 1e-15,
+                   what);
+      } else {
+        snprintf(what, sizeof what, "refused, naming %s: %s (%.120s)", tails[k][1], tails[k][0], e.message);
+        CHECK_TRUE(st != WR_OK && !strcmp(e.field, tails[k][1]), what);
+      }
+    }
   }
   wr_model_def base = load_case_def("cases/system1_free_3pct.yaml");
   base.initial.drift = 0.0;
   wr_rigid_props rp = wr_body_rigid_props(&base.body, base.units.g);
   double g = base.units.g, ga = g * tan(rp.alpha);
+  /* ---- the SRM under a Mavroeidis-Papageorgiou pulse: at rest while the
+   * pulse's largest |a| stays below g tan(alpha), rocking above (Housner) ---- */
+  {
+    wr_model_def d = base;
+    d.ground.h = wr_default_motion_def();
+    d.ground.h.kind = WR_MOTION_PULSE;
+    d.ground.h.shape = WR_PULSE_MP;
+    d.ground.h.frequency = 1.0;
+    d.ground.h.gamma = 2.0;
+    d.ground.h.phase = 0.3;
+    d.ground.h.amplitude = 1.0;
+    double amax = 0;
+    for (int k = 0; k <= 200000; ++k) amax = fmax(amax, fabs(wr_motion_acc(&d.ground.h, 2.0 * k / 200000)));
+    double pk[2];
+    for (int k = 0; k < 2; ++k) {
+      d.ground.h.amplitude = (k ? 1.05 : 0.95) * ga / amax;
+      pk[k] = srm_ground_peak(&d, 4.0);
+    }
+    printf("     SRM under a Mavroeidis-Papageorgiou pulse (gamma 2, nu 0.3): max |theta|/alpha %.3g at 0.95, %.3g at 1.05 "
+           "g tan(alpha)\n", pk[0], pk[1]);
+    CHECK_TRUE(pk[0] == 0 && pk[1] > 1e-4,
+               "SRM under a Mavroeidis-Papageorgiou pulse: at rest below g tan(alpha), rocking above");
+  }
   /* ---- initiation: a ramp to 0.95 g tan(alpha), held ---- */
   {
     static double acc[400];

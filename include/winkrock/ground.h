@@ -18,7 +18,7 @@ extern "C" {
 #endif
 
 typedef enum { WR_MOTION_NONE = 0, WR_MOTION_SAMPLES, WR_MOTION_PULSE } wr_motion_kind;
-typedef enum { WR_PULSE_ONE_SINE = 0, WR_PULSE_ONE_COSINE, WR_PULSE_RICKER } wr_pulse_shape;
+typedef enum { WR_PULSE_ONE_SINE = 0, WR_PULSE_ONE_COSINE, WR_PULSE_RICKER, WR_PULSE_MP } wr_pulse_shape;
 
 typedef struct wr_motion_def {
   wr_motion_kind kind;
@@ -32,6 +32,13 @@ typedef struct wr_motion_def {
    * Ricker a_p (1 - 2 u^2) exp(-u^2), u = pi f_p (t' - 1/f_p), over 2/f_p */
   wr_pulse_shape shape;
   double amplitude, frequency, cycles;
+  /* Mavroeidis & Papageorgiou (2003, BSSA 93(3), Eq 1): the ground velocity
+   *   v = (A/2) [1 + cos(2 pi f_p tau / gamma)] cos(2 pi f_p tau + nu),
+   *   tau = t' - gamma / (2 f_p), over 0 <= t' <= gamma / f_p,
+   * its derivative the acceleration; A = a_p / (2 pi f_p), so that a_p is the
+   * acceleration amplitude of the harmonic inside the envelope (gamma > 1,
+   * nu [rad]) */
+  double gamma, phase;
   double scale;   /* multiplies the record or pulse (default 1) */
   double start;   /* time of its first sample / its onset [s] (default 0) */
   double sign;    /* +1 or -1 */
