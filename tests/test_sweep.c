@@ -322,6 +322,14 @@ int main(int argc, char **argv) {
     }
     CHECK_TRUE(rc5 == 0 && n4 == 24 && dups == 0 && bad == 0,
                "sweep: resumed after SIGTERM: all 24 runs, none twice, none missing, none interrupted");
+    /* and the table of the same spec never stopped */
+    static row r5[MAXR];
+    char o5[800], t5[900];
+    snprintf(o5, sizeof o5, "%s/term_ref", dir);
+    snprintf(t5, sizeof t5, "%s/runs.csv", o5);
+    int rc6 = sweep(sp2, o5, "--jobs 2", err, sizeof err), n5 = read_rows(t5, r5), same24 = rc6 == 0 && n5 == n4;
+    for (int i = 0; same24 && i < n5; ++i) same24 = !strcmp(r4[i].text, r5[i].text);
+    CHECK_TRUE(same24, "sweep: the table stopped by SIGTERM and resumed = the table of the same spec never stopped");
   }
   /* a row is the case's own run: El Centro x 1.5 on the SRM */
   {
