@@ -20,6 +20,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "winkrock/series.h"
 #include "common.h"
 #include "winkrock/ground.h"
 #include "winkrock/rigid.h"
@@ -558,6 +559,79 @@ int main(void) {
     char cmd[800];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     if (system(cmd) != 0) printf("     (could not remove %s)\n", dir);
+  }
+  /* ---- the rigid limit under pulses: on a 100x stiffer pad (ALPHA 0) the
+   * Winkler peaks are the SRM's once the SRM is given the Winkler model's own
+   * impact loss (its COR measured from a free release); with Housner's COR
+   * they stay 5% apart (docs/ground.md) ---- */
+  {
+    wr_model_def dw = load_case_def("cases/system1_free_3pct.yaml");
+    dw.body.rayleigh_alpha = 0;
+    dw.pad.modulus *= 100;
+    dw.pad.n_springs = 16;
+    dw.solver.duration = 2.0;
+    wr_model *m;
+    wr_result res;
+    wr_error e;
+    double cor = NAN;
+    if (wr_model_create(&dw, &m, &e) == WR_OK) {
+      if (wr_model_run(m, &res, &e) == WR_OK) {
+        size_t n = res.series.nrows;
+        double *tt = malloc(n * sizeof *tt), *th = malloc(n * sizeof *th), *om = malloc(n * sizeof *om);
+        wr_table_column(&res.series, 0, tt);
+        wr_table_column(&res.series, wr_table_col(&res.series, "theta"), th);
+        wr_table_column(&res.series, wr_table_col(&res.series, "theta_dot"), om);
+        double guard, window;
+        wr_model_impact_windows(&dw, &guard, &window);
+        wr_series_summary sm;
+        wr_rigid_props p = wr_body_rigid_props(&dw.body, dw.units.g);
+        if (wr_series_impacts_fitted(tt, th, om, n, p.I_o, 1e-4, guard, window, &sm, &e) == WR_OK && sm.n_impacts >= 3) {
+          cor = 0;
+          for (int k = 0; k < 3; ++k) cor += sm.impacts[k].cor / 3;
+        }
+        wr_series_summary_free(&sm);
+        free(tt), free(th), free(om);
+      }
+      wr_result_free(&res);
+      wr_model_destroy(m);
+    }
+    printf("     stiff pad: the Winkler model's COR (first 3 impacts) %.4f, Housner's %.4f\n", cor,
+           wr_srm_cor_housner(rp.mass, rp.R, rp.I_o, rp.alpha));
+    const double cells[][2] = {{8.414, 2.0}, {8.414, 5.0}, {12.0, 2.75}, {12.0, 8.0}, {5.9, 2.0}};
+    double worst = 0, worst_h = 0;
+    for (int c = 0; c < 5; ++c) {
+      wr_model_def d = dw;
+      d.initial.drift = 0;
+      d.ground.h = wr_default_motion_def();
+      d.ground.h.kind = WR_MOTION_PULSE;
+      d.ground.h.shape = WR_PULSE_ONE_SINE;
+      d.ground.h.amplitude = cells[c][1] * ga;
+      d.ground.h.frequency = cells[c][0] * rp.p / (2 * M_PI);
+      d.solver.duration = 1 / d.ground.h.frequency + 3.0;
+      double pw = NAN;
+      if (wr_model_create(&d, &m, &e) == WR_OK) {
+        if (wr_model_run(m, &res, &e) == WR_OK) {
+          int ct = wr_table_col(&res.series, "theta");
+          pw = 0;
+          for (size_t k = 0; k < res.series.nrows; ++k) pw = fmax(pw, fabs(wr_table_at(&res.series, k, ct)));
+          pw /= rp.alpha;
+        }
+        wr_result_free(&res);
+        wr_model_destroy(m);
+      }
+      wr_model_def dr = d;
+      dr.cor_rigid = cor;
+      double ps = srm_ground_peak(&dr, d.solver.duration);
+      dr.cor_rigid = 0; /* Housner's */
+      double ph = srm_ground_peak(&dr, d.solver.duration);
+      printf("     omega_p/p %.3f, a_p %.2f g tan(alpha): Winkler %.4f, SRM with its COR %.4f (%+.2f%%), with Housner's "
+             "%.4f (%+.2f%%)\n", cells[c][0], cells[c][1], pw, ps, 100 * (pw / ps - 1), ph, 100 * (pw / ph - 1));
+      worst = isfinite(pw / ps) ? fmax(worst, fabs(pw / ps - 1)) : INFINITY;
+      worst_h = fmax(worst_h, fabs(pw / ph - 1));
+    }
+    CHECK_TRUE(worst < 0.02, "stiff pad under one-sine pulses: Winkler peaks within 2% of the SRM's with the "
+                             "Winkler model's own COR (5 safe cells)");
+    CHECK_TRUE(worst_h > 0.02, "... and not with Housner's COR (the difference is the impact law)");
   }
   CHECK_DONE();
 }
