@@ -16,8 +16,13 @@
 
 #define WR_PI 3.14159265358979323846
 
-/* State vector: y = (theta, theta_dot, e_cont). */
-enum { IY_TH = 0, IY_W = 1, IY_E = 2, NEQ = 3 };
+/* State vector: y = (theta, theta_dot, e_cont, w_input): e_cont the
+ * continuous dissipation, w_input the work of the ground's inertial loads,
+ * int I_o theta''_ground theta' dt (theta''_ground: ground_acc's share of
+ * theta''), so that E + e_impact + e_cont - w_input = E(0) (docs/ground.md).
+ * w_input is a state only under a ground motion (NEQ_FREE otherwise: a free
+ * run's error norm and steps are those of the three states). */
+enum { IY_TH = 0, IY_W = 1, IY_E = 2, IY_WIN = 3, NEQ = 4, NEQ_FREE = 3 };
 /* Root functions. */
 enum { IR_IMPACT = 0, IR_PEAK = 1, IR_TIP = 2, NROOT = 3 };
 
@@ -404,8 +409,8 @@ static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user) {
   const sunrealtype *Y = N_VGetArrayPointer(y);
   sunrealtype *D = N_VGetArrayPointer(ydot);
   double th = Y[IY_TH], w = Y[IY_W], dg;
-  double acc = gravity_acc(s, th), power = 0.0;
-  if (s->gh || s->gv) acc += ground_acc(s, t, th, &dg);
+  double acc = gravity_acc(s, th), power = 0.0, ga = 0.0;
+  if (s->gh || s->gv) ga = ground_acc(s, t, th, &dg), acc += ga;
   if (s->tendon) acc += tendon_acc(s, th);
   if (s->kind == WR_RIGID_MFRM) {
     if (approaching(s, w)) { /* Eq 3-24: + c theta_dot */
@@ -419,6 +424,7 @@ static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user) {
   D[IY_TH] = w;
   D[IY_W] = acc;
   D[IY_E] = power;
+  if (s->gh || s->gv) D[IY_WIN] = s->I_o * ga * w;
   return isfinite(acc) ? 0 : 1;
 }
 
@@ -432,9 +438,10 @@ static int jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user,
   SM_ELEMENT_D(J, IY_TH, IY_W) = 1.0;
   SM_ELEMENT_D(J, IY_W, IY_TH) = s->linear ? s->p2 : s->p2 * cos(s->a_s - s->S * th);
   if (s->gh || s->gv) {
-    double dg;
-    (void)ground_acc(s, t, th, &dg);
+    double dg, ga = ground_acc(s, t, th, &dg);
     SM_ELEMENT_D(J, IY_W, IY_TH) += dg;
+    SM_ELEMENT_D(J, IY_WIN, IY_TH) = s->I_o * dg * w;
+    SM_ELEMENT_D(J, IY_WIN, IY_W) = s->I_o * ga;
   }
   if (s->tendon) SM_ELEMENT_D(J, IY_W, IY_TH) += tendon_jac(s, th);
   if (s->kind == WR_RIGID_MFRM) {
@@ -495,8 +502,8 @@ static const char *tip_what(const rigid_sim *s) {
 }
 
 static wr_status push_row(wr_table *out, const rigid_sim *s, double t, double th, double w,
-                          double e_cont, wr_error *err) {
-  double row[6] = {t, th, w, energy(s, th, w), s->e_impact, e_cont};
+                          const sunrealtype *Y, wr_error *err) {
+  double row[7] = {t, th, w, energy(s, th, w), s->e_impact, Y[IY_E], s->gh || s->gv ? Y[IY_WIN] : 0.0};
   if (wr_table_push(out, row) != WR_OK)
     return wr_error_set(err, WR_ERR_NOMEM, "", t, "out of memory at row %zu", out->nrows);
   return WR_OK;
@@ -524,6 +531,8 @@ static void scale_atol(const rigid_sim *s, double E, double E0, double rtol,
   A[IY_TH] = rtol * amp;
   A[IY_W] = rtol * wsc;
   A[IY_E] = rtol * (E0 > 0.0 ? E0 : 1.0);
+  /* the input work on the scale of the energy that tips the block */
+  if (s->gh || s->gv) A[IY_WIN] = rtol * fmax(E0, s->MgR * (1.0 - cos(s->a_s)));
 }
 
 /* CVODE return value check: fill err and jump to cleanup. */
@@ -605,7 +614,7 @@ wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err) {
   if (wr_table_add_col(out, "t", "s") < 0 || wr_table_add_col(out, "theta", "rad") < 0 ||
       wr_table_add_col(out, "theta_dot", "rad/s") < 0 ||
       wr_table_add_col(out, "energy", eu) < 0 || wr_table_add_col(out, "e_impact", eu) < 0 ||
-      wr_table_add_col(out, "e_cont", eu) < 0)
+      wr_table_add_col(out, "e_cont", eu) < 0 || wr_table_add_col(out, "w_input", eu) < 0)
     return wr_error_set(err, WR_ERR_INPUT, "out", NAN, "cannot add the output columns");
 
   sim.kind = def->kind;
@@ -646,7 +655,8 @@ wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err) {
   const double th0 = def->theta0, T = def->duration, dt = def->output_dt;
   const double E0 = energy(&sim, th0, 0.0);
   const double floor_amp = 0.01 * def->stop_below;
-  st = push_row(out, &sim, 0.0, th0, 0.0, 0.0, err);
+  const sunrealtype Y0[NEQ] = {th0, 0.0, 0.0, 0.0};
+  st = push_row(out, &sim, 0.0, th0, 0.0, Y0, err);
   if (st != WR_OK) goto cleanup;
   if (!driven && fabs(th0) < def->stop_below) goto cleanup; /* at rest */
   if (sim.S * th0 >= sim.tip) {
@@ -661,9 +671,10 @@ wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err) {
     st = wr_error_set(err, WR_ERR_SOLVER, "", 0.0, "SUNContext_Create failed");
     goto cleanup;
   }
-  y = N_VNew_Serial(NEQ, ctx);
-  atol = N_VNew_Serial(NEQ, ctx);
-  A = SUNDenseMatrix(NEQ, NEQ, ctx);
+  const int neq = driven ? NEQ : NEQ_FREE;
+  y = N_VNew_Serial(neq, ctx);
+  atol = N_VNew_Serial(neq, ctx);
+  A = SUNDenseMatrix(neq, neq, ctx);
   if (!y || !atol || !A) {
     st = wr_error_set(err, WR_ERR_NOMEM, "", 0.0, "cannot allocate the CVODE vectors");
     goto cleanup;
@@ -672,6 +683,7 @@ wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err) {
   Y[IY_TH] = th0;
   Y[IY_W] = 0.0;
   Y[IY_E] = 0.0;
+  if (driven) Y[IY_WIN] = 0.0;
   LS = SUNLinSol_Dense(y, A, ctx);
   mem = CVodeCreate(CV_ADAMS, ctx);
   if (!LS || !mem) {
@@ -707,7 +719,7 @@ wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err) {
         }
         /* rows at rest up to it (or to tb) */
         while (tout < tb || (fb <= 0 && tout <= tb)) {
-          st = push_row(out, &sim, tout, 0.0, 0.0, Y[IY_E], err);
+          st = push_row(out, &sim, tout, 0.0, 0.0, Y, err);
           if (st != WR_OK || tout >= T) goto cleanup;
           ++k;
           tout = (double)k * dt;
@@ -716,7 +728,7 @@ wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err) {
         if (fb > 0) {
           tnow = tb;
           set_side(&sim, Sb);
-          st = push_row(out, &sim, tnow, 0.0, 0.0, Y[IY_E], err); /* the onset */
+          st = push_row(out, &sim, tnow, 0.0, 0.0, Y, err); /* the onset */
           if (st != WR_OK) goto cleanup;
           if (skip_outputs(&k, &tout, dt, T, tnow)) goto cleanup;
           break;
@@ -742,7 +754,7 @@ wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err) {
     }
     tnow = tret;
     if (flag != CV_ROOT_RETURN) {
-      st = push_row(out, &sim, tnow, Y[IY_TH], Y[IY_W], Y[IY_E], err);
+      st = push_row(out, &sim, tnow, Y[IY_TH], Y[IY_W], Y, err);
       if (st != WR_OK || tout >= T) goto cleanup;
       ++k;
       tout = (double)k * dt;
@@ -753,7 +765,7 @@ wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err) {
     int found[NROOT] = {0, 0, 0};
     CV_CHECK(CVodeGetRootInfo(mem, found), tnow);
     if (found[IR_TIP]) {
-      st = push_row(out, &sim, tnow, Y[IY_TH], Y[IY_W], Y[IY_E], err);
+      st = push_row(out, &sim, tnow, Y[IY_TH], Y[IY_W], Y, err);
       if (st != WR_OK) goto cleanup;
       st = wr_error_set(err, WR_OVERTURNED, "", tnow,
                         "overturned at t = %.9g s: |theta| reached the tipping angle "
@@ -775,12 +787,12 @@ wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err) {
         }
         sim.sqrt_cor = q;
       }
-      double w1 = Y[IY_W], w2 = w1 * sim.sqrt_cor, ec = Y[IY_E];
-      st = push_row(out, &sim, tnow, 0.0, w1, ec, err);
+      double w1 = Y[IY_W], w2 = w1 * sim.sqrt_cor;
+      st = push_row(out, &sim, tnow, 0.0, w1, Y, err);
       if (st != WR_OK) goto cleanup;
       sim.e_impact += 0.5 * sim.I_o * (w1 * w1 - w2 * w2); /* Eq 3-15 */
       set_side(&sim, -sim.S);
-      st = push_row(out, &sim, tnow, 0.0, w2, ec, err);
+      st = push_row(out, &sim, tnow, 0.0, w2, Y, err);
       if (st != WR_OK) goto cleanup;
       if (w2 == 0.0) { /* no rate left: at rest on its base (until the ground tips it again) */
         if (!driven) goto cleanup;
@@ -794,7 +806,7 @@ wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err) {
       CV_CHECK(CVodeSVtolerances(mem, def->rtol, atol), tnow);
     } else if (found[IR_PEAK]) {
       sim.peak = fabs(Y[IY_TH]);
-      st = push_row(out, &sim, tnow, Y[IY_TH], Y[IY_W], Y[IY_E], err);
+      st = push_row(out, &sim, tnow, Y[IY_TH], Y[IY_W], Y, err);
       if (st != WR_OK) goto cleanup;
       if (fabs(Y[IY_TH]) < def->stop_below) {
         if (!driven) goto cleanup;

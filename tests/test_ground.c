@@ -8,6 +8,8 @@
  *    at 1.05 g tan(alpha) both rock, onto the same corner, the SRM from the
  *    instant a_h = g tan(alpha);
  *  - the linearised SRM under a one-sine pulse against its closed form;
+ *  - energy: the rigid models' balance with their input work under El Centro
+ *    (E + e_impact + e_cont - w_input = E(0), 1e-4);
  *  - energy: on El Centro the balance with the input work closes to 1e-3 of
  *    the input work; the same samples given as a CSV give the same run;
  *  - overturning: a one-sine pulse of 3 g tan(alpha) at 2 Hz overturns System 1
@@ -559,6 +561,56 @@ int main(void) {
     char cmd[800];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     if (system(cmd) != 0) printf("     (could not remove %s)\n", dir);
+  }
+  /* ---- the rigid models' energy balance under a record: E + e_impact +
+   * e_cont - w_input = E(0) (the work of the ground's inertial loads), to 1e-4
+   * of the input work, for the SRM, its linearised form, the MFRM (El
+   * Centro) and the SRM-CR (System 1 with 5.5 kip, El Centro x 2) ---- */
+  {
+    const char *cases[2] = {"cases/system1_elcentro.yaml", "cases/system1_cr_5p5kip_3pct.yaml"};
+    const wr_rigid_kind kinds[2][3] = {{WR_RIGID_SRM, WR_RIGID_SRM_LINEAR, WR_RIGID_MFRM}, {WR_RIGID_SRM_CR}};
+    const char *names[2][3] = {{"SRM", "linear SRM", "MFRM"}, {"SRM-CR"}};
+    for (int c = 0; c < 2; ++c) {
+      wr_model_def d = load_case_def(cases[c]);
+      if (c == 1) {
+        d.initial.drift = 0;
+        d.ground.h = wr_default_motion_def();
+        d.ground.h.kind = WR_MOTION_SAMPLES;
+        snprintf(d.ground.h.path, sizeof d.ground.h.path, "cases/ground/elCentro.AT2");
+        d.ground.h.to_accel = d.units.g;
+        d.ground.h.scale = 2.0;
+      }
+      wr_motion_def gm;
+      double *buf = NULL;
+      wr_error e;
+      if (wr_motion_load(&d.ground.h, "ground.horizontal", &gm, &buf, &e) != WR_OK) continue;
+      for (int k = 0; k < (c ? 1 : 3); ++k) {
+        wr_rigid_def rd = wr_model_rigid_def(&d, kinds[c][k]);
+        rd.ground_h = &gm;
+        rd.theta0 = 0;
+        rd.duration = 12.0;
+        wr_table t;
+        wr_status st = wr_rigid_run(&rd, &t, &e);
+        int cE = wr_table_col(&t, "energy"), cI = wr_table_col(&t, "e_impact"), cC = wr_table_col(&t, "e_cont"),
+            cW = wr_table_col(&t, "w_input");
+        double worst = 0, wmax = 0, impacts = 0;
+        for (size_t i = 0; cW >= 0 && i < t.nrows; ++i) {
+          double b = wr_table_at(&t, i, cE) + wr_table_at(&t, i, cI) + wr_table_at(&t, i, cC) -
+                     wr_table_at(&t, i, cW) - wr_table_at(&t, 0, cE);
+          worst = fmax(worst, fabs(b));
+          wmax = fmax(wmax, fabs(wr_table_at(&t, i, cW)));
+          impacts = wr_table_at(&t, i, cI);
+        }
+        printf("     %s under El Centro%s: %s, input work up to %.4g kip in, impacts lost %.4g, balance %.2e of it\n",
+               names[c][k], c ? " x 2" : "", wr_status_name(st), wmax, impacts, wmax > 0 ? worst / wmax : NAN);
+        char what[200];
+        snprintf(what, sizeof what, "%s under a record: E + e_impact + e_cont - w_input = E(0) to 1e-4 of the input work",
+                 names[c][k]);
+        CHECK_TRUE((st == WR_OK || st == WR_OVERTURNED) && cW >= 0 && wmax > 0 && impacts > 0 && worst < 1e-4 * wmax, what);
+        wr_table_free(&t);
+      }
+      free(buf);
+    }
   }
   /* ---- the rigid limit under pulses: on a 100x stiffer pad (ALPHA 0) the
    * Winkler peaks are the SRM's once the SRM is given the Winkler model's own
