@@ -65,6 +65,16 @@ static inline wr_model_def load_case_def(const char *path) {
 }
 #include "winkrock/rigid.h"
 
+/* d upright at rest under the PEER record at `path` (g), scaled */
+static inline void set_record(wr_model_def *d, const char *path, double scale) {
+  d->initial.drift = 0;
+  d->ground.h = wr_default_motion_def();
+  d->ground.h.kind = WR_MOTION_SAMPLES;
+  snprintf(d->ground.h.path, sizeof d->ground.h.path, "%s", path);
+  d->ground.h.to_accel = d->units.g;
+  d->ground.h.scale = scale;
+}
+
 /* max |theta| / alpha of Housner's SRM (upright at rest) under the model's
  * horizontal ground motion, its samples loaded from its file */
 static inline double srm_ground_peak(const wr_model_def *d, double duration) {

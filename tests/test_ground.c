@@ -572,14 +572,7 @@ int main(void) {
     const char *names[2][3] = {{"SRM", "linear SRM", "MFRM"}, {"SRM-CR"}};
     for (int c = 0; c < 2; ++c) {
       wr_model_def d = load_case_def(cases[c]);
-      if (c == 1) {
-        d.initial.drift = 0;
-        d.ground.h = wr_default_motion_def();
-        d.ground.h.kind = WR_MOTION_SAMPLES;
-        snprintf(d.ground.h.path, sizeof d.ground.h.path, "cases/ground/elCentro.AT2");
-        d.ground.h.to_accel = d.units.g;
-        d.ground.h.scale = 2.0;
-      }
+      if (c == 1) set_record(&d, "cases/ground/elCentro.AT2", 2.0);
       wr_motion_def gm;
       double *buf = NULL;
       wr_error e;

@@ -334,13 +334,8 @@ int main(int argc, char **argv) {
   /* a row is the case's own run: El Centro x 1.5 on the SRM */
   {
     wr_model_def d = load_case_def("cases/system1_free_3pct.yaml");
-    d.initial.drift = 0;
+    set_record(&d, "cases/ground/elCentro.AT2", 1.5);
     d.solver.duration = 3;
-    d.ground.h = wr_default_motion_def();
-    d.ground.h.kind = WR_MOTION_SAMPLES;
-    snprintf(d.ground.h.path, sizeof d.ground.h.path, "cases/ground/elCentro.AT2");
-    d.ground.h.to_accel = d.units.g;
-    d.ground.h.scale = 1.5;
     double direct = srm_ground_peak(&d, 3.0);
     double got = NAN;
     for (int i = 0; i < n1; ++i)
