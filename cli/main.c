@@ -463,12 +463,17 @@ static int run_winkler(const wr_model_def *d, wr_result *r, wr_status *st, wr_er
   return 0;
 }
 
-/* r_PT of the Winkler model at the initial drift (static, jack-held) */
+/* the drift r_PT is read at when a run starts upright (under a ground motion):
+ * 1%, the smallest release drift of the thesis's controlled-rocking tests */
+#define RPT_REST_DRIFT 0.01
+
+/* r_PT of the Winkler model at the initial drift (static, jack-held), or at
+ * RPT_REST_DRIFT for a run from the upright rest (r_PT is 0/0 at theta = 0) */
 static double winkler_static_rpt(const wr_model_def *d) {
   wr_model *m;
   wr_error err;
-  double rpt = NAN, th = d->initial.drift;
-  if (d->n_tendons == 0 || th == 0 || wr_model_create(d, &m, &err) != WR_OK) return NAN;
+  double rpt = NAN, th = d->initial.drift != 0 ? d->initial.drift : RPT_REST_DRIFT;
+  if (d->n_tendons == 0 || wr_model_create(d, &m, &err) != WR_OK) return NAN;
   wr_table t;
   if (wr_model_pushover(m, &th, 1, &t, &err) == WR_OK && t.nrows == 1)
     rpt = wr_table_at(&t, 0, wr_table_col(&t, "r_pt"));
@@ -695,7 +700,10 @@ static int cmd_compare(int argc, char **argv) {
   if (cr) {
     printf("\nWinkler model vs SRM-CR (nonlinear Eq A-2, COR %.4f), SRM-CR with r_PT = %.4f (Eq 4-16/4-17; %s)\n"
            "and SRM-CR with the simplified COR (Fig 4-23); strand k = %.4g %s/%s, F_PT = %.4g %s\n",
-           cor, rpt_used, d->r_pt > 0 ? "from the case" : "the Winkler model's static value at the release drift",
+           cor, rpt_used,
+           d->r_pt > 0 ? "from the case"
+           : d->initial.drift != 0 ? "the Winkler model's static value at the release drift"
+                                   : "the Winkler model's static value at 1% drift: the run starts upright",
            r1.k_pt, d->units.force, d->units.length, r1.f_pt, d->units.force);
     printf("linear closed form: T/4 by Eq 4-15 for the SRM-CR peak\n\n");
   } else {

@@ -17,11 +17,14 @@
  *    angle alpha and it comes back (the non-monotonic overturning spectrum of
  *    Zhang & Makris 2001, here on the Winkler model). */
 #include <math.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "check.h"
+#include "winkrock/record.h"
 #include "winkrock/series.h"
 #include "common.h"
 #include "winkrock/ground.h"
@@ -603,6 +606,61 @@ int main(void) {
         wr_table_free(&t);
       }
       free(buf);
+    }
+  }
+  /* ---- compare of a controlled-rocking case from rest under a record: the
+   * SRM-CR with r_PT takes the Winkler model's static r_PT at 1% drift (at
+   * theta = 0 it is 0/0), the pushover's value, and writes its series ---- */
+  {
+    char dir[] = "/tmp/wr_test_ground_cmp_XXXXXX";
+    if (mkdtemp(dir) && getenv("WR_CLI")) {
+      static char text[9000];
+      FILE *cf = fopen("cases/system1_cr_5p5kip_3pct.yaml", "r");
+      size_t hn = cf ? fread(text, 1, sizeof text - 300, cf) : 0;
+      if (cf) fclose(cf);
+      text[hn] = 0;
+      char *dr = strstr(text, "drift: 0.0300");
+      if (dr) memcpy(dr, "drift: 0.0000", 13);
+      char cwd[600], cpath[800], cmd[2600], out[900];
+      if (!getcwd(cwd, sizeof cwd)) cwd[0] = 0;
+      snprintf(text + strlen(text), sizeof text - strlen(text),
+               "ground:\n  horizontal:\n    record: %s/cases/ground/elCentro.AT2\n    scale: 2.0\n", cwd);
+      snprintf(cpath, sizeof cpath, "%s/cr_ec.yaml", dir);
+      FILE *f = fopen(cpath, "w");
+      if (f) fputs(text, f), fclose(f);
+      snprintf(out, sizeof out, "%s/out", dir);
+      snprintf(cmd, sizeof cmd, "'%s' compare '%s' --duration 3 --springs 16 --out '%s' > '%s/log' 2>&1", getenv("WR_CLI"),
+               cpath, out, dir);
+      int rc = system(cmd);
+      char lp[1200], line[600];
+      snprintf(lp, sizeof lp, "%s/log", dir);
+      double used = NAN;
+      FILE *lf = fopen(lp, "r");
+      while (lf && fgets(line, sizeof line, lf)) {
+        char *q = strstr(line, "with r_PT = ");
+        if (q) used = strtod(q + 12, NULL);
+      }
+      if (lf) fclose(lf);
+      wr_model_def d = load_case_def("cases/system1_cr_5p5kip_3pct.yaml");
+      d.pad.n_springs = 16;
+      wr_model *m;
+      wr_error e;
+      wr_table t;
+      double th = 0.01, want = NAN;
+      if (wr_model_create(&d, &m, &e) == WR_OK) {
+        if (wr_model_pushover(m, &th, 1, &t, &e) == WR_OK) want = wr_table_at(&t, 0, wr_table_col(&t, "r_pt")), wr_table_free(&t);
+        wr_model_destroy(m);
+      }
+      snprintf(lp, sizeof lp, "%s/srm-cr-rpt_series.csv", out);
+      wr_table rs;
+      size_t rows = 0;
+      if (wr_csv_read_table(lp, &rs, &e) == WR_OK) rows = rs.nrows, wr_table_free(&rs);
+      printf("     compare from rest under El Centro x 2: exit %d, r_PT used %.4f (pushover at 1%%: %.4f), "
+             "srm-cr-rpt rows %zu\n", WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, used, want, rows);
+      CHECK_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0 && rows > 100 && fabs(used - want) < 1e-4,
+                 "compare from rest: the SRM-CR with r_PT runs on the Winkler model's static r_PT at 1% drift");
+      snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+      if (system(cmd) != 0) printf("     (could not remove %s)\n", dir);
     }
   }
   /* ---- the rigid limit under pulses: on a 100x stiffer pad (ALPHA 0) the
