@@ -810,7 +810,12 @@ wr_status wr_rigid_run(const wr_rigid_def *def, wr_table *out, wr_error *err) {
       if (st != WR_OK) goto cleanup;
       if (fabs(Y[IY_TH]) < def->stop_below) {
         if (!driven) goto cleanup;
-        resting = 1; /* settled: on its base again, waiting for the ground */
+        /* settled: on its base again, waiting for the ground.  What energy it
+         * still has (the strand's F_PT b |theta| is first order in theta) goes
+         * the way of the impacts it would make settling (infinitely many, in a
+         * finite time), so the balance stays closed */
+        sim.e_impact += energy(&sim, Y[IY_TH], Y[IY_W]);
+        resting = 1;
         if (skip_outputs(&k, &tout, dt, T, tnow)) goto cleanup;
         continue;
       }

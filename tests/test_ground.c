@@ -9,7 +9,7 @@
  *    instant a_h = g tan(alpha);
  *  - the linearised SRM under a one-sine pulse against its closed form;
  *  - energy: the rigid models' balance with their input work under El Centro
- *    (E + e_impact + e_cont - w_input = E(0), 1e-4);
+ *    (E + e_impact + e_cont - w_input = E(0), 1e-6);
  *  - energy: on El Centro the balance with the input work closes to 1e-3 of
  *    the input work; the same samples given as a CSV give the same run;
  *  - overturning: a one-sine pulse of 3 g tan(alpha) at 2 Hz overturns System 1
@@ -566,8 +566,9 @@ int main(void) {
     if (system(cmd) != 0) printf("     (could not remove %s)\n", dir);
   }
   /* ---- the rigid models' energy balance under a record: E + e_impact +
-   * e_cont - w_input = E(0) (the work of the ground's inertial loads), to 1e-4
-   * of the input work, for the SRM, its linearised form, the MFRM (El
+   * e_cont - w_input = E(0) (the work of the ground's inertial loads), to 1e-6
+   * of the input work (a block that settles gives what it still has to its
+   * impacts), for the SRM, its linearised form, the MFRM (El
    * Centro) and the SRM-CR (System 1 with 5.5 kip, El Centro x 2) ---- */
   {
     const char *cases[2] = {"cases/system1_elcentro.yaml", "cases/system1_cr_5p5kip_3pct.yaml"};
@@ -600,9 +601,9 @@ int main(void) {
         printf("     %s under El Centro%s: %s, input work up to %.4g kip in, impacts lost %.4g, balance %.2e of it\n",
                names[c][k], c ? " x 2" : "", wr_status_name(st), wmax, impacts, wmax > 0 ? worst / wmax : NAN);
         char what[200];
-        snprintf(what, sizeof what, "%s under a record: E + e_impact + e_cont - w_input = E(0) to 1e-4 of the input work",
+        snprintf(what, sizeof what, "%s under a record: E + e_impact + e_cont - w_input = E(0) to 1e-6 of the input work",
                  names[c][k]);
-        CHECK_TRUE((st == WR_OK || st == WR_OVERTURNED) && cW >= 0 && wmax > 0 && impacts > 0 && worst < 1e-4 * wmax, what);
+        CHECK_TRUE((st == WR_OK || st == WR_OVERTURNED) && cW >= 0 && wmax > 0 && impacts > 0 && worst < 1e-6 * wmax, what);
         wr_table_free(&t);
       }
       free(buf);
