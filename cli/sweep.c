@@ -151,23 +151,10 @@ static int check_value(const sw_spec *sp, int param, const char *name, double v,
   wr_model_def d = sp->c.model;
   wr_error err;
   memset(&err, 0, sizeof err);
-  wr_status st = WR_OK;
-  if (param == SW_VAR_PULSE_FR || param == SW_VAR_PULSE_AR) {
-    if (!(v > 0)) st = wr_error_set(&err, WR_ERR_INPUT, name, NAN, "a pulse's ratio must be > 0");
-    winkler = 0;
-  } else if (param == SW_VAR_DRIFT) {
-    d.initial.drift = v;
-  } else {
-    wr_fit_extra x;
-    memset(&x, 0, sizeof x);
-    st = wr_param_set(&d, &x, (wr_param_id)param, v, &err);
-  }
-  if (st == WR_OK && winkler) {
-    d.solver.duration = 1e-3;
-    wr_model *m;
-    st = wr_model_create(&d, &m, &err);
-    if (st == WR_OK) wr_model_destroy(m);
-  }
+  wr_status st = sw_set_param(&d, param, v, &err);
+  /* (a pulse ratio does not change the definition) */
+  int pulse = param == SW_VAR_PULSE_FR || param == SW_VAR_PULSE_AR;
+  if (st == WR_OK && winkler && !pulse) st = sw_try_model(d, &err);
   if (st != WR_OK) {
     char field[96], msg[700];
     snprintf(field, sizeof field, "vary.%s", name);
@@ -571,20 +558,8 @@ int sw_spec_load(const char *spec, sw_spec *sp) {
     wr_model_def d = sp->c.model;
     wr_error e2;
     memset(&e2, 0, sizeof e2);
-    wr_status st = WR_OK;
-    const double *v = &pts[(corner ? npts - 1 : 0) * sp->nvary];
-    for (int q = 0; q < sp->nvary && st == WR_OK; ++q) {
-      if (sp->vparam[q] == SW_VAR_DRIFT) {
-        d.initial.drift = v[q];
-      } else if (sp->vparam[q] >= 0) {
-        wr_fit_extra x;
-        memset(&x, 0, sizeof x);
-        st = wr_param_set(&d, &x, (wr_param_id)sp->vparam[q], v[q], &e2);
-      }
-    }
-    wr_model *mm;
-    d.solver.duration = 1e-3;
-    if (st == WR_OK && (st = wr_model_create(&d, &mm, &e2)) == WR_OK) wr_model_destroy(mm);
+    wr_status st = sw_set_point(sp, &d, &pts[(corner ? npts - 1 : 0) * sp->nvary], &e2);
+    if (st == WR_OK) st = sw_try_model(d, &e2);
     if (st != WR_OK) {
       char msg[700];
       snprintf(msg, sizeof msg, "the %s point of vary together is refused by the case: %s", corner ? "last" : "first",
@@ -696,7 +671,7 @@ static unsigned long long spec_key(const sw_spec *sp) {
   return h;
 }
 
-int sw_resume_table(sw_spec *sp, const char *table, const char *header, int resume, FILE **tf, int *skipped) {
+static int resume_table(sw_spec *sp, const char *table, const char *header, int resume, FILE **tf, int *skipped) {
   *tf = NULL;
   *skipped = 0;
   char keypath[1300], keytext[40];
@@ -765,10 +740,64 @@ int sw_resume_table(sw_spec *sp, const char *table, const char *header, int resu
   return EXIT_OK;
 }
 
+int sw_open_table(sw_spec *sp, const char *out, const char *spec, int resume, char *table, size_t n, FILE **tf,
+                  int **todo, int *m, int *skipped) {
+  *tf = NULL, *todo = NULL, *m = 0, *skipped = 0;
+  int rc = cli_out_begin(out, spec);
+  if (rc) return rc;
+  if (sp->series_dir[0] && cli_mkdirs(sp->series_dir) != 0) {
+    fprintf(stderr, "winkrock: error: cannot create %s\n", sp->series_dir);
+    return EXIT_IO;
+  }
+  char header[SW_ROW];
+  snprintf(table, n, "%s/runs.csv", out);
+  sw_header(sp, header, sizeof header);
+  rc = resume_table(sp, table, header, resume, tf, skipped);
+  if (rc) return rc;
+  *todo = malloc((size_t)(sp->nruns ? sp->nruns : 1) * sizeof **todo);
+  if (!*todo) {
+    fclose(*tf);
+    *tf = NULL;
+    return EXIT_SOLVER;
+  }
+  for (int q = 0; q < sp->nruns; ++q)
+    if (!sp->runs[q].skip) (*todo)[(*m)++] = q;
+  return EXIT_OK;
+}
+
+void sw_take_row(sw_tally *t, FILE *table, const char *row) {
+  if (strstr(row, ",WR_INTERRUPTED,")) {
+    t->interrupted++;
+  } else if (!t->write_failed) {
+    if (fputs(row, table) < 0 || fflush(table) != 0) {
+      t->write_failed = errno ? errno : EIO;
+    } else {
+      t->done++;
+      t->failed += strstr(row, ",WR_ERR_") != NULL;
+    }
+  }
+}
+
+int sw_finish(sw_tally *t, FILE *table, const char *path, int m, int unfinished) {
+  if (table && fclose(table) != 0 && !t->write_failed) t->write_failed = errno ? errno : EIO;
+  printf("sweep: %d runs done (%d failed: their rows say why); wrote %s\n", t->done, t->failed, path);
+  if (t->write_failed) {
+    fprintf(stderr, "winkrock: error: writing %s failed (%s): the sweep stopped after %d runs; --resume (after "
+                    "freeing space) runs the rest\n", path, strerror(t->write_failed), t->done);
+    return EXIT_IO;
+  }
+  if (unfinished || t->interrupted) {
+    fprintf(stderr, "winkrock: sweep interrupted: %d of %d runs in %s (%d stopped in flight, not written); "
+                    "--resume runs the rest\n", t->done, m, path, t->interrupted);
+    return EXIT_INTERRUPTED;
+  }
+  return EXIT_OK;
+}
+
 typedef struct sw_ctx {
   const sw_spec *sp;
   const int *todo;
-  int done, failed, interrupted, write_failed; /* under the pool's lock, with the table */
+  sw_tally tally; /* under the pool's lock, with the table */
   FILE *table;
 } sw_ctx;
 
@@ -778,20 +807,9 @@ static void run_task(void *ctx, int k, cli_pool *p) {
   /* SIGINT/SIGTERM: no new run; a run it stopped is not a row (--resume redoes it) */
   if (wr_interrupt_requested()) return;
   sw_run_row(c->sp, &c->sp->runs[c->todo[k]], row, sizeof row);
-  int stopped = strstr(row, ",WR_INTERRUPTED,") != NULL;
   cli_pool_lock(p);
-  if (stopped) {
-    c->interrupted++;
-  } else if (!c->write_failed) {
-    /* a crash loses the runs in flight only; a failed write stops the sweep */
-    if (fputs(row, c->table) < 0 || fflush(c->table) != 0) {
-      c->write_failed = errno ? errno : EIO;
-      wr_request_interrupt(); /* no new run starts */
-    } else {
-      c->done++;
-      c->failed += strstr(row, ",WR_ERR_") != NULL;
-    }
-  }
+  sw_take_row(&c->tally, c->table, row);
+  if (c->tally.write_failed) wr_request_interrupt(); /* a failed write stops the sweep: no new run starts */
   cli_pool_unlock(p);
 }
 
@@ -830,44 +848,19 @@ int cli_sweep(int argc, char **argv) {
     return rc;
   }
 #endif
-  rc = cli_out_begin(out, spec);
-  if (!rc && keep && cli_mkdirs(sp.series_dir) != 0) {
-    fprintf(stderr, "winkrock: error: cannot create %s\n", sp.series_dir);
-    rc = EXIT_IO;
-  }
+  char table[1200];
+  FILE *tf;
+  int *todo, m, skipped;
+  rc = sw_open_table(&sp, out, spec, resume, table, sizeof table, &tf, &todo, &m, &skipped);
   if (rc) {
     sw_spec_free(&sp);
     return rc;
-  }
-  char table[1200], header[SW_ROW];
-  snprintf(table, sizeof table, "%s/runs.csv", out);
-  sw_header(&sp, header, sizeof header);
-  FILE *tf = NULL;
-  int skipped = 0;
-  rc = sw_resume_table(&sp, table, header, resume, &tf, &skipped);
-  int *todo = rc ? NULL : malloc((size_t)(sp.nruns ? sp.nruns : 1) * sizeof *todo), m = 0;
-  for (int q = 0; todo && q < sp.nruns; ++q)
-    if (!sp.runs[q].skip) todo[m++] = q;
-  if (!todo) {
-    if (tf) fclose(tf);
-    sw_spec_free(&sp);
-    return rc ? rc : EXIT_SOLVER;
   }
   printf("sweep: %s: %d runs (%d models, %d records; %d already in %s), %d threads\n", spec, sp.nruns, sp.nmodels,
          sp.nrec, skipped, table, jobs);
   sw_ctx cx = {.sp = &sp, .todo = todo, .table = tf};
   cli_parallel(m, jobs, run_task, &cx);
-  if (fclose(tf) != 0 && !cx.write_failed) cx.write_failed = errno ? errno : EIO;
-  printf("sweep: %d runs done (%d failed: their rows say why); wrote %s\n", cx.done, cx.failed, table);
-  if (cx.write_failed) {
-    fprintf(stderr, "winkrock: error: writing %s failed (%s): the sweep stopped after %d runs; --resume (after "
-                    "freeing space) runs the rest\n", table, strerror(cx.write_failed), cx.done);
-    rc = EXIT_IO;
-  } else if (wr_interrupt_requested() || cx.interrupted) {
-    fprintf(stderr, "winkrock: sweep interrupted: %d of %d runs in %s (%d stopped in flight, not written); "
-                    "--resume runs the rest\n", cx.done, m, table, cx.interrupted);
-    rc = EXIT_INTERRUPTED;
-  }
+  rc = sw_finish(&cx.tally, tf, table, m, wr_interrupt_requested());
   free(todo);
   sw_spec_free(&sp);
   return rc; /* main closes the output folder */

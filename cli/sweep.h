@@ -78,15 +78,37 @@ int sw_spec_load(const char *path, sw_spec *sp);
 void sw_spec_free(sw_spec *sp);
 /* runs.csv's header line (with its newline) */
 void sw_header(const sw_spec *sp, char *buf, size_t n);
+/* one varied value into d: a parameter as `fit` sets it, initial.drift
+ * directly; a pulse ratio belongs to the run, not to d (only checked > 0) */
+wr_status sw_set_param(wr_model_def *d, int param, double v, wr_error *err);
+/* every varied value of a point (vals[k] for vparam[k]) into d, in the spec's order */
+wr_status sw_set_point(const sw_spec *sp, wr_model_def *d, const double *vals, wr_error *err);
+/* WR_OK when a Winkler model of d can be created (what the case refuses) */
+wr_status sw_try_model(wr_model_def d, wr_error *err);
 /* one run: its row of runs.csv (with its newline); thread-safe */
 void sw_run_row(const sw_spec *sp, const sw_run *r, char *row, size_t n);
 /* --resume: mark the runs whose ids are in the table at `path`; returns how many */
 int sw_mark_done(sw_spec *sp, const char *path);
 
-/* the table for writing: a fresh one with its header, or (resume) the
- * existing one checked against this header, a cut last line dropped, its
- * runs marked; EXIT_OK or the exit status after saying why */
-int sw_resume_table(sw_spec *sp, const char *table, const char *header, int resume, FILE **tf, int *skipped);
+/* The output folder opened (cli_out_begin, DIR/series for --keep-series)
+ * and DIR/runs.csv (`table`, n chars) for writing: a fresh one with its
+ * header, or (resume) the existing one checked against this spec, a cut last
+ * line dropped, its runs marked; the runs still to do in *todo (malloc'd, *m
+ * of them).  EXIT_OK or the exit status after saying why. */
+int sw_open_table(sw_spec *sp, const char *out, const char *spec, int resume, char *table, size_t n, FILE **tf,
+                  int **todo, int *m, int *skipped);
+
+/* what became of the finished runs (threads and MPI alike) */
+typedef struct sw_tally {
+  int done, failed, interrupted, write_failed;
+} sw_tally;
+/* a finished run's row into the table, flushed (a crash loses the runs in
+ * flight only): not written when a signal stopped its run (--resume redoes
+ * it), nor after a write failed */
+void sw_take_row(sw_tally *t, FILE *table, const char *row);
+/* the table closed and the end said: EXIT_OK, EXIT_IO (a write failed) or
+ * EXIT_INTERRUPTED (`unfinished`: runs not done) */
+int sw_finish(sw_tally *t, FILE *table, const char *path, int m, int unfinished);
 
 #ifdef WR_MPI
 /* under mpirun (more than one rank): rank 0 hands out the runs and writes the

@@ -15,7 +15,6 @@
  * SIGINT/SIGTERM (mpirun forwards them to the ranks): the master hands out no
  * new run and drops the rows of runs the signal stopped (not done: --resume
  * redoes them); exit 8 on every rank. */
-#include <errno.h>
 #include <mpi.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -39,28 +38,16 @@ int sw_mpi_size(void) {
 }
 
 static int master(sw_spec *sp, const char *out, int resume, const char *spec, int nranks) {
-  char table[1200], header[SW_ROW];
-  snprintf(table, sizeof table, "%s/runs.csv", out);
-  sw_header(sp, header, sizeof header);
-  int rc = cli_out_begin(out, spec);
-  if (rc == EXIT_OK && sp->series_dir[0] && cli_mkdirs(sp->series_dir) != 0) {
-    fprintf(stderr, "winkrock: error: cannot create %s\n", sp->series_dir);
-    rc = EXIT_IO;
-  }
-  FILE *tf = NULL;
-  int *todo = NULL, m = 0, skipped = 0;
-  if (rc == EXIT_OK) rc = sw_resume_table(sp, table, header, resume, &tf, &skipped);
-  if (rc == EXIT_OK) {
-    todo = malloc((size_t)(sp->nruns ? sp->nruns : 1) * sizeof *todo);
-    if (!todo) rc = EXIT_SOLVER;
-  }
-  for (int q = 0; todo && q < sp->nruns; ++q)
-    if (!sp->runs[q].skip) todo[m++] = q;
+  char table[1200];
+  FILE *tf;
+  int *todo, m, skipped;
+  int rc = sw_open_table(sp, out, spec, resume, table, sizeof table, &tf, &todo, &m, &skipped);
   if (rc == EXIT_OK)
     printf("sweep: %s: %d runs (%d already in %s) on %d MPI workers\n", spec, sp->nruns, skipped, table, nranks - 1);
   fflush(stdout);
   /* on a failure above the workers are still stopped, one by one as they ask */
-  int next = 0, active = nranks - 1, done = 0, failed = 0, interrupted = 0, write_failed = 0;
+  int next = 0, active = nranks - 1;
+  sw_tally tally = {0};
   double t0 = MPI_Wtime(), busy = 0; /* the master's own work per message (docs/sweep.md, Scale) */
   char *row = NULL;
   while (active > 0) {
@@ -78,40 +65,20 @@ static int master(sw_spec *sp, const char *out, int resume, const char *spec, in
     /* a worker whose run a signal stopped is retired: it would stop every
      * run it is given at once */
     int retire = len > 0 && strstr(row, ",WR_INTERRUPTED,") != NULL;
-    if (len > 0 && tf) {
-      if (retire) {
-        interrupted++;
-      } else if (!write_failed) {
-        if (fputs(row, tf) < 0 || fflush(tf) != 0) { /* a crash loses the runs in flight only */
-          write_failed = errno ? errno : EIO;
-        } else {
-          done++;
-          failed += strstr(row, ",WR_ERR_") != NULL;
-        }
-      }
-    }
-    int work = rc == EXIT_OK && !write_failed && !retire && next < m && !wr_interrupt_requested() ? todo[next++] : -1;
+    if (len > 0 && tf) sw_take_row(&tally, tf, row);
+    int work = rc == EXIT_OK && !tally.write_failed && !retire && next < m && !wr_interrupt_requested() ? todo[next++] : -1;
     MPI_Send(&work, 1, MPI_INT, ms.MPI_SOURCE, TAG_WORK, MPI_COMM_WORLD);
     busy += MPI_Wtime() - tb;
     if (work < 0) --active;
   }
   double span = MPI_Wtime() - t0;
   free(row);
-  if (tf && fclose(tf) != 0 && !write_failed) write_failed = errno ? errno : EIO;
-  if (write_failed && rc == EXIT_OK) {
-    fprintf(stderr, "winkrock: error: writing %s failed (%s): the sweep stopped after %d runs; --resume (after "
-                    "freeing space) runs the rest\n", table, strerror(write_failed), done);
-    rc = EXIT_IO;
-  }
   if (rc == EXIT_OK) {
-    printf("sweep: %d runs done (%d failed: their rows say why); wrote %s\n", done, failed, table);
     printf("sweep: master: %.3f s for %d runs, %.1f us of its own work per message (receive, write, send)\n", span,
-           done, done + nranks - 1 > 0 ? 1e6 * busy / (done + nranks - 1) : 0.0);
-    if (wr_interrupt_requested() || interrupted || next < m) {
-      fprintf(stderr, "winkrock: sweep interrupted: %d of %d runs in %s (%d stopped in flight, not written); "
-                      "--resume runs the rest\n", done, m, table, interrupted);
-      rc = EXIT_INTERRUPTED;
-    }
+           tally.done, tally.done + nranks - 1 > 0 ? 1e6 * busy / (tally.done + nranks - 1) : 0.0);
+    rc = sw_finish(&tally, tf, table, m, wr_interrupt_requested() || next < m);
+  } else if (tf) {
+    fclose(tf);
   }
   free(todo);
   return rc;

@@ -58,8 +58,43 @@ static double col_max_abs(const wr_table *t, const char *name) {
   return m;
 }
 
+wr_status sw_set_param(wr_model_def *d, int param, double v, wr_error *err) {
+  if (param == SW_VAR_PULSE_FR || param == SW_VAR_PULSE_AR)
+    return v > 0 ? WR_OK : wr_error_set(err, WR_ERR_INPUT, "pulse", NAN, "a pulse's ratio must be > 0");
+  if (param == SW_VAR_DRIFT) {
+    d->initial.drift = v;
+    return WR_OK;
+  }
+  wr_fit_extra x;
+  memset(&x, 0, sizeof x);
+  return wr_param_set(d, &x, (wr_param_id)param, v, err);
+}
+
+wr_status sw_set_point(const sw_spec *sp, wr_model_def *d, const double *vals, wr_error *err) {
+  wr_status st = WR_OK;
+  for (int k = 0; k < sp->nvary && st == WR_OK; ++k) st = sw_set_param(d, sp->vparam[k], vals[k], err);
+  return st;
+}
+
+wr_status sw_try_model(wr_model_def d, wr_error *err) {
+  d.solver.duration = 1e-3;
+  wr_model *m;
+  wr_status st = wr_model_create(&d, &m, err);
+  if (st == WR_OK) wr_model_destroy(m);
+  return st;
+}
+
+/* the value of a varied parameter in run r (NaN when it is not varied) */
+static double varied(const sw_spec *sp, const sw_run *r, int param) {
+  for (int k = 0; k < sp->nvary; ++k)
+    if (sp->vparam[k] == param) return r->val[k];
+  return NAN;
+}
+
 /* the metrics of a finished (or stopped) run's series */
-static void series_metrics(const wr_model_def *d, const wr_table *t, int winkler, double alpha, double *m) {
+static void series_metrics(const wr_model_def *d, const wr_table *t, int winkler, const wr_rigid_props *rp,
+                           double *m) {
+  double alpha = rp->alpha;
   int ct = wr_table_col(t, "theta");
   if (ct < 0 || t->nrows == 0) return;
   size_t ipk = 0;
@@ -102,13 +137,12 @@ static void series_metrics(const wr_model_def *d, const wr_table *t, int winkler
   }
   wr_series_summary s;
   wr_error e2;
-  wr_rigid_props p = wr_body_rigid_props(&d->body, d->units.g);
   /* impacts are read where the body rocks: half cycles above 1% of the
    * largest rotation short of overturning (at most alpha) and above 0.1% of
    * the slenderness (below that the motion is the pad's compliance, and a COR
    * of it means nothing) */
   double floor = 0.01 * fmax(fmin(fmax(pk, fabs(d->initial.drift)), alpha), 0.1 * alpha);
-  if (cli_impacts(t, d, p.I_o, floor, &s, &e2) == WR_OK) {
+  if (cli_impacts(t, d, rp->I_o, floor, &s, &e2) == WR_OK) {
     double sum = 0;
     int n = 0;
     for (size_t i = 0; i < s.n_impacts; ++i)
@@ -135,24 +169,11 @@ void sw_run_row(const sw_spec *sp, const sw_run *r, char *row, size_t n) {
   wr_model_def d = sp->c.model;
   wr_error err;
   memset(&err, 0, sizeof err);
-  wr_status st = WR_OK;
+  wr_status st = sw_set_point(sp, &d, r->val, &err);
+  /* the body as varied: p and alpha of its rigid properties */
   wr_rigid_props rp = wr_body_rigid_props(&d.body, d.units.g);
-  double fr = NAN, ar = NAN;
-  for (int k = 0; k < sp->nvary && st == WR_OK; ++k) {
-    if (sp->vparam[k] == SW_VAR_PULSE_FR) {
-      fr = r->val[k];
-    } else if (sp->vparam[k] == SW_VAR_PULSE_AR) {
-      ar = r->val[k];
-    } else if (sp->vparam[k] == SW_VAR_DRIFT) {
-      d.initial.drift = r->val[k];
-    } else {
-      wr_fit_extra x;
-      memset(&x, 0, sizeof x);
-      st = wr_param_set(&d, &x, (wr_param_id)sp->vparam[k], r->val[k], &err);
-    }
-  }
-  int varies_drift = 0;
-  for (int k = 0; k < sp->nvary; ++k) varies_drift |= sp->vparam[k] == SW_VAR_DRIFT;
+  double fr = varied(sp, r, SW_VAR_PULSE_FR), ar = varied(sp, r, SW_VAR_PULSE_AR);
+  int varies_drift = isfinite(varied(sp, r, SW_VAR_DRIFT));
   if (isfinite(sp->duration)) d.solver.duration = sp->duration;
   if (isfinite(sp->output_rate)) d.solver.output_rate = sp->output_rate;
   const sw_record *rec = r->rec >= 0 && !sp->pulse ? &sp->recs[r->rec] : NULL;
@@ -175,9 +196,7 @@ void sw_run_row(const sw_spec *sp, const sw_run *r, char *row, size_t n) {
     }
   }
   if (sp->pulse) {
-    /* a cell of the pulse grid, as `winkrock spectrum` makes it (from the
-     * body as varied: p and alpha of its rigid properties) */
-    rp = wr_body_rigid_props(&d.body, d.units.g);
+    /* a cell of the pulse grid, as `winkrock spectrum` makes it */
     d.initial.drift = 0.0;
     d.ground.h = sp->pulse_def;
     d.ground.h.amplitude = ar * d.units.g * tan(rp.alpha);
@@ -186,7 +205,6 @@ void sw_run_row(const sw_spec *sp, const sw_run *r, char *row, size_t n) {
     if (!isfinite(sp->duration))
       d.solver.duration = wr_motion_end(&d.ground.h) + 3.0;
   }
-  rp = wr_body_rigid_props(&d.body, d.units.g);
   double m[SW_M_COUNT];
   for (int k = 0; k < SW_M_COUNT; ++k) m[k] = NAN;
   struct timespec t0, t1;
@@ -198,7 +216,7 @@ void sw_run_row(const sw_spec *sp, const sw_run *r, char *row, size_t n) {
     if (st == WR_OK) {
       wr_result res;
       st = wr_model_run(mod, &res, &err);
-      series_metrics(&d, &res.series, 1, rp.alpha, m);
+      series_metrics(&d, &res.series, 1, &rp, m);
       keep_series(sp, r, &res.series);
       m[SW_M_STEPS] = (double)res.stats.steps;
       m[SW_M_BALANCE] = res.stats.max_balance_error;
@@ -218,7 +236,7 @@ void sw_run_row(const sw_spec *sp, const sw_run *r, char *row, size_t n) {
     }
     wr_table t;
     st = wr_rigid_run(&rd, &t, &err);
-    series_metrics(&d, &t, 0, rp.alpha, m);
+    series_metrics(&d, &t, 0, &rp, m);
     keep_series(sp, r, &t);
     /* an impact before overturning: energy lost at one, or theta through
      * zero (the rigid model's impact rows sit at theta = 0; a COR of 1 loses

@@ -10,21 +10,14 @@ cd "$(dirname "$0")/.."
 out="${1:-out/sweep-bench}"
 mkdir -p "$out"
 root="$PWD"
-# rigid runs (milliseconds each) and Winkler runs (about a second each)
-cat > "$out/rigid.yaml" <<SPEC
-case: $root/cases/system1_free_3pct.yaml
-models: [srm, srm-linear, mfrm]
-records: [$root/cases/ground/elCentro.AT2, $root/cases/ground/ARL360.at2]
-scales: 0.2:4:100
-duration: 20
-SPEC
-cat > "$out/winkler.yaml" <<SPEC
-case: $root/cases/system1_free_3pct.yaml
-models: [winkler]
-records: [$root/cases/ground/elCentro.AT2, $root/cases/ground/ARL360.at2]
-scales: 0.5:2:6
-duration: 8
-SPEC
+# rigid runs (milliseconds each) and Winkler runs (about a second each), under
+# the two bundled records: record_spec FILE MODELS SCALES DURATION
+record_spec() {
+  printf 'case: %s/cases/system1_free_3pct.yaml\nmodels: [%s]\nrecords: [%s/cases/ground/elCentro.AT2, %s/cases/ground/ARL360.at2]\nscales: %s\nduration: %s\n' \
+    "$root" "$2" "$root" "$root" "$3" "$4" > "$1"
+}
+record_spec "$out/rigid.yaml" "srm, srm-linear, mfrm" 0.2:4:100 20
+record_spec "$out/winkler.yaml" winkler 0.5:2:6 8
 # 2000 runs of almost nothing: the cost of handing a run out
 cat > "$out/trivial.yaml" <<SPEC
 case: $root/cases/system1_free_3pct.yaml
