@@ -23,6 +23,7 @@
  * row with its status and message.  SIGINT/SIGTERM: no new run starts, the
  * runs it stops in flight are not rows (exit 8); --resume runs them and the
  * rest. */
+#include <dirent.h>
 #include <errno.h>
 #include <glob.h>
 #include <math.h>
@@ -671,7 +672,8 @@ static unsigned long long spec_key(const sw_spec *sp) {
   return h;
 }
 
-static int resume_table(sw_spec *sp, const char *table, const char *header, int resume, FILE **tf, int *skipped) {
+static int resume_table(sw_spec *sp, const char *table, const char *header, int resume, FILE **tf, int *skipped,
+                        int *fresh) {
   *tf = NULL;
   *skipped = 0;
   char keypath[1300], keytext[40];
@@ -724,6 +726,7 @@ static int resume_table(sw_spec *sp, const char *table, const char *header, int 
       return EXIT_IO;
     }
   }
+  *fresh = !old;
   *tf = fopen(table, old ? "a" : "w");
   if (!*tf) {
     fprintf(stderr, "winkrock: error: cannot write %s: %s\n", table, strerror(errno));
@@ -752,8 +755,23 @@ int sw_open_table(sw_spec *sp, const char *out, const char *spec, int resume, ch
   char header[SW_ROW];
   snprintf(table, n, "%s/runs.csv", out);
   sw_header(sp, header, sizeof header);
-  rc = resume_table(sp, table, header, resume, tf, skipped);
+  int fresh = 0;
+  rc = resume_table(sp, table, header, resume, tf, skipped, &fresh);
   if (rc) return rc;
+  /* a fresh table: the series an earlier sweep kept here are not this one's
+   * (the same id can come from another case file) */
+  char sdir[1300];
+  snprintf(sdir, sizeof sdir, "%.1200s/series", out);
+  DIR *dp = fresh ? opendir(sdir) : NULL;
+  for (struct dirent *de; dp && (de = readdir(dp)) != NULL;) {
+    size_t l = strlen(de->d_name);
+    if (l == 20 && !strcmp(de->d_name + 16, ".csv") && strspn(de->d_name, "0123456789abcdef") == 16) {
+      char p[1600];
+      snprintf(p, sizeof p, "%s/%s", sdir, de->d_name);
+      unlink(p);
+    }
+  }
+  if (dp) closedir(dp);
   *todo = malloc((size_t)(sp->nruns ? sp->nruns : 1) * sizeof **todo);
   if (!*todo) {
     fclose(*tf);

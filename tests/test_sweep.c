@@ -1,9 +1,21 @@
-/* winkrock sweep (issue 15, first part; docs/sweep.md), through the CLI.
- * Independent answers: the same spec on 1 and 2 threads gives the same table
- * (sorted by id, wall time aside); a sweep cut short and resumed gives the same
- * rows, none twice, none missing (also after a SIGTERM); a run whose record is malformed is a row with
- * its status while the rest complete; bad specs fail before any run, naming the
- * field; each row equals the case's own run of that record and scale.
+/* winkrock sweep (issue 15; docs/sweep.md), through the CLI.
+ * Independent answers (closed forms, counting):
+ *  - the SRM released from a varied drift: its peak is the release and its
+ *    mean COR Housner's (1 - (M R^2/I_o)(1 - cos 2 alpha))^2 (Eq 2-15 form);
+ *    released past alpha it overturns without an impact;
+ *  - a pulse grid: no SRM cell below a_p = g tan(alpha) rocks (Housner's
+ *    initiation condition);
+ *  - Latin-hypercube samples: one point in each of N equal strata of each
+ *    range (linear or in log), by counting;
+ *  - file and row counts: a resumed table holds every id once; a fresh sweep
+ *    leaves no earlier sweep's series; bad specs fail before any run, naming
+ *    the field.
+ * Consistency checks (the same code reached two ways: plumbing, not physics):
+ * 1 and 2 threads (and MPI ranks) give the same table; a table cut short, or
+ * stopped by SIGTERM, and resumed equals the table never stopped; a row equals
+ * the case's own run of that record and scale, or of a varied grid point; a
+ * pulse grid's cells equal `winkrock spectrum`'s; a kept series' peak is its
+ * row's.
  * With --mpi (ctest's sweep_mpi, in a -DWR_MPI=ON build, WR_MPIRUN set):
  * `mpirun -np 3 --oversubscribe` (a master and two workers on the loopback)
  * gives the same table as --jobs 1 and --jobs 2, a malformed record's runs as
@@ -517,6 +529,22 @@ int main(int argc, char **argv) {
                "sweep pulse grid: the 6 cells it shares with `winkrock spectrum` are equal (peak, overturned)");
     CHECK_TRUE(below == 8 && below_rock == 0, "sweep pulse grid: no SRM cell below a_p = g tan(alpha) rocks");
     CHECK_TRUE(series_ok == 16, "sweep --keep-series: each run's series is DIR/series/ID.csv, its peak the row's");
+    /* a fresh sweep into the same folder: the earlier sweep's series are gone */
+    snprintf(text, sizeof text,
+             "case: %s/cases/system1_free_3pct.yaml\nmodels: [srm]\n"
+             "vary:\n  pulse.freq_ratio: [1, 4]\n  pulse.accel_ratio: [0.6]\n", root);
+    static row pg2[MAXR];
+    int rcf, nfresh = run_spec(dir, "pulse", text, "--jobs 1 --keep-series", pg2, &rcf);
+    snprintf(cmd, sizeof cmd, "ls '%s/pulse/series' | wc -l > '%s/nseries'", dir, dir);
+    int nfiles = -1;
+    if (system(cmd) == 0) {
+      snprintf(spath, sizeof spath, "%s/nseries", dir);
+      FILE *nf = fopen(spath, "r");
+      if (nf && fscanf(nf, "%d", &nfiles) != 1) nfiles = -1;
+      if (nf) fclose(nf);
+    }
+    printf("     a fresh 2-run sweep into the 16-run sweep's folder: %d rows, %d series files\n", nfresh, nfiles);
+    CHECK_TRUE(rcf == 0 && nfresh == 2 && nfiles == 2, "sweep --keep-series: a fresh sweep leaves no earlier sweep's series");
   }
   /* bad specs: nothing runs, the field is named */
   {
