@@ -26,6 +26,7 @@ wr_diagnose_opts wr_default_diagnose_opts(void) {
   o.bic_threshold = -10;
   o.use_channels = 1;
   o.try_laws = 1;
+  o.window_scan = 1;
   o.springs_auto = 1;
   o.holdout_gain = 0.3;
   o.n_search = 5;
@@ -319,6 +320,7 @@ static const char *law_name(int law) {
 }
 
 /* ---- the loop's state ------------------------------------------------------------------- */
+#define DIAG_MAX_BASINS 3
 typedef struct diag {
   const wr_model_def *def0; /* the case as declared */
   const wr_record *rec;
@@ -331,6 +333,9 @@ typedef struct diag {
   wr_record fold[2];
   wr_fit_result alt;        /* the declared fit with the other pad law (have_alt) */
   int have_alt;
+  /* the pad's basins by law (window_scan): modulus and damping ratio */
+  double basin[3][DIAG_MAX_BASINS][2];
+  int nbasin[3];
   pthread_mutex_t lock;     /* progress lines and the screening queue */
 } diag;
 
@@ -393,6 +398,88 @@ static wr_status fit_counted(diag *g, const wr_model_def *d, const wr_fit_extra 
   return st;
 }
 
+/* ---- 0. the pad's basins ------------------------------------------------------------------ */
+/* J over the pad's modulus and damping has several narrow basins on a whole
+ * record: the phase of the late half cycles wraps, and the loss per impact
+ * is not monotonic in the damping ratio (Kelvin-Voigt: under- and
+ * overdamped branches).  Measured on the bed's drift record (N = 16, the
+ * nuisances profiled): local searches from the declared case end at NRMS
+ * 0.0036 (declared fit), 0.0042 (Kelvin-Voigt from 5% damping) or 0.0211
+ * (Hunt-Crossley), from 80% damping at 0.0010, and a coarse grid of the
+ * plane has J from 0.0012 to 0.05 between neighbours.  On the record's first
+ * third the phase cannot wrap and the basins are wide: local searches there
+ * from a ladder of damping ratios (one run each at the declared modulus and
+ * a tenth of it, then searches from the best distinct ones) give starts from
+ * which a search on the whole record reaches NRMS 0.0007-0.0013 there.
+ * These basins are starts of the declared fit, of each entry's screening
+ * (as further bases) and of the refinement with the other law. */
+static void window_scan(diag *g, wr_dashpot_law law) {
+  wr_diagnosis *out = g->out;
+  g->nbasin[law] = 0;
+  int km = spec_index(&g->base, WR_PAR_PAD_MODULUS), kz = spec_index(&g->base, WR_PAR_PAD_DAMPING);
+  if (km < 0 || kz < 0 || g->rec->n < 48) return;
+  wr_record w = *g->rec;
+  double tcut = w.t[0] + (w.t[w.n - 1] - w.t[0]) / 3;
+  size_t nw = 0;
+  while (nw < w.n && w.t[nw] <= tcut) ++nw;
+  if (nw < 16) return;
+  w.n = nw;
+  wr_model_def d = *g->def0;
+  d.pad.law = law, d.pad.hc_alpha = 0;
+  if (g->o.springs_auto) d.pad.n_springs = 16;
+  static const double ladder[] = {0.03, 0.05, 0.08, 0.13, 0.2, 0.33, 0.53, 0.85, 1.4, 2.2, 3.5, 5.0};
+  enum { NL = sizeof ladder / sizeof ladder[0], NS = 2 * NL };
+  double sj[NS], se[NS], sz[NS];
+  int ns = 0;
+  for (int m = 0; m < 2; ++m)
+    for (int l = 0; l < NL; ++l) {
+      wr_model_def ds = d;
+      ds.pad.modulus = m ? g->def0->pad.modulus / 10 : g->def0->pad.modulus;
+      ds.pad.damping_ratio = ladder[l];
+      if (ds.pad.damping_ratio < g->base.lo[kz] || ds.pad.damping_ratio > g->base.hi[kz]) continue;
+      wr_fit_spec s = g->base;
+      spec_starts_nan(&s);
+      s.n_local = -1; /* the start's own J only */
+      wr_fit_result r;
+      wr_error e2;
+      se[ns] = ds.pad.modulus, sz[ns] = ds.pad.damping_ratio, sj[ns] = INFINITY;
+      if (fit_counted(g, &ds, NULL, &w, &s, &r, NULL, &e2) == WR_OK) sj[ns] = r.before.objective;
+      ++ns;
+    }
+  /* searches from the best distinct starts (a damping ratio 1.5x apart or
+   * the other modulus), kept when they end apart from the basins found */
+  int taken[NS] = {0};
+  for (int b = 0; b < DIAG_MAX_BASINS; ++b) {
+    int pick = -1;
+    for (int q = 0; q < ns; ++q) {
+      if (taken[q] || !isfinite(sj[q])) continue;
+      int near = 0;
+      for (int o = 0; o < ns; ++o)
+        if (taken[o] == 2 && se[o] == se[q] && fabs(log(sz[o] / sz[q])) < log(1.5)) near = 1;
+      if (!near && (pick < 0 || sj[q] < sj[pick])) pick = q;
+    }
+    if (pick < 0) break;
+    taken[pick] = 2;
+    wr_model_def ds = d;
+    ds.pad.modulus = se[pick], ds.pad.damping_ratio = sz[pick];
+    wr_fit_spec s = g->base;
+    spec_starts_nan(&s);
+    wr_fit_result r;
+    wr_error e2;
+    if (fit_counted(g, &ds, NULL, &w, &s, &r, NULL, &e2) != WR_OK) continue;
+    double em = wr_param_get(&r.def, NULL, WR_PAR_PAD_MODULUS), ez = wr_param_get(&r.def, NULL, WR_PAR_PAD_DAMPING);
+    int dup = 0;
+    for (int o = 0; o < g->nbasin[law]; ++o)
+      if (fabs(log(g->basin[law][o][0] / em)) < log(1.2) && fabs(log(g->basin[law][o][1] / ez)) < log(1.1)) dup = 1;
+    if (dup) continue;
+    g->basin[law][g->nbasin[law]][0] = em, g->basin[law][g->nbasin[law]][1] = ez;
+    g->nbasin[law]++;
+    say(g, "%s pad on the record's first third: a basin at modulus %.4g, damping %.3g (J %.4f, from damping %.3g)",
+        law_name(law), em, ez, r.after.objective, sz[pick]);
+  }
+  (void)out;
+}
+
 /* ---- 1. the declared model ---------------------------------------------------------------- */
 /* The declared model's parameters (`base`, by default the pad's modulus and
  * damping and the release time, plus the sensor offset when the record ends
@@ -424,9 +511,20 @@ static wr_status declared_fit(diag *g, wr_error *err) {
   for (int l = 0; l < nlaws; ++l) {
     wr_model_def dl = d;
     if (nlaws == 2) dl.pad.law = laws[l], dl.pad.hc_alpha = 0;
+    /* the basins of the record's first third, searched from as well */
+    wr_fit_spec sl = s;
+    if (km >= 0 && kz >= 0 && g->o.window_scan) {
+      window_scan(g, dl.pad.law);
+      for (int b = 0; b < g->nbasin[dl.pad.law] && sl.n_starts < WR_FIT_MAX_STARTS; ++b) {
+        sl.start_group[sl.n_starts] = 1 + b;
+        sl.starts[sl.n_starts][km] = g->basin[dl.pad.law][b][0];
+        sl.starts[sl.n_starts++][kz] = g->basin[dl.pad.law][b][1];
+      }
+      sl.n_local = 2 + g->nbasin[dl.pad.law];
+    }
     wr_fit_result r;
     wr_error e2;
-    wr_status st = fit_counted(g, &dl, NULL, g->rec, &s, &r, NULL, have ? &e2 : err);
+    wr_status st = fit_counted(g, &dl, NULL, g->rec, &sl, &r, NULL, have ? &e2 : err);
     if (st != WR_OK) {
       if (!have && l + 1 == nlaws) return st;
       continue;
@@ -549,6 +647,19 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
       }
     }
   }
+  /* each evidence start with the base at each of the pad's basins for the
+   * current law (window_scan): the declared fit chose its basin without the
+   * effect, and another may be the effect's (the bed's drift record) */
+  int law = cur->def.pad.law, nb = law >= 0 && law < 3 ? g->nbasin[law] : 0;
+  int skm = spec_index(&s, WR_PAR_PAD_MODULUS), skz = spec_index(&s, WR_PAR_PAD_DAMPING);
+  if (skm < 0 || skz < 0) nb = 0;
+  for (int p = 0; p < (es.n > 0 ? (es.n < 2 ? es.n : 2) : 1) && nb; ++p) /* the two first evidence starts */
+    for (int b = 0; b < nb && s.n_starts + 2 <= WR_FIT_MAX_STARTS; ++b) {
+      s.start_group[s.n_starts] = 4 + b;
+      double *x = s.starts[s.n_starts++];
+      for (int k = 0; k < en->np && p < es.n; ++k) x[spec_index(&s, en->ids[k])] = es.x[p][k];
+      x[skm] = g->basin[law][b][0], x[skz] = g->basin[law][b][1];
+    }
   if (nphys && s.n_starts < WR_FIT_MAX_STARTS) {
     /* where a plain fit with this effect free starts: the declared base, the
      * effect at its declared value, so that screening is never worse than it */
@@ -562,7 +673,7 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
   /* local searches from the best start, from the plain fit's start (so that the screening is
    * never worse than a plain fit with this effect free) and, for a frequency and its
    * damping (more basins), from the best start of another base */
-  s.n_local = probe ? -1 : (en->np > 1 ? 3 : 2);
+  s.n_local = probe ? -1 : (en->np > 1 ? 3 : 2) + (nb > 0);
   s.max_evals = g->o.max_evals > 0 ? g->o.max_evals : 6 + 4 * nsearch;
   s.forced_max_evals = 20 + 12 * nsearch; /* the plain fit's own budget (fit.h) */
   /* The search runs the probe's start points again (10-25 runs an entry):
@@ -677,6 +788,14 @@ static void other_law_start(diag *g, const wr_fit_result *fit, int nsearch, wr_m
     ps->starts[ps->n_starts][km] = g->def0->pad.modulus;
     ps->starts[ps->n_starts++][kz] = b ? 2.0 : 0.5;
   }
+  /* and the basins of the record's first third with that law (window_scan) */
+  for (int b = 0; km >= 0 && kz >= 0 && b < g->nbasin[d->pad.law] && ps->n_starts < WR_FIT_MAX_STARTS; ++b) {
+    for (int k = 0; k < ps->np; ++k)
+      if (!wr_param_profile_bit(ps->ids[k])) ps->starts[ps->n_starts][k] = ps->starts[0][k];
+    ps->starts[ps->n_starts][km] = g->basin[d->pad.law][b][0];
+    ps->starts[ps->n_starts++][kz] = g->basin[d->pad.law][b][1];
+  }
+  if (g->nbasin[d->pad.law] > 0) ps->n_local = 2;
   ps->n_local = 1;
 }
 
