@@ -417,7 +417,7 @@ static void window_scan(diag *g, wr_dashpot_law law) {
   wr_diagnosis *out = g->out;
   g->nbasin[law] = 0;
   int km = spec_index(&g->base, WR_PAR_PAD_MODULUS), kz = spec_index(&g->base, WR_PAR_PAD_DAMPING);
-  if (km < 0 || kz < 0 || g->rec->n < 48) return;
+  if (km < 0 || kz < 0 || law == WR_DASHPOT_NONE || g->rec->n < 48) return;
   wr_record w = *g->rec;
   double tcut = w.t[0] + (w.t[w.n - 1] - w.t[0]) / 3;
   size_t nw = 0;
@@ -446,8 +446,10 @@ static void window_scan(diag *g, wr_dashpot_law law) {
       if (fit_counted(g, &ds, NULL, &w, &s, &r, NULL, &e2) == WR_OK) sj[ns] = r.before.objective;
       ++ns;
     }
-  /* searches from the best distinct starts (a damping ratio 1.5x apart or
-   * the other modulus), kept when they end apart from the basins found */
+  /* searches from the 3 best starts (one within 1.5x in damping of a start
+   * already searched, at the same modulus, is skipped: on the ladder only
+   * 3.5 and 5), kept when they end apart from the basins found (20% in
+   * modulus, 10% in damping) */
   int taken[NS] = {0};
   for (int b = 0; b < DIAG_MAX_BASINS; ++b) {
     int pick = -1;
@@ -795,8 +797,7 @@ static void other_law_start(diag *g, const wr_fit_result *fit, int nsearch, wr_m
     ps->starts[ps->n_starts][km] = g->basin[d->pad.law][b][0];
     ps->starts[ps->n_starts++][kz] = g->basin[d->pad.law][b][1];
   }
-  if (g->nbasin[d->pad.law] > 0) ps->n_local = 2;
-  ps->n_local = 1;
+  ps->n_local = g->nbasin[d->pad.law] > 0 ? 2 : 1; /* with basins: from the two best starts */
 }
 
 /* A longer local search from a screened fit (the screening's is short):
