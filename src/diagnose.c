@@ -255,8 +255,16 @@ static void set_n_eff(wr_diagnosis *out, const wr_record *rec) {
  * tenth of it: the model's own numerical noise at the record's samples */
 /* RMS difference of the model's theta at the record's samples between two
  * definitions (same nuisances) */
+static double theta_rms_diff2(const wr_model_def *a_def, const wr_model_def *b_def, const wr_fit_extra *x,
+                              const wr_record *rec, double *tendon_diff);
 static double theta_rms_diff(const wr_model_def *a_def, const wr_model_def *b_def, const wr_fit_extra *x,
                              const wr_record *rec) {
+  return theta_rms_diff2(a_def, b_def, x, rec, NULL);
+}
+/* ... and of the tendon force (NaN without a tendon channel) */
+static double theta_rms_diff2(const wr_model_def *a_def, const wr_model_def *b_def, const wr_fit_extra *x,
+                              const wr_record *rec, double *tendon_diff) {
+  if (tendon_diff) *tendon_diff = NAN;
   wr_table a, b;
   wr_table_init(&a); /* b is not reached when a's run fails (an interrupt: freed below all the same) */
   wr_table_init(&b);
@@ -271,6 +279,15 @@ static double theta_rms_diff(const wr_model_def *a_def, const wr_model_def *b_de
       ss += dd * dd;
     }
     out = a.nrows ? sqrt(ss / (double)a.nrows) : NAN;
+    int ct = wr_table_col(&a, "tendon_model");
+    if (tendon_diff && ct >= 0 && a.nrows) {
+      double st = 0;
+      for (size_t i = 0; i < a.nrows && i < b.nrows; ++i) {
+        double dd = wr_table_at(&a, i, ct) - wr_table_at(&b, i, ct);
+        st += dd * dd;
+      }
+      *tendon_diff = sqrt(st / (double)a.nrows);
+    }
   }
   wr_table_free(&a);
   wr_table_free(&b);
@@ -550,13 +567,14 @@ static wr_status declared_fit(diag *g, wr_error *err) {
    * discretisation */
   out->springs = out->declared.def.pad.n_springs;
   out->discretisation_noise = NAN;
+  out->tendon_disc = NAN;
   out->numerical_noise = numerical_noise(&out->declared.def, &out->declared.extra, g->rec);
   out->runs += 2;
   double prev = INFINITY;
   for (;;) {
     wr_model_def fine = out->declared.def;
     fine.pad.n_springs = 2 * out->springs;
-    double diff = theta_rms_diff(&out->declared.def, &fine, &out->declared.extra, g->rec);
+    double diff = theta_rms_diff2(&out->declared.def, &fine, &out->declared.extra, g->rec, &out->tendon_disc);
     out->runs += 2;
     out->discretisation_noise = diff;
     double floor_n = fmax(g->rec->noise, 1.5 * (isfinite(out->numerical_noise) ? out->numerical_noise : 0));
@@ -1069,7 +1087,20 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
       say(&g, "interrupted before round %d: the effects kept so far stand", round);
       break;
     }
-    if (cur.after.nrms_theta < stop_nrms) {
+    /* ... and the tendon channel, when it is scored, within 1.5 x its own
+     * noise (the sensor's, from the rest before the release, with the
+     * model's N -> 2N change of the force): a theta at the noise says
+     * nothing of a tendon force 100 sensor sigmas off (the bed's prestress
+     * record at N = 16: theta NRMS 0.0072 within the rule's 0.0144, tendon
+     * RMS 1.1 kip against a noise of 0.01 kip) */
+    double tn2 = rec->tendon_noise * rec->tendon_noise +
+                 (isfinite(out->tendon_disc) ? out->tendon_disc * out->tendon_disc : 0);
+    int tendon_off = g.o.use_channels && rec->tendon && isfinite(rec->tendon_noise) && rec->tendon_noise > 0 &&
+                     isfinite(cur.after.rms_tendon) && !(cur.after.rms_tendon < 1.5 * sqrt(tn2));
+    if (tendon_off && cur.after.nrms_theta < stop_nrms)
+      say(&g, "theta within 1.5 x the noise, but the tendon channel is not (RMS %.3g against %.3g: sensor %.3g, "
+          "N -> 2N %.3g): the loop goes on", cur.after.rms_tendon, sqrt(tn2), rec->tendon_noise, out->tendon_disc);
+    if (cur.after.nrms_theta < stop_nrms && !tendon_off) {
       say(&g, "NRMS %.4f is within 1.5 x the noise (%.4f: sensor %.4f with the model's own numerical and "
           "discretisation error): nothing more to look for", cur.after.nrms_theta, out->sigma_j, rec->noise / thmax);
       break;

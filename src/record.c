@@ -728,6 +728,21 @@ wr_status wr_record_from_table(const wr_table *tab, const char *label, const wr_
                           label, r + 1, tab->names[cled[l]]);
     }
   }
+  /* the tendon channel's noise: from the first differences over the rest
+   * before the release (robust, as theta's), when there are 8 rows of it */
+  out->tendon_noise = NAN;
+  if (st == WR_OK && ctd >= 0 && i0 >= 9) {
+    double *dif = malloc((i0 - 1) * sizeof *dif);
+    if (dif) {
+      size_t k = 0;
+      for (size_t i = 0; i + 1 < i0; ++i) {
+        double a = wr_table_at(tab, i, ctd) * ftd, b = wr_table_at(tab, i + 1, ctd) * ftd;
+        if (isfinite(a) && isfinite(b)) dif[k++] = fabs(b - a);
+      }
+      if (k >= 8) out->tendon_noise = 1.4826 * median(dif, k) / sqrt(2.0);
+      free(dif);
+    }
+  }
   /* LED channels keep the file's zero: vertical displacement from the upright rest */
   if (st == WR_OK) st = wr_savgol(out->theta, nn, out->dt, m, opts.sg_order, 1, out->theta_dot, err);
   if (st == WR_OK) st = wr_savgol(out->theta, nn, out->dt, m, opts.sg_order < 2 ? 2 : opts.sg_order, 2,

@@ -162,6 +162,49 @@ int main(void) {
     expect_error(&d, "build-test-rec7.csv", "sampling gap", "a gap in time is named");
   }
 
+  /* 4b. the tendon channel's noise (diagnose's stop rule reads it): a record
+   * with 1 s of rest and a force of 5.5 kip + 0.02 kip Gaussian noise
+   * (known), then any motion; the estimate is the robust sigma of the
+   * first differences over the rest's 120 samples (its standard error
+   * there ~7%: 25% is ~3.5 of them) */
+  {
+    uint64_t lcg_saved = lcg; /* the later records draw the same numbers as without this block */
+    wr_table a;
+    long_record(&a, 6, 1.0, 1, 0.02, 0, 0, 1e-5);
+    wr_table tb;
+    wr_table_init(&tb);
+    wr_table_add_col(&tb, "t", "s");
+    wr_table_add_col(&tb, "theta", "rad");
+    wr_table_add_col(&tb, "tendon_force", "kip");
+    for (size_t i = 0; i < a.nrows; ++i) {
+      double row[3] = {wr_table_at(&a, i, 0), wr_table_at(&a, i, 1), 5.5 + 0.02 * gauss()};
+      wr_table_push(&tb, row);
+    }
+    wr_record r;
+    wr_status st2 = wr_record_from_table(&tb, "tendon noise", &d, NULL, NULL, &r, &e);
+    CHECK_TRUE(st2 == WR_OK && r.tendon, "record with a tendon channel prepared");
+    if (st2 == WR_OK) CHECK_NEAR(r.tendon_noise, 0.02, 0.005, "tendon noise sigma [kip] (known 0.02)");
+    wr_record_free(&r);
+    /* without a rest before the release: no estimate (NaN), not a number made up */
+    wr_table_free(&a);
+    wr_table_free(&tb);
+    wr_record r0;
+    wr_table c;
+    wr_table_init(&c);
+    wr_table_add_col(&c, "t", "s");
+    wr_table_add_col(&c, "theta", "rad");
+    for (int i = 0; i < 200; ++i) {
+      double row[2] = {i / 120.0, 0.01 * cos(i / 10.0)};
+      wr_table_push(&c, row);
+    }
+    wr_record_opts ro = wr_default_record_opts();
+    ro.detect_release = 0;
+    st2 = wr_record_from_table(&c, "no tendon", &d, NULL, &ro, &r0, &e);
+    CHECK_TRUE(st2 == WR_OK && !r0.tendon && isnan(r0.tendon_noise), "no tendon channel: tendon noise NaN");
+    wr_record_free(&r0);
+    wr_table_free(&c);
+    lcg = lcg_saved;
+  }
   /* 5. a synthetic record: release found within one sample of the known
    * 0.3 s of rest, the offset of the quiet tail removed, top -> theta */
   {

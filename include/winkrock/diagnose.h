@@ -180,6 +180,7 @@ typedef struct wr_diagnosis {
                              duration over twice its correlation time, at least its number of
                              half cycles (the discrepancy BIC) [1] */
   double discretisation_noise; /* RMS change of theta from N to 2N springs [rad] */
+  double tendon_disc;          /* ... of the tendon force [F] (NaN without a tendon channel) */
   double resid_beyond_disc; /* RMS of the declared fit's residual less its least-squares part along
                                the N -> 2N change of theta (structure the model's own
                                discretisation error cannot account for) [rad] */

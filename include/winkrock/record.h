@@ -87,6 +87,8 @@ typedef struct wr_record {
                             sigma); a tail still rocking by a fraction of a milliradian gives
                             a biased mean, which diagnose treats as an unknown offset */
   double noise;          /* sigma of theta's sample noise [rad] */
+  double tendon_noise;   /* sigma of the tendon channel's sample noise over the rest before
+                            the release [F] (NaN: no channel or no rest) */
   double rest_drift;     /* slope of theta over the rest before the release [rad/s] */
   int noise_from_tail;   /* the noise pools the rest before the release with the record's quiet
                             tail (else it is the rest's alone) */
