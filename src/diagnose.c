@@ -1465,6 +1465,7 @@ void wr_diagnosis_write_json(const wr_diagnosis *d, const wr_model_def *def, con
   fputs(", \"pad_law\": ", f); wr_json_str(f, law_name(d->law));
   fprintf(f, ", \"springs\": %d, \"base_runs\": %d, \"base_seconds\": %.3f", d->springs, d->base_runs, d->base_seconds);
   fputs(", \"discretisation_noise\": ", f); wr_json_num(f, d->discretisation_noise);
+  fputs(", \"tendon_discretisation\": ", f); wr_json_num(f, d->tendon_disc);
   fputs(", \"resid_along_disc\": ", f); wr_json_num(f, d->resid_along_disc);
   fputs(", \"resid_beyond_disc\": ", f); wr_json_num(f, d->resid_beyond_disc);
   fputs(", \"declared_over_noise\": ", f); wr_json_num(f, d->declared.after.nrms_theta / noise_nrms(d));
