@@ -254,16 +254,10 @@ static void set_n_eff(wr_diagnosis *out, const wr_record *rec) {
 /* RMS difference of theta between the definition at its tolerance and at a
  * tenth of it: the model's own numerical noise at the record's samples */
 /* RMS difference of the model's theta at the record's samples between two
- * definitions (same nuisances) */
-static double theta_rms_diff2(const wr_model_def *a_def, const wr_model_def *b_def, const wr_fit_extra *x,
-                              const wr_record *rec, double *tendon_diff);
+ * definitions (same nuisances); and of the tendon force into *tendon_diff
+ * when asked (NaN without a tendon channel) */
 static double theta_rms_diff(const wr_model_def *a_def, const wr_model_def *b_def, const wr_fit_extra *x,
-                             const wr_record *rec) {
-  return theta_rms_diff2(a_def, b_def, x, rec, NULL);
-}
-/* ... and of the tendon force (NaN without a tendon channel) */
-static double theta_rms_diff2(const wr_model_def *a_def, const wr_model_def *b_def, const wr_fit_extra *x,
-                              const wr_record *rec, double *tendon_diff) {
+                             const wr_record *rec, double *tendon_diff) {
   if (tendon_diff) *tendon_diff = NAN;
   wr_table a, b;
   wr_table_init(&a); /* b is not reached when a's run fails (an interrupt: freed below all the same) */
@@ -272,22 +266,15 @@ static double theta_rms_diff2(const wr_model_def *a_def, const wr_model_def *b_d
   wr_error e;
   double out = NAN;
   if (wr_fit_evaluate(a_def, x, rec, 0, &m, &a, &e) == WR_OK && wr_fit_evaluate(b_def, x, rec, 0, &m, &b, &e) == WR_OK) {
-    double ss = 0;
-    int c = wr_table_col(&a, "theta_model");
+    double ss = 0, st = 0;
+    int c = wr_table_col(&a, "theta_model"), ct = tendon_diff ? wr_table_col(&a, "tendon_model") : -1;
     for (size_t i = 0; i < a.nrows && i < b.nrows; ++i) {
       double dd = wr_table_at(&a, i, c) - wr_table_at(&b, i, c);
       ss += dd * dd;
+      if (ct >= 0) dd = wr_table_at(&a, i, ct) - wr_table_at(&b, i, ct), st += dd * dd;
     }
     out = a.nrows ? sqrt(ss / (double)a.nrows) : NAN;
-    int ct = wr_table_col(&a, "tendon_model");
-    if (tendon_diff && ct >= 0 && a.nrows) {
-      double st = 0;
-      for (size_t i = 0; i < a.nrows && i < b.nrows; ++i) {
-        double dd = wr_table_at(&a, i, ct) - wr_table_at(&b, i, ct);
-        st += dd * dd;
-      }
-      *tendon_diff = sqrt(st / (double)a.nrows);
-    }
+    if (ct >= 0 && a.nrows) *tendon_diff = sqrt(st / (double)a.nrows);
   }
   wr_table_free(&a);
   wr_table_free(&b);
@@ -329,7 +316,7 @@ static double numerical_noise(const wr_model_def *d, const wr_fit_extra *x, cons
   wr_model_def fine = *d;
   fine.solver.rtol = d->solver.rtol / 10;
   fine.solver.atol_angle = d->solver.atol_angle / 10;
-  return theta_rms_diff(d, &fine, x, rec);
+  return theta_rms_diff(d, &fine, x, rec, NULL);
 }
 
 static const char *law_name(int law) {
@@ -431,7 +418,6 @@ static wr_status fit_counted(diag *g, const wr_model_def *d, const wr_fit_extra 
  * These basins are starts of the declared fit, of each entry's screening
  * (as further bases) and of the refinement with the other law. */
 static void window_scan(diag *g, wr_dashpot_law law) {
-  wr_diagnosis *out = g->out;
   g->nbasin[law] = 0;
   int km = spec_index(&g->base, WR_PAR_PAD_MODULUS), kz = spec_index(&g->base, WR_PAR_PAD_DAMPING);
   if (km < 0 || kz < 0 || law == WR_DASHPOT_NONE || g->rec->n < 48) return;
@@ -474,11 +460,11 @@ static void window_scan(diag *g, wr_dashpot_law law) {
       if (taken[q] || !isfinite(sj[q])) continue;
       int near = 0;
       for (int o = 0; o < ns; ++o)
-        if (taken[o] == 2 && se[o] == se[q] && fabs(log(sz[o] / sz[q])) < log(1.5)) near = 1;
+        if (taken[o] && se[o] == se[q] && fabs(log(sz[o] / sz[q])) < log(1.5)) near = 1;
       if (!near && (pick < 0 || sj[q] < sj[pick])) pick = q;
     }
     if (pick < 0) break;
-    taken[pick] = 2;
+    taken[pick] = 1;
     wr_model_def ds = d;
     ds.pad.modulus = se[pick], ds.pad.damping_ratio = sz[pick];
     wr_fit_spec s = g->base;
@@ -496,7 +482,17 @@ static void window_scan(diag *g, wr_dashpot_law law) {
     say(g, "%s pad on the record's first third: a basin at modulus %.4g, damping %.3g (J %.4f, from damping %.3g)",
         law_name(law), em, ez, r.after.objective, sz[pick]);
   }
-  (void)out;
+}
+
+/* a start row of s at basin b of the pad law (modulus at column km, damping
+ * at kz; the row's other columns NaN: the definition's values), in start
+ * group grp; NULL when s has no room for it (keep `keep` rows free) */
+static double *basin_start(const diag *g, wr_fit_spec *s, int law, int b, int km, int kz, int grp, int keep) {
+  if (s->n_starts + keep >= WR_FIT_MAX_STARTS) return NULL;
+  s->start_group[s->n_starts] = grp;
+  double *x = s->starts[s->n_starts++];
+  x[km] = g->basin[law][b][0], x[kz] = g->basin[law][b][1];
+  return x;
 }
 
 /* ---- 1. the declared model ---------------------------------------------------------------- */
@@ -534,11 +530,7 @@ static wr_status declared_fit(diag *g, wr_error *err) {
     wr_fit_spec sl = s;
     if (km >= 0 && kz >= 0 && g->o.window_scan) {
       window_scan(g, dl.pad.law);
-      for (int b = 0; b < g->nbasin[dl.pad.law] && sl.n_starts < WR_FIT_MAX_STARTS; ++b) {
-        sl.start_group[sl.n_starts] = 1 + b;
-        sl.starts[sl.n_starts][km] = g->basin[dl.pad.law][b][0];
-        sl.starts[sl.n_starts++][kz] = g->basin[dl.pad.law][b][1];
-      }
+      for (int b = 0; b < g->nbasin[dl.pad.law]; ++b) basin_start(g, &sl, dl.pad.law, b, km, kz, 1 + b, 0);
       sl.n_local = 2 + g->nbasin[dl.pad.law];
     }
     wr_fit_result r;
@@ -574,7 +566,7 @@ static wr_status declared_fit(diag *g, wr_error *err) {
   for (;;) {
     wr_model_def fine = out->declared.def;
     fine.pad.n_springs = 2 * out->springs;
-    double diff = theta_rms_diff2(&out->declared.def, &fine, &out->declared.extra, g->rec, &out->tendon_disc);
+    double diff = theta_rms_diff(&out->declared.def, &fine, &out->declared.extra, g->rec, &out->tendon_disc);
     out->runs += 2;
     out->discretisation_noise = diff;
     double floor_n = fmax(g->rec->noise, 1.5 * (isfinite(out->numerical_noise) ? out->numerical_noise : 0));
@@ -674,11 +666,9 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
   int skm = spec_index(&s, WR_PAR_PAD_MODULUS), skz = spec_index(&s, WR_PAR_PAD_DAMPING);
   if (skm < 0 || skz < 0) nb = 0;
   for (int p = 0; p < (es.n > 0 ? (es.n < 2 ? es.n : 2) : 1) && nb; ++p) /* the two first evidence starts */
-    for (int b = 0; b < nb && s.n_starts + 2 <= WR_FIT_MAX_STARTS; ++b) {
-      s.start_group[s.n_starts] = 4 + b;
-      double *x = s.starts[s.n_starts++];
-      for (int k = 0; k < en->np && p < es.n; ++k) x[spec_index(&s, en->ids[k])] = es.x[p][k];
-      x[skm] = g->basin[law][b][0], x[skz] = g->basin[law][b][1];
+    for (int b = 0; b < nb; ++b) { /* one row kept for the plain fit's start */
+      double *x = basin_start(g, &s, law, b, skm, skz, 4 + b, 1);
+      for (int k = 0; x && k < en->np && p < es.n; ++k) x[spec_index(&s, en->ids[k])] = es.x[p][k];
     }
   if (nphys && s.n_starts < WR_FIT_MAX_STARTS) {
     /* where a plain fit with this effect free starts: the declared base, the
@@ -809,11 +799,10 @@ static void other_law_start(diag *g, const wr_fit_result *fit, int nsearch, wr_m
     ps->starts[ps->n_starts++][kz] = b ? 2.0 : 0.5;
   }
   /* and the basins of the record's first third with that law (window_scan) */
-  for (int b = 0; km >= 0 && kz >= 0 && b < g->nbasin[d->pad.law] && ps->n_starts < WR_FIT_MAX_STARTS; ++b) {
-    for (int k = 0; k < ps->np; ++k)
-      if (!wr_param_profile_bit(ps->ids[k])) ps->starts[ps->n_starts][k] = ps->starts[0][k];
-    ps->starts[ps->n_starts][km] = g->basin[d->pad.law][b][0];
-    ps->starts[ps->n_starts++][kz] = g->basin[d->pad.law][b][1];
+  for (int b = 0; km >= 0 && kz >= 0 && b < g->nbasin[d->pad.law]; ++b) {
+    double *x = basin_start(g, ps, d->pad.law, b, km, kz, 0, 0);
+    for (int k = 0; x && k < ps->np; ++k) /* the rest as in the first start */
+      if (!wr_param_profile_bit(ps->ids[k]) && k != km && k != kz) x[k] = ps->starts[0][k];
   }
   ps->n_local = g->nbasin[d->pad.law] > 0 ? 2 : 1; /* with basins: from the two best starts */
 }
@@ -1080,6 +1069,9 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
    * of 1.0e-4 rad, four times the sensor noise; a base inclination of
    * 7e-5 rad "explained" part of it and passed the held-out test) */
   double stop_nrms = 1.5 * out->sigma_j;
+  /* the tendon channel's noise for the stop rule (below) */
+  double tn2 = rec->tendon_noise * rec->tendon_noise +
+               (isfinite(out->tendon_disc) ? out->tendon_disc * out->tendon_disc : 0);
   out->stop_nrms = stop_nrms;
   for (int round = 1; round <= g.o.max_effects && out->n_kept < WR_DIAG_MAX_KEPT; ++round) {
     if (wr_interrupt_requested()) {
@@ -1093,8 +1085,6 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
      * nothing of a tendon force 100 sensor sigmas off (the bed's prestress
      * record at N = 16: theta NRMS 0.0072 within the rule's 0.0144, tendon
      * RMS 1.1 kip against a noise of 0.01 kip) */
-    double tn2 = rec->tendon_noise * rec->tendon_noise +
-                 (isfinite(out->tendon_disc) ? out->tendon_disc * out->tendon_disc : 0);
     int tendon_off = g.o.use_channels && rec->tendon && isfinite(rec->tendon_noise) && rec->tendon_noise > 0 &&
                      isfinite(cur.after.rms_tendon) && !(cur.after.rms_tendon < 1.5 * sqrt(tn2));
     if (tendon_off && cur.after.nrms_theta < stop_nrms)

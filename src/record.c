@@ -446,6 +446,10 @@ static double median(double *v, size_t n) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+/* a sample noise's sigma from n absolute first differences (reordered):
+ * their robust scale, a difference of two samples having sqrt(2) sigma */
+static double sigma_from_diffs(double *absdiff, size_t n) { return 1.4826 * median(absdiff, n) / sqrt(2.0); }
+
 /* release detection on theta (times in t); returns the index of the first
  * sample kept and sets *t_r, *sigma, *theta0.  The quiet stretch before the
  * release is found by growing it from the first 8 samples: rest value
@@ -467,8 +471,7 @@ static wr_status find_release(const double *t, const double *th, size_t n, const
     for (size_t i = 0; i < lead; ++i) tmp[i] = th[i];
     rest = median(tmp, lead);
     for (size_t i = 0; i + 1 < lead; ++i) tmp[i] = fabs(th[i + 1] - th[i]);
-    double mad = lead > 1 ? median(tmp, lead - 1) : 0;
-    *sigma = 1.4826 * mad / sqrt(2.0); /* a difference of two samples has sqrt(2) sigma */
+    *sigma = lead > 1 ? sigma_from_diffs(tmp, lead - 1) : 0;
     thresh = fmax(6 * *sigma, 0.02 * fabs(rest));
     i1 = 0;
     while (i1 < n && fabs(th[i1] - rest) <= thresh) ++i1;
@@ -512,7 +515,7 @@ static wr_status find_release(const double *t, const double *th, size_t n, const
   while (nr < i1 && t[nr] < tr) ++nr;
   if (nr >= 8) {
     for (size_t i = 0; i + 1 < nr; ++i) tmp[i] = fabs(th[i + 1] - th[i]);
-    *sigma = 1.4826 * median(tmp, nr - 1) / sqrt(2.0);
+    *sigma = sigma_from_diffs(tmp, nr - 1);
   }
   double ux = 0, uy = 0, uxx = 0, uxy = 0;
   for (size_t i = 0; i < nr; ++i) ux += t[i], uy += th[i], uxx += t[i] * t[i], uxy += t[i] * th[i];
@@ -676,7 +679,7 @@ wr_status wr_record_from_table(const wr_table *tab, const char *label, const wr_
     if (dif) {
       size_t k = 0;
       for (size_t i = a; i + 1 < i_end; ++i) dif[k++] = fabs(th[i + 1] - th[i]);
-      double s_tail = 1.4826 * median(dif, k) / sqrt(2.0);
+      double s_tail = sigma_from_diffs(dif, k);
       double ux = 0, uy = 0, uxx = 0, uxy = 0, nk = (double)nt;
       for (size_t i = a; i < i_end; ++i) ux += t[i], uy += th[i], uxx += t[i] * t[i], uxy += t[i] * th[i];
       double den = nk * uxx - ux * ux, b = den > 0 ? (nk * uxy - ux * uy) / den : 0, c = (uy - b * ux) / nk;
@@ -692,7 +695,7 @@ wr_status wr_record_from_table(const wr_table *tab, const char *label, const wr_
       if (s_tail > 0 && spread < 1.5 * s_tail && s_tail < 3 * out->noise && s_tail > out->noise / 3) {
         /* dif[0..k) still holds the tail's differences (median only reorders them) */
         for (size_t i = 0; i + 1 < i0 && t[i + 1] < tr; ++i) dif[k++] = fabs(th[i + 1] - th[i]);
-        out->noise = 1.4826 * median(dif, k) / sqrt(2.0);
+        out->noise = sigma_from_diffs(dif, k);
         out->noise_from_tail = 1;
       }
       free(dif);
@@ -739,7 +742,7 @@ wr_status wr_record_from_table(const wr_table *tab, const char *label, const wr_
         double a = wr_table_at(tab, i, ctd) * ftd, b = wr_table_at(tab, i + 1, ctd) * ftd;
         if (isfinite(a) && isfinite(b)) dif[k++] = fabs(b - a);
       }
-      if (k >= 8) out->tendon_noise = 1.4826 * median(dif, k) / sqrt(2.0);
+      if (k >= 8) out->tendon_noise = sigma_from_diffs(dif, k);
       free(dif);
     }
   }
