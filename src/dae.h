@@ -231,6 +231,8 @@ typedef struct wr_flex_energy {
   double modal;     /* coupling kinetic + modal kinetic + strain [F L] */
   double gravity;   /* -(g . e) (S . q): gravity potential of the deflection [F L] */
   double power;     /* modal damping dissipation rate [F L/s] */
+  double rayleigh;  /* Rayleigh damping's rate on the modes and their coupling [F L/s]
+                       (the rigid rows' is wr_body_power's) */
 } wr_flex_energy;
 void wr_flex_energy_eval(const wr_model *m, const double *y, wr_flex_energy *out);
 /* lateral deflection (body x) at height h and the top rotation of the column */

@@ -19,6 +19,15 @@
  *   Rq_k = q_k' - r_k
  *   Rr_k = S_k (v' . e + (v . e') om) + c_k om' + m_k r_k' + d_k r_k + k_k q_k - (g . e) S_k
  * with d_k = 2 zeta_k omega_k m_k.  T + V is conserved without damping.
+ * Rayleigh's mass-proportional damping (body.rayleigh_alpha) is alpha times
+ * the whole mass matrix on the rates, every particle losing alpha m v (the
+ * thesis's FE, and the bed's simulator, tests/bed/sim.py): besides the rigid
+ * rows' alpha M v and alpha I om (src/body.c) it adds
+ *   R3 += alpha e_x (S . r),  R4 += alpha e_y (S . r),  R5 += alpha (c . r)
+ *   Rr_k += alpha (S_k (v . e) + c_k om + m_k r_k)
+ * and dissipates alpha (2 (v . e)(S . r) + 2 om (c . r) + sum m_k r_k^2) more.
+ * (Before, only the rigid rows had it: on the bed's flexible System 2 record,
+ * at the bed's own values, NRMS 0.024 against 0.0007 with it.)
  * Jacobian (dR/dy + cj dR/dy'):
  *   R3: th e'_x (S.r') - e_x om (S.r); om e'_x (S.r); r_k S_k (e'_x om + cj e_x)
  *   R4: likewise with y
@@ -27,7 +36,10 @@
  *   Rq: q_k cj; r_k -1
  *   Rr: vx S_k (cj e_x + om e'_x); vy S_k (cj e_y + om e'_y);
  *       th S_k (v'.e' - (v.e) om) - (g.e') S_k; om S_k (v.e') + cj c_k;
- *       r_k cj m_k + d_k; q_k k_k */
+ *       r_k cj m_k + d_k; q_k k_k
+ * and Rayleigh's: R3: r_k alpha S_k e_x, th alpha e'_x (S.r); R4 likewise;
+ *   R5: r_k alpha c_k; Rr: vx alpha S_k e_x, vy alpha S_k e_y,
+ *   th alpha S_k (v.e'), om alpha c_k, r_k alpha m_k */
 /*
  * Axial modes (flexible.axial_modes): the column's fixed-base axial modes
  * u = psi_k(y) q_k along e' (body y).  The kinetic and potential energies are
@@ -145,45 +157,45 @@ static fk kin(const wr_model *m, const double *y, const double *yp, int k) {
 
 void wr_flex_residual(const wr_model *m, const double *y, const double *yp, double *res) {
   const wr_flex *f = &m->flx;
-  double om = y[Y_OM];
+  double om = y[Y_OM], a = m->def.body.rayleigh_alpha;
   for (int j = 0; j < f->n; ++j) {
     long q = f->off + 2 * j;
     fk k = kin(m, y, yp, j);
     double S = f->S[j], r = y[q + 1], rp = yp[q + 1];
-    res[Y_VX] += S * (k.ux * rp + k.wx * om * r);
-    res[Y_VY] += S * (k.uy * rp + k.wy * om * r);
-    res[Y_OM] += f->c[j] * rp - k.vw * S * r - k.gw * S * y[q];
+    res[Y_VX] += S * (k.ux * rp + k.wx * om * r) + a * S * k.ux * r;
+    res[Y_VY] += S * (k.uy * rp + k.wy * om * r) + a * S * k.uy * r;
+    res[Y_OM] += f->c[j] * rp - k.vw * S * r - k.gw * S * y[q] + a * f->c[j] * r;
     res[q] += yp[q] - r;
     res[q + 1] += S * (k.au + k.vw * om) + f->c[j] * yp[Y_OM] + f->mk[j] * rp + f->dk[j] * r +
-                 f->kk[j] * y[q] - k.gu * S;
+                 f->kk[j] * y[q] - k.gu * S + a * (S * k.vu + f->c[j] * om + f->mk[j] * r);
   }
 }
 
 void wr_flex_jacobian(const wr_model *m, double cj, const double *y, const double *yp, wr_emitter *e) {
   const wr_flex *f = &m->flx;
-  double om = y[Y_OM];
+  double om = y[Y_OM], a = m->def.body.rayleigh_alpha;
   for (int j = 0; j < f->n; ++j) {
     long q = f->off + 2 * j, r = q + 1;
     fk k = kin(m, y, yp, j);
     double S = f->S[j], rv = y[r], rp = yp[r];
-    wr_emit(e, Y_VX, Y_TH, S * (k.wx * rp - k.ux * om * rv));
+    wr_emit(e, Y_VX, Y_TH, S * (k.wx * rp - k.ux * om * rv) + a * S * k.wx * rv);
     wr_emit(e, Y_VX, Y_OM, S * k.wx * rv);
-    wr_emit(e, Y_VY, Y_TH, S * (k.wy * rp - k.uy * om * rv));
+    wr_emit(e, Y_VY, Y_TH, S * (k.wy * rp - k.uy * om * rv) + a * S * k.wy * rv);
     wr_emit(e, Y_VY, Y_OM, S * k.wy * rv);
     wr_emit(e, Y_OM, Y_VX, -k.wx * S * rv);
     wr_emit(e, Y_OM, Y_VY, -k.wy * S * rv);
     wr_emit(e, Y_OM, Y_TH, k.vu * S * rv + k.gu * S * y[q]);
-    wr_emit(e, Y_VX, r, S * (k.wx * om + cj * k.ux));
-    wr_emit(e, Y_VY, r, S * (k.wy * om + cj * k.uy));
-    wr_emit(e, Y_OM, r, cj * f->c[j] - k.vw * S);
+    wr_emit(e, Y_VX, r, S * (k.wx * om + cj * k.ux) + a * S * k.ux);
+    wr_emit(e, Y_VY, r, S * (k.wy * om + cj * k.uy) + a * S * k.uy);
+    wr_emit(e, Y_OM, r, cj * f->c[j] - k.vw * S + a * f->c[j]);
     wr_emit(e, Y_OM, q, -k.gw * S);
     wr_emit(e, q, q, cj);
     wr_emit(e, q, r, -1.0);
-    wr_emit(e, r, Y_VX, S * (cj * k.ux + om * k.wx));
-    wr_emit(e, r, Y_VY, S * (cj * k.uy + om * k.wy));
-    wr_emit(e, r, Y_TH, S * (k.aw - k.vu * om) - k.gw * S);
-    wr_emit(e, r, Y_OM, S * k.vw + cj * f->c[j]);
-    wr_emit(e, r, r, cj * f->mk[j] + f->dk[j]);
+    wr_emit(e, r, Y_VX, S * (cj * k.ux + om * k.wx) + a * S * k.ux);
+    wr_emit(e, r, Y_VY, S * (cj * k.uy + om * k.wy) + a * S * k.uy);
+    wr_emit(e, r, Y_TH, S * (k.aw - k.vu * om) - k.gw * S + a * S * k.vw);
+    wr_emit(e, r, Y_OM, S * k.vw + cj * f->c[j] + a * f->c[j]);
+    wr_emit(e, r, r, cj * f->mk[j] + f->dk[j] + a * f->mk[j]);
     wr_emit(e, r, q, f->kk[j]);
   }
 }
@@ -198,6 +210,7 @@ void wr_flex_energy_eval(const wr_model *m, const double *y, wr_flex_energy *out
     out->modal += 0.5 * f->mk[j] * r * r + 0.5 * f->kk[j] * y[q] * y[q] + k.vu * f->S[j] * r +
                   y[Y_OM] * f->c[j] * r;
     out->power += f->dk[j] * r * r;
+    out->rayleigh += m->def.body.rayleigh_alpha * (2 * k.vu * f->S[j] * r + 2 * y[Y_OM] * f->c[j] * r + f->mk[j] * r * r);
     /* the potential of gravity itself (a ground motion's load is input work) */
     out->gravity -= (m->gx0 * k.ux + m->gy0 * k.uy) * f->S[j] * y[q];
   }

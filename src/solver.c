@@ -140,13 +140,13 @@ static int quad_fn(realtype t, N_Vector yy, N_Vector yp, N_Vector rq, void *ud) 
   double *q = N_VGetArrayPointer(rq);
   q[Q_PAD] = fe.power_pad;
   q[Q_FRICTION] = fe.power_friction;
-  q[Q_BODY] = wr_body_power(c->m, y);
   wr_tendon_energy te;
   wr_tendons_energy_eval(c->m, y, N_VGetArrayPointer(yp), &te);
   q[Q_YIELD] = te.power_yield;
   wr_flex_energy fl;
   wr_flex_energy_eval(c->m, y, &fl);
   q[Q_MODAL] = fl.power;
+  q[Q_BODY] = wr_body_power(c->m, y) + fl.rayleigh; /* Rayleigh's, over the whole mass matrix */
   wr_attached_energy ae;
   wr_attached_energy_eval(c->m, y, &ae);
   q[Q_ATTACHED] = ae.power;

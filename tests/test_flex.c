@@ -43,6 +43,7 @@ int main(void) {
   {
     wr_model_def d = system2_flex(3, 3825);
     d.pad.damping_ratio = 0.1;
+    d.body.rayleigh_alpha = 2.0; /* its terms on the modal rows and the coupling too */
     wr_model *m;
     wr_error err;
     if (wr_model_create(&d, &m, &err) != WR_OK) { printf("%s\n", err.message); return 1; }
@@ -93,18 +94,23 @@ int main(void) {
     (void)first_quarter(d, NULL, &bal);
     CHECK_NEAR(bal, 0.0, 1e-4, "energy conserved with 2 modes and a strand (0.5 s, rtol 1e-10)");
   }
-  /* ---- energy: no damping anywhere ---- */
-  {
-    wr_model_def d = system2_flex(2, 3825);
+  /* ---- energy: no damping anywhere; then Rayleigh's the only loss, alpha
+   * times the whole mass matrix (src/flex.c): the balance closes only if
+   * its work on the modes and their coupling is counted with the power the
+   * residual implies ---- */
+  for (int ray = 0; ray <= 1; ++ray) {
+    wr_model_def d = system2_flex(2, ray ? 3825 * 0.2 : 3825);
     d.pad.law = WR_DASHPOT_NONE;
     d.pad.friction = 0.0;
     d.flex.damping[0] = d.flex.damping[1] = 0.0;
+    d.body.rayleigh_alpha = ray ? 3.0 : 0.0;
     d.solver.rtol = 1e-10;
     d.solver.atol_angle = 1e-12;
     d.solver.duration = 1.0;
     double bal;
     (void)first_quarter(d, NULL, &bal);
-    CHECK_NEAR(bal, 0.0, 1e-4, "energy conserved with 2 undamped modes (1 s, rtol 1e-10)");
+    CHECK_NEAR(bal, 0.0, 1e-4, ray ? "energy balance with Rayleigh damping on 2 modes (1 s, rtol 1e-10)"
+                                   : "energy conserved with 2 undamped modes (1 s, rtol 1e-10)");
   }
   /* ---- EI -> infinity: the rigid-column model ---- */
   {
