@@ -417,16 +417,24 @@ static wr_status fit_counted(diag *g, const wr_model_def *d, const wr_fit_extra 
  * which a search on the whole record reaches NRMS 0.0007-0.0013 there.
  * These basins are starts of the declared fit, of each entry's screening
  * (as further bases) and of the refinement with the other law. */
+/* the record's first third in time (the window scan and the screening's
+ * window stage); 0 when it is too short to fit on */
+static int first_third(const diag *g, wr_record *w) {
+  *w = *g->rec;
+  if (w->n < 48) return 0;
+  double tcut = w->t[0] + (w->t[w->n - 1] - w->t[0]) / 3;
+  size_t nw = 0;
+  while (nw < w->n && w->t[nw] <= tcut) ++nw;
+  if (nw < 16) return 0;
+  w->n = nw;
+  return 1;
+}
+
 static void window_scan(diag *g, wr_dashpot_law law) {
   g->nbasin[law] = 0;
   int km = spec_index(&g->base, WR_PAR_PAD_MODULUS), kz = spec_index(&g->base, WR_PAR_PAD_DAMPING);
-  if (km < 0 || kz < 0 || law == WR_DASHPOT_NONE || g->rec->n < 48) return;
-  wr_record w = *g->rec;
-  double tcut = w.t[0] + (w.t[w.n - 1] - w.t[0]) / 3;
-  size_t nw = 0;
-  while (nw < w.n && w.t[nw] <= tcut) ++nw;
-  if (nw < 16) return;
-  w.n = nw;
+  wr_record w;
+  if (km < 0 || kz < 0 || law == WR_DASHPOT_NONE || !first_third(g, &w)) return;
   wr_model_def d = *g->def0;
   d.pad.law = law, d.pad.hc_alpha = 0;
   if (g->o.springs_auto) d.pad.n_springs = 16;
@@ -602,6 +610,36 @@ static wr_status declared_fit(diag *g, wr_error *err) {
 }
 
 /* ---- 3. one catalogue entry, screened --------------------------------------------------------- */
+/* The window stage of an entry its evidence points to: the entry's start
+ * points (evidence x bases x the pad's basins) fitted on the record's first
+ * third, local searches from the 3 best of different bases, and the best
+ * result a further start of the whole-record search (searched from, as the
+ * plain fit's start is).  The effect and the pad trade off less there: on
+ * the bed's controlled-rocking inclination record (N = 16) every
+ * whole-record start point was worse than the declared fit (the pad had
+ * moved to 11300 ksi to mimic the tilt) and the search ended at beta 0.0046
+ * (-43%, NRMS 0.0043); on the first third, from the basin at 9500 ksi and
+ * beta alpha/10, the search reached 5850 ksi, 0.80, beta 0.0089 (window
+ * NRMS 0.0009 against 0.0030 from the best start point's own basin), and
+ * the whole record from there beta 0.0085 (+7%), NRMS 0.0026. */
+static void window_stage(diag *g, const wr_fit_result *cur, wr_fit_spec *s, int *runs) {
+  wr_record w;
+  if (s->n_starts >= WR_FIT_MAX_STARTS || !first_third(g, &w)) return;
+  wr_fit_spec sw = *s;
+  for (int q = 0; q < sw.n_starts; ++q)
+    if (sw.start_group[q] < 0) sw.start_group[q] = 0; /* no forced start on the window */
+  sw.n_local = 3;
+  sw.forced_max_evals = 0;
+  wr_fit_result rw;
+  wr_error e2;
+  if (fit_counted(g, &cur->def, &cur->extra, &w, &sw, &rw, runs, &e2) != WR_OK) return;
+  s->start_group[s->n_starts] = -1;
+  double *x = s->starts[s->n_starts++];
+  for (int k = 0; k < s->np; ++k)
+    if (!wr_param_profile_bit(s->ids[k])) x[k] = wr_param_get(&rw.def, &rw.extra, s->ids[k]);
+  s->n_local++;
+}
+
 /* The entry's parameters with the physical base parameters and the kept
  * effects, fitted jointly on the whole record (the nuisances profiled),
  * from the entry's evidence starts, each with the base at the current fit's
@@ -691,9 +729,10 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
    * sensor offset so far), and reusing the probe's J instead moved the
    * README's inclination record from NRMS 0.0008 to 0.0046 (0582995,
    * reverted). */
+  wr_error e2;
+  if (!probe && tr->points && nb > 0 && g->o.window_stage) window_stage(g, cur, &s, &tr->runs);
   tr->j_before = cur->after.objective;
   tr->error_before = cur->after.nrms_theta;
-  wr_error e2;
   if (fit_counted(g, &cur->def, &cur->extra, g->rec, &s, fit_out, &tr->runs, &e2) != WR_OK) {
     size_t l = strlen(tr->evidence);
     snprintf(tr->evidence + l, sizeof tr->evidence - l, "; refit failed: %.80s", e2.message);

@@ -6,16 +6,19 @@
 
 For each single-effect record NAME of the bed that `score.py` has diagnosed
 into DIAG/NAME/diagnose.json, this runs the plain fit a user would run with
-the true effect's parameter free beside the declared fit's parameters,
+the true effect's parameters free beside the declared fit's parameters,
 
-    winkrock fit CASE RECORD --free BASE,PARAM --springs N --out DIAG/NAME/plainfit
+    winkrock fit CASE RECORD --free BASE,PARAMS --springs N --out DIAG/NAME/plainfit
 
-(BASE: diagnose's own base parameters, from its JSON; the case's pad law),
-and compares its objective J with the J that diagnose's screening of that
-entry reached (`objective_after` of the entry's first-round step). The
-screening passes if its J is at most (1 + slack) times the plain fit's.
-The records whose truth is "none" or "unexplained" have no parameter and
-are skipped. Exit status 1 if any record fails.
+(BASE: diagnose's own base parameters, from its JSON; PARAMS: the entry's
+own parameters as diagnose freed them, e.g. a flexible mode's EI factor and
+damping for a frequency; N: the spring count diagnose used; the case's pad
+law), and compares its objective J with the J that diagnose's screening of
+that entry reached (`objective_after` of the entry's first-round step), or,
+when diagnose screened nothing (its declared fit already met the stop rule),
+with the declared fit's J. It passes if that J is at most (1 + slack) times
+the plain fit's. The records whose truth is "none" or "unexplained" are
+skipped. Exit status 1 if any record fails (a failed plain fit counts).
 """
 import argparse
 import json
@@ -46,31 +49,39 @@ def main():
             truth = json.load(f)
         param = truth.get("parameter")
         jpath = os.path.join(a.diag, n, "diagnose.json")
-        if not param or not os.path.exists(jpath):
+        if not param or truth.get("effect") in ("none", "unexplained") or not os.path.exists(jpath):
             continue
         with open(jpath) as f:
             d = json.load(f)
         step = next((s for s in d.get("steps", []) if s.get("round") == 1 and s.get("effect") == truth["effect"]), None)
-        if step is None or "objective_after" not in step:
+        if step is not None and "objective_after" in step:
+            js, what = step["objective_after"], "screening"
+            # the entry's own parameters (a frequency is fitted as its EI factor and damping)
+            free = list(step.get("values", {}).keys()) or [param]
+        elif d.get("steps") == [] and "declared_objective" in d:
+            # nothing screened: the declared fit already met the stop rule; the
+            # model diagnose ends with must still be no worse than the plain fit
+            js, what, free = d["declared_objective"], "declared fit (stop rule: nothing screened)", [param]
+        else:
             rows.append((n, param, None, None, "entry not screened (or an older diagnose.json)"))
             bad += 1
             continue
-        base = [p for p in d.get("base_parameters", []) if p != param]
+        base = [p for p in d.get("base_parameters", []) if p not in free]
         out = os.path.join(a.diag, n, "plainfit")
         cmd = [a.winkrock, "fit", os.path.join(ROOT, truth["case"]), os.path.join(a.records, truth["record"]),
-               "--free", ",".join(base + [param]), "--springs", str(a.springs), "--out", out]
+               "--free", ",".join(base + free), "--springs", str(d.get("springs", a.springs)), "--out", out]
         p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
         fj = os.path.join(out, "fit.json")
         if p.returncode != 0 or not os.path.exists(fj):
-            rows.append((n, param, step["objective_after"], None, "plain fit failed (exit %d)" % p.returncode))
+            rows.append((n, ",".join(free), js, None, "plain fit failed (exit %d): %s" % (p.returncode, p.stderr.strip()[-120:])))
+            bad += 1
             continue
         with open(fj) as f:
             jp = json.load(f)["after"]["objective"]
-        js = step["objective_after"]
         ok = js <= (1 + a.slack) * jp
         bad += not ok
-        rows.append((n, param, js, jp, "ok" if ok else "WORSE than the plain fit"))
-    print("| record | parameter | screening J | plain fit J | ratio | verdict |")
+        rows.append((n, ",".join(free), js, jp, ("ok" if ok else "WORSE than the plain fit") + " (" + what + ")"))
+    print("| record | parameters freed | diagnose's J | plain fit J | ratio | verdict |")
     print("|---|---|---:|---:|---:|---|")
     for n, param, js, jp, v in rows:
         ratio = "%.3f" % (js / jp) if js is not None and jp else "-"
