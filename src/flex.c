@@ -26,8 +26,9 @@
  *   R3 += alpha e_x (S . r),  R4 += alpha e_y (S . r),  R5 += alpha (c . r)
  *   Rr_k += alpha (S_k (v . e) + c_k om + m_k r_k)
  * and dissipates alpha (2 (v . e)(S . r) + 2 om (c . r) + sum m_k r_k^2) more.
- * (Before, only the rigid rows had it: on the bed's flexible System 2 record,
- * at the bed's own values, NRMS 0.024 against 0.0007 with it.)
+ * (Before, only the rigid rows had it: against noise-free records of the
+ * bed's System 2 with the block turning with the slope, 3 modes, N = 64,
+ * NRMS 0.035; with it 0.0027.)
  * Jacobian (dR/dy + cj dR/dy'):
  *   R3: th e'_x (S.r') - e_x om (S.r); om e'_x (S.r); r_k S_k (e'_x om + cj e_x)
  *   R4: likewise with y
