@@ -2,7 +2,7 @@
 """Is diagnose's screening never worse than a plain fit? (issue 10)
 
     /usr/bin/python3 tests/bed/plainfit.py --winkrock ./build/winkrock --diag out/bed [--only a,b]
-        [--springs 16] [--slack 0.02]
+        [--springs 16 (when diagnose.json lacks its N)] [--slack 0.02]
 
 For each single-effect record NAME of the bed that `score.py` has diagnosed
 into DIAG/NAME/diagnose.json, this runs the plain fit a user would run with
@@ -36,7 +36,7 @@ def main():
     ap.add_argument("--diag", required=True, help="score.py's --out folder")
     ap.add_argument("--records", default=os.path.join(HERE, "records"))
     ap.add_argument("--only", default="")
-    ap.add_argument("--springs", type=int, default=16)
+    ap.add_argument("--springs", type=int, default=16, help="when diagnose.json does not say its N")
     ap.add_argument("--slack", type=float, default=0.02)
     a = ap.parse_args()
     names = sorted(f[:-11] for f in os.listdir(a.records) if f.endswith(".truth.json"))
@@ -58,7 +58,7 @@ def main():
             js, what = step["objective_after"], "screening"
             # the entry's own parameters (a frequency is fitted as its EI factor and damping)
             free = list(step.get("values", {}).keys()) or [param]
-        elif d.get("steps") == [] and "declared_objective" in d:
+        elif d.get("steps") == [] and d.get("declared_objective") is not None:
             # nothing screened: the declared fit already met the stop rule; the
             # model diagnose ends with must still be no worse than the plain fit
             js, what, free = d["declared_objective"], "declared fit (stop rule: nothing screened)", [param]
