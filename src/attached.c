@@ -22,7 +22,20 @@
  *   T = M v^2/2 + J(u) om^2/2 + m_a [u om (v.e') + r (v.e) - r om py + r^2/2]
  *   J(u) = I + m_a (2 px u + u^2),   r = u'
  *   V = -M g.r_G0 - m_a u (g.e) + k_a u^2/2      (M_c rho_c + m_a rho = 0)
- *   Rayleigh: c_a r^2 / 2.
+ *   Rayleigh: c_a r^2 / 2 (the connection's dashpot).
+ * Rayleigh's mass-proportional damping (body.rayleigh_alpha) is alpha times
+ * the whole mass matrix on the rates, as on a flexible column (src/flex.c):
+ * beyond the rigid rows' alpha M v, alpha I om (src/body.c), alpha dT/dq' of
+ * the mass's share,
+ *   R3 += alpha m_a (u om e'_x + r e_x),  R4 likewise
+ *   R5 += alpha m_a ((2 px u + u^2) om + u (v.e') - py r)
+ *   Rr += alpha m_a (v.e - py om + r)
+ * dissipating 2 alpha (T - the rigid body's T) more; its Jacobian:
+ *   R3: th alpha m_a (r e'_x - u om e_x); om alpha m_a u e'_x; u alpha m_a om e'_x;
+ *       r alpha m_a e_x   (R4 likewise)
+ *   R5: vx alpha m_a u e'_x; vy alpha m_a u e'_y; th -alpha m_a u (v.e);
+ *       om alpha m_a (2 px u + u^2); u alpha m_a (2 (px + u) om + v.e'); r -alpha m_a py
+ *   Rr: vx alpha m_a e_x; vy alpha m_a e_y; th alpha m_a (v.e'); om -alpha m_a py; r alpha m_a
  * Lagrange's equations in (xg, yg, th, u) add to the body rows (which hold
  * M v' - M g and I om' - moments) and give the mass's rows:
  *   R3 += m_a [e_x r' + e'_x (u om' + 2 r om) - e_x u om^2]
@@ -124,13 +137,15 @@ void wr_attached_residual(const wr_model *m, const double *y, const double *yp, 
   ak k = kin(m, y, yp);
   long iu = a->off, ir = a->off + 1;
   double u = y[iu], r = y[ir], rp = yp[ir], om = y[Y_OM], omp = yp[Y_OM], ma = a->m;
-  double lat = u * omp + 2 * r * om, cen = u * om * om;
-  res[Y_VX] += ma * (k.ex * rp + k.dx * lat - k.ex * cen);
-  res[Y_VY] += ma * (k.ey * rp + k.dy * lat - k.ey * cen);
+  double lat = u * omp + 2 * r * om, cen = u * om * om, al = m->def.body.rayleigh_alpha * ma;
+  res[Y_VX] += ma * (k.ex * rp + k.dx * lat - k.ex * cen) + al * (u * om * k.dx + r * k.ex);
+  res[Y_VY] += ma * (k.ey * rp + k.dy * lat - k.ey * cen) + al * (u * om * k.dy + r * k.ey);
   res[Y_OM] += ma * ((2 * a->px * u + u * u) * omp + 2 * (a->px + u) * r * om + u * k.B -
-                     a->py * rp - u * k.gd);
+                     a->py * rp - u * k.gd) +
+               al * ((2 * a->px * u + u * u) * om + u * k.vd - a->py * r);
   res[iu] += yp[iu] - r;
-  res[ir] += ma * (rp + k.A - a->py * omp - (a->px + u) * om * om - k.ge) + a->c * r + a->k * u;
+  res[ir] += ma * (rp + k.A - a->py * omp - (a->px + u) * om * om - k.ge) + a->c * r + a->k * u +
+             al * (k.vs - a->py * om + r);
 }
 
 void wr_attached_jacobian(const wr_model *m, double cj, const double *y, const double *yp,
@@ -141,32 +156,33 @@ void wr_attached_jacobian(const wr_model *m, double cj, const double *y, const d
   long iu = a->off, ir = a->off + 1;
   double u = y[iu], r = y[ir], rp = yp[ir], om = y[Y_OM], omp = yp[Y_OM], ma = a->m;
   double px = a->px, py = a->py, lat = u * omp + 2 * r * om, cen = u * om * om;
+  double al = m->def.body.rayleigh_alpha * ma; /* Rayleigh's share (header) */
   /* kinematic row */
   wr_emit(e, iu, iu, cj);
   wr_emit(e, iu, ir, -1.0);
   /* the mass's row */
-  wr_emit(e, ir, Y_VX, ma * cj * k.ex);
-  wr_emit(e, ir, Y_VY, ma * cj * k.ey);
-  wr_emit(e, ir, Y_TH, ma * (k.B - k.gd));
-  wr_emit(e, ir, Y_OM, -ma * (2 * (px + u) * om + py * cj));
+  wr_emit(e, ir, Y_VX, ma * cj * k.ex + al * k.ex);
+  wr_emit(e, ir, Y_VY, ma * cj * k.ey + al * k.ey);
+  wr_emit(e, ir, Y_TH, ma * (k.B - k.gd) + al * k.vd);
+  wr_emit(e, ir, Y_OM, -ma * (2 * (px + u) * om + py * cj) - al * py);
   wr_emit(e, ir, iu, a->k - ma * om * om);
-  wr_emit(e, ir, ir, ma * cj + a->c);
+  wr_emit(e, ir, ir, ma * cj + a->c + al);
   /* the body's translation rows */
   const double ex[2] = {k.ex, k.ey}, dx[2] = {k.dx, k.dy};
   const long row[2] = {Y_VX, Y_VY};
   for (int j = 0; j < 2; ++j) {
-    wr_emit(e, row[j], Y_TH, ma * (dx[j] * rp - ex[j] * lat - dx[j] * cen));
-    wr_emit(e, row[j], Y_OM, ma * (dx[j] * (u * cj + 2 * r) - 2 * ex[j] * u * om));
-    wr_emit(e, row[j], iu, ma * (dx[j] * omp - ex[j] * om * om));
-    wr_emit(e, row[j], ir, ma * (ex[j] * cj + 2 * dx[j] * om));
+    wr_emit(e, row[j], Y_TH, ma * (dx[j] * rp - ex[j] * lat - dx[j] * cen) + al * (r * dx[j] - u * om * ex[j]));
+    wr_emit(e, row[j], Y_OM, ma * (dx[j] * (u * cj + 2 * r) - 2 * ex[j] * u * om) + al * u * dx[j]);
+    wr_emit(e, row[j], iu, ma * (dx[j] * omp - ex[j] * om * om) + al * om * dx[j]);
+    wr_emit(e, row[j], ir, ma * (ex[j] * cj + 2 * dx[j] * om) + al * ex[j]);
   }
   /* the body's rotation row */
-  wr_emit(e, Y_OM, Y_VX, ma * u * k.dx * cj);
-  wr_emit(e, Y_OM, Y_VY, ma * u * k.dy * cj);
-  wr_emit(e, Y_OM, Y_TH, ma * u * (k.ge - k.A));
-  wr_emit(e, Y_OM, Y_OM, ma * ((2 * px * u + u * u) * cj + 2 * (px + u) * r));
-  wr_emit(e, Y_OM, iu, ma * (2 * (px + u) * omp + 2 * r * om + k.B - k.gd));
-  wr_emit(e, Y_OM, ir, ma * (2 * (px + u) * om - py * cj));
+  wr_emit(e, Y_OM, Y_VX, ma * u * k.dx * cj + al * u * k.dx);
+  wr_emit(e, Y_OM, Y_VY, ma * u * k.dy * cj + al * u * k.dy);
+  wr_emit(e, Y_OM, Y_TH, ma * u * (k.ge - k.A) - al * u * k.vs);
+  wr_emit(e, Y_OM, Y_OM, ma * ((2 * px * u + u * u) * cj + 2 * (px + u) * r) + al * (2 * px * u + u * u));
+  wr_emit(e, Y_OM, iu, ma * (2 * (px + u) * omp + 2 * r * om + k.B - k.gd) + al * (2 * (px + u) * om + k.vd));
+  wr_emit(e, Y_OM, ir, ma * (2 * (px + u) * om - py * cj) - al * py);
 }
 
 void wr_attached_energy_eval(const wr_model *m, const double *y, wr_attached_energy *out) {
@@ -180,6 +196,7 @@ void wr_attached_energy_eval(const wr_model *m, const double *y, wr_attached_ene
   out->gravity = -ma * u * k.ge;
   out->spring = 0.5 * a->k * u * u;
   out->power = a->c * r * r;
+  out->rayleigh = 2 * m->def.body.rayleigh_alpha * out->kinetic;
 }
 
 double wr_attached_static_offset(const wr_model *m, double theta, double *moment) {

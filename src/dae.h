@@ -257,6 +257,7 @@ typedef struct wr_attached_energy {
   double gravity;   /* -m_a u (g . e): gravity potential of the offset [F L] */
   double spring;    /* 1/2 k_a u^2 [F L] */
   double power;     /* c_a u'^2 [F L/s] */
+  double rayleigh;  /* Rayleigh damping's rate beyond the rigid body's: 2 alpha kinetic [F L/s] */
 } wr_attached_energy;
 void wr_attached_energy_eval(const wr_model *m, const double *y, wr_attached_energy *out);
 /* static offset on the connection with the body held at rotation theta:

@@ -146,10 +146,10 @@ static int quad_fn(realtype t, N_Vector yy, N_Vector yp, N_Vector rq, void *ud) 
   wr_flex_energy fl;
   wr_flex_energy_eval(c->m, y, &fl);
   q[Q_MODAL] = fl.power;
-  q[Q_BODY] = wr_body_power(c->m, y) + fl.rayleigh; /* Rayleigh's, over the whole mass matrix */
   wr_attached_energy ae;
   wr_attached_energy_eval(c->m, y, &ae);
   q[Q_ATTACHED] = ae.power;
+  q[Q_BODY] = wr_body_power(c->m, y) + fl.rayleigh + ae.rayleigh; /* Rayleigh's, over the whole mass matrix */
   q[Q_FALLING] = wr_falling_power(c->m, y);
   q[Q_PLASTIC] = fe.power_plastic;
   /* the ground's inertial load -a_g on the body's momentum (rigid + modal) */

@@ -122,4 +122,55 @@ static inline int modal_state(wr_model *m, double drift, double amp, double **y_
   return 0;
 }
 
+/* The Rayleigh terms alone: J(alpha) - J(0) against central difference
+ * quotients of R(alpha) - R(0), relative to their own largest entry
+ * (max_jac_error scales by each column's largest entry, and in the theta
+ * column cj and the pad's stiffness would hide a wrong alpha S w r term of a
+ * flexible column's, test_flex).  state(m, &y, &yp) makes the state (both
+ * freed here). */
+static inline double rayleigh_jac_error(wr_model_def d, double alpha, int (*state)(wr_model *m, double **y, double **yp)) {
+  wr_model *m0, *m1;
+  wr_error err;
+  d.body.rayleigh_alpha = 0;
+  if (wr_model_create(&d, &m0, &err) != WR_OK) return INFINITY;
+  d.body.rayleigh_alpha = alpha;
+  if (wr_model_create(&d, &m1, &err) != WR_OK) return INFINITY;
+  double *y, *yp, worst = INFINITY;
+  if (m0->nnz != m1->nnz || state(m1, &y, &yp) != 0) return INFINITY;
+  long n = m1->neq;
+  double cj = 1e3, big = 0, diff = 0;
+  double *a0 = calloc((size_t)m1->nnz, sizeof *a0), *a1 = calloc((size_t)m1->nnz, sizeof *a1);
+  double *yv = malloc((size_t)n * sizeof *yv), *ypv = malloc((size_t)n * sizeof *ypv);
+  double *r[4];
+  for (int k = 0; k < 4; ++k) r[k] = malloc((size_t)n * sizeof *r[k]);
+  wr_emitter e0 = {.values = 1, .slot = m0->slot, .data = a0}, e1 = {.values = 1, .slot = m1->slot, .data = a1};
+  wr_dae_jacobian(m0, cj, y, yp, &e0);
+  wr_dae_jacobian(m1, cj, y, yp, &e1);
+  for (long k = 0; k < m1->nnz; ++k) big = fmax(big, fabs(a1[k] - a0[k]));
+  for (long j = 0; j < n; ++j) {
+    /* R(alpha) - R(0) is linear in the rates and smooth in theta: a large
+     * step keeps the round-off of the two full residuals out (1e-7: 3e-6
+     * of the largest term, all of it round-off; 1e-4: 1e-8) */
+    double h = 1e-4 * (fabs(y[j]) + 1e-3);
+    for (int sgn = 0; sgn < 2; ++sgn) {
+      memcpy(yv, y, (size_t)n * sizeof *yv);
+      memcpy(ypv, yp, (size_t)n * sizeof *ypv);
+      yv[j] += sgn ? -h : h, ypv[j] += sgn ? -cj * h : cj * h;
+      wr_dae_residual(m1, yv, ypv, r[2 * sgn]);
+      wr_dae_residual(m0, yv, ypv, r[2 * sgn + 1]);
+    }
+    double *col = r[0];
+    for (long i = 0; i < n; ++i) col[i] = ((r[0][i] - r[1][i]) - (r[2][i] - r[3][i])) / (2 * h);
+    for (long k = m1->colptr[j]; k < m1->colptr[j + 1]; ++k) col[m1->rowval[k]] -= a1[k] - a0[k];
+    for (long i = 0; i < n; ++i) diff = fmax(diff, fabs(col[i]));
+  }
+  if (big > 0) worst = diff / big;
+  printf("     Rayleigh's Jacobian terms: largest %.3g, worst difference %.3g\n", big, diff);
+  free(a0), free(a1), free(yv), free(ypv), free(y), free(yp);
+  for (int k = 0; k < 4; ++k) free(r[k]);
+  wr_model_destroy(m0);
+  wr_model_destroy(m1);
+  return worst;
+}
+
 #endif

@@ -3,7 +3,8 @@
  *  (a) the analytic Jacobian against central difference quotients of the
  *      residual (body lifted, in contact, with a strand);
  *  (b) conservation of energy with every damping off; the balance closes
- *      with damping on;
+ *      with damping on, and with Rayleigh's alone (its terms on the mass's
+ *      motion checked in the Jacobian at their own scale too);
  *  (c) the stiff limit f_a -> 1e4 f_a reproduces the rigid body's theta(t)
  *      (the same case without `attached`);
  *  (d) small oscillations in full contact on a linear Winkler bed: the two
@@ -76,6 +77,26 @@ static double jac_at(wr_model_def d, int lifted, const char *label) {
   free(y); free(yp);
   wr_model_destroy(m);
   return e;
+}
+
+/* the state of the Rayleigh check: jac_at's, in contact, but faster and
+ * further out on the connection so that every Rayleigh term is of its own
+ * size (the pad's terms cancel exactly in R(alpha) - R(0)) */
+static int att_state(wr_model *m, double **y_out, double **yp_out) {
+  double *y = calloc((size_t)m->neq, sizeof *y), *yp = calloc((size_t)m->neq, sizeof *yp);
+  wr_static_solution sol;
+  wr_error err;
+  if (!y || !yp || wr_static_initial(m, m->def.initial.drift, y, yp, &sol, &err) != WR_OK) return -1;
+  perturb_state(m, y, yp);
+  y[m->att.off] = 0.05;
+  y[m->att.off + 1] = 0.3;
+  y[Y_VX] = 0.5; y[Y_VY] = -0.2; y[Y_OM] = 0.4;
+  yp[m->att.off] = 0.04;
+  yp[m->att.off + 1] = 3.0;
+  yp[Y_VX] = 2.0; yp[Y_VY] = -1.0; yp[Y_OM] = 0.5;
+  *y_out = y;
+  *yp_out = yp;
+  return 0;
 }
 
 /* Prony: theta(t) = sum of two undamped sinusoids obeys, at any lag h,
@@ -172,6 +193,8 @@ int main(void) {
     d.attached.x = 5.0;
     d.attached.y = 50.0;
     jac_at(d, 0, "Jacobian, off-axis mass (px, py != 0), in contact");
+    CHECK_NEAR(rayleigh_jac_error(d, 2.0, att_state), 0.0, 1e-6,
+               "Rayleigh's terms of the Jacobian (off-axis mass) vs difference quotients");
     d.n_tendons = 1;
     d.tendons[0] = (wr_tendon_def){0, 66, 0, -114, 0.217 * 29000, 180, 5.5, 8.0, 0};
     jac_at(d, 0, "Jacobian, with a yielding strand");
@@ -216,6 +239,19 @@ int main(void) {
     printf("     D_attached %.4g of E_ref %.4g kip*in\n", Da, r.stats.energy_ref);
     CHECK_NEAR(r.stats.max_balance_error, 0.0, 1e-4, "balance closes with pad, friction and connection damping");
     CHECK_TRUE(Da > 1e-3 * r.stats.energy_ref, "the connection dissipated (> 1e-3 E_ref)");
+    wr_result_free(&r);
+
+    /* Rayleigh's the only loss: alpha times the whole mass matrix, the
+     * mass's share of it counted in D_body (src/attached.c) */
+    d = with_block(0.03, 32, 12, 0.0);
+    d.pad.law = WR_DASHPOT_NONE;
+    d.pad.friction = 0.0;
+    d.body.rayleigh_alpha = 3.0;
+    d.solver.rtol = 1e-10;
+    d.solver.atol_angle = 1e-12;
+    d.solver.duration = 1.0;
+    r = run(&d);
+    CHECK_NEAR(r.stats.max_balance_error, 0.0, 1e-4, "balance closes with Rayleigh damping on the mass too (1 s, rtol 1e-10)");
     wr_result_free(&r);
   }
 
