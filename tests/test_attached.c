@@ -220,6 +220,14 @@ int main(void) {
     CHECK_TRUE(umax > 1e-3, "the mass moved on its connection (|u| > 1e-3 in)");
     wr_result_free(&r);
 
+    /* Rayleigh's the only loss: alpha times the whole mass matrix, the
+     * mass's share of it counted in D_body (src/attached.c) */
+    d.body.rayleigh_alpha = 3.0;
+    r = run(&d);
+    CHECK_NEAR(r.stats.max_balance_error, 0.0, 1e-4, "balance closes with Rayleigh damping on the mass too (1 s, rtol 1e-10)");
+    wr_result_free(&r);
+    d.body.rayleigh_alpha = 0.0;
+
     /* with an elastic strand (controlled rocking), still undamped */
     d.n_tendons = 1;
     d.tendons[0] = (wr_tendon_def){0, 66, 0, -114, 0.217 * 29000, 180, 5.5, 0, 0};
@@ -239,19 +247,6 @@ int main(void) {
     printf("     D_attached %.4g of E_ref %.4g kip*in\n", Da, r.stats.energy_ref);
     CHECK_NEAR(r.stats.max_balance_error, 0.0, 1e-4, "balance closes with pad, friction and connection damping");
     CHECK_TRUE(Da > 1e-3 * r.stats.energy_ref, "the connection dissipated (> 1e-3 E_ref)");
-    wr_result_free(&r);
-
-    /* Rayleigh's the only loss: alpha times the whole mass matrix, the
-     * mass's share of it counted in D_body (src/attached.c) */
-    d = with_block(0.03, 32, 12, 0.0);
-    d.pad.law = WR_DASHPOT_NONE;
-    d.pad.friction = 0.0;
-    d.body.rayleigh_alpha = 3.0;
-    d.solver.rtol = 1e-10;
-    d.solver.atol_angle = 1e-12;
-    d.solver.duration = 1.0;
-    r = run(&d);
-    CHECK_NEAR(r.stats.max_balance_error, 0.0, 1e-4, "balance closes with Rayleigh damping on the mass too (1 s, rtol 1e-10)");
     wr_result_free(&r);
   }
 
