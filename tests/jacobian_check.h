@@ -109,7 +109,10 @@ static inline int modal_state(wr_model *m, double drift, double amp, double **y_
   double *y = calloc((size_t)m->neq, sizeof *y), *yp = calloc((size_t)m->neq, sizeof *yp);
   wr_static_solution sol;
   wr_error err;
-  if (!y || !yp || wr_static_initial(m, drift, y, yp, &sol, &err) != WR_OK) return -1;
+  if (!y || !yp || wr_static_initial(m, drift, y, yp, &sol, &err) != WR_OK) {
+    free(y), free(yp);
+    return -1;
+  }
   perturb_state(m, y, yp);
   for (int j = 0; j < m->flx.n; ++j) {
     y[m->flx.off + 2 * j] = amp / (j + 1);
@@ -129,24 +132,32 @@ static inline int modal_state(wr_model *m, double drift, double amp, double **y_
  * flexible column's, test_flex).  state(m, &y, &yp) makes the state (both
  * freed here). */
 static inline double rayleigh_jac_error(wr_model_def d, double alpha, int (*state)(wr_model *m, double **y, double **yp)) {
-  wr_model *m0, *m1;
+  wr_model *m0 = NULL, *m1 = NULL;
   wr_error err;
   d.body.rayleigh_alpha = 0;
   if (wr_model_create(&d, &m0, &err) != WR_OK) return INFINITY;
   d.body.rayleigh_alpha = alpha;
-  if (wr_model_create(&d, &m1, &err) != WR_OK) return INFINITY;
-  double *y, *yp, worst = INFINITY;
-  if (m0->nnz != m1->nnz || state(m1, &y, &yp) != 0) return INFINITY;
+  if (wr_model_create(&d, &m1, &err) != WR_OK) {
+    wr_model_destroy(m0);
+    return INFINITY;
+  }
+  double *y = NULL, *yp = NULL, worst = INFINITY;
   long n = m1->neq;
   double cj = 1e3, big = 0, diff = 0;
   double *a0 = calloc((size_t)m1->nnz, sizeof *a0), *a1 = calloc((size_t)m1->nnz, sizeof *a1);
   double *yv = malloc((size_t)n * sizeof *yv), *ypv = malloc((size_t)n * sizeof *ypv);
   double *r[4];
-  for (int k = 0; k < 4; ++k) r[k] = malloc((size_t)n * sizeof *r[k]);
+  int bad = !a0 || !a1 || !yv || !ypv;
+  for (int k = 0; k < 4; ++k) bad |= !(r[k] = malloc((size_t)n * sizeof *r[k]));
+  if (bad || m0->nnz != m1->nnz || state(m1, &y, &yp) != 0) goto done;
   wr_emitter e0 = {.values = 1, .slot = m0->slot, .data = a0}, e1 = {.values = 1, .slot = m1->slot, .data = a1};
   wr_dae_jacobian(m0, cj, y, yp, &e0);
   wr_dae_jacobian(m1, cj, y, yp, &e1);
-  for (long k = 0; k < m1->nnz; ++k) big = fmax(big, fabs(a1[k] - a0[k]));
+  /* (NaN counts as the worst: fmax would drop it) */
+  for (long k = 0; k < m1->nnz; ++k) {
+    double v = fabs(a1[k] - a0[k]);
+    if (isnan(v) || v > big) big = v;
+  }
   for (long j = 0; j < n; ++j) {
     /* R(alpha) - R(0) is linear in the rates and smooth in theta: a large
      * step keeps the round-off of the two full residuals out (1e-7: 3e-6
@@ -162,10 +173,12 @@ static inline double rayleigh_jac_error(wr_model_def d, double alpha, int (*stat
     double *col = r[0];
     for (long i = 0; i < n; ++i) col[i] = ((r[0][i] - r[1][i]) - (r[2][i] - r[3][i])) / (2 * h);
     for (long k = m1->colptr[j]; k < m1->colptr[j + 1]; ++k) col[m1->rowval[k]] -= a1[k] - a0[k];
-    for (long i = 0; i < n; ++i) diff = fmax(diff, fabs(col[i]));
+    for (long i = 0; i < n; ++i)
+      if (isnan(col[i]) || fabs(col[i]) > diff) diff = fabs(col[i]);
   }
-  if (big > 0) worst = diff / big;
+  worst = big > 0 && !isnan(diff) ? diff / big : INFINITY;
   printf("     Rayleigh's Jacobian terms: largest %.3g, worst difference %.3g\n", big, diff);
+done:
   free(a0), free(a1), free(yv), free(ypv), free(y), free(yp);
   for (int k = 0; k < 4; ++k) free(r[k]);
   wr_model_destroy(m0);

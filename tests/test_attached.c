@@ -86,7 +86,10 @@ static int att_state(wr_model *m, double **y_out, double **yp_out) {
   double *y = calloc((size_t)m->neq, sizeof *y), *yp = calloc((size_t)m->neq, sizeof *yp);
   wr_static_solution sol;
   wr_error err;
-  if (!y || !yp || wr_static_initial(m, m->def.initial.drift, y, yp, &sol, &err) != WR_OK) return -1;
+  if (!y || !yp || wr_static_initial(m, m->def.initial.drift, y, yp, &sol, &err) != WR_OK) {
+    free(y), free(yp);
+    return -1;
+  }
   perturb_state(m, y, yp);
   y[m->att.off] = 0.05;
   y[m->att.off + 1] = 0.3;
