@@ -27,6 +27,7 @@ wr_diagnose_opts wr_default_diagnose_opts(void) {
   o.use_channels = 1;
   o.try_laws = 1;
   o.window_scan = 1;
+  o.window_stage = 1;
   o.springs_auto = 1;
   o.holdout_gain = 0.3;
   o.n_search = 5;
@@ -923,8 +924,14 @@ static double holdout(diag *g, const wr_fit_result *fit, int *runs) {
     if (fit_counted(g, &fit->def, &fit->extra, &g->fold[f], &s, &r, runs, &e2) != WR_OK) return NAN;
     wr_fit_metrics m;
     wr_fit_extra x = r.extra;
+    const wr_model_def *dk = &r.def;
+    /* a fold that cannot tell the parameters apart keeps the whole record's
+     * values: on a J flat to 1e-3 the search wanders (the bed's friction
+     * record, at rest in its second half: the pad's damping 2.36 -> 5 at J
+     * 0.0006727 -> 0.0006727 there, and the first half's J 0.0075 -> 0.176) */
+    if (!(r.after.objective < (1 - 1e-3) * r.before.objective)) dk = &fit->def, x = r.before.used;
     x.profile = 0; /* the nuisances as fitted on the other fold */
-    if (wr_fit_evaluate(&r.def, &x, &g->fold[1 - f], g->o.use_channels, &m, NULL, &e2) != WR_OK) return NAN;
+    if (wr_fit_evaluate(dk, &x, &g->fold[1 - f], g->o.use_channels, &m, NULL, &e2) != WR_OK) return NAN;
     if (g->o.progress) { /* each fold's refit, for the report's reader */
       char v[300];
       size_t l = 0;
@@ -932,8 +939,8 @@ static double holdout(diag *g, const wr_fit_result *fit, int *runs) {
       for (int k = 0; k < r.np && l < sizeof v; ++k)
         l += (size_t)snprintf(v + l, sizeof v - l, " %s %.5g->%.5g", wr_param_describe(r.ids[k])->name,
                               wr_param_get(&fit->def, &fit->extra, r.ids[k]), r.value[k]);
-      say(g, "held-out fold %d: J %.4g on its half (from %.4g), %.4g on the other;%s", f, r.after.objective,
-          r.before.objective, m.objective, v);
+      say(g, "held-out fold %d: J %.4g on its half (from %.4g), %.4g on the other;%s%s", f, r.after.objective,
+          r.before.objective, m.objective, v, dk == &fit->def ? " (flat there: the whole record's values kept)" : "");
     }
     g->out->runs++;
     if (runs) ++*runs;

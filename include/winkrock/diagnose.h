@@ -134,9 +134,9 @@ typedef struct wr_diagnose_opts {
                         and start the declared fit, the screening and the refinement from
                         them too (default 1; docs/measured.md) */
   int window_stage;  /* fit each entry its evidence points to on the record's first third
-                        first, and search the whole record from there too (default 0:
-                        measured on two records only; docs/measured.md); it starts from the
-                        window scan's basins, so it does nothing without them */
+                        first, and search the whole record from there too (default 1;
+                        docs/measured.md); it starts from the window scan's basins, so it
+                        does nothing without them */
   int springs_auto;  /* choose N so that the model's discretisation error is below half
                         the sensor noise, from 16 doubling to 128 (default 1; 0: the case's N) */
   double holdout_gain; /* keep an effect only if its held-out J^2 above the noise (2 sigma_J^2)
