@@ -1080,6 +1080,9 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
   if (st != WR_OK) {
     free(g.mask[0]), free(g.mask[1]);
     pthread_mutex_destroy(&g.lock);
+    /* an interrupt inside the declared fit fails its runs: say so, not a solver failure */
+    if (wr_interrupt_requested())
+      return wr_error_set(err, WR_INTERRUPTED, "", NAN, "interrupted during the declared fit: nothing decided yet");
     return st;
   }
   wr_fit_result cur = out->declared;

@@ -222,15 +222,26 @@ static void test_diagnose_sigint(const char *dir) {
   const char *syn[] = {cli, "synth", "cases/system1_free_3pct.yaml", "--out", rec, "--set", "pad.inclination=0.01",
                        "--noise", "2e-5", "--duration", "3", "--quiet", NULL};
   int code = run_cli_argv(syn, 0);
+  char lg[800];
+  snprintf(lg, sizeof lg, "%s/diag_int.log", dir);
   pid_t pid = fork();
   if (pid == 0) {
-    int nul = open("/dev/null", O_WRONLY);
-    if (nul >= 0) dup2(nul, 1), dup2(nul, 2);
+    int fd = open(lg, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) dup2(fd, 1), dup2(fd, 2);
     execl(cli, "winkrock", "diagnose", "cases/system1_free_3pct.yaml", rec, "--springs", "8", "--out", od,
           (char *)NULL);
     _exit(127);
   }
-  usleep(6000000);
+  /* the interrupt is sent once the screening has begun (its first "round 1"
+   * line; at most 300 s), not after a fixed time: under a sanitizer on a
+   * loaded machine 6 s still fell in the declared fit */
+  for (int w = 0; w < 3000; ++w) {
+    char *l = slurp(lg, NULL);
+    int go = l && strstr(l, "round 1:");
+    free(l);
+    if (go) break;
+    usleep(100000);
+  }
   struct timespec t0, t1;
   clock_gettime(CLOCK_MONOTONIC, &t0);
   kill(pid, SIGINT);
@@ -241,7 +252,7 @@ static void test_diagnose_sigint(const char *dir) {
   char *j = slurp(jp, NULL), *m = slurp(mp, NULL);
   int st = WIFEXITED(ws) ? WEXITSTATUS(ws) : -1;
   char what[200];
-  snprintf(what, sizeof what, "CLI diagnose: SIGINT after 6 s -> exit %d (want 8) in %.1f s, its report written", st,
+  snprintf(what, sizeof what, "CLI diagnose: SIGINT in round 1 -> exit %d (want 8) in %.1f s, its report written", st,
            secs);
   CHECK_TRUE(code == 0 && st == 8 && j && strstr(j, "\"verdict\": \"Interrupted in round ") &&
                  !strstr(j, "\"interrupted\": 0") && m && strstr(m, "\"status\": \"partial\""),
