@@ -16,7 +16,7 @@ typedef struct mopts {
   const char *case_path, *data_path, *out, *units;
   wr_record_map map;
   wr_record_opts rec;
-  int springs, quiet, global_evals, max_runs, no_channels, max_effects, search, plot, no_window, window_stage;
+  int springs, quiet, global_evals, max_runs, no_channels, max_effects, search, plot, no_window, no_window_stage;
   unsigned long long only_effects; /* diagnose --effects */
   double duration, rtol;
   int formulation, tangential; /* --formulation; -1: the case's */
@@ -101,8 +101,8 @@ static int parse_mopts(int argc, char **argv, int npos, mopts *o) {
     if (!strcmp(a, "--top")) { o->syn.top = 1; continue; }
     if (!strcmp(a, "--plot")) { o->plot = 1; continue; }
     if (!strcmp(a, "--no-window-scan")) { o->no_window = 1; continue; }
-    if (!strcmp(a, "--window-stage")) { o->window_stage = 1; continue; } /* the default; kept for old commands */
-    if (!strcmp(a, "--no-window-stage")) { o->window_stage = -1; continue; }
+    if (!strcmp(a, "--window-stage")) continue; /* the default; accepted for old commands */
+    if (!strcmp(a, "--no-window-stage")) { o->no_window_stage = 1; continue; }
     if (a[0] == '-' && a[1] == '-') {
       if (!need_val(a, v)) return -1;
       ++i;
@@ -527,7 +527,7 @@ int cli_diagnose(int argc, char **argv) {
   if (o.max_runs > 0) dopt.max_evals = o.max_runs;
   dopt.use_channels = !o.no_channels;
   if (o.no_window) dopt.window_scan = 0;
-  if (o.window_stage < 0) dopt.window_stage = 0;
+  if (o.no_window_stage) dopt.window_stage = 0;
   if (o.springs) dopt.springs_auto = 0; /* --springs N: that N, no choice */
   if (!o.quiet) dopt.progress = diagnose_progress;
   wr_diagnosis dg;
