@@ -307,6 +307,9 @@ wr_status wr_fit_evaluate(const wr_model_def *def_in, const wr_fit_extra *x_in, 
   double tend = rec->t[rec->n - 1] - x.t0;
   d.solver.duration = tend > 0.05 ? tend + 2 * rec->dt : 0.05;
   if (d.solver.output_rate < 1000) d.solver.output_rate = 1000;
+  /* no energy quadratures: a fit reads theta, forces and sensors (the
+   * quadratures and their error test were ~15% of a run's instructions) */
+  d.solver.no_energy = 1;
   /* released from the measured drift (the sensor offset taken off), not the
    * nominal one of the case */
   double ys = d.body.height;
@@ -511,6 +514,7 @@ typedef struct fit_ctx {
   double best_j;
   double best_u[WR_FIT_MAX_PARAMS];
   wr_fit_extra best_in; /* what the best evaluation was given (its release drift) */
+  wr_fit_metrics best_m; /* and what it gave (a run is deterministic: not run again at the end) */
   wr_error last_err;
   nlopt_opt cur;        /* the optimiser running (an interrupt stops it) */
 } fit_ctx;
@@ -559,6 +563,7 @@ static double objective(unsigned n, const double *u, double *grad, void *data) {
   if (m.objective < c->best_j) {
     c->best_j = m.objective;
     c->best_in = x;
+    c->best_m = m;
     if (c->extra0.profile & WR_PROFILE_OFFSET) c->extra0.offset = m.used.offset; /* the next runs' release */
     memcpy(c->best_u, u, (size_t)c->spec->np * sizeof *u);
   }
@@ -651,6 +656,7 @@ wr_status wr_fit(const wr_model_def *def, const wr_fit_extra *extra0, const wr_r
   c.runs = 1;
   c.best_j = out->before.objective;
   c.best_in = x;
+  c.best_m = out->before;
   memcpy(c.best_u, u, sizeof u);
   if (x0.profile & WR_PROFILE_OFFSET) { /* the release follows the best offset from here on */
     c.extra0.release_offset = NAN;
@@ -733,11 +739,13 @@ wr_status wr_fit(const wr_model_def *def, const wr_fit_extra *extra0, const wr_r
     out->value[omap[k]] = from_unit(&c, k, u[k]);
     out->at_bound[omap[k]] = u[k] < 1e-3 || u[k] > 1 - 1e-3;
   }
-  /* the best evaluation again, with exactly its inputs (the release drift
-   * follows the offset it was given) */
+  /* the best evaluation's definition, with exactly its inputs (the release
+   * drift follows the offset it was given), and its metrics as that run gave
+   * them (the same inputs give the same run: running it again cost one run
+   * a fit, 24 of the 48 in a window scan's start points) */
   c.extra0 = c.best_in;
   apply(&c, u, &out->def, &out->extra, err);
-  wr_fit_evaluate(&out->def, &out->extra, rec, spec->use_channels, &out->after, NULL, &c.last_err);
+  out->after = c.best_m;
   out->extra = out->after.used;
   out->extra.profile = 0;
   for (int k = 0; k < spec->np; ++k) {
@@ -746,7 +754,7 @@ wr_status wr_fit(const wr_model_def *def, const wr_fit_extra *extra0, const wr_r
     out->value[k] = wr_param_get(&out->def, &out->extra, id);
     out->at_bound[k] = id == WR_PAR_T0 && (out->value[k] <= out->lo[k] + 1e-9 || out->value[k] >= out->hi[k] - 1e-9);
   }
-  out->runs = c.runs + 1;
+  out->runs = c.runs;
   out->failed_runs = c.failed;
   clock_gettime(CLOCK_MONOTONIC, &t1);
   out->seconds = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);

@@ -596,9 +596,11 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
   IDA_CHECK(IDASetMaxNumSteps(mem, sd->max_steps), "IDASetMaxNumSteps");
   IDA_CHECK(IDASetMaxNonlinIters(mem, sd->max_nonlin_iters), "IDASetMaxNonlinIters");
   IDA_CHECK(IDARootInit(mem, 2, root_fn), "IDARootInit");
-  IDA_CHECK(IDAQuadInit(mem, quad_fn, yq), "IDAQuadInit");
-  IDA_CHECK(IDASetQuadErrCon(mem, SUNTRUE), "IDASetQuadErrCon");
-  IDA_CHECK(IDAQuadSStolerances(mem, sd->rtol, 1e-6 * r->stats.energy_ref), "IDAQuadSStolerances");
+  if (!sd->no_energy) {
+    IDA_CHECK(IDAQuadInit(mem, quad_fn, yq), "IDAQuadInit");
+    IDA_CHECK(IDASetQuadErrCon(mem, SUNTRUE), "IDASetQuadErrCon");
+    IDA_CHECK(IDAQuadSStolerances(mem, sd->rtol, 1e-6 * r->stats.energy_ref), "IDAQuadSStolerances");
+  }
 
   long nout = (long)ceil(sd->duration * sd->output_rate - 1e-9);
   double tret = 0.0, maxbal = 0.0, win_max = 0.0;
@@ -614,9 +616,14 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
       break;
     }
     double qv[NQ], tq;
-    N_Vector qn = N_VMake_Serial(NQ, qv, ctx);
-    int qflag = qn ? IDAGetQuad(mem, &tq, qn) : -1;
-    if (qn) N_VDestroy(qn);
+    int qflag = 0;
+    if (sd->no_energy) {
+      for (int j = 0; j < NQ; ++j) qv[j] = NAN;
+    } else {
+      N_Vector qn = N_VMake_Serial(NQ, qv, ctx);
+      qflag = qn ? IDAGetQuad(mem, &tq, qn) : -1;
+      if (qn) N_VDestroy(qn);
+    }
     if (qflag < 0) {
       st = wr_error_set(err, WR_ERR_SOLVER, "", tret, "IDAGetQuad failed at t = %.6g s", tret);
       break;
@@ -626,9 +633,11 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
     /* a balance that is not finite is the worst, not skipped (fmax drops a NaN);
      * relative (below) to the larger of the energy released and the largest
      * input work of a ground motion */
-    win_max = fmax(win_max, fabs(row[C_WIN]));
-    double bal = fabs(row[C_BAL]);
-    maxbal = isfinite(bal) ? fmax(maxbal, bal) : INFINITY;
+    if (!sd->no_energy) {
+      win_max = fmax(win_max, fabs(row[C_WIN]));
+      double bal = fabs(row[C_BAL]);
+      maxbal = isfinite(bal) ? fmax(maxbal, bal) : INFINITY;
+    }
     if (row[C_PSTRESS] > r->stats.peak_stress) {
       r->stats.peak_stress = row[C_PSTRESS];
       r->stats.peak_stress_t = tret;
@@ -660,7 +669,7 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
   }
   r->t_end = tret;
   r->stats.energy_ref = fmax(r->stats.energy_ref, win_max);
-  r->stats.max_balance_error = maxbal / r->stats.energy_ref;
+  r->stats.max_balance_error = sd->no_energy ? NAN : maxbal / r->stats.energy_ref;
   IDAGetNumSteps(mem, &r->stats.steps);
   IDAGetNumResEvals(mem, &r->stats.res_evals);
   IDAGetNumJacEvals(mem, &r->stats.jac_evals);

@@ -83,5 +83,57 @@ int main(void) {
   double r2 = run(d, &diss, &thend, &nimp);
   CHECK_NEAR(r2, 0.0, 1e-4, "damped model: |stored + dissipated - E0| / E_ref");
   CHECK_TRUE(diss > 0.1, "damped model dissipated more than 0.1 kip*in of the 0.68 released");
+
+  /* the fits' lean runs (solver.no_energy: no quadratures): the same motion
+   * to the solver's tolerance. Reference: the run at rtol 1e-9. The
+   * quadratures take part in the step-size control, so the lean run's steps
+   * differ; its RMS error in theta at rtol 1e-6 must stay below the full
+   * run's at rtol 1e-5 (dropping them costs less than a tenfold looser
+   * tolerance) */
+  {
+    wr_model_def dl = system1_def(0.03, 16);
+    dl.pad.damping_ratio = 0.2;
+    dl.solver.duration = 3.0;
+    wr_model_def dt = dl;
+    dt.solver.rtol = 1e-9;
+    dt.solver.atol_angle = 1e-12;
+    wr_model_def dn = dl;
+    dn.solver.no_energy = 1;
+    wr_model_def d5 = dl;
+    d5.solver.rtol = 1e-5;
+    wr_result rr[4];
+    const wr_model_def *defs[4] = {&dt, &dl, &dn, &d5};
+    for (int k = 0; k < 4; ++k) {
+      wr_model *m;
+      wr_error err;
+      if (wr_model_create(defs[k], &m, &err) != WR_OK || wr_model_run(m, &rr[k], &err) != WR_OK) {
+        printf("lean-run check: %s\n", err.message);
+        return 1;
+      }
+      wr_model_destroy(m);
+    }
+    int ct = wr_table_col(&rr[0].series, "theta");
+    double e_full = 0, e_lean = 0, e_5 = 0;
+    size_t n = rr[0].series.nrows;
+    int same = 1;
+    for (int k = 1; k < 4; ++k) same &= rr[k].series.nrows == n;
+    for (size_t i = 0; same && i < n; ++i) {
+      double ref = wr_table_at(&rr[0].series, i, ct);
+      e_full += pow(wr_table_at(&rr[1].series, i, ct) - ref, 2);
+      e_lean += pow(wr_table_at(&rr[2].series, i, ct) - ref, 2);
+      e_5 += pow(wr_table_at(&rr[3].series, i, ct) - ref, 2);
+    }
+    e_full = sqrt(e_full / (double)n), e_lean = sqrt(e_lean / (double)n), e_5 = sqrt(e_5 / (double)n);
+    printf("     theta RMS error against rtol 1e-9: full run %.3g rad (%ld steps), lean run %.3g rad (%ld steps), "
+           "full run at rtol 1e-5 %.3g rad (%ld steps)\n",
+           e_full, rr[1].stats.steps, e_lean, rr[2].stats.steps, e_5, rr[3].stats.steps);
+    CHECK_TRUE(same, "lean run: the same output rows");
+    CHECK_TRUE(e_lean < e_5, "lean run at rtol 1e-6: theta error (RMS) below the full run's at rtol 1e-5");
+    int cd = wr_table_col(&rr[2].series, "D_pad"), cb = wr_table_col(&rr[2].series, "balance_error");
+    CHECK_TRUE(isnan(wr_table_at(&rr[2].series, n - 1, cd)) && isnan(wr_table_at(&rr[2].series, n - 1, cb)) &&
+                   isnan(rr[2].stats.max_balance_error),
+               "lean run: dissipation and balance NaN (not a silent zero)");
+    for (int k = 0; k < 4; ++k) wr_result_free(&rr[k]);
+  }
   CHECK_DONE();
 }
