@@ -261,10 +261,51 @@ def check_jacobian():
         check("max |J - J_fd| / max |J_fd| (%s)" % label, worst, 0.0, 1e-2, rel=False)
 
 
+def tip_freq_det(b, mu, j):
+    # cantilever with a tip mass and tip rotary inertia (mu = M_t/(m L), j = J_t/(m L^3)):
+    # W = A(cosh - cos) + B(sinh - sin), EI W'' = J_t w^2 W', EI W''' = -M_t w^2 W at the tip
+    ch, sh, c, s = math.cosh(b), math.sinh(b), math.cos(b), math.sin(b)
+    a11, a12 = ch + c - j * b ** 3 * (sh + s), sh + s - j * b ** 3 * (ch - c)
+    a21, a22 = sh - s + mu * b * (ch - c), ch + c + mu * b * (sh - s)
+    return (a11 * a22 - a12 * a21) / (ch * ch)
+
+
+def check_flex_modes():
+    print("7. flexible column: fixed-base first mode vs a cantilever with a tip mass and rotary inertia")
+    case = sim.read_case(S2)
+    blk = dict(case["body"]["blocks"][0])
+    H = case["body"]["column"]["height"]
+    blk["bottom"] = H - blk["height"] / 2.0      # the block centred at the column top
+    case["body"]["blocks"] = [blk]
+    errs = []
+    for nodes in (8, 32):
+        m = sim.Model(case, flex_hz=12.0, flex_nodes=nodes)
+        EI = m.flex_info["EI"]
+        col = [p for p in m.bd["parts"] if p[4] == "column"][0]
+        blkp = [p for p in m.bd["parts"] if p[4] == "block"][0]
+        mu_l = col[0] / H
+        mu, j = blkp[0] / (mu_l * H), blkp[3] / (mu_l * H ** 3)
+        bs = np.linspace(0.05, 4.0, 4000)
+        fv = [tip_freq_det(b, mu, j) for b in bs]
+        k = next(i for i in range(len(bs) - 1) if fv[i] * fv[i + 1] < 0)
+        from scipy.optimize import brentq
+        b1 = brentq(tip_freq_det, bs[k], bs[k + 1], args=(mu, j), xtol=1e-14)
+        f_ref = b1 ** 2 * math.sqrt(EI / (mu_l * H ** 4)) / (2 * math.pi)
+        errs.append(abs(12.0 - f_ref) / f_ref)
+        print("   %d nodes: EI %.6g kip in^2, the closed form's first frequency at that EI %.4f Hz (bed 12 Hz)"
+              % (nodes, EI, f_ref))
+    # tolerance: Simpson-lumped masses on ~H/nodes segments with the exact
+    # flexibility matrix: the first mode's error falls as 1/nodes^2 (1e-3 at 32);
+    # leaving out the block's slope coupling is a 5% error (11.42 Hz at the EI that gives the bed 12 Hz without it)
+    check("first mode, 32 nodes, against the closed form (relative error)", errs[1], 0.0, 1e-3, rel=False)
+    if not errs[1] < errs[0]:
+        FAILS.append("flexible column: the first mode's error does not fall with the node count")
+
+
 def main():
     t0 = time.time()
     for f in (check_static, check_housner, check_energy, check_small_oscillation, check_tendon,
-              check_jacobian):
+              check_jacobian, check_flex_modes):
         t1 = time.time()
         f()
         print("   (%.1f s)" % (time.time() - t1))

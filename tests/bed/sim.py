@@ -30,7 +30,10 @@ column with its blocks is one lump at the CG with the composite I_cg
 axis each with a lateral coordinate u_k, the blocks lumped at a node at their
 centroid height, and one rigid residual lump carrying the rest of the mass
 and of the rotary inertia so that, at u = 0, M, the CG and I_O are exactly
-the rigid body's. The cantilever stiffness is the inverse of the
+the rigid body's. A block lump also turns with the column's slope at its
+node (rotation theta - u'(y), u' the static slope of the nodal forces), so its
+rotary inertia couples to the bending as well as to theta (without it the
+first mode of System 2 is 5% stiff at a given EI). The cantilever stiffness is the inverse of the
 Euler-Bernoulli flexibility matrix, f_ij = y_i^2 (3 y_j - y_i) / (6 EI)
 (y_i <= y_j), with EI scaled so that the fixed-base first mode has the
 frequency asked for; modal damping zeta in mode 1, zeta om_k/om_1 above it
@@ -272,6 +275,7 @@ class Model:
         self.Cint = np.zeros((0, 0))
         self.top_dof = -1
         self.flex_info = None
+        self.Jslope = self.Jss = None  # the blocks' slope coupling (flexible column)
         if o["flex_hz"] > 0 and o["attached_hz"] > 0:
             raise ValueError("flexible column and attached block together are not supported")
         if o["flex_hz"] > 0:
@@ -365,7 +369,27 @@ class Model:
                 F[i, j] = a * a * (3 * c - a) / 6.0
         K1 = np.linalg.inv(F)
         K1 = 0.5 * (K1 + K1.T)
-        Mf = np.diag(mnode)
+        # a block turns with the column's slope there as well as with theta:
+        # its rotation is theta - u'(y_k) (a positive u' tilts the axis
+        # toward e1, clockwise), and with lateral degrees of freedom only the
+        # slope is the static one of the nodal forces, u'(y_k) = G[k] K1 u,
+        # G[k, j] the slope at y_k of a unit force at y_j (EI = 1):
+        # y_k (2 y_j - y_k) / 2 below it, y_j^2 / 2 above. Kinetic energy
+        # J_k (theta' - S_k u')^2 / 2 adds J_k S_k S_k^T to the modal block
+        # of M and -J_k S_k to its theta row (constant: no convective terms)
+        G = np.empty((nd, nd))
+        for i in range(nd):
+            for j in range(nd):
+                a, c = ys[i], ys[j]
+                G[i, j] = a * (2 * c - a) / 2.0 if a <= c else c * c / 2.0
+        S = G @ K1
+        self.Jslope = np.zeros(nd)
+        self.Jss = np.zeros((nd, nd))
+        for k in range(nd):
+            if Jnode[k] > 0:
+                self.Jslope -= Jnode[k] * S[k]
+                self.Jss += Jnode[k] * np.outer(S[k], S[k])
+        Mf = np.diag(mnode) + self.Jss
         from scipy.linalg import eigh
         lam, phi = eigh(K1, Mf)
         EI = (2 * math.pi * o["flex_hz"]) ** 2 / lam[0]
@@ -461,6 +485,10 @@ class Model:
             M[1, 3:] = M[3:, 1] = s * mP.sum(0)
             M[2, 3:] = M[3:, 2] = -(mP * yl[:, None]).sum(0)
             M[3:, 3:] = np.diag(mP.sum(0))
+            if self.Jss is not None:
+                M[2, 3:] += self.Jslope
+                M[3:, 2] += self.Jslope
+                M[3:, 3:] += self.Jss
         return M
 
     def pad_forces(self, q, v):
