@@ -539,6 +539,7 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
                       y[Y_TH], y[Y_TH] > 0 ? m->theta_over_pos : -m->theta_over_neg);
   }
   double q0[NQ] = {0};
+  for (int j = 0; sd->no_energy && j < NQ; ++j) q0[j] = NAN; /* no books kept: NaN from the first row */
   fill_row(m, &rest, 0.0, y, ypd, q0, 0.0, row);
   double E0 = row[C_ETOT];
   /* the balance is relative to the energy released, but not below what one
@@ -549,7 +550,7 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
   r->stats.energy_released = E0;
   r->stats.energy_ref = fmax(fabs(E0), e_floor);
   if (!(r->stats.energy_ref > 0)) r->stats.energy_ref = 1e-300;
-  row[C_BAL] = 0.0;
+  row[C_BAL] = sd->no_energy ? NAN : 0.0;
   r->stats.peak_stress = row[C_PSTRESS];
   r->stats.peak_stress_t = 0.0;
   r->stats.max_set = row[C_PSET];

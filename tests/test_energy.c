@@ -130,9 +130,10 @@ int main(void) {
     CHECK_TRUE(same, "lean run: the same output rows");
     CHECK_TRUE(e_lean < e_5, "lean run at rtol 1e-6: theta error (RMS) below the full run's at rtol 1e-5");
     int cd = wr_table_col(&rr[2].series, "D_pad"), cb = wr_table_col(&rr[2].series, "balance_error");
-    CHECK_TRUE(isnan(wr_table_at(&rr[2].series, n - 1, cd)) && isnan(wr_table_at(&rr[2].series, n - 1, cb)) &&
-                   isnan(rr[2].stats.max_balance_error),
-               "lean run: dissipation and balance NaN (not a silent zero)");
+    int all_nan = isnan(rr[2].stats.max_balance_error);
+    for (size_t i = 0; i < rr[2].series.nrows; ++i)
+      all_nan &= isnan(wr_table_at(&rr[2].series, i, cd)) && isnan(wr_table_at(&rr[2].series, i, cb));
+    CHECK_TRUE(all_nan, "lean run: dissipation and balance NaN in every row (not a silent zero)");
     for (int k = 0; k < 4; ++k) wr_result_free(&rr[k]);
   }
   CHECK_DONE();

@@ -230,6 +230,29 @@ int main(void) {
     CHECK_NEAR(r.theta0, 0.01, 1e-4, "theta at release [rad] (1% drift)");
     CHECK_NEAR(r.noise, 1e-5, 0.5e-5, "noise sigma [rad] (known 1e-5)");
     CHECK_TRUE(r.from_top && r.n_leds == 4, "theta from the top channel; 4 bottom LEDs");
+    /* a fit of the pad modulus from half its value: the result's metrics are
+     * those of its best run, kept from the search (not run again at the end):
+     * a fresh evaluation of the fitted definition must give the same J (a run
+     * is deterministic), and the modulus comes back (the record's own 6000 ksi) */
+    {
+      wr_model_def ds = t;
+      ds.pad.modulus = 0.5 * t.pad.modulus;
+      wr_fit_spec fs;
+      memset(&fs, 0, sizeof fs);
+      fs.np = 1;
+      fs.ids[0] = WR_PAR_PAD_MODULUS;
+      fs.lo[0] = fs.hi[0] = NAN;
+      fs.max_evals = 16;
+      wr_fit_result fr;
+      wr_fit_metrics fm;
+      int ok = wr_fit(&ds, NULL, &r, &fs, &fr, &e) == WR_OK;
+      ok = ok && wr_fit_evaluate(&fr.def, &fr.extra, &r, 0, &fm, NULL, &e) == WR_OK;
+      printf("     fit: modulus %.6g ksi, J %.9g (kept) vs %.9g (fresh run), %d runs\n", fr.value[0],
+             fr.after.objective, fm.objective, fr.runs);
+      CHECK_TRUE(ok && fr.after.objective == fm.objective && fr.after.nrms_theta == fm.nrms_theta,
+                 "fit: the kept metrics are a fresh run's of the fitted definition (bitwise)");
+      CHECK_REL(ok ? fr.value[0] : NAN, t.pad.modulus, 0.05, "fit: pad modulus from half its value [ksi]");
+    }
     /* the same record as theta: at 6 s its tail still rocks by 0.1 mrad
      * (10 x the noise; below 2% of theta0, so its mean is removed), and the
      * offset is not taken as known (offset_at_rest 0: diagnose fits it) */

@@ -225,7 +225,7 @@ typedef struct wr_solver_def {
   int max_nonlin_iters; /* Newton iterations per step before IDA cuts h (default 8) */
   double balance_tolerance; /* energy balance error (of the released energy) above which a run is flagged (default 1e-3) */
   int no_energy;        /* 1: no energy quadratures (the fits' runs, which read theta, forces and
-                           sensors only): the dissipated-energy columns (D_*, W_input) and balance_error
+                           sensors only): the dissipated-energy columns (D_*, W_input) and balance_error, every row,
                            are NaN and stats.max_balance_error is NaN (default 0) */
 } wr_solver_def;
 wr_solver_def wr_default_solver_def(void);

@@ -295,7 +295,8 @@ def check_flex_modes():
         print("   %d nodes: EI %.6g kip in^2, the closed form's first frequency at that EI %.4f Hz (bed 12 Hz)"
               % (nodes, EI, f_ref))
     # tolerance: Simpson-lumped masses on ~H/nodes segments with the exact
-    # flexibility matrix: the first mode's error falls as 1/nodes^2 (1e-3 at 32);
+    # flexibility matrix: the first mode's error falls with the node count
+    # (1.1e-4 at 8, 2.4e-5 at 32), 1e-3 is 40x that;
     # leaving out the block's slope coupling is a 5% error (11.42 Hz at the EI that gives the bed 12 Hz without it)
     check("first mode, 32 nodes, against the closed form (relative error)", errs[1], 0.0, 1e-3, rel=False)
     if not errs[1] < errs[0]:

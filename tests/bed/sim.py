@@ -45,6 +45,8 @@ Lagrange's equations for the point-mass system give
 
     M(q) q'' = sum_j J_j^T (m_j g - m_j c_j) + Q_pad + Q_tendon + Q_int + Q_damp
     M(q) = sum_j m_j J_j^T J_j + (sum_j J_j) e_th e_th^T,   J_j = dp_j/dq,
+           + sum_k J_k (S_k S_k^T in the u block, -S_k in the theta row and column)
+             (the blocks of a flexible column turning with its slope S_k u),
     c_j = th'^2 (-(X_j+u_j) e1 - Y_j e2) + 2 th' u_j' e2      (convective acceleration)
 
 Q_int = -K u - C u' (column bending or the block's connection). Rayleigh
