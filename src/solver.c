@@ -605,6 +605,8 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
 
   long nout = (long)ceil(sd->duration * sd->output_rate - 1e-9);
   double tret = 0.0, maxbal = 0.0, win_max = 0.0;
+  double qv[NQ]; /* the quadratures at each output time; NaN throughout in a lean run */
+  memcpy(qv, q0, sizeof qv);
   for (long k = 1; k <= nout; ++k) {
     double tout = fmin(k / sd->output_rate, sd->duration);
     int flag = IDASolve(mem, tout, &tret, yy, yp, IDA_NORMAL);
@@ -616,11 +618,9 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
                         flag_name(flag, fb, sizeof fb), rc.last_msg);
       break;
     }
-    double qv[NQ], tq;
     int qflag = 0;
-    if (sd->no_energy) {
-      for (int j = 0; j < NQ; ++j) qv[j] = NAN;
-    } else {
+    if (!sd->no_energy) { /* a lean run's qv stays q0's NaN */
+      double tq;
       N_Vector qn = N_VMake_Serial(NQ, qv, ctx);
       qflag = qn ? IDAGetQuad(mem, &tq, qn) : -1;
       if (qn) N_VDestroy(qn);

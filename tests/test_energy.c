@@ -85,7 +85,10 @@ int main(void) {
   CHECK_TRUE(diss > 0.1, "damped model dissipated more than 0.1 kip*in of the 0.68 released");
 
   /* the fits' lean runs (solver.no_energy: no quadratures): the same motion
-   * to the solver's tolerance. Reference: the run at rtol 1e-9. The
+   * to the solver's tolerance. Reference: the converged solution, the full
+   * run at rtol 1e-9 (a convergence check against the same model at a 1000x
+   * tighter tolerance; the energy checks above hold that model to its
+   * conservation law). The
    * quadratures take part in the step-size control, so the lean run's steps
    * differ; its RMS error in theta at rtol 1e-6 must stay below the full
    * run's at rtol 1e-5 (dropping them costs less than a tenfold looser

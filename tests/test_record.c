@@ -230,10 +230,12 @@ int main(void) {
     CHECK_NEAR(r.theta0, 0.01, 1e-4, "theta at release [rad] (1% drift)");
     CHECK_NEAR(r.noise, 1e-5, 0.5e-5, "noise sigma [rad] (known 1e-5)");
     CHECK_TRUE(r.from_top && r.n_leds == 4, "theta from the top channel; 4 bottom LEDs");
-    /* a fit of the pad modulus from half its value: the result's metrics are
-     * those of its best run, kept from the search (not run again at the end):
-     * a fresh evaluation of the fitted definition must give the same J (a run
-     * is deterministic), and the modulus comes back (the record's own 6000 ksi) */
+    /* a fit of the pad modulus from half its value. A consistency check of
+     * the fit's bookkeeping, not an independent answer: the result's metrics
+     * are those of its best run, kept from the search (not run again at the
+     * end), so a fresh evaluation of the fitted definition must give the same
+     * J bitwise (a run is deterministic); and the modulus the record was
+     * sampled with (6000 ksi, the case's) comes back */
     {
       wr_model_def ds = t;
       ds.pad.modulus = 0.5 * t.pad.modulus;
