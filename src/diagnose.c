@@ -229,11 +229,23 @@ static double dbic(double j_after, double j_before, double sigma_j, size_t n, in
  * known-noise BIC alone, an entry that removes 5% of a residual twenty times
  * the noise is "evidence" (the bed's scatter record: a right pad factor,
  * NRMS 0.0187 -> 0.0182, dBIC -16300); here it is -2.7 + ln n_eff. */
+/* The discrepancy is the misfit above the noise: J^2 less j_floor^2 (the
+ * white sensor noise of every channel J weighs, and the model's own
+ * numerical and discretisation error), which an effect cannot remove.
+ * Without it the LED channels' noise, which is most of J on the bed's free
+ * records (J 0.0035 against NRMS(theta) 0.0008 on the control), dilutes the
+ * ratio: a pad factor that cut theta's misfit 0.0017 -> 0.0010 moved J by
+ * 12%.  The excess is floored at a tenth of j_floor^2, the scale at which
+ * J^2's own sampling error over a record of ~700 samples makes it
+ * indistinguishable from the noise. */
 static double dbic_disc(const wr_diagnosis *out, double j_after, double j_before, int k) {
   double ne = out->n_eff;
   if (!(ne >= 2) || !(j_before > 0)) return NAN;
   if (!(j_after > 0)) return -INFINITY;
-  return ne * log(j_after * j_after / (j_before * j_before)) + k * log(ne);
+  double a2 = j_after * j_after, b2 = j_before * j_before;
+  double f2 = out->j_floor * out->j_floor;
+  if (f2 > 0) a2 = fmax(a2 - f2, 0.1 * f2), b2 = fmax(b2 - f2, 0.1 * f2);
+  return ne * log(a2 / b2) + k * log(ne);
 }
 
 /* n_eff is at least the record's number of half cycles: a residual whose
@@ -458,22 +470,28 @@ static void window_scan(diag *g, wr_dashpot_law law) {
       if (fit_counted(g, &ds, NULL, &w, &s, &r, NULL, &e2) == WR_OK) sj[ns] = r.before.objective;
       ++ns;
     }
-  /* searches from the 3 best starts (one within 1.5x in damping of a start
-   * already searched, at the same modulus, is skipped: on the ladder only
-   * 3.5 and 5), kept when they end apart from the basins found (20% in
-   * modulus, 10% in damping) */
-  int taken[NS] = {0};
+  /* searches from the best start of each damping band (light <= 0.13,
+   * moderate 0.2-0.85, heavy >= 1.4: the pad's basins lie apart in damping),
+   * the bands in the order of their best J, kept when they end apart from
+   * the basins found (20% in modulus, 10% in damping).  Before, the 3 best
+   * starts overall (one within 1.5x in damping of one taken skipped): a
+   * small change of J (an experiment that profiled each LED's zero, not
+   * kept) ranked three heavy starts first on test_diagnose's control, and
+   * its light basin (the truth: Hunt-Crossley 0.05) was not searched */
+  static const double band_hi[DIAG_MAX_BASINS] = {0.15, 1.0, INFINITY};
+  int best[DIAG_MAX_BASINS];
   for (int b = 0; b < DIAG_MAX_BASINS; ++b) {
-    int pick = -1;
-    for (int q = 0; q < ns; ++q) {
-      if (taken[q] || !isfinite(sj[q])) continue;
-      int near = 0;
-      for (int o = 0; o < ns; ++o)
-        if (taken[o] && se[o] == se[q] && fabs(log(sz[o] / sz[q])) < log(1.5)) near = 1;
-      if (!near && (pick < 0 || sj[q] < sj[pick])) pick = q;
-    }
+    best[b] = -1;
+    double lo = b ? band_hi[b - 1] : 0;
+    for (int q = 0; q < ns; ++q)
+      if (isfinite(sj[q]) && sz[q] > lo && sz[q] <= band_hi[b] && (best[b] < 0 || sj[q] < sj[best[b]])) best[b] = q;
+  }
+  for (int b = 0; b < DIAG_MAX_BASINS; ++b) {
+    int pick = -1, pb = -1;
+    for (int c = 0; c < DIAG_MAX_BASINS; ++c)
+      if (best[c] >= 0 && (pick < 0 || sj[best[c]] < sj[pick])) pick = best[c], pb = c;
     if (pick < 0) break;
-    taken[pick] = 1;
+    best[pb] = -1;
     wr_model_def ds = d;
     ds.pad.modulus = se[pick], ds.pad.damping_ratio = sz[pick];
     wr_fit_spec s = g->base;
@@ -951,12 +969,12 @@ static double holdout(diag *g, const wr_fit_result *fit, int *runs) {
 
 /* The held-out test: the effect must remove at least (1 - holdout_gain) of
  * the current model's held-out misfit above the noise (each fold's J^2 at
- * the noise level is sigma_J^2, two folds).  Measured on the bed and the
+ * the noise level is j_floor^2, two folds).  Measured on the bed and the
  * synthetic records: real single effects remove 90-98% of it (held-out J^2
  * ratios 1/11 to 1/60); what soaked up model-form error removed 25-55%. */
 static int holdout_passes(const diag *g, double cv_with, double cv_without) {
   if (!isfinite(cv_with) || !isfinite(cv_without)) return 0;
-  double floor = 2 * g->out->sigma_j * g->out->sigma_j;
+  double floor = 2 * g->out->j_floor * g->out->j_floor;
   return cv_with - floor < g->o.holdout_gain * (cv_without - floor);
 }
 
@@ -995,6 +1013,7 @@ static int twin_check(diag *g, int e, const wr_fit_result *cur, const wr_param_i
     if (wr_param_set(&d, &x, en->ids[k], wr_param_get(g->def0, NULL, en->ids[k]), &e2) != WR_OK) return -1;
   for (int k = 0; k < tw->np; ++k)
     if (!isfinite(tv[k]) || wr_param_set(&d, &x, tw->ids[k], tv[k], &e2) != WR_OK) return -1;
+  if (en->twin_base) en->twin_base(g->def0, v, &d);
   wr_fit_spec s;
   memset(&s, 0, sizeof s);
   s.use_channels = g->o.use_channels;
@@ -1097,6 +1116,13 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
   double sig = sqrt(sig2);
   if (!(sig > 0)) sig = 1e-6 * thmax;
   out->sigma_j = sig / thmax;
+  {
+    /* the extra channels' share of J^2 at their noise: objective_noise^2
+     * less theta's sensor part */
+    double on = out->declared.after.objective_noise, th2 = rec->noise * rec->noise / (thmax * thmax);
+    double ch2 = isfinite(on) ? fmax(on * on - th2, 0.0) : 0.0;
+    out->j_floor = sqrt(out->sigma_j * out->sigma_j + ch2);
+  }
   /* 2. the residual */
   residual_features(&cur, rec, g.o.use_channels, &out->features, err);
   set_n_eff(out, rec);
@@ -1457,15 +1483,17 @@ void wr_diagnosis_write_markdown(const wr_diagnosis *d, const wr_model_def *def,
              "k ln n < -10, sigma^2 = sensor noise^2 + numerical noise^2 + discretisation noise^2 (%.3g, %.3g and %.3g rad; "
              "of the declared fit's residual, %.3g rad RMS lies along the N -> 2N change of theta and %.3g off it); "
              "(2) held out: refitted on each half of the record and scored on the other, the summed held-out J^2 above "
-             "the noise (2 sigma_J^2) must fall below %.2f of the current model's; (3) the discrepancy BIC: the misfit "
-             "taken as model discrepancy of unknown level, n_eff ln(J_after^2 / J_before^2) + k ln n_eff < -10, with "
+             "the noise (2 J_noise^2) must fall below %.2f of the current model's; (3) the discrepancy BIC: the misfit "
+             "above the noise taken as model discrepancy of unknown level, n_eff ln((J_after^2 - J_noise^2) / "
+             "(J_before^2 - J_noise^2)) + k ln n_eff < -10 (J_noise = %.3g: sigma in units of J with the LED and "
+             "tendon channels' sensor noise as they enter J; each excess at least J_noise^2 / 10), with "
              "n_eff = max(T / (2 tau_c), half cycles) = %.1f independent samples (tau_c = %.3g s, the first zero of the "
              "residual's autocorrelation; %d half cycles). The known-noise BIC alone counts model-form error as evidence; the held-out "
              "test does not, since a parameter that soaks up the misfit of one half does not carry to the other, and "
              "(3) asks that the effect remove a material part of the residual, not 5%% of a misfit twenty times the noise. "
              "Rounds after the first try only the first round's candidates that passed (1). %s\n\n",
           d->noise, d->numerical_noise, d->discretisation_noise, d->resid_along_disc, d->resid_beyond_disc,
-          d->holdout_gain, d->n_eff, d->features.resid_corr_time, d->features.n_half, stages);
+          d->holdout_gain, d->j_floor, d->n_eff, d->features.resid_corr_time, d->features.n_half, stages);
   fprintf(f, "| round | effect | evidence | error before | error after | dBIC | discrepancy dBIC | held-out J^2 before -> after | fitted value | kept |\n"
              "|---:|---|---|---:|---:|---:|---:|---|---|---|\n");
   for (int t = 0; t < d->n_trials; ++t) {
@@ -1488,9 +1516,11 @@ void wr_diagnosis_write_markdown(const wr_diagnosis *d, const wr_model_def *def,
   if ((int)d->final.def.pad.law != d->law)
     fprintf(f, "\nPad damping law of the final fit: %s (the refinement with the effects tried both laws).\n",
             law_name(d->final.def.pad.law));
-  fprintf(f, "\nError before/after: NRMS(theta) %.4f -> %.4f; peak envelope %.4f -> %.4f; T/4 rms %.4f -> %.4f\n\n%s\n",
+  fprintf(f, "\nError before/after: NRMS(theta) %.4f -> %.4f; peak envelope %.4f -> %.4f; T/4 rms %.4f -> %.4f; "
+             "J (every channel fitted) %.4g -> %.4g\n\n%s\n",
           d->declared.after.nrms_theta, d->final.after.nrms_theta, d->declared.after.peak_env, d->final.after.peak_env,
-          d->declared.after.qp_rms, d->final.after.qp_rms, d->verdict);
+          d->declared.after.qp_rms, d->final.after.qp_rms, d->declared.after.objective, d->final.after.objective,
+          d->verdict);
 }
 
 
@@ -1509,6 +1539,7 @@ void wr_diagnosis_write_json(const wr_diagnosis *d, const wr_model_def *def, con
   fputs(", \"resid_beyond_disc\": ", f); wr_json_num(f, d->resid_beyond_disc);
   fputs(", \"declared_over_noise\": ", f); wr_json_num(f, d->declared.after.nrms_theta / noise_nrms(d));
   fputs(", \"sensor_noise\": ", f); wr_json_num(f, d->noise);
+  fputs(", \"j_noise\": ", f); wr_json_num(f, d->j_floor);
   fputs(", \"n_eff\": ", f); wr_json_num(f, d->n_eff);
   fprintf(f, ", \"interrupted\": %d", d->interrupted);
   fputs(", \"resid_corr_time\": ", f); wr_json_num(f, d->features.resid_corr_time);
@@ -1561,6 +1592,7 @@ void wr_diagnosis_write_json(const wr_diagnosis *d, const wr_model_def *def, con
   }
   fputs("}, \"error_before\": ", f); wr_json_num(f, d->declared.after.nrms_theta);
   fputs(", \"error_after\": ", f); wr_json_num(f, d->final.after.nrms_theta);
+  fputs(", \"final_objective\": ", f); wr_json_num(f, d->final.after.objective);
   fputs(", \"verdict\": ", f); wr_json_str(f, d->verdict);
   fputs(", \"final_pad_law\": ", f); wr_json_str(f, law_name(d->final.def.pad.law));
   fputs(", \"ambiguity\": ", f); wr_json_str(f, d->ambiguity);

@@ -43,6 +43,9 @@ typedef struct wr_effect_entry {
    * (NULL: none), and the twin's values equivalent to values v of this one */
   const char *twin;
   void (*to_twin)(const wr_model_def *d, const double *v, double *tv);
+  /* what the equivalence changes in the base besides (NULL: nothing): d is
+   * the current definition, v this entry's values, d0 the declared case */
+  void (*twin_base)(const wr_model_def *d0, const double *v, wr_model_def *d);
 } wr_effect_entry;
 
 /* the registered entries (src/effects.c) */
@@ -74,6 +77,13 @@ int wr_effect_spectral_evidence(const wr_residual_features *f, char *buf, size_t
 void wr_effect_frequency_start(const wr_model_def *d, const wr_record *rec, const wr_residual_features *f,
                                wr_effect_start *s); /* attached_mass.c */
 int wr_effect_sensor_evidence(const wr_residual_features *f, char *buf, size_t n);    /* sensor_offset.c */
+/* the pad-side twins (pad_left.c): a factor f on one side with the modulus m
+ * is the other side's factor 1/f with the modulus f m (relative to the
+ * declared factors) */
+void wr_effect_pad_side_twin_left(const wr_model_def *d, const double *v, double *tv);
+void wr_effect_pad_side_twin_right(const wr_model_def *d, const double *v, double *tv);
+void wr_effect_pad_side_twin_base_left(const wr_model_def *d0, const double *v, wr_model_def *d);
+void wr_effect_pad_side_twin_base_right(const wr_model_def *d0, const double *v, wr_model_def *d);
 void wr_effect_pad_side_start(const wr_model_def *d, const wr_record *rec, const wr_residual_features *f,
                               wr_effect_start *s); /* pad_left.c */
 

@@ -271,6 +271,7 @@ static void metrics_nan(wr_fit_metrics *m) {
   m->objective = 10.0;
   m->nrms_theta = m->peak_env = m->qp_rms = m->qp_max = NAN;
   m->rms_led = m->rms_tendon = m->nrms_led = m->nrms_tendon = m->rss_theta = NAN;
+  m->objective_noise = NAN;
   m->friction_demand = NAN;
 }
 
@@ -427,6 +428,13 @@ wr_status wr_fit_evaluate(const wr_model_def *def_in, const wr_fit_extra *x_in, 
     thm[i] = model_theta(s, cth, ctop, ts0, h, ys, d.body.half_width, tm) + x.offset + x.drift * t;
     double e = rec->theta[i] - thm[i]; /* residual: data - model */
     amax = fmax(amax, fabs(rec->theta[i])); /* the scale of J: the whole record's, on every fold */
+    /* and so the extra channels' ranges: over one fold's samples, the
+     * second half's small swings made the LEDs' sensor noise alone a J of
+     * 0.014 there (the bed's right-soft record; 0.004 on the first half), and
+     * that noise decided the held-out test */
+    for (int l = 0; l < rec->n_leds; ++l)
+      if (cled[l] >= 0) led_min = fmin(led_min, rec->led_dy[l][i]), led_max = fmax(led_max, rec->led_dy[l][i]);
+    if (ctd >= 0) td_min = fmin(td_min, rec->tendon[i]), td_max = fmax(td_max, rec->tendon[i]);
     if (res) {
       double row[6] = {t, rec->theta[i], thm[i], e, ctd >= 0 ? rec->tendon[i] : 0, NAN};
       if (ctd >= 0) row[5] = interp(s, ctd, ts0, h, tm);
@@ -439,12 +447,10 @@ wr_status wr_fit_evaluate(const wr_model_def *def_in, const wr_fit_extra *x_in, 
       double v = interp(s, cled[l], ts0, h, tm);
       double dl = v - rec->led_dy[l][i];
       led_ss += dl * dl, ++nl;
-      led_min = fmin(led_min, rec->led_dy[l][i]), led_max = fmax(led_max, rec->led_dy[l][i]);
     }
     if (ctd >= 0) {
       double tdm = interp(s, ctd, ts0, h, tm);
       td_ss += (tdm - rec->tendon[i]) * (tdm - rec->tendon[i]);
-      td_min = fmin(td_min, rec->tendon[i]), td_max = fmax(td_max, rec->tendon[i]);
     }
   }
   if (nsc == 0) nsc = 1;
@@ -463,13 +469,24 @@ wr_status wr_fit_evaluate(const wr_model_def *def_in, const wr_fit_extra *x_in, 
     m->nrms_tendon = m->rms_tendon / (td_max > td_min ? td_max - td_min : 1);
     ++nch;
   }
+  double n2 = rec->noise > 0 ? rec->noise * rec->noise / (amax > 0 ? amax * amax : 1) : NAN;
   if (use_channels && nch) {
-    double c2 = 0;
-    if (isfinite(m->nrms_led)) c2 += m->nrms_led * m->nrms_led;
-    if (isfinite(m->nrms_tendon)) c2 += m->nrms_tendon * m->nrms_tendon;
+    double c2 = 0, cn2 = 0;
+    if (isfinite(m->nrms_led)) {
+      c2 += m->nrms_led * m->nrms_led;
+      double rl = led_max > led_min ? led_max - led_min : 1;
+      cn2 += rec->led_noise > 0 ? rec->led_noise * rec->led_noise / (rl * rl) : NAN;
+    }
+    if (isfinite(m->nrms_tendon)) {
+      c2 += m->nrms_tendon * m->nrms_tendon;
+      double rt = td_max > td_min ? td_max - td_min : 1;
+      cn2 += rec->tendon_noise > 0 ? rec->tendon_noise * rec->tendon_noise / (rt * rt) : NAN;
+    }
     j2 += c2 / nch;
+    n2 += cn2 / nch;
   }
   m->objective = sqrt(j2);
+  m->objective_noise = sqrt(n2);
   /* peaks and quarter periods: the one extraction of series.h on both */
   wr_series_summary sd, sm;
   wr_error e2;

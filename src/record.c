@@ -746,6 +746,21 @@ wr_status wr_record_from_table(const wr_table *tab, const char *label, const wr_
       free(dif);
     }
   }
+  /* the LED channels' noise, pooled over all of them, the same way */
+  out->led_noise = NAN;
+  if (st == WR_OK && out->n_leds > 0 && i0 >= 9) {
+    double *dif = malloc((i0 - 1) * (size_t)out->n_leds * sizeof *dif);
+    if (dif) {
+      size_t k = 0;
+      for (int l = 0; l < out->n_leds; ++l)
+        for (size_t i = 0; i + 1 < i0; ++i) {
+          double a = wr_table_at(tab, i, cled[l]) * fled[l], b = wr_table_at(tab, i + 1, cled[l]) * fled[l];
+          if (isfinite(a) && isfinite(b)) dif[k++] = fabs(b - a);
+        }
+      if (k >= 8) out->led_noise = sigma_from_diffs(dif, k);
+      free(dif);
+    }
+  }
   /* LED channels keep the file's zero: vertical displacement from the upright rest */
   if (st == WR_OK) st = wr_savgol(out->theta, nn, out->dt, m, opts.sg_order, 1, out->theta_dot, err);
   if (st == WR_OK) st = wr_savgol(out->theta, nn, out->dt, m, opts.sg_order < 2 ? 2 : opts.sg_order, 2,

@@ -139,6 +139,53 @@ int main(void) {
     if (ok) wr_record_free(&rec);
     wr_table_free(&tab);
   }
+  /* the pad-side twins (pad_left.c): a left factor 2 with the modulus m
+   * and its twin, the right factor 1/2 with the modulus 2 m, load every
+   * spring with the same stiffness and dashpot, so the runs are the same
+   * run up to rounding (the identity k_j = (2 m) (1/2) w_j = m w_j; the
+   * dashpots follow k_j and the pad's frequency sqrt(sum k_j / M)).  Both
+   * ways round, from the entries' own to_twin and twin_base, with factors
+   * whose products are exact in binary (2 and 1/2, 1/4 and 4): with 0.4 and
+   * 2.5 (0.4 x 2.5 = 1 + 2e-16) IDA takes another step sequence and the
+   * runs differ by the solver's own error, 5e-6 rad over 1 s. */
+  {
+    wr_model_def d = system1_def(0.03, 16);
+    d.solver.duration = 1.0;
+    wr_error e;
+    int il = wr_effect_lookup("left pad stiffness"), ir = wr_effect_lookup("right pad stiffness");
+    CHECK_TRUE(il >= 0 && ir >= 0, "the two pad-side entries are registered");
+    for (int side = 0; il >= 0 && ir >= 0 && side < 2; ++side) {
+      const wr_effect_entry *en = wr_effect_entry_get(side ? ir : il);
+      CHECK_TRUE(en->twin && wr_effect_lookup(en->twin) == (side ? il : ir) && en->to_twin && en->twin_base,
+                 side ? "right pad: its twin is the left pad" : "left pad: its twin is the right pad");
+      if (!en->to_twin || !en->twin_base) continue;
+      wr_model_def a = d, b = d;
+      double v = side ? 0.25 : 2.0, tv = NAN;
+      if (side) a.pad.right_factor = v; else a.pad.left_factor = v;
+      en->to_twin(&d, &v, &tv);
+      if (side) b.pad.left_factor = tv; else b.pad.right_factor = tv;
+      en->twin_base(&d, &v, &b);
+      double th[2][2048];
+      size_t nr[2] = {0, 0};
+      for (int k = 0; k < 2; ++k) {
+        wr_model *mod = NULL;
+        wr_result r;
+        memset(&r, 0, sizeof r);
+        if (wr_model_create(k ? &b : &a, &mod, &e) == WR_OK && wr_model_run(mod, &r, &e) == WR_OK) {
+          int c = wr_table_col(&r.series, "theta");
+          for (size_t i = 0; c >= 0 && i < r.series.nrows && i < 2048; ++i) th[k][nr[k]++] = wr_table_at(&r.series, i, c);
+        }
+        wr_model_destroy(mod);
+        wr_result_free(&r);
+      }
+      double dmax = nr[0] == nr[1] && nr[0] > 100 ? 0 : INFINITY;
+      for (size_t i = 0; i < nr[0] && i < nr[1]; ++i) dmax = fmax(dmax, fabs(th[0][i] - th[1][i]));
+      printf("     %s factor %g -> twin %g with the modulus x %g: %zu rows, max |dtheta| %.3g rad\n",
+             side ? "right" : "left", v, tv, b.pad.modulus / d.pad.modulus, nr[0], dmax);
+      CHECK_TRUE(dmax < 1e-12, side ? "right factor 1/4 and its twin run alike (1e-12 rad)"
+                                    : "left factor 2 and its twin run alike (1e-12 rad)");
+    }
+  }
   /* a fold scores its own samples only */
   {
     const size_t ns = 200;

@@ -217,6 +217,7 @@ int main(void) {
     so.pre_time = 0.3;
     so.noise = 1e-5;
     so.offset = 2e-4;
+    so.noise_len = 2e-4; /* the LEDs' [in] */
     so.top = 1;
     wr_table tab;
     wr_status st = wr_synth_record(&t, &so, &tab, &e);
@@ -254,6 +255,11 @@ int main(void) {
       CHECK_TRUE(ok && fr.after.objective == fm.objective && fr.after.nrms_theta == fm.nrms_theta,
                  "fit: the kept metrics are a fresh run's of the fitted definition (bitwise)");
       CHECK_REL(ok ? fr.value[0] : NAN, t.pad.modulus, 0.05, "fit: pad modulus from half its value [ksi]");
+    }
+    /* the LEDs' noise level, from their first differences over the rest
+     * before the release (record.h) */
+    {
+      CHECK_REL(r.led_noise, so.noise_len, 0.3, "the LEDs' noise from the rest (known 2e-4 in; ~140 differences)");
     }
     /* the same record as theta: at 6 s its tail still rocks by 0.1 mrad
      * (10 x the noise; below 2% of theta0, so its mean is removed), and the

@@ -180,6 +180,8 @@ typedef struct wr_diagnosis {
   double noise;           /* sensor noise of theta [rad] (record.h) */
   double numerical_noise; /* RMS change of the declared model's theta at a tenth of the tolerances [rad] */
   double sigma_j;         /* the noise level in units of the objective J [1] */
+  double j_floor;         /* the J that noise alone leaves: sigma_j with the extra channels'
+                             sensor noise (LEDs, tendon) as they enter J [1] */
   double n_eff;           /* independent samples in the current model's residual: the record's
                              duration over twice its correlation time, at least its number of
                              half cycles (the discrepancy BIC) [1] */

@@ -10,8 +10,9 @@
  * where NRMS_theta = RMS(theta_model + offset + drift t - theta_data) /
  * max|theta_data| over the record (the model shifted by release.t0), and
  * NRMS_c is each extra channel's RMS (LED vertical displacements together,
- * the tendon force) over its own range.  A model run that fails or
- * overturns scores J = 10 (and is counted).
+ * the tendon force) over its own range over the whole record (a fold of
+ * the record is scored on its samples against the whole record's scales).
+ * A model run that fails or overturns scores J = 10 (and is counted).
  *
  * Metrics reported for every fit (wr_fit_metrics): NRMS of theta, the
  * peak-envelope error (RMS over matched peaks of (|peak_model| -
@@ -110,6 +111,10 @@ void wr_param_bounds(const wr_model_def *d, const wr_record *rec, wr_param_id id
 
 typedef struct wr_fit_metrics {
   double objective;     /* J */
+  double objective_noise; /* the J^2 the record's sensor noise alone leaves, as a J: theta's
+                             noise over max|theta_data|, each extra channel's (rec->led_noise,
+                             rec->tendon_noise) over its range, combined as J is (NaN: a
+                             channel in J without a noise level) */
   double nrms_theta;    /* [1] */
   double rss_theta;     /* sum of squared theta residuals [rad^2] */
   size_t n;             /* samples compared */

@@ -89,6 +89,9 @@ typedef struct wr_record {
   double noise;          /* sigma of theta's sample noise [rad] */
   double tendon_noise;   /* sigma of the tendon channel's sample noise over the rest before
                             the release [F] (NaN: no channel or no rest) */
+  double led_noise;      /* sigma of the LED channels' sample noise, pooled over their first
+                            differences in the rest before the release [L] (NaN: no LEDs or
+                            no rest) */
   double rest_drift;     /* slope of theta over the rest before the release [rad/s] */
   int noise_from_tail;   /* the noise pools the rest before the release with the record's quiet
                             tail (else it is the rest's alone) */

@@ -14,7 +14,9 @@ rusage of that child), reads OUT/NAME/diagnose.json and prints a Markdown
 table and the totals against the goal:
 
 * the right effect kept on >= 10 of the 12 single-effect records, its value
-  within 20%, the NRMS error of theta cut >= 3x;
+  within 20%, the NRMS error of theta cut >= 3x (and, reported beside it,
+  the cut of the fit's objective J over every channel it weighs: theta,
+  the LEDs, the tendon force, which is where a prestress shows);
 * nothing added on the controls (and on the soft-pad record, effect "none");
 * an "unexplained" / "no catalogued effect" verdict on the scatter record.
 
@@ -133,6 +135,7 @@ def assess(r):
     res = r["result"]
     if res is None:
         row.update(kept=None, right=False, found=None, verr=None, before=None, after=None, cut=None,
+                   jbefore=None, jafter=None, jcut=None,
                    verdict="diagnose failed (exit status %s%s)" % (r["status"], "; " + r.get("error", "") if r.get("error") else ""),
                    ok=False, text="")
         return row
@@ -147,8 +150,17 @@ def assess(r):
     physical = [k for k in kept if norm(k) not in NEUTRAL]
     before, after = res.get("error_before"), res.get("error_after")
     cut = (before / after) if (before and after) else None
+    # J over every channel the fit weighs (theta, LEDs, the tendon force);
+    # an older diagnose.json has no final_objective: the last kept step's
+    jb, ja = res.get("declared_objective"), res.get("final_objective")
+    if ja is None and jb is not None:
+        ja = jb
+        for s in steps:
+            if s.get("kept") in (True, "yes", 1) and not s.get("dropped") and s.get("objective_after") is not None:
+                ja = s["objective_after"]
+    jcut = (jb / ja) if (jb and ja) else None
     text = str(res.get("verdict", ""))
-    row.update(kept=kept, before=before, after=after, cut=cut, text=text)
+    row.update(kept=kept, before=before, after=after, cut=cut, jbefore=jb, jafter=ja, jcut=jcut, text=text)
     found = verr = None
     if eff in ("none",):
         right = len(physical) == 0
@@ -208,15 +220,16 @@ def fmt(v, spec="%.4g"):
 
 def table(rows):
     out = ["| record | true effect | true value | named (kept effects) | right? | value found | value error "
-           "| NRMS before -> after | cut | CPU s | verdict |",
-           "|---|---|---|---|---|---|---|---|---|---|---|"]
+           "| NRMS before -> after | cut | J before -> after | J cut | CPU s | verdict |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         tv = "-" if r["true_value"] is None else "%s = %s" % (r["param"], fmt(r["true_value"]))
         named = "-" if r["kept"] is None else (", ".join(r["kept"]) if r["kept"] else "(none)")
-        out.append("| %s | %s | %s | %s | %s | %s | %s | %s -> %s | %s | %s | %s |" % (
+        out.append("| %s | %s | %s | %s | %s | %s | %s | %s -> %s | %s | %s -> %s | %s | %s | %s |" % (
             r["name"], r["effect"], tv, named, "yes" if r["right"] else "no", fmt(r["found"]),
             fmt(None if r["verr"] is None else 100 * r["verr"], "%+.1f%%"), fmt(r["before"]),
-            fmt(r["after"]), fmt(r["cut"], "%.1fx"), fmt(r["cpu"], "%.1f"), r["verdict"]))
+            fmt(r["after"]), fmt(r["cut"], "%.1fx"), fmt(r["jbefore"]), fmt(r["jafter"]),
+            fmt(r["jcut"], "%.1fx"), fmt(r["cpu"], "%.1f"), r["verdict"]))
     return "\n".join(out)
 
 
@@ -229,6 +242,9 @@ def totals(rows):
     n_val = sum(1 for r in eff if r["verr"] is not None and abs(r["verr"]) <= 0.2)
     n_cut = sum(1 for r in eff if r["cut"] is not None and r["cut"] >= 3)
     n_pass = sum(1 for r in eff if r["ok"])
+    n_jcut = sum(1 for r in eff if r["jcut"] is not None and r["jcut"] >= 3)
+    n_jpass = sum(1 for r in eff if r["right"] and r["verr"] is not None and abs(r["verr"]) <= 0.2
+                  and r["jcut"] is not None and r["jcut"] >= 3)
     need = int(math.ceil(len(eff) * 10 / 12.0))   # 10 of 12; pro rata on a subset
     lines = ["", "Totals (%d records scored):" % len(rows)]
 
@@ -239,6 +255,9 @@ def totals(rows):
         goal("value within 20%", n_val, len(eff), need)
         goal("NRMS cut >= 3x", n_cut, len(eff), need)
         lines.append("- all three at once: %d of %d" % (n_pass, len(eff)))
+        goal("J cut >= 3x (J: every channel the fit weighs, theta with the LEDs or the tendon force)",
+             n_jcut, len(eff), need)
+        lines.append("- named, value and J cut at once: %d of %d" % (n_jpass, len(eff)))
     if ctrl:
         goal("nothing added on the controls", sum(1 for r in ctrl if r["ok"]), len(ctrl), len(ctrl))
     if soft:
