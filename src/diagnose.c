@@ -228,8 +228,8 @@ static double dbic(double j_after, double j_before, double sigma_j, size_t n, in
  * autocorrelation (white noise: tau_c = dt, n_eff = n / 2).  With the
  * known-noise BIC alone, an entry that removes 5% of a residual twenty times
  * the noise is "evidence" (the bed's scatter record: a right pad factor,
- * NRMS 0.0187 -> 0.0182, dBIC -16300); here it is -2.7 + ln n_eff. */
-/* The discrepancy is the misfit above the noise: J^2 less j_floor^2 (the
+ * NRMS 0.0187 -> 0.0182, dBIC -16300); here it is -2.7 + ln n_eff.
+ * The discrepancy is the misfit above the noise: J^2 less j_floor^2 (the
  * white sensor noise of every channel J weighs, and the model's own
  * numerical and discretisation error), which an effect cannot remove.
  * Without it the LED channels' noise, which is most of J on the bed's free
@@ -484,7 +484,8 @@ static void window_scan(diag *g, wr_dashpot_law law) {
     best[b] = -1;
     double lo = b ? band_hi[b - 1] : 0;
     for (int q = 0; q < ns; ++q)
-      if (isfinite(sj[q]) && sz[q] > lo && sz[q] <= band_hi[b] && (best[b] < 0 || sj[q] < sj[best[b]])) best[b] = q;
+      if (isfinite(sj[q]) && sj[q] < 10 && sz[q] > lo && sz[q] <= band_hi[b] && (best[b] < 0 || sj[q] < sj[best[b]]))
+        best[b] = q; /* (J = 10: a failed or overturned run, not a start) */
   }
   for (int b = 0; b < DIAG_MAX_BASINS; ++b) {
     int pick = -1, pb = -1;
@@ -975,7 +976,12 @@ static double holdout(diag *g, const wr_fit_result *fit, int *runs) {
 static int holdout_passes(const diag *g, double cv_with, double cv_without) {
   if (!isfinite(cv_with) || !isfinite(cv_without)) return 0;
   double floor = 2 * g->out->j_floor * g->out->j_floor;
-  return cv_with - floor < g->o.holdout_gain * (cv_without - floor);
+  /* each excess at least a tenth of the floor, as in dbic_disc: a current
+   * model already below the floor (its noise estimates are good to 10-40%)
+   * left a negative right-hand side, and any fit under 1 + 0.7 x the gap
+   * passed, a worse one included */
+  double a = fmax(cv_with - floor, 0.1 * floor), b = fmax(cv_without - floor, 0.1 * floor);
+  return a < g->o.holdout_gain * b;
 }
 
 static int applicable(diag *g, int e) {
@@ -986,7 +992,7 @@ static int applicable(diag *g, int e) {
   return !en->applicable || en->applicable(g->def0);
 }
 
-/* The kept effect's first-order twin (effect.h: inclination and CG offset)
+/* The kept effect's first-order twin (effect.h: inclination and CG offset; the two pad sides, exactly)
  * at the equivalent value, with the base and the other kept effects
  * refitted by a short local search; out->twin* say how it did.  Alike:
  * within the criterion, or within 20% in NRMS either way (twin_alike). */
@@ -1024,6 +1030,15 @@ static int twin_check(diag *g, int e, const wr_fit_result *cur, const wr_param_i
     if (!mine) spec_add(g, &s, kept_ids[k]);
   }
   for (int k = 0; k < tw->np; ++k) spec_add(g, &s, tw->ids[k]);
+  /* the equivalent point inside the twin fit's box: the box widened to it
+   * where the default bounds would clip it (a pad factor below 1/3 has its
+   * twin above the bounds' 3, and the clipped start was no twin) */
+  for (int k = 0; k < s.np; ++k) {
+    double val = wr_param_get(&d, &x, s.ids[k]);
+    if (!isfinite(val) || wr_param_profile_bit(s.ids[k])) continue;
+    if (isfinite(s.lo[k]) && val < s.lo[k]) s.lo[k] = val > 0 ? val / 1.1 : val - 0.1 * fabs(val);
+    if (isfinite(s.hi[k]) && val > s.hi[k]) s.hi[k] = val > 0 ? val * 1.1 : val + 0.1 * fabs(val);
+  }
   int nsearch = 0;
   for (int k = 0; k < s.np; ++k) nsearch += !wr_param_profile_bit(s.ids[k]);
   s.max_evals = 10 + 6 * nsearch;
@@ -1517,7 +1532,7 @@ void wr_diagnosis_write_markdown(const wr_diagnosis *d, const wr_model_def *def,
     fprintf(f, "\nPad damping law of the final fit: %s (the refinement with the effects tried both laws).\n",
             law_name(d->final.def.pad.law));
   fprintf(f, "\nError before/after: NRMS(theta) %.4f -> %.4f; peak envelope %.4f -> %.4f; T/4 rms %.4f -> %.4f; "
-             "J (every channel fitted) %.4g -> %.4g\n\n%s\n",
+             "J (the fit's objective, over the channels it weighs) %.4g -> %.4g\n\n%s\n",
           d->declared.after.nrms_theta, d->final.after.nrms_theta, d->declared.after.peak_env, d->final.after.peak_env,
           d->declared.after.qp_rms, d->final.after.qp_rms, d->declared.after.objective, d->final.after.objective,
           d->verdict);
@@ -1529,8 +1544,9 @@ void wr_diagnosis_write_json(const wr_diagnosis *d, const wr_model_def *def, con
   fputs("{\"case\": ", f); wr_json_str(f, case_path);
   fputs(", \"data\": ", f); wr_json_str(f, data_path);
   fprintf(f, ", \"runs\": %d, \"seconds\": %.3f, \"criterion\": \"BIC with known noise (dBIC < -10), held-out halves "
-             "(held-out J^2 above the noise below %.2f of the current model's) and the discrepancy BIC "
-             "(unknown level, n_eff = T / (2 tau_c); < -10)\"", d->runs, d->seconds, d->holdout_gain);
+             "(held-out J^2 above the noise, 2 j_noise^2, below %.2f of the current model's) and the discrepancy "
+             "BIC (the misfit above j_noise, of unknown level, n_eff = T / (2 tau_c); < -10)\"", d->runs, d->seconds,
+          d->holdout_gain);
   fputs(", \"pad_law\": ", f); wr_json_str(f, law_name(d->law));
   fprintf(f, ", \"springs\": %d, \"base_runs\": %d, \"base_seconds\": %.3f", d->springs, d->base_runs, d->base_seconds);
   fputs(", \"discretisation_noise\": ", f); wr_json_num(f, d->discretisation_noise);

@@ -469,18 +469,21 @@ wr_status wr_fit_evaluate(const wr_model_def *def_in, const wr_fit_extra *x_in, 
     m->nrms_tendon = m->rms_tendon / (td_max > td_min ? td_max - td_min : 1);
     ++nch;
   }
-  double n2 = rec->noise > 0 ? rec->noise * rec->noise / (amax > 0 ? amax * amax : 1) : NAN;
+  /* a channel without a noise level (none measured, or 0: a quantised or
+   * noiseless channel) adds nothing to the noise's J: the floor errs low,
+   * which makes the tests that use it stricter, not looser */
+  double n2 = rec->noise > 0 ? rec->noise * rec->noise / (amax > 0 ? amax * amax : 1) : 0.0;
   if (use_channels && nch) {
     double c2 = 0, cn2 = 0;
     if (isfinite(m->nrms_led)) {
       c2 += m->nrms_led * m->nrms_led;
       double rl = led_max > led_min ? led_max - led_min : 1;
-      cn2 += rec->led_noise > 0 ? rec->led_noise * rec->led_noise / (rl * rl) : NAN;
+      cn2 += rec->led_noise > 0 ? rec->led_noise * rec->led_noise / (rl * rl) : 0.0;
     }
     if (isfinite(m->nrms_tendon)) {
       c2 += m->nrms_tendon * m->nrms_tendon;
       double rt = td_max > td_min ? td_max - td_min : 1;
-      cn2 += rec->tendon_noise > 0 ? rec->tendon_noise * rec->tendon_noise / (rt * rt) : NAN;
+      cn2 += rec->tendon_noise > 0 ? rec->tendon_noise * rec->tendon_noise / (rt * rt) : 0.0;
     }
     j2 += c2 / nch;
     n2 += cn2 / nch;

@@ -113,8 +113,8 @@ typedef struct wr_fit_metrics {
   double objective;     /* J */
   double objective_noise; /* the J^2 the record's sensor noise alone leaves, as a J: theta's
                              noise over max|theta_data|, each extra channel's (rec->led_noise,
-                             rec->tendon_noise) over its range, combined as J is (NaN: a
-                             channel in J without a noise level) */
+                             rec->tendon_noise) over its range, combined as J is; a
+                             channel without a noise level (unmeasured or 0) adds 0 */
   double nrms_theta;    /* [1] */
   double rss_theta;     /* sum of squared theta residuals [rad^2] */
   size_t n;             /* samples compared */

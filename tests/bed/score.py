@@ -153,7 +153,7 @@ def assess(r):
     # J over every channel the fit weighs (theta, LEDs, the tendon force);
     # an older diagnose.json has no final_objective: the last kept step's
     jb, ja = res.get("declared_objective"), res.get("final_objective")
-    if ja is None and jb is not None:
+    if "final_objective" not in res and jb is not None:  # approximate: a later drop is not in the steps
         ja = jb
         for s in steps:
             if s.get("kept") in (True, "yes", 1) and not s.get("dropped") and s.get("objective_after") is not None:
