@@ -80,8 +80,7 @@ int wr_effect_sensor_evidence(const wr_residual_features *f, char *buf, size_t n
 /* the pad-side twins (pad_left.c): a factor f on one side with the modulus m
  * is the other side's factor 1/f with the modulus f m (relative to the
  * declared factors) */
-void wr_effect_pad_side_twin_left(const wr_model_def *d, const double *v, double *tv);
-void wr_effect_pad_side_twin_right(const wr_model_def *d, const double *v, double *tv);
+void wr_effect_pad_side_twin(const wr_model_def *d, const double *v, double *tv);
 void wr_effect_pad_side_twin_base_left(const wr_model_def *d0, const double *v, wr_model_def *d);
 void wr_effect_pad_side_twin_base_right(const wr_model_def *d0, const double *v, wr_model_def *d);
 void wr_effect_pad_side_start(const wr_model_def *d, const wr_record *rec, const wr_residual_features *f,

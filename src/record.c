@@ -450,6 +450,24 @@ static double median(double *v, size_t n) {
  * their robust scale, a difference of two samples having sqrt(2) sigma */
 static double sigma_from_diffs(double *absdiff, size_t n) { return 1.4826 * median(absdiff, n) / sqrt(2.0); }
 
+/* the sample noise of channels cols[0..nc) (scaled by fac) from their first
+ * differences over the first i0 rows (the rest before the release), pooled;
+ * NaN without 8 finite differences */
+static double rest_noise(const wr_table *tab, const int *cols, const double *fac, int nc, size_t i0) {
+  if (nc <= 0 || i0 < 9) return NAN;
+  double *dif = malloc((i0 - 1) * (size_t)nc * sizeof *dif);
+  if (!dif) return NAN;
+  size_t k = 0;
+  for (int l = 0; l < nc; ++l)
+    for (size_t i = 0; i + 1 < i0; ++i) {
+      double a = wr_table_at(tab, i, cols[l]) * fac[l], b = wr_table_at(tab, i + 1, cols[l]) * fac[l];
+      if (isfinite(a) && isfinite(b)) dif[k++] = fabs(b - a);
+    }
+  double sg = k >= 8 ? sigma_from_diffs(dif, k) : NAN;
+  free(dif);
+  return sg;
+}
+
 /* release detection on theta (times in t); returns the index of the first
  * sample kept and sets *t_r, *sigma, *theta0.  The quiet stretch before the
  * release is found by growing it from the first 8 samples: rest value
@@ -733,34 +751,9 @@ wr_status wr_record_from_table(const wr_table *tab, const char *label, const wr_
   }
   /* the tendon channel's noise: from the first differences over the rest
    * before the release (robust, as theta's), when there are 8 rows of it */
-  out->tendon_noise = NAN;
-  if (st == WR_OK && ctd >= 0 && i0 >= 9) {
-    double *dif = malloc((i0 - 1) * sizeof *dif);
-    if (dif) {
-      size_t k = 0;
-      for (size_t i = 0; i + 1 < i0; ++i) {
-        double a = wr_table_at(tab, i, ctd) * ftd, b = wr_table_at(tab, i + 1, ctd) * ftd;
-        if (isfinite(a) && isfinite(b)) dif[k++] = fabs(b - a);
-      }
-      if (k >= 8) out->tendon_noise = sigma_from_diffs(dif, k);
-      free(dif);
-    }
-  }
+  out->tendon_noise = st == WR_OK && ctd >= 0 ? rest_noise(tab, &ctd, &ftd, 1, i0) : NAN;
   /* the LED channels' noise, pooled over all of them, the same way */
-  out->led_noise = NAN;
-  if (st == WR_OK && out->n_leds > 0 && i0 >= 9) {
-    double *dif = malloc((i0 - 1) * (size_t)out->n_leds * sizeof *dif);
-    if (dif) {
-      size_t k = 0;
-      for (int l = 0; l < out->n_leds; ++l)
-        for (size_t i = 0; i + 1 < i0; ++i) {
-          double a = wr_table_at(tab, i, cled[l]) * fled[l], b = wr_table_at(tab, i + 1, cled[l]) * fled[l];
-          if (isfinite(a) && isfinite(b)) dif[k++] = fabs(b - a);
-        }
-      if (k >= 8) out->led_noise = sigma_from_diffs(dif, k);
-      free(dif);
-    }
-  }
+  out->led_noise = st == WR_OK ? rest_noise(tab, cled, fled, out->n_leds, i0) : NAN;
   /* LED channels keep the file's zero: vertical displacement from the upright rest */
   if (st == WR_OK) st = wr_savgol(out->theta, nn, out->dt, m, opts.sg_order, 1, out->theta_dot, err);
   if (st == WR_OK) st = wr_savgol(out->theta, nn, out->dt, m, opts.sg_order < 2 ? 2 : opts.sg_order, 2,

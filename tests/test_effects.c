@@ -147,7 +147,9 @@ int main(void) {
    * ways round, from the entries' own to_twin and twin_base, with factors
    * whose products are exact in binary (2 and 1/2, 1/4 and 4): with 0.4 and
    * 2.5 (0.4 x 2.5 = 1 + 2e-16) IDA takes another step sequence and the
-   * runs differ by the solver's own error, 5e-6 rad over 1 s. */
+   * runs differ by the solver's own error, 5e-6 rad over 1 s.  What this
+   * checks is the entries' mapping against that algebraic identity (the
+   * reference), not a physical answer: both runs are winkrock's. */
   {
     wr_model_def d = system1_def(0.03, 16);
     d.solver.duration = 1.0;

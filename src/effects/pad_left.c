@@ -19,11 +19,8 @@ void wr_effect_pad_side_start(const wr_model_def *d, const wr_record *rec, const
  * the base: which side a record calls soft is the modulus's choice.  The
  * bed's right-soft record (right x0.4): the left factor found 2 with the
  * modulus 0.4-0.5 x the right one's. */
-void wr_effect_pad_side_twin_left(const wr_model_def *d, const double *v, double *tv) {
-  tv[0] = d->pad.right_factor * d->pad.left_factor / v[0];
-}
-void wr_effect_pad_side_twin_right(const wr_model_def *d, const double *v, double *tv) {
-  tv[0] = d->pad.left_factor * d->pad.right_factor / v[0];
+void wr_effect_pad_side_twin(const wr_model_def *d, const double *v, double *tv) {
+  tv[0] = d->pad.left_factor * d->pad.right_factor / v[0]; /* the same for either side */
 }
 void wr_effect_pad_side_twin_base_left(const wr_model_def *d0, const double *v, wr_model_def *d) {
   d->pad.modulus *= v[0] / d0->pad.left_factor;
@@ -40,6 +37,6 @@ const wr_effect_entry wr_effect_pad_left = {
     .evidence = wr_effect_asymmetry_evidence,
     .start = wr_effect_pad_side_start,
     .twin = "right pad stiffness",
-    .to_twin = wr_effect_pad_side_twin_left,
+    .to_twin = wr_effect_pad_side_twin,
     .twin_base = wr_effect_pad_side_twin_base_left,
 };

@@ -11,6 +11,6 @@ const wr_effect_entry wr_effect_pad_right = {
     .evidence = wr_effect_asymmetry_evidence,
     .start = wr_effect_pad_side_start,
     .twin = "left pad stiffness",
-    .to_twin = wr_effect_pad_side_twin_right,
+    .to_twin = wr_effect_pad_side_twin,
     .twin_base = wr_effect_pad_side_twin_base_right,
 };
