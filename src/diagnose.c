@@ -764,7 +764,7 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
   tr->error_after = fit_out->after.nrms_theta;
   for (int k = 0; k < tr->np; ++k) tr->value[k] = wr_param_get(&fit_out->def, &fit_out->extra, tr->ids[k]);
   tr->joint = 1;
-  tr->dbic = dbic(tr->j_after, tr->j_before, out->sigma_j, g->rec->n, tr->np);
+  tr->dbic = dbic(tr->j_after, tr->j_before, out->j_floor, g->rec->n, tr->np);
   tr->dbic_disc = dbic_disc(out, tr->j_after, tr->j_before, tr->np);
   say(g, "round %d: %-38s NRMS %.4f -> %.4f, dBIC %.1f, discrepancy dBIC %.1f (%d runs%s)", round, en->name,
       tr->error_before, tr->error_after, tr->dbic, tr->dbic_disc, tr->runs, probe ? ", start points" : "");
@@ -900,7 +900,7 @@ static void refine(diag *g, wr_effect_trial *tr, wr_fit_result *fit) {
   tr->j_after = fit->after.objective;
   tr->error_after = fit->after.nrms_theta;
   for (int k = 0; k < tr->np; ++k) tr->value[k] = wr_param_get(&fit->def, &fit->extra, tr->ids[k]);
-  tr->dbic = dbic(tr->j_after, tr->j_before, g->out->sigma_j, g->rec->n, tr->np);
+  tr->dbic = dbic(tr->j_after, tr->j_before, g->out->j_floor, g->rec->n, tr->np);
   tr->dbic_disc = dbic_disc(g->out, tr->j_after, tr->j_before, tr->np);
   say(g, "refined %-38s NRMS %.4f, dBIC %.1f, discrepancy dBIC %.1f (%s pad)", wr_effect_name(tr->effect),
       tr->error_after, tr->dbic, tr->dbic_disc,
@@ -994,10 +994,16 @@ static int applicable(diag *g, int e) {
 
 /* The kept effect's first-order twin (effect.h: inclination and CG offset; the two pad sides, exactly)
  * at the equivalent value, with the base and the other kept effects
- * refitted by a short local search; out->twin* say how it did.  Alike:
- * within the criterion, or within 20% in NRMS either way (twin_alike). */
-static int twin_alike(double dbic_twin, double err_twin, double err_kept, double threshold) {
-  return fabs(dbic_twin) < -threshold || (err_twin < 1.2 * err_kept && err_kept < 1.2 * err_twin);
+ * refitted by a short local search; out->twin* say how it did.  Told
+ * apart only by the evidence an effect needs to be kept: both the
+ * known-noise BIC (1) and the discrepancy BIC (3) beyond the threshold.
+ * Alike: either within it, or within 20% in NRMS either way (twin_alike).
+ * The known-noise BIC alone told the bed's free inclination from its twin
+ * (NRMS 0.0010 against 0.0012, dBIC -51) where both lay below the model's
+ * own discretisation error (0.0026), and the twin replaced the truth. */
+static int twin_alike(double dbic_twin, double disc_twin, double err_twin, double err_kept, double threshold) {
+  return fabs(dbic_twin) < -threshold || !(fabs(disc_twin) >= -threshold) ||
+         (err_twin < 1.2 * err_kept && err_kept < 1.2 * err_twin);
 }
 
 static int twin_check(diag *g, int e, const wr_fit_result *cur, const wr_param_id *kept_ids, int nkept,
@@ -1046,14 +1052,16 @@ static int twin_check(diag *g, int e, const wr_fit_result *cur, const wr_param_i
   out->twin = te;
   out->twin_value = wr_param_get(&r->def, &r->extra, tw->ids[0]);
   out->twin_error = r->after.nrms_theta;
-  out->twin_dbic = dbic(r->after.objective, cur->after.objective, out->sigma_j, g->rec->n, 0);
+  out->twin_dbic = dbic(r->after.objective, cur->after.objective, out->j_floor, g->rec->n, 0);
+  out->twin_dbic_disc = dbic_disc(out, r->after.objective, cur->after.objective, 0);
   /* alike: within the criterion, or within 20% in NRMS either way: the two
    * are the same physics to first order, and a gap that size is the short
    * refit's convergence, not the record (the bed's CG-offset record: the
    * inclination kept at 0.0027, the true CG offset refitted to 0.0029) */
-  out->twin_alike = twin_alike(out->twin_dbic, out->twin_error, cur->after.nrms_theta, g->o.bic_threshold);
-  say(g, "first-order twin of %s: %s = %.4g %s, NRMS %.4f (kept %.4f), dBIC %+.1f: %s", en->name, tw->name,
-      out->twin_value, wr_param_unit(tw->ids[0], &g->def0->units), out->twin_error, cur->after.nrms_theta, out->twin_dbic,
+  out->twin_alike = twin_alike(out->twin_dbic, out->twin_dbic_disc, out->twin_error, cur->after.nrms_theta, g->o.bic_threshold);
+  say(g, "first-order twin of %s: %s = %.4g %s, NRMS %.4f (kept %.4f), dBIC %+.1f, discrepancy dBIC %+.1f: %s", en->name,
+      tw->name, out->twin_value, wr_param_unit(tw->ids[0], &g->def0->units), out->twin_error, cur->after.nrms_theta,
+      out->twin_dbic, out->twin_dbic_disc,
       out->twin_alike ? "alike on this record" : "told apart");
   return te;
 }
@@ -1088,7 +1096,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
   memset(out, 0, sizeof *out);
   wr_table_init(&out->series);
   out->twin = -1;
-  out->twin_value = out->twin_error = out->twin_dbic = NAN;
+  out->twin_value = out->twin_error = out->twin_dbic = out->twin_dbic_disc = NAN;
   if (rec->n < 16) return wr_error_set(err, WR_ERR_DATA, "", NAN, "the record has too few samples (%zu) to diagnose", rec->n);
   diag g = {.def0 = def, .rec = rec, .out = out};
   g.o = oin ? *oin : wr_default_diagnose_opts();
@@ -1291,7 +1299,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
        * replaces the kept entry */
       wr_fit_result tf;
       int te = twin_check(&g, kept, &cur, kept_ids, nkept_ids, &tf);
-      if (te >= 0 && trial_of[te] >= 0 && out->twin_dbic < g.o.bic_threshold) {
+      if (te >= 0 && trial_of[te] >= 0 && out->twin_dbic < g.o.bic_threshold && out->twin_dbic_disc < g.o.bic_threshold) {
         double cv_t = holdout(&g, &tf, NULL);
         if (holdout_passes(&g, cv_t, bt->cv_before)) {
           wr_effect_trial *tt = &out->trials[trial_of[te]];
@@ -1303,14 +1311,14 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
           tt->cv_before = bt->cv_before, tt->cv_after = cv_t;
           tt->j_after = tf.after.objective, tt->error_after = tf.after.nrms_theta;
           for (int k = 0; k < tt->np; ++k) tt->value[k] = wr_param_get(&tf.def, &tf.extra, tt->ids[k]);
-          tt->dbic = dbic(tt->j_after, tt->j_before, out->sigma_j, n, tt->np);
+          tt->dbic = dbic(tt->j_after, tt->j_before, out->j_floor, n, tt->np);
           used[te] = 1;
           out->kept[out->n_kept - 1] = te;
           nkept_ids -= bt->np;
           for (int k = 0; k < tt->np && nkept_ids < WR_FIT_MAX_PARAMS; ++k) kept_ids[nkept_ids++] = tt->ids[k];
           out->twin = kept, out->twin_value = old_value, out->twin_error = old_error;
-          out->twin_dbic = -out->twin_dbic;
-          out->twin_alike = twin_alike(out->twin_dbic, old_error, tf.after.nrms_theta, g.o.bic_threshold);
+          out->twin_dbic = -out->twin_dbic, out->twin_dbic_disc = -out->twin_dbic_disc;
+          out->twin_alike = twin_alike(out->twin_dbic, out->twin_dbic_disc, old_error, tf.after.nrms_theta, g.o.bic_threshold);
           bt = tt;
           kept = te;
           cur = tf;
@@ -1362,7 +1370,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
     wr_fit_result wr;
     wr_error e2;
     if (fit_counted(&g, &start, &xs, rec, &ws, &wr, NULL, &e2) != WR_OK) continue;
-    tr->dbic_final = dbic(cur.after.objective, wr.after.objective, out->sigma_j, n, tr->np);
+    tr->dbic_final = dbic(cur.after.objective, wr.after.objective, out->j_floor, n, tr->np);
     /* still needed: by the BIC and on held-out halves, as when it was kept */
     if (tr->dbic_final < g.o.bic_threshold &&
         dbic_disc(out, cur.after.objective, wr.after.objective, tr->np) < g.o.bic_threshold) {
@@ -1495,8 +1503,9 @@ void wr_diagnosis_write_markdown(const wr_diagnosis *d, const wr_model_def *def,
   fprintf(f, "\n\n## Effects tried\n\nEach effect is fitted jointly with the pad's modulus and damping (and the effects "
              "kept before it) on the whole record, from the starts its evidence implies. Three tests, all needed: "
              "(1) the BIC change for Gaussian errors of the known noise level, dBIC = n (J_after^2 - J_before^2) / sigma^2 + "
-             "k ln n < -10, sigma^2 = sensor noise^2 + numerical noise^2 + discretisation noise^2 (%.3g, %.3g and %.3g rad; "
-             "of the declared fit's residual, %.3g rad RMS lies along the N -> 2N change of theta and %.3g off it); "
+             "k ln n < -10, sigma = J_noise (below): theta's sigma^2 = sensor noise^2 + numerical noise^2 + discretisation "
+             "noise^2 (%.3g, %.3g and %.3g rad; of the declared fit's residual, %.3g rad RMS lies along the N -> 2N change "
+             "of theta and %.3g off it) with the other channels' sensor noise as they enter J; "
              "(2) held out: refitted on each half of the record and scored on the other, the summed held-out J^2 above "
              "the noise (2 J_noise^2) must fall below %.2f of the current model's; (3) the discrepancy BIC: the misfit "
              "above the noise taken as model discrepancy of unknown level, n_eff ln((J_after^2 - J_noise^2) / "
@@ -1619,6 +1628,7 @@ void wr_diagnosis_write_json(const wr_diagnosis *d, const wr_model_def *def, con
     fputs(", \"value\": ", f); wr_json_num(f, d->twin_value);
     fputs(", \"error_after\": ", f); wr_json_num(f, d->twin_error);
     fputs(", \"dbic\": ", f); wr_json_num(f, d->twin_dbic);
+    fputs(", \"dbic_disc\": ", f); wr_json_num(f, d->twin_dbic_disc);
     fprintf(f, ", \"alike\": %s}", d->twin_alike ? "true" : "false");
   }
   fputs("}\n", f);

@@ -172,9 +172,10 @@ typedef struct wr_diagnosis {
    * base refitted: NaN / -1 when the kept effect has none */
   wr_effect_id twin;
   double twin_value, twin_error; /* its value, NRMS of theta */
-  double twin_dbic;              /* n (J_twin^2 - J_kept^2) / sigma^2 [1] */
-  int twin_alike;                /* 1: |twin_dbic| below the BIC threshold: this record does not
-                                    tell the two apart */
+  double twin_dbic;              /* n (J_twin^2 - J_kept^2) / J_noise^2 [1] */
+  double twin_dbic_disc;         /* the discrepancy BIC of the twin against the kept entry [1] */
+  int twin_alike;                /* 1: |twin_dbic| or |twin_dbic_disc| below the BIC threshold (or
+                                    NRMS within 20%): this record does not tell the two apart */
   int runs;
   double seconds;
   double noise;           /* sensor noise of theta [rad] (record.h) */
