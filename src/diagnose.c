@@ -214,10 +214,15 @@ static void residual_features(const wr_fit_result *fit, const wr_record *rec, in
   wr_table_free(&res);
 }
 
-/* BIC change for Gaussian errors of known level sigma_j (in units of J):
- * -2 ln L = n J^2 / sigma_j^2 + const, so dBIC = n (J_a^2 - J_b^2) / sigma_j^2 + k ln n */
-static double dbic(double j_after, double j_before, double sigma_j, size_t n, int k) {
-  return (double)n * (j_after * j_after - j_before * j_before) / (sigma_j * sigma_j) + k * log((double)n);
+/* BIC change for Gaussian errors of known level sigma (in units of J: the
+ * callers pass j_floor, the J that the sensor noise of every channel J
+ * weighs leaves): -2 ln L = n J^2 / sigma^2 + const, so
+ * dBIC = n (J_a^2 - J_b^2) / sigma^2 + k ln n.  One pooled sigma: exact
+ * when every channel's noise weighs alike in J, and conservative for a
+ * change in theta alone where the LEDs' noise is most of J_noise (the bed's
+ * free records: theta's weight falls ~19x against theta's sigma alone). */
+static double dbic(double j_after, double j_before, double sigma, size_t n, int k) {
+  return (double)n * (j_after * j_after - j_before * j_before) / (sigma * sigma) + k * log((double)n);
 }
 
 /* The second criterion: the BIC when the misfit is model discrepancy, not
@@ -240,7 +245,7 @@ static double dbic(double j_after, double j_before, double sigma_j, size_t n, in
  * indistinguishable from the noise. */
 static double dbic_disc(const wr_diagnosis *out, double j_after, double j_before, int k) {
   double ne = out->n_eff;
-  if (!(ne >= 2) || !(j_before > 0)) return NAN;
+  if (!(ne >= 2) || !(j_before > 0) || isnan(j_after)) return NAN;
   if (!(j_after > 0)) return -INFINITY;
   double a2 = j_after * j_after, b2 = j_before * j_before;
   double f2 = out->j_floor * out->j_floor;
@@ -1002,7 +1007,7 @@ static int applicable(diag *g, int e) {
  * (NRMS 0.0010 against 0.0012, dBIC -51) where both lay below the model's
  * own discretisation error (0.0026), and the twin replaced the truth. */
 static int twin_alike(double dbic_twin, double disc_twin, double err_twin, double err_kept, double threshold) {
-  return fabs(dbic_twin) < -threshold || !(fabs(disc_twin) >= -threshold) ||
+  return !(fabs(dbic_twin) >= -threshold) || !(fabs(disc_twin) >= -threshold) ||
          (err_twin < 1.2 * err_kept && err_kept < 1.2 * err_twin);
 }
 
@@ -1294,12 +1299,14 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
     cur = fits[kept];
     cv_cur = bt->cv_after;
     if (out->n_kept == 1) {
-      /* the first-order twin; when it fits clearly better (its search from
-       * the equivalent value went further) and holds on held-out data, it
-       * replaces the kept entry */
+      /* the first-order twin; when it fits clearly better (told apart: both
+       * BICs beyond the threshold and NRMS more than 20% apart; its search
+       * from the equivalent value went further) and holds on held-out data,
+       * it replaces the kept entry */
       wr_fit_result tf;
       int te = twin_check(&g, kept, &cur, kept_ids, nkept_ids, &tf);
-      if (te >= 0 && trial_of[te] >= 0 && out->twin_dbic < g.o.bic_threshold && out->twin_dbic_disc < g.o.bic_threshold) {
+      if (te >= 0 && trial_of[te] >= 0 && !out->twin_alike && out->twin_dbic < g.o.bic_threshold &&
+          out->twin_dbic_disc < g.o.bic_threshold) {
         double cv_t = holdout(&g, &tf, NULL);
         if (holdout_passes(&g, cv_t, bt->cv_before)) {
           wr_effect_trial *tt = &out->trials[trial_of[te]];
@@ -1312,6 +1319,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
           tt->j_after = tf.after.objective, tt->error_after = tf.after.nrms_theta;
           for (int k = 0; k < tt->np; ++k) tt->value[k] = wr_param_get(&tf.def, &tf.extra, tt->ids[k]);
           tt->dbic = dbic(tt->j_after, tt->j_before, out->j_floor, n, tt->np);
+          tt->dbic_disc = dbic_disc(out, tt->j_after, tt->j_before, tt->np);
           used[te] = 1;
           out->kept[out->n_kept - 1] = te;
           nkept_ids -= bt->np;

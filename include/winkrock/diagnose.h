@@ -174,13 +174,14 @@ typedef struct wr_diagnosis {
   double twin_value, twin_error; /* its value, NRMS of theta */
   double twin_dbic;              /* n (J_twin^2 - J_kept^2) / J_noise^2 [1] */
   double twin_dbic_disc;         /* the discrepancy BIC of the twin against the kept entry [1] */
-  int twin_alike;                /* 1: |twin_dbic| or |twin_dbic_disc| below the BIC threshold (or
-                                    NRMS within 20%): this record does not tell the two apart */
+  int twin_alike;                /* 1: |twin_dbic| or |twin_dbic_disc| within |BIC threshold| (or NaN),
+                                    or NRMS within 20%: this record does not tell the two apart */
   int runs;
   double seconds;
   double noise;           /* sensor noise of theta [rad] (record.h) */
   double numerical_noise; /* RMS change of the declared model's theta at a tenth of the tolerances [rad] */
-  double sigma_j;         /* the noise level in units of the objective J [1] */
+  double sigma_j;         /* theta's noise level (sensor, numerical, discretisation) over max |theta|,
+                             NRMS units [1]; the noise level of J is j_floor */
   double j_floor;         /* the J that noise alone leaves: sigma_j with the extra channels'
                              sensor noise (LEDs, tendon) as they enter J [1] */
   double n_eff;           /* independent samples in the current model's residual: the record's

@@ -1,13 +1,20 @@
 #!/usr/bin/python3
 """Generate the bed's synthetic "measured" records and their truth files.
 
-    /usr/bin/python3 tests/bed/make_records.py [--only NAME,...] [--jobs 2] [--out DIR]
+    /usr/bin/python3 tests/bed/make_records.py [--only NAME,...] [--jobs 2] [--out DIR] [--blind]
 
 from the repo root. Writes DIR/NAME.csv and DIR/NAME.truth.json (DIR default
 tests/bed/records). Reproducible: every random draw (rest length, release
 instant within a sample, noise, offsets, the scatter record's losses) comes
 from a generator seeded by MASTER_SEED and the record's name, so a subset
 regenerates the same files.
+
+--blind makes the blind set (DIR default tests/bed/records-blind, not
+committed): the same kinds of record with the hidden values, signs and the
+bed's pad damping level drawn from BLIND_SEED (the table BLIND below), its
+noise and offsets from BLIND_SEED + 1. A blind set is blind once: its first
+score is the one that counts (docs/measured.md); after it, draw a new
+BLIND_SEED for the next.
 
 Each record looks like the thesis's tests: 120 Hz, a rest stretch of 0.2-0.5 s
 at the drift (held by the jack), the release between two samples (the reader
@@ -124,17 +131,110 @@ RECORDS = [
 ]
 
 
-def rng_for(name):
-    return np.random.default_rng([MASTER_SEED, zlib.crc32(name.encode())])
+# The blind set (--blind, tests/bed/records-blind/): the same sixteen kinds of
+# record with every hidden value, sign and the bed's own pad damping level drawn
+# from BLIND_SEED in the ranges below, so that nobody chose them, and
+# diagnose's development never saw them (issue 10: "and on records the bed's
+# author has not seen").  Ranges: where the bed's effect is of the size the
+# main set's is (a signed lean or offset of either sign, a soft side either
+# side), and physical for the specimen (friction that slides at the impacts
+# but still rocks: 0.137-0.15, see s1_free_friction's note).
+BLIND_SEED = 20261224
+BLIND_ZETA = (0.4, 1.5)   # the bed's Kelvin-Voigt level in each blind record
+BLIND = {
+    # name: (option, lo, hi, signed, truth parameter, scale of the truth value)
+    "s1_free_inclination": ("inclination", 0.004, 0.012, True, "pad.inclination", 1.0),
+    "s1_free_cg_offset": ("cg_x", 0.2, 0.6, True, "body.cg_x", 1.0),
+    "s1_free_right_soft": ("side_factor", 0.3, 0.6, False, None, 1.0),
+    "s2_free_flexible": ("flex_hz", 9.0, 16.0, False, "flexible.frequency_hz", 1.0),
+    "s2_free_attached_block": ("attached_hz", 10.0, 20.0, False, "attached.frequency", 1.0),
+    "s1_free_rayleigh": ("alpha", 0.7, 2.0, False, "body.rayleigh_alpha", 1.0),
+    "s1_free_mfrm": ("falling_c", 10.0, 30.0, False, "body.falling_damping", 1.0),
+    "s1_free_friction": ("mu", 0.137, 0.15, False, "pad.friction", 1.0),
+    "s1_free_sensor_drift": ("sensor_drift", 2e-5, 6e-5, True, "sensor.drift", 1.0),
+    "s1_cr_tendon_ea": ("tendon_ea", 0.6, 0.8, False, "tendons.ea", EA_NOMINAL),
+    "s1_cr_prestress": ("tendon_prestress", 0.65, 0.85, False, "tendons.prestress", 5.5),
+    "s1_cr_inclination": ("inclination", 0.004, 0.012, True, "pad.inclination", 1.0),
+    "s1_free_soft_pad": ("modulus", 200.0, 600.0, False, "pad.modulus", 1.0),
+    "s1_free_scatter": ("scatter", 0.06, 0.14, False, None, 1.0),
+}
+
+
+def blind_spec(spec, attempt=0):
+    """One record of RECORDS with its hidden values drawn from BLIND_SEED
+    (see BLIND); attempt k > 0 draws again (a record that fails blind_check)."""
+    (name, case, declared, opts, channel, leds, tendon, effect, param, value, extra, notes) = spec
+    rng = np.random.default_rng([BLIND_SEED, zlib.crc32(name.encode()), attempt])
+    o = dict(opts)
+    o["zeta"] = float(rng.uniform(*BLIND_ZETA))
+    extra = dict(extra)
+    drawn = "the bed's pad Kelvin-Voigt zeta %.3f" % o["zeta"]
+    if name in BLIND:
+        key, lo, hi, signed, tparam, scale = BLIND[name]
+        v = float(rng.uniform(lo, hi))
+        if signed:
+            v *= float(rng.choice([-1.0, 1.0]))
+        if key == "side_factor":
+            side = "right" if rng.uniform() < 0.5 else "left"
+            o.pop("right_factor", None)
+            o[side + "_factor"] = v
+            effect, param, value = side + " pad stiffness", "pad.%s_factor" % side, v
+        elif key == "sensor_drift":
+            value = v   # make() adds it to the sensor
+        elif key == "scatter":
+            o["scatter"] = v
+            extra["scatter mean loss"] = v
+        else:
+            o[key] = v * scale
+            if tparam is not None:
+                value = v * scale
+        drawn += ", %s = %.6g (drawn from [%g, %g]%s)" % (key, v, lo, hi, ", either sign" if signed else "")
+        if key == "attached_hz":
+            o["attached_zeta"] = float(rng.uniform(0.02, 0.05))
+            extra["attached.damping"] = o["attached_zeta"]
+            drawn += ", its damping %.4f" % o["attached_zeta"]
+    notes = "BLIND SET (values drawn from seed %d, attempt %d, not chosen): %s; the hidden effect: %s." % (
+        BLIND_SEED, attempt, drawn, effect)
+    return (name, case, declared, o, channel, leds, tendon, effect, param, value, extra, notes)
+
+
+def blind_check(name, outdir):
+    """Why a blind record is not the kind of record it stands for ('' when it
+    is): every record still rocks (10 or more zero crossings of theta), and
+    the friction record slides at its impacts (the base centre's x range
+    above 0.05 in; the control's is ~0.005, the main set's friction record's
+    0.18): at another pad damping level the impacts demand another friction,
+    and a draw that does not slide hides its effect."""
+    with open(os.path.join(outdir, name + ".truth.json")) as f:
+        b = json.load(f)["bed"]
+    if b["theta_zero_crossings"] < 10:
+        return "stops rocking"
+    if name == "s1_free_friction" and b["slip_in"] <= 0.05:
+        return "does not slide"
+    return ""
+
+
+def make_blind(spec, outdir, seed, tries=6):
+    for k in range(tries):
+        res = make(blind_spec(spec, k), outdir, seed)
+        why = blind_check(spec[0], outdir)
+        if not why:
+            return res
+        print("%s: draw %d %s: drawn again" % (spec[0], k, why), flush=True)
+    raise RuntimeError("%s: no draw in %d makes the record it stands for" % (spec[0], tries))
+
+
+def rng_for(name, seed=MASTER_SEED):
+    return np.random.default_rng([seed, zlib.crc32(name.encode())])
 
 
 def offset_draw(rng, lo, hi):
     return float(rng.choice([-1.0, 1.0]) * rng.uniform(lo, hi))
 
 
-def make(spec, outdir):
+def make(spec, outdir, seed=MASTER_SEED):
     (name, case, declared, opts, channel, leds, tendon, effect, param, value, extra, notes) = spec
-    rng = rng_for(name)
+    rng = rng_for(name, seed)
     t_rest = float(rng.uniform(0.2, 0.5))
     t_rel = (math.floor(t_rest * RATE) + float(rng.uniform(0.05, 0.95))) / RATE
     nsamp = int(math.floor((t_rel + AFTER) * RATE)) + 1
@@ -245,17 +345,28 @@ def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--only", help="comma-separated record names")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
-    ap.add_argument("--out", default=os.path.join(HERE, "records"))
-    ap.add_argument("--list", action="store_true")
+    ap.add_argument("--out", default=None, help="default tests/bed/records (--blind: tests/bed/records-blind)")
+    ap.add_argument("--list", action="store_true", help="the records (with --blind: their kinds, not their values)")
+    ap.add_argument("--blind", action="store_true",
+                    help="the blind set: values drawn from BLIND_SEED (not committed: made again from the seed)")
     a = ap.parse_args(argv)
     specs = RECORDS
+    seed = BLIND_SEED + 1 if a.blind else MASTER_SEED
+    if a.out is None:
+        a.out = os.path.join(HERE, "records-blind" if a.blind else "records")
+    if a.blind and os.path.realpath(a.out) == os.path.realpath(os.path.join(HERE, "records")):
+        print("--blind would overwrite the main set's records", file=sys.stderr)
+        return 2
     if a.list:
         for s in specs:
-            print("%-24s %-36s %s = %s  (declared %s)" % (s[0], s[7], s[8], s[9], s[2]))
+            if a.blind:
+                print("%-24s %s" % (s[0], s[7] if s[0] != "s1_free_right_soft" else "left or right pad stiffness"))
+            else:
+                print("%-24s %-36s %s = %s  (declared %s)" % (s[0], s[7], s[8], s[9], s[2]))
         return 0
     if a.only:
         want = a.only.split(",")
-        specs = [s for s in RECORDS if s[0] in want]
+        specs = [s for s in specs if s[0] in want]
         missing = set(want) - {s[0] for s in specs}
         if missing:
             print("unknown records: " + ", ".join(sorted(missing)), file=sys.stderr)
@@ -265,9 +376,9 @@ def main(argv):
     if a.jobs > 1 and len(specs) > 1:
         from multiprocessing import Pool
         with Pool(a.jobs) as p:
-            res = p.starmap(make, [(s, a.out) for s in specs])
+            res = p.starmap(make_blind if a.blind else make, [(s, a.out, seed) for s in specs])
     else:
-        res = [make(s, a.out) for s in specs]
+        res = [(make_blind if a.blind else make)(s, a.out, seed) for s in specs]
     for name, cpu, n in res:
         print("%-24s %5d samples  %6.1f s CPU" % (name, n, cpu))
     print("%d records in %.1f s wall (%.1f s CPU)" % (len(res), time.time() - t0, sum(r[1] for r in res)))
