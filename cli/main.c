@@ -1057,7 +1057,7 @@ static int cmd_modes(int argc, char **argv) {
   printf(" mode  f [Hz]      T [s]       omega [rad/s]  modal mass (top = 1) [%s]  damping\n", u->mass);
   for (int k = 0; k < m.n_modes; ++k)
     printf(" %4d  %10.4f  %10.6f  %13.5g  %27.5g  %7.3f\n", k + 1, m.omega[k] / (2 * M_PI),
-           2 * M_PI / m.omega[k], m.omega[k], m.modal_mass[k], c.model.flex.damping[k]);
+           2 * M_PI / m.omega[k], m.omega[k], m.modal_mass[k], wr_modal_damping(&c.model.flex, &m, k));
   printf("\n shapes (lateral deflection, top = 1) at every %s:\n  height [%s]", "8th node", u->length);
   for (int k = 0; k < m.n_modes && k < 6; ++k) printf("   mode %d", k + 1);
   printf("\n");

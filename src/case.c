@@ -659,7 +659,7 @@ static wr_status parse_doc(parser *p) {
   yaml_node_t *fx = map_get(p, root, "flexible");
   if (fx) {
     static const char *const fk[] = {"modulus", "ei_factor", "elements", "modes", "damping",
-                                     "axial_modes", "axial_damping", NULL};
+                                     "damping_law", "axial_modes", "axial_damping", NULL};
     TRY(check_keys(p, fx, "flexible", fk));
     TRY(get_req(p, fx, "flexible", "modulus", &d->flex.modulus));
     TRY(get_num(p, fx, "flexible", "ei_factor", &d->flex.ei_factor, NULL));
@@ -667,7 +667,20 @@ static wr_status parse_doc(parser *p) {
     TRY(get_int(p, fx, "flexible", "modes", &d->flex.modes));
     TRY(get_int(p, fx, "flexible", "axial_modes", &d->flex.axial_modes));
     TRY(get_num(p, fx, "flexible", "axial_damping", &d->flex.axial_damping, NULL));
+    yaml_node_t *dlaw = map_get(p, fx, "damping_law");
+    if (dlaw) {
+      const char *s = scalar(dlaw);
+      if (s && !strcmp(s, "modal")) d->flex.damping_law = WR_MODAL_DAMPING_RATIOS;
+      else if (s && !strcmp(s, "stiffness")) d->flex.damping_law = WR_MODAL_DAMPING_STIFFNESS;
+      else
+        return wr_error_set(p->err, WR_ERR_CASE, "flexible.damping_law", NAN,
+                            "'flexible.damping_law' must be modal (a ratio per mode) or stiffness "
+                            "(stiffness-proportional: the first mode's ratio scaled by omega_k / omega_1)");
+    }
     yaml_node_t *dl = map_get(p, fx, "damping");
+    if (dl && dl->type == YAML_SEQUENCE_NODE && d->flex.damping_law == WR_MODAL_DAMPING_STIFFNESS)
+      return wr_error_set(p->err, WR_ERR_CASE, "flexible.damping", NAN,
+                          "'flexible.damping' with damping_law: stiffness is the first mode's ratio, not a list");
     if (dl) {
       if (dl->type == YAML_SCALAR_NODE) {
         double z;

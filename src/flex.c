@@ -98,7 +98,7 @@ wr_status wr_flex_build(wr_model *m, wr_error *err) {
     f->c[k] = src->c_rot[j];
     f->mk[k] = src->modal_mass[j];
     f->kk[k] = src->omega[j] * src->omega[j] * src->modal_mass[j];
-    double zeta = ax ? d->flex.axial_damping : d->flex.damping[k];
+    double zeta = ax ? d->flex.axial_damping : wr_modal_damping(&d->flex, &md, j);
     f->dk[k] = 2 * zeta * src->omega[j] * src->modal_mass[j];
     f->phi_top[k] = src->shape[j * src->n_nodes + src->n_nodes - 1];
     f->slope_top[k] = ax ? 0.0 : src->slope[j * src->n_nodes + src->n_nodes - 1];

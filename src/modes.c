@@ -27,6 +27,12 @@ wr_flex_def wr_default_flex_def(void) {
   return f;
 }
 
+double wr_modal_damping(const wr_flex_def *f, const wr_modes *m, int k) {
+  if (f->damping_law == WR_MODAL_DAMPING_STIFFNESS)
+    return m->n_modes > 0 && m->omega[0] > 0 ? f->damping[0] * m->omega[k] / m->omega[0] : f->damping[0];
+  return f->damping[k];
+}
+
 void wr_modes_free(wr_modes *m) {
   if (!m) return;
   free(m->height);

@@ -550,6 +550,11 @@ int main(void) {
     expect_case_error(txt, "flexible.modulus", "flexible modes with a zero column modulus");
     snprintf(txt, sizeof txt, "%sflexible: {modulus: 3825, damping: [0.02, -1]}\n", subst("6000", "0.03"));
     expect_case_error(txt, "flexible.damping", "negative modal damping");
+    snprintf(txt, sizeof txt, "%sflexible: {modulus: 3825, modes: 2, damping_law: rayleigh}\n", subst("6000", "0.03"));
+    expect_case_error(txt, "flexible.damping_law", "an unknown modal damping law");
+    snprintf(txt, sizeof txt, "%sflexible: {modulus: 3825, modes: 2, damping_law: stiffness, damping: [0.02, 0.1]}\n",
+             subst("6000", "0.03"));
+    expect_case_error(txt, "flexible.damping", "a list of ratios with the stiffness-proportional law");
   }
   /* ---- the static start ---- */
   {

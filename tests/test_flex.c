@@ -6,10 +6,12 @@
  *  - convergence in the number of modes (the change from adding a mode falls). */
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "check.h"
 #include "common.h"
 #include "jacobian_check.h"
+#include "winkrock/modes.h"
 
 /* System 2 (block at the column top), by geometry */
 static wr_model_def system2_flex(int modes, double modulus) { return column_block_def(54.0, modes, 0, modulus); }
@@ -120,6 +122,27 @@ int main(void) {
     (void)first_quarter(d, NULL, &bal);
     CHECK_NEAR(bal, 0.0, 1e-4, ray ? "energy balance with Rayleigh damping on 2 modes (1 s, rtol 1e-10)"
                                    : "energy conserved with 2 undamped modes (1 s, rtol 1e-10)");
+  }
+  /* ---- the stiffness-proportional law (flexible.damping_law: stiffness)
+   * is the modal law with zeta_k = zeta_1 omega_k / omega_1 (its definition;
+   * the ratios computed here from the fixed-base frequencies that
+   * wr_column_modes gives): the two runs must agree to round-off ---- */
+  {
+    wr_model_def a = system2_flex(3, 3825 * 0.3), b = a;
+    a.solver.duration = b.solver.duration = 0.6;
+    a.flex.damping_law = WR_MODAL_DAMPING_STIFFNESS;
+    a.flex.damping[0] = 0.03;
+    wr_modes md;
+    wr_error err;
+    memset(&md, 0, sizeof md);
+    if (wr_column_modes(&a.geometry, &a.flex, 3, &md, &err) != WR_OK) { printf("%s\n", err.message); return 1; }
+    for (int k = 0; k < 3; ++k) b.flex.damping[k] = 0.03 * md.omega[k] / md.omega[0];
+    printf("     stiffness-proportional ratios: %.4f %.4f %.4f\n", b.flex.damping[0], b.flex.damping[1], b.flex.damping[2]);
+    CHECK_TRUE(b.flex.damping[2] > 10 * b.flex.damping[0], "the third mode's stiffness-proportional ratio is the larger");
+    wr_modes_free(&md);
+    double pa, pb, ta = first_quarter(a, &pa, NULL), tb = first_quarter(b, &pb, NULL);
+    CHECK_REL(ta, tb, 1e-12, "stiffness-proportional law = the modal law at zeta_1 omega_k / omega_1: T/4");
+    CHECK_REL(pa, pb, 1e-12, "stiffness-proportional law = the modal law at zeta_1 omega_k / omega_1: second peak");
   }
   /* ---- EI -> infinity: the rigid-column model ---- */
   {

@@ -164,12 +164,17 @@ typedef struct wr_tendon_def {
 /* ---- flexible column (bending modes; include/winkrock/modes.h) ---------- */
 #define WR_MAX_MODES 16
 
+enum { WR_MODAL_DAMPING_RATIOS = 0, WR_MODAL_DAMPING_STIFFNESS = 1 };
+
 typedef struct wr_flex_def {
   double modulus;     /* column Young's modulus E [F/L^2]; <= 0: rigid column */
   double ei_factor;   /* effective EI / gross EI (cracked section), default 1 */
   int elements;       /* beam elements over the height (default 40) */
   int modes;          /* modes kept (default 0 = rigid) */
   double damping[WR_MAX_MODES]; /* modal damping ratios (default 0.02) */
+  int damping_law;    /* WR_MODAL_DAMPING_RATIOS (default): damping[k] is mode k's ratio;
+                         WR_MODAL_DAMPING_STIFFNESS: stiffness-proportional (Rayleigh beta),
+                         zeta_k = damping[0] omega_k / omega_1 (wr_modal_damping) */
   int axial_modes;    /* fixed-base axial modes of the column kept (default 0; docs/axial.md) */
   double axial_damping; /* their modal damping ratio (default 0.02) */
 } wr_flex_def;

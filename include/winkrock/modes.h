@@ -42,6 +42,9 @@ wr_status wr_column_modes(const wr_geometry_def *g, const wr_flex_def *f, int n_
 wr_status wr_column_modes_cg(const wr_geometry_def *g, const wr_flex_def *f, int n_modes,
                              double cg_y, wr_modes *out, wr_error *err);
 void wr_modes_free(wr_modes *m);
+/* the damping ratio of bending mode k of m under f's damping law
+ * (flexible.damping_law): damping[k], or damping[0] omega_k / omega_0 */
+double wr_modal_damping(const wr_flex_def *f, const wr_modes *m, int k);
 
 /* Fixed-base axial modes of the column with its blocks (docs/axial.md): a bar
  * of axial rigidity EA = E w d (the section uncracked: flexible.ei_factor is
