@@ -128,8 +128,9 @@ wr_status wr_param_set(wr_model_def *d, wr_fit_extra *x, wr_param_id id, double 
        * damped (docs/measured.md, "The flexible record"): an impact excites
        * the higher modes, and with the first alone the column rang 2x the
        * bed's after each impact and lost 1.6x more rocking amplitude
-       * (theta 1.57e-3 rad RMS off the bed at the bed's own EI; three
-       * modes at 2% each: 3.9e-4; three stiffness-proportional: 4.5e-5) */
+       * (theta 1.58e-3 rad RMS off the bed at the bed's own EI; three
+       * modes at 2% each: 3.9e-4; three stiffness-proportional: 3.9e-5;
+       * tests/bed/flexcheck.py) */
       d->flex.modes = 3;
       d->flex.damping_law = WR_MODAL_DAMPING_STIFFNESS;
       if (!(d->flex.modulus > 0)) d->flex.modulus = default_column_modulus(d);
