@@ -1,11 +1,8 @@
-/* A flexible column mode: the column's bending (with its blocks) coupled to
- * the rocking (src/flex.c), its stiffness as the EI factor of the gross
- * section and the first mode's damping.  Three modes, stiffness-
- * proportionally damped (zeta_k = zeta_1 omega_k / omega_1, src/fit.c): each
- * impact excites the modes above the first, and with the first alone the
- * column rang 2x the bed's and lost more amplitude at each impact (the
- * bed's flexible record, docs/measured.md).  Needs the body by
- * geometry.  Evidence: a peak in the residual's spectrum above the rocking
+/* A flexible column mode: the first bending mode of the column (with its
+ * blocks) coupled to the rocking (src/flex.c), its stiffness as the EI
+ * factor of the gross section and its modal damping (three stiffness-
+ * proportional modes are the better form on the bed, but not yet this
+ * entry's: src/fit.c).  Needs the body by geometry.  Evidence: a peak in the residual's spectrum above the rocking
  * band.  Start: the EI factor whose fixed-base first mode sits at that
  * peak, and 2, 4, 8, 16 and 32 times it (a factor 1.4 in frequency apart): the rocking column's coupled frequency
  * lies below its fixed-base one (the corner acts as a pin), so the peak
@@ -65,7 +62,7 @@ static int no_attached(const wr_model_def *d) { return wr_effect_has_geometry_no
 
 const wr_effect_entry wr_effect_flex_mode = {
     .name = "flexible column mode",
-    .adds = "the column's first three bending modes (EI factor, the first's damping, stiffness-proportional above)",
+    .adds = "the column's first bending mode (EI factor, modal damping)",
     .np = 2,
     .ids = {WR_PAR_EI_FACTOR, WR_PAR_MODE_DAMPING},
     .applicable = no_attached,
