@@ -1305,8 +1305,9 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
        * it replaces the kept entry */
       wr_fit_result tf;
       int te = twin_check(&g, kept, &cur, kept_ids, nkept_ids, &tf);
-      if (te >= 0 && trial_of[te] >= 0 && !out->twin_alike && out->twin_dbic < g.o.bic_threshold &&
-          out->twin_dbic_disc < g.o.bic_threshold) {
+      /* (told apart, both BICs are beyond the threshold and share a sign:
+       * the twin's dBIC below it is the discrepancy BIC's too) */
+      if (te >= 0 && trial_of[te] >= 0 && !out->twin_alike && out->twin_dbic < g.o.bic_threshold) {
         double cv_t = holdout(&g, &tf, NULL);
         if (holdout_passes(&g, cv_t, bt->cv_before)) {
           wr_effect_trial *tt = &out->trials[trial_of[te]];

@@ -126,7 +126,9 @@ int main(void) {
   /* ---- the stiffness-proportional law (flexible.damping_law: stiffness)
    * is the modal law with zeta_k = zeta_1 omega_k / omega_1 (its definition;
    * the ratios computed here from the fixed-base frequencies that
-   * wr_column_modes gives): the two runs must agree to round-off ---- */
+   * wr_column_modes gives): the two runs must agree to round-off.  Not an
+   * independent answer: an identity between two runs of this code, which
+   * checks the law's wiring; the law's worth is tests/bed/flexcheck.py's ---- */
   {
     wr_model_def a = system2_flex(3, 3825 * 0.3), b = a;
     a.solver.duration = b.solver.duration = 0.6;
