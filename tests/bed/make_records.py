@@ -221,6 +221,10 @@ def make_blind(spec, outdir, seed, tries=6):
         if not why:
             return res
         print("%s: draw %d %s: drawn again" % (spec[0], k, why), flush=True)
+    for ext in (".csv", ".truth.json"):  # no record left that is not the kind it stands for
+        p = os.path.join(outdir, spec[0] + ext)
+        if os.path.exists(p):
+            os.remove(p)
     raise RuntimeError("%s: no draw in %d makes the record it stands for" % (spec[0], tries))
 
 
