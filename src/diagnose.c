@@ -917,6 +917,72 @@ static void refine_task(void *ctx, int q) {
   refine(r->g, &r->g->out->trials[r->t[q]], &r->fits[r->e[q]]);
 }
 
+/* ---- the kept model's pad basin ----------------------------------------------------------- */
+/* The declared fit chose the pad's basin (modulus, damping) without the
+ * effect, which the pad may have been bending to mimic, and the screening
+ * and refinement search locally from there.  Once an effect is kept, the
+ * kept model (the base with every kept effect) is refitted from a ladder of
+ * pad damping levels at the declared and at the fitted modulus (one run
+ * each, the kept effects at their fitted values), with local searches from
+ * the best two; the result replaces the kept model only when its J is
+ * lower.  It decides nothing (what is kept was kept on the evidence); it
+ * moves the final values and the error after.  The bed's drift record
+ * (N = 16): the declared fit at Kelvin-Voigt 2705 ksi, damping 1.03
+ * (without the drift a softer, more damped pad follows the drifting tail
+ * best: NRMS 0.0034 there, 0.0049 at the bed's own 6000 ksi, 0.8), the drift
+ * kept at 3465 ksi, 0.98, NRMS 0.0015; from the ladder 6453 ksi, 0.78,
+ * NRMS 0.0013, drift +4.5% (a plain fit with the drift free from 6000 ksi,
+ * 0.8 reaches 0.0010: the basins are narrow in modulus, 6% off it the
+ * profiled J is ten times larger).  The prestress record: the prestress
+ * kept at 14824 ksi, NRMS 0.0070 (J 0.0088); from the ladder 5396 ksi,
+ * 0.81, NRMS 0.0028 (J 0.0042), prestress +0.25% (was -0.7%). */
+static void polish(diag *g, wr_fit_result *cur) {
+  wr_diagnosis *out = g->out;
+  out->polish_j_before = cur->after.objective, out->polish_j_after = cur->after.objective;
+  wr_fit_spec ps;
+  memset(&ps, 0, sizeof ps);
+  ps.use_channels = g->o.use_channels;
+  spec_from_fit(g, &ps, cur);
+  int km = spec_index(&ps, WR_PAR_PAD_MODULUS), kz = spec_index(&ps, WR_PAR_PAD_DAMPING);
+  if (km < 0 || kz < 0 || cur->def.pad.law == WR_DASHPOT_NONE) return;
+  spec_starts_nan(&ps);
+  static const double ladder[] = {0.2, 0.33, 0.53, 0.85, 1.4, 2.2};
+  const double mod[2] = {g->def0->pad.modulus, cur->def.pad.modulus};
+  for (int m = 0; m < 2; ++m)
+    for (size_t l = 0; l < sizeof ladder / sizeof ladder[0] && ps.n_starts < WR_FIT_MAX_STARTS; ++l) {
+      if (mod[m] < ps.lo[km] || mod[m] > ps.hi[km] || ladder[l] < ps.lo[kz] || ladder[l] > ps.hi[kz]) continue;
+      ps.start_group[ps.n_starts] = 1 + m;
+      ps.starts[ps.n_starts][km] = mod[m], ps.starts[ps.n_starts++][kz] = ladder[l];
+    }
+  int nsearch = 0;
+  for (int k = 0; k < ps.np; ++k) nsearch += !wr_param_profile_bit(ps.ids[k]);
+  ps.max_evals = 10 + 6 * nsearch;
+  ps.n_local = 2;
+  wr_fit_result pr;
+  wr_error e2;
+  int runs = 0;
+  if (fit_counted(g, &cur->def, &cur->extra, g->rec, &ps, &pr, &runs, &e2) != WR_OK) return;
+  out->polish_runs = runs;
+  if (!(pr.after.objective < cur->after.objective)) {
+    say(g, "the kept model from the pad's damping ladder: J %.5f, not below %.5f (%d runs)", pr.after.objective,
+        cur->after.objective, runs);
+    return;
+  }
+  say(g, "the kept model from the pad's damping ladder: J %.5f -> %.5f, NRMS %.4f -> %.4f, pad %.4g, damping %.3g (%d runs)",
+      cur->after.objective, pr.after.objective, cur->after.nrms_theta, pr.after.nrms_theta, pr.def.pad.modulus,
+      pr.def.pad.damping_ratio, runs);
+  for (int k = 0; k < pr.np; ++k) pr.start[k] = cur->start[k];
+  pr.before = cur->before;
+  *cur = pr;
+  out->polish_j_after = pr.after.objective;
+  /* the kept entries' values as the final model has them */
+  for (int t = 0; t < out->n_trials; ++t) {
+    wr_effect_trial *tr = &out->trials[t];
+    if (!tr->kept || tr->dropped) continue;
+    for (int k = 0; k < tr->np; ++k) tr->value[k] = wr_param_get(&pr.def, &pr.extra, tr->ids[k]);
+  }
+}
+
 /* ---- held-out check ----------------------------------------------------------------------- */
 /* Two folds: the record's first and second halves in time.  The fit is
  * refitted (from its whole-record values) on each fold and scored on the
@@ -1101,6 +1167,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
   memset(out, 0, sizeof *out);
   wr_table_init(&out->series);
   out->twin = -1;
+  out->polish_j_before = out->polish_j_after = NAN;
   out->twin_value = out->twin_error = out->twin_dbic = out->twin_dbic_disc = NAN;
   if (rec->n < 16) return wr_error_set(err, WR_ERR_DATA, "", NAN, "the record has too few samples (%zu) to diagnose", rec->n);
   diag g = {.def0 = def, .rec = rec, .out = out};
@@ -1400,6 +1467,8 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
     nkept_ids = nk;
     cur = wr;
   }
+  out->polish_j_before = out->polish_j_after = NAN;
+  if (out->n_kept > 0 && !out->interrupted) polish(&g, &cur);
   out->final = cur;
   /* 5. verdict */
   double noise_nrms = rec->noise > 0 ? rec->noise / thmax : 0;
@@ -1499,6 +1568,9 @@ void wr_diagnosis_write_markdown(const wr_diagnosis *d, const wr_model_def *def,
              "%.2g rad at 2N). The declared fit took %d runs, %.1f s.\n",
           law_name(d->law), d->law_j[WR_DASHPOT_HUNT_CROSSLEY], d->law_j[WR_DASHPOT_KELVIN_VOIGT], d->springs,
           d->discretisation_noise, d->base_runs, d->base_seconds);
+  if (isfinite(d->polish_j_before))
+    fprintf(f, "\nThe kept model refitted from the pad's damping ladder (at the declared and the fitted modulus): "
+               "J %.5g -> %.5g (%d runs; kept only when lower).\n", d->polish_j_before, d->polish_j_after, d->polish_runs);
   char stages[240];
   if (d->n_search > 0)
     snprintf(stages, sizeof stages, "The screening is in two stages: every entry's start points are evaluated, and "
@@ -1584,6 +1656,9 @@ void wr_diagnosis_write_json(const wr_diagnosis *d, const wr_model_def *def, con
     wr_json_str(f, wr_param_describe(d->declared.ids[k])->name);
   }
   fputs("], \"declared_objective\": ", f); wr_json_num(f, d->declared.after.objective);
+  fputs(", \"polish\": {\"objective_before\": ", f); wr_json_num(f, d->polish_j_before);
+  fputs(", \"objective_after\": ", f); wr_json_num(f, d->polish_j_after);
+  fprintf(f, ", \"runs\": %d}", d->polish_runs);
   fputs(", \"steps\": [", f);
   for (int t = 0; t < d->n_trials; ++t) {
     const wr_effect_trial *tr = &d->trials[t];

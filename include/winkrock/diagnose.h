@@ -205,6 +205,9 @@ typedef struct wr_diagnosis {
                              noise sigma_J: the sensor's with the model's numerical and
                              discretisation error, over max|theta|) */
   int n_search;           /* entries given the local search per round (<= 0: all) */
+  double polish_j_before, polish_j_after; /* J of the kept model before and after its refit from
+                             the pad's damping ladder (NaN: not run; after = before: no gain) */
+  int polish_runs;
   wr_table series; /* t, theta_data, theta_declared, theta_final, residual_declared, residual_final */
 } wr_diagnosis;
 
