@@ -578,7 +578,8 @@ int cli_diagnose(int argc, char **argv) {
   wr_record_free(&rec);
   if (interrupted && rc == EXIT_OK) {
     char when[40] = "";
-    if (iround) snprintf(when, sizeof when, " in round %d", iround);
+    if (iround > 0) snprintf(when, sizeof when, " in round %d", iround);
+    else if (iround < 0) snprintf(when, sizeof when, " after the rounds");
     fprintf(stderr, "winkrock: stopped: interrupted%s: the report in %s holds the effects kept before it; nothing "
                     "was decided on the fits the interrupt cut short\n", when, dir);
     rc = EXIT_INTERRUPTED;

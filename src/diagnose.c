@@ -938,13 +938,13 @@ static void refine_task(void *ctx, int q) {
  * 0.81, NRMS 0.0028 (J 0.0042), prestress +0.25% (was -0.7%). */
 static void polish(diag *g, wr_fit_result *cur) {
   wr_diagnosis *out = g->out;
-  out->polish_j_before = cur->after.objective, out->polish_j_after = cur->after.objective;
   wr_fit_spec ps;
   memset(&ps, 0, sizeof ps);
   ps.use_channels = g->o.use_channels;
   spec_from_fit(g, &ps, cur);
   int km = spec_index(&ps, WR_PAR_PAD_MODULUS), kz = spec_index(&ps, WR_PAR_PAD_DAMPING);
-  if (km < 0 || kz < 0 || cur->def.pad.law == WR_DASHPOT_NONE) return;
+  if (km < 0 || kz < 0 || cur->def.pad.law == WR_DASHPOT_NONE || wr_interrupt_requested()) return;
+  out->polish_j_before = cur->after.objective;
   spec_starts_nan(&ps);
   static const double ladder[] = {0.2, 0.33, 0.53, 0.85, 1.4, 2.2};
   const double mod[2] = {g->def0->pad.modulus, cur->def.pad.modulus};
@@ -957,12 +957,23 @@ static void polish(diag *g, wr_fit_result *cur) {
   int nsearch = 0;
   for (int k = 0; k < ps.np; ++k) nsearch += !wr_param_profile_bit(ps.ids[k]);
   ps.max_evals = 10 + 6 * nsearch;
+  /* (the first search goes from the best start, most often the kept
+   * model's own point, already converged; the second from the best of the
+   * ladder) */
   ps.n_local = 2;
   wr_fit_result pr;
   wr_error e2;
   int runs = 0;
-  if (fit_counted(g, &cur->def, &cur->extra, g->rec, &ps, &pr, &runs, &e2) != WR_OK) return;
+  if (fit_counted(g, &cur->def, &cur->extra, g->rec, &ps, &pr, &runs, &e2) != WR_OK) {
+    say(g, "the kept model from the pad's damping ladder: the refit failed (%s)", e2.message);
+    return;
+  }
   out->polish_runs = runs;
+  if (wr_interrupt_requested()) {
+    say(g, "the kept model from the pad's damping ladder: interrupted, not used");
+    return;
+  }
+  out->polish_j_after = fmin(pr.after.objective, cur->after.objective);
   if (!(pr.after.objective < cur->after.objective)) {
     say(g, "the kept model from the pad's damping ladder: J %.5f, not below %.5f (%d runs)", pr.after.objective,
         cur->after.objective, runs);
@@ -973,14 +984,9 @@ static void polish(diag *g, wr_fit_result *cur) {
       pr.def.pad.damping_ratio, runs);
   for (int k = 0; k < pr.np; ++k) pr.start[k] = cur->start[k];
   pr.before = cur->before;
+  /* the final model's values are final_parameters; each step keeps its own
+   * round's fit (value, error, J and BICs from one fit) */
   *cur = pr;
-  out->polish_j_after = pr.after.objective;
-  /* the kept entries' values as the final model has them */
-  for (int t = 0; t < out->n_trials; ++t) {
-    wr_effect_trial *tr = &out->trials[t];
-    if (!tr->kept || tr->dropped) continue;
-    for (int k = 0; k < tr->np; ++k) tr->value[k] = wr_param_get(&pr.def, &pr.extra, tr->ids[k]);
-  }
 }
 
 /* ---- held-out check ----------------------------------------------------------------------- */
@@ -1420,7 +1426,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
   /* final check (backward): an effect kept after the first may only be
    * making up for a joint fit that had not converged; refit without it from
    * the final values and drop it unless it still beats the criterion */
-  for (int q = out->n_kept - 1; q >= 1 && !out->interrupted; --q) {
+  for (int q = out->n_kept - 1; q >= 1 && !out->interrupted && !wr_interrupt_requested(); --q) {
     int ti = -1;
     for (int t = 0; t < out->n_trials; ++t)
       if (out->trials[t].kept && out->trials[t].effect == out->kept[q]) ti = t;
@@ -1446,6 +1452,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
     wr_fit_result wr;
     wr_error e2;
     if (fit_counted(&g, &start, &xs, rec, &ws, &wr, NULL, &e2) != WR_OK) continue;
+    if (wr_interrupt_requested()) break; /* cut short: decide nothing on it */
     tr->dbic_final = dbic(cur.after.objective, wr.after.objective, out->j_floor, n, tr->np);
     /* still needed: by the BIC and on held-out halves, as when it was kept */
     if (tr->dbic_final < g.o.bic_threshold &&
@@ -1469,6 +1476,9 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
   }
   out->polish_j_before = out->polish_j_after = NAN;
   if (out->n_kept > 0 && !out->interrupted) polish(&g, &cur);
+  /* an interrupt after the rounds (the backward check, the polish): what
+   * was kept stands; the refits it cut short decided nothing */
+  if (!out->interrupted && wr_interrupt_requested()) out->interrupted = -1;
   out->final = cur;
   /* 5. verdict */
   double noise_nrms = rec->noise > 0 ? rec->noise / thmax : 0;
@@ -1506,7 +1516,9 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
   }
   if (out->interrupted) {
     char pre[64];
-    int lp = snprintf(pre, sizeof pre, "Interrupted in round %d (nothing decided in it). ", out->interrupted);
+    int lp = out->interrupted > 0
+                 ? snprintf(pre, sizeof pre, "Interrupted in round %d (nothing decided in it). ", out->interrupted)
+                 : snprintf(pre, sizeof pre, "Interrupted after the rounds (the kept effects stand). ");
     size_t lv = strlen(out->verdict), cap = sizeof out->verdict - 1;
     if ((size_t)lp + lv > cap) lv = cap - (size_t)lp;
     memmove(out->verdict + lp, out->verdict, lv);
@@ -1568,9 +1580,11 @@ void wr_diagnosis_write_markdown(const wr_diagnosis *d, const wr_model_def *def,
              "%.2g rad at 2N). The declared fit took %d runs, %.1f s.\n",
           law_name(d->law), d->law_j[WR_DASHPOT_HUNT_CROSSLEY], d->law_j[WR_DASHPOT_KELVIN_VOIGT], d->springs,
           d->discretisation_noise, d->base_runs, d->base_seconds);
-  if (isfinite(d->polish_j_before))
+  if (isfinite(d->polish_j_before) && isfinite(d->polish_j_after))
     fprintf(f, "\nThe kept model refitted from the pad's damping ladder (at the declared and the fitted modulus): "
                "J %.5g -> %.5g (%d runs; kept only when lower).\n", d->polish_j_before, d->polish_j_after, d->polish_runs);
+  else if (isfinite(d->polish_j_before))
+    fprintf(f, "\nThe kept model's refit from the pad's damping ladder failed or was interrupted: not used.\n");
   char stages[240];
   if (d->n_search > 0)
     snprintf(stages, sizeof stages, "The screening is in two stages: every entry's start points are evaluated, and "

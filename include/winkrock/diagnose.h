@@ -164,8 +164,9 @@ typedef struct wr_diagnosis {
   int n_kept;
   wr_effect_id kept[WR_DIAG_MAX_KEPT];
   char verdict[512];
-  int interrupted;          /* the round an interrupt (SIGINT/SIGTERM) stopped, 0: none.  Nothing is
-                               decided on a round's cut-short fits: the effects kept before it stand */
+  int interrupted;          /* the round an interrupt (SIGINT/SIGTERM) stopped, 0: none, -1: after the
+                               rounds (the backward check or the final refit).  Nothing is decided on
+                               cut-short fits: the effects kept before it stand */
   char ambiguity[256];
   /* the first kept effect's first-order twin (an entry that acts on a record
    * as it does: inclination and CG offset), at the equivalent value, its
