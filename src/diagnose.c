@@ -924,18 +924,19 @@ static void refine_task(void *ctx, int q) {
  * kept model (the base with every kept effect) is refitted from a ladder of
  * pad damping levels at the declared and at the fitted modulus (one run
  * each, the kept effects at their fitted values), with local searches from
- * the best two; the result replaces the kept model only when its J is
- * lower.  It decides nothing (what is kept was kept on the evidence); it
- * moves the final values and the error after.  The bed's drift record
- * (N = 16): the declared fit at Kelvin-Voigt 2705 ksi, damping 1.03
- * (without the drift a softer, more damped pad follows the drifting tail
- * best: NRMS 0.0034 there, 0.0049 at the bed's own 6000 ksi, 0.8), the drift
- * kept at 3465 ksi, 0.98, NRMS 0.0015; from the ladder 6453 ksi, 0.78,
- * NRMS 0.0013, drift +4.5% (a plain fit with the drift free from 6000 ksi,
- * 0.8 reaches 0.0010: the basins are narrow in modulus, 6% off it the
- * profiled J is ten times larger).  The prestress record: the prestress
- * kept at 14824 ksi, NRMS 0.0070 (J 0.0088); from the ladder 5396 ksi,
- * 0.81, NRMS 0.0028 (J 0.0042), prestress +0.25% (was -0.7%). */
+ * the best start and from the best of each modulus's ladder; the result
+ * replaces the kept model only when its J is lower.  It decides nothing
+ * (what is kept was kept on the evidence); it moves the final values and
+ * the error after.  The bed's drift record (N = 16): the declared fit at
+ * Kelvin-Voigt 2705 ksi, damping 1.03 (without the drift a softer, more
+ * damped pad follows the drifting tail best: NRMS 0.0034 there, 0.0049 at
+ * the bed's own 6000 ksi, 0.8), the drift kept at 3465 ksi, 0.98, NRMS
+ * 0.0015; from the ladder 6453 ksi, 0.78, NRMS 0.0013, drift +4.5%.  Plain
+ * fits with the drift free end at NRMS 0.0008-0.0019 from starts 5-15%
+ * apart in modulus (a trench with several minima, all below the model's own
+ * N -> 2N error at N = 16, NRMS 0.0019).  The prestress record: the
+ * prestress kept at 14824 ksi, NRMS 0.0070 (J 0.0088); from the ladder 5396
+ * ksi, 0.81, NRMS 0.0028 (J 0.0042), prestress +0.25% (was -0.7%). */
 static void polish(diag *g, wr_fit_result *cur) {
   wr_diagnosis *out = g->out;
   wr_fit_spec ps;
@@ -946,7 +947,8 @@ static void polish(diag *g, wr_fit_result *cur) {
   if (km < 0 || kz < 0 || cur->def.pad.law == WR_DASHPOT_NONE || wr_interrupt_requested()) return;
   out->polish_j_before = cur->after.objective;
   spec_starts_nan(&ps);
-  static const double ladder[] = {0.2, 0.33, 0.53, 0.85, 1.4, 2.2};
+  /* (the window scan's rungs from light, a Hunt-Crossley pad's level, to heavy) */
+  static const double ladder[] = {0.05, 0.13, 0.2, 0.33, 0.53, 0.85, 1.4, 2.2};
   const double mod[2] = {g->def0->pad.modulus, cur->def.pad.modulus};
   for (int m = 0; m < 2; ++m)
     for (size_t l = 0; l < sizeof ladder / sizeof ladder[0] && ps.n_starts < WR_FIT_MAX_STARTS; ++l) {
@@ -958,9 +960,9 @@ static void polish(diag *g, wr_fit_result *cur) {
   for (int k = 0; k < ps.np; ++k) nsearch += !wr_param_profile_bit(ps.ids[k]);
   ps.max_evals = 10 + 6 * nsearch;
   /* (the first search goes from the best start, most often the kept
-   * model's own point, already converged; the second from the best of the
-   * ladder) */
-  ps.n_local = 2;
+   * model's own point, already converged; then from the best of each
+   * modulus's ladder) */
+  ps.n_local = 3;
   wr_fit_result pr;
   wr_error e2;
   int runs = 0;
