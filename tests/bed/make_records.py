@@ -139,7 +139,8 @@ RECORDS = [
 # main set's is (a signed lean or offset of either sign, a soft side either
 # side), and physical for the specimen (friction that slides at the impacts
 # but still rocks: 0.137-0.15, see s1_free_friction's note).
-BLIND_SEED = 20261224
+# 20261224: scored once at 33f9c1b (docs/measured.md, twelfth session); spent
+BLIND_SEED = 20261225
 BLIND_ZETA = (0.4, 1.5)   # the bed's Kelvin-Voigt level in each blind record
 BLIND = {
     # name: (option, lo, hi, signed, truth parameter, scale of the truth value)
