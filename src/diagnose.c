@@ -1476,8 +1476,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
     nkept_ids = nk;
     cur = wr;
   }
-  out->polish_j_before = out->polish_j_after = NAN;
-  if (out->n_kept > 0 && !out->interrupted) polish(&g, &cur);
+  if (out->n_kept > 0 && !out->interrupted) polish(&g, &cur); /* (its fields NaN from the start) */
   /* an interrupt after the rounds (the backward check, the polish): what
    * was kept stands; the refits it cut short decided nothing */
   if (!out->interrupted && wr_interrupt_requested()) out->interrupted = -1;
