@@ -207,6 +207,21 @@ static int load_model(const mopts *o, wr_model_def *d) {
     d->solver.tangential = (wr_tangential_element)o->tangential;
   }
   if (!d->name[0]) snprintf(d->name, sizeof d->name, "case");
+  /* --set p=v: the case's parameter p given the value v, for every command
+   * that loads a case here (synth, fit, diagnose, analyze); before, only
+   * synth applied it and the others accepted it silently */
+  for (int i = 0; i < o->nset; ++i) {
+    wr_param_id id = (wr_param_id)wr_param_lookup(o->set_names[i]);
+    if (id == WR_PAR_OFFSET || id == WR_PAR_DRIFT || id == WR_PAR_T0) { /* not the case's: the record's */
+      fprintf(stderr, "winkrock: --set %s: a sensor or release parameter is not the case's (synth: --offset, "
+              "--drift; fit and diagnose: --free)\n", o->set_names[i]);
+      return EXIT_INPUT;
+    }
+    if (wr_param_set(d, NULL, id, o->set_vals[i], &err) != WR_OK) {
+      cli_error(&err);
+      return EXIT_INPUT;
+    }
+  }
   return 0;
 }
 
@@ -255,11 +270,6 @@ int cli_synth(int argc, char **argv) {
   int rc = load_model(&o, &d);
   if (rc) return rc;
   wr_error err;
-  for (int i = 0; i < o.nset; ++i)
-    if (wr_param_set(&d, NULL, (wr_param_id)wr_param_lookup(o.set_names[i]), o.set_vals[i], &err) != WR_OK) {
-      cli_error(&err);
-      return EXIT_INPUT;
-    }
   wr_table t;
   wr_status sst = wr_synth_record(&d, &o.syn, &t, &err);
   if (sst != WR_OK) {

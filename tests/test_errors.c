@@ -658,6 +658,28 @@ int main(void) {
   expect_cli(1, "--steps", "CLI pushover: --steps 1e12 -> usage error naming it", "pushover %s/good.yaml --steps 1e12",
              dir);
   {
+    /* --set p=v gives the case's p the value v in fit (and diagnose) as in
+     * synth: the fit starts from the declared value, so fit.json's start
+     * of pad.modulus is the value given (before, fit and diagnose accepted
+     * --set and ignored it) */
+    char fdir[600], jp[700];
+    snprintf(fdir, sizeof fdir, "%s/fitset", dir);
+    snprintf(args, sizeof args,
+             "fit cases/system1_free_3pct.yaml tests/bed/records/s1_free_control.csv --free pad.modulus --max-runs 1 "
+             "--springs 8 --duration 1 --set pad.modulus=1234.5 --quiet --out %s", fdir);
+    code = run_cli(args, msg, sizeof msg);
+    snprintf(jp, sizeof jp, "%s/fit.json", fdir);
+    long jl = 0;
+    char *js = slurp(jp, &jl);
+    const char *st = js ? strstr(js, "\"start\": ") : NULL;
+    double start = st ? atof(st + 9) : NAN;
+    CHECK_TRUE(code == 0 && fabs(start - 1234.5) < 1e-9, "CLI fit --set pad.modulus=1234.5: the fit starts from 1234.5");
+    free(js);
+    expect_cli(2, "sensor.offset", "CLI fit --set sensor.offset: refused, naming it (a record's parameter, not the case's)",
+               "fit cases/system1_free_3pct.yaml tests/bed/records/s1_free_control.csv --free pad.modulus "
+               "--set sensor.offset=0.001 --out %s/fitset2", dir);
+  }
+  {
     char out[8192];
     int hc = run_cli_stream("fit --help", out, sizeof out, 1);
     CHECK_TRUE(hc == 0 && strstr(out, "fit CASE DATA"), "CLI: 'fit --help' prints the usage with fit's options, exit 0");
