@@ -1164,16 +1164,7 @@ static void twin_note(diag *g, const wr_effect_trial *kt) {
  * in-sample score, and the blind set's, where it failed). */
 static void make_folds(diag *g) {
   size_t n = g->rec->n;
-  const double *t = g->rec->t, *th = g->rec->theta;
-  double tmid = 0.5 * (t[0] + t[n - 1]), pk = 0;
-  for (size_t i = 0; i < n; ++i) pk = fmax(pk, fabs(th[i]));
-  double lev = 0.02 * pk;
-  if (isfinite(g->rec->noise)) lev = fmax(lev, 10 * g->rec->noise);
-  size_t last = 0;
-  for (size_t i = 0; i < n; ++i)
-    if (fabs(th[i]) > lev) last = i;
-  g->out->motion_end = t[last];
-  if (t[last] < tmid && t[last] > t[0]) tmid = 0.5 * (t[0] + t[last]);
+  double tmid = wr_holdout_split(g->rec->t, g->rec->theta, n, g->rec->noise, &g->out->motion_end);
   g->out->holdout_split = tmid;
   for (int f = 0; f < 2; ++f) {
     g->mask[f] = malloc(n);

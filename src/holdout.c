@@ -18,3 +18,24 @@ int wr_holdout_compare(const wr_holdout *with, const wr_holdout *without, double
   double ea = fmax(a - floor, 0.1 * floor), eb = fmax(b - floor, 0.1 * floor);
   return ea < gain * eb;
 }
+
+double wr_holdout_split(const double *t, const double *theta, unsigned long n, double noise, double *motion_end) {
+  if (motion_end) *motion_end = NAN;
+  if (n < 2) return NAN;
+  double tmid = 0.5 * (t[0] + t[n - 1]), pk = 0;
+  for (unsigned long i = 0; i < n; ++i)
+    if (isfinite(theta[i])) pk = fmax(pk, fabs(theta[i]));
+  double lev = 0.02 * pk;
+  if (isfinite(noise)) lev = fmax(lev, 10 * noise);
+  unsigned long last = 0;
+  for (unsigned long i = 0; i < n; ++i)
+    if (fabs(theta[i]) > lev) last = i;
+  if (motion_end) *motion_end = t[last];
+  if (t[last] < tmid && t[last] > t[0]) {
+    tmid = 0.5 * (t[0] + t[last]);
+    /* t[k] < split holds the first fold: at least the minimum there */
+    if (n >= 2 * WR_HOLDOUT_MIN_SAMPLES && tmid <= t[WR_HOLDOUT_MIN_SAMPLES - 1])
+      tmid = 0.5 * (t[WR_HOLDOUT_MIN_SAMPLES - 1] + t[WR_HOLDOUT_MIN_SAMPLES]);
+  }
+  return tmid;
+}

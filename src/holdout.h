@@ -18,6 +18,18 @@ typedef struct wr_holdout {
  * excess at least a tenth of that floor.  Returns 1 when `with` passes.
  * *cv_with and *cv_without (may be NULL) get the summed held-out J^2.  A NaN
  * score (a refit that failed) fails. */
+/* The time that splits the record (samples t, theta, n of them, sensor
+ * noise `noise`, NaN if unknown) into the two folds: the first fold holds
+ * the samples before it.  The record's midpoint, unless the body comes to
+ * rest before it; then half the motion's end, where the motion ends at
+ * theta's last sample above max(10 noise, 2% of its peak) (a half at rest
+ * is fitted to the noise by any model that also comes to rest, and so holds
+ * nothing out).  The first fold keeps at least WR_HOLDOUT_MIN_SAMPLES
+ * samples (a record's first third needs as many to be fitted on) when the
+ * record has twice that.  *motion_end (may be NULL) gets that end. */
+#define WR_HOLDOUT_MIN_SAMPLES 48
+double wr_holdout_split(const double *t, const double *theta, unsigned long n, double noise, double *motion_end);
+
 int wr_holdout_compare(const wr_holdout *with, const wr_holdout *without, double j_floor, double gain,
                        double *cv_with, double *cv_without);
 

@@ -229,5 +229,26 @@ int main(void) {
     failed.score[0] = NAN;
     CHECK_TRUE(!wr_holdout_compare(&failed, &without, 0.000933, 0.3, NULL, NULL), "held out: a failed refit fails");
   }
+  /* the folds' split (wr_holdout_split) on records worked by hand, 6 s at
+   * 120 Hz (t_k = k / 120, 721 samples):
+   * - theta = 0.03 exp(-t / 0.4), noise 1e-5: the level is 2% of the peak
+   *   (6e-4 > 1e-4), crossed at 0.4 ln 50 = 1.5648 s; the last sample above
+   *   it is k = 187 (1.5583 s), the split half of that, 0.77917 s;
+   * - the same at noise 1e-3: the level 0.01, crossed at 0.4 ln 3 = 0.43944 s,
+   *   last sample k = 52; half, 0.21667 s, leaves 26 samples in the first
+   *   fold, so the split moves to between samples 47 and 48 (0.39583 s);
+   * - theta = 0.03 cos(2 pi t) (rocking to the end): the midpoint, 3 s. */
+  {
+    enum { NS = 721 };
+    double t[NS], th[NS], me;
+    for (int k = 0; k < NS; ++k) t[k] = k / 120.0, th[k] = 0.03 * exp(-t[k] / 0.4);
+    CHECK_REL(wr_holdout_split(t, th, NS, 1e-5, &me), 0.5 * 187 / 120.0, 1e-12, "folds: decaying record split at half the motion's end");
+    CHECK_REL(me, 187 / 120.0, 1e-12, "folds: the motion ends at the last sample above 2% of the peak");
+    CHECK_REL(wr_holdout_split(t, th, NS, 1e-3, &me), 47.5 / 120.0, 1e-12,
+              "folds: a motion too short for a 48-sample first fold: the split moved to keep 48");
+    CHECK_REL(me, 52 / 120.0, 1e-12, "folds: the motion's end at 10 x the noise when that is above 2% of the peak");
+    for (int k = 0; k < NS; ++k) th[k] = 0.03 * cos(2 * M_PI * t[k]);
+    CHECK_REL(wr_holdout_split(t, th, NS, 1e-5, NULL), 3.0, 1e-12, "folds: rocking to the end: the record's midpoint");
+  }
   CHECK_DONE();
 }
