@@ -29,6 +29,8 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 FE = os.path.join(HERE, "..", "docs", "fe")
+sys.path.insert(0, HERE)
+from fe_plot import read  # noqa: E402  (the CSV reader: name [unit] headers)
 
 CASES = [
     ("system1_free_3pct", "System 1, free"),
@@ -39,13 +41,6 @@ CASES = [
     ("system2_cr_6p8kip_3pct", "System 2, 6.8 kip"),
 ]
 HALF_WIDTH = {"system1": 7.0, "system2": 7.0}  # b [in]: both columns are 14 in wide (Table 3-1)
-
-
-def read(path):
-    with open(path) as f:
-        head = f.readline().strip().split(",")
-    data = np.atleast_2d(np.loadtxt(path, delimiter=",", skiprows=1))
-    return {h.split(" [")[0]: data[:, i] for i, h in enumerate(head)}
 
 
 def rows_for(name):
