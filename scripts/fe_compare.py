@@ -11,9 +11,9 @@ the column's own bending, 0.5% of the drift here), winkrock's pushover
 interpolated linearly in theta on its 0.025%-drift grid. Quantities: contact
 length, peak contact stress, centre of pressure, base moment, the strand's
 force and elongation (from rest), r_PT = elongation / (b theta) (Eq 4-16),
-and the neutral axis the bottom LEDs give (FE: the zero of their least-squares
-line, as `na_led`; winkrock's rigid column: its rotation centre, which is what
-LEDs on a rigid body read).
+and the neutral axis the bottom LEDs give (both: the zero of the least-squares
+line through their vertical displacements from the upright rest, `na_led`; on
+winkrock's rigid column it is the rest-to-now rotation centre of the base).
 
 The inputs (regenerate with):
     /usr/bin/python3 scripts/fe.py cases/CASE.yaml --refine 1,2 --nlgeom --out out/fe/CASE
@@ -68,7 +68,7 @@ def rows_for(name):
                  peak=(d["peak_contact_stress"], wi("peak_stress")),
                  cop=(np.abs(d["centre_of_pressure"]), np.abs(wi("cop"))),
                  moment=(np.abs(d["base_moment"]), np.abs(wi("base_moment"))),
-                 na=(np.abs(d["na_led"]), np.abs(wi("rot_centre"))))
+                 na=(np.abs(d["na_led"]), np.abs(wi("na_led"))))
         if "strand0_force" in d:
             r["strand"] = (d["strand0_force"], wi("tendon_force"))
             r["elong"] = (d["strand0_elong"], wi("tendon_elong"))

@@ -723,6 +723,7 @@ wr_status wr_model_pushover(const wr_model *m, const double *drifts, int n, wr_t
   wr_table_add_col(out, "r_pt", "1");
   wr_table_add_col(out, "peak_stress", u->stress);
   wr_table_add_col(out, "pad_set", u->length);
+  wr_table_add_col(out, "na_led", u->length);
   rest_state rest;
   wr_table series;
   double *y = calloc((size_t)m->neq, sizeof *y), *yp = calloc((size_t)m->neq, sizeof *yp);
@@ -760,8 +761,9 @@ wr_status wr_model_pushover(const wr_model *m, const double *drifts, int n, wr_t
     if (!(fabs(rc) <= 10 * hb)) rc = NAN;
     prev_m = ym;
     prev_p = ypp;
-    double prow[16] = {drifts[k], row[C_TH], row[C_TOP], sol.jack, row[C_MB], row[C_FV], row[C_FH],
-                       row[C_CL], row[C_NA], row[C_COP], rc, T, el, rpt, row[C_PSTRESS], row[C_PSET]};
+    double prow[17] = {drifts[k], row[C_TH], row[C_TOP], sol.jack, row[C_MB], row[C_FV], row[C_FH],
+                       row[C_CL], row[C_NA], row[C_COP], rc, T, el, rpt, row[C_PSTRESS], row[C_PSET],
+                       row[C_NALED]};
     if (wr_table_push(out, prow) != WR_OK) {
       st = wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
       goto cleanup;

@@ -146,6 +146,39 @@ int main(void) {
     wr_table_free(&t);
     wr_model_destroy(m);
   }
+  /* ---- the pushover's na_led: the bottom LEDs' neutral axis from rest ----
+   * A rigid base on the bed: at rest it sinks uniformly by d0 = V0/(k_w 2b)
+   * (V0 = W + F_PT); at theta (uplift) the corner -b has sunk theta a, so the
+   * base line moved, since rest, by theta (x + b) - theta a + d0, zero at
+   * x0 = -b + a - d0/theta (a = sqrt(2V/(k_w theta))).  LEDs 1 in above the
+   * base add (cos theta - 1) y_s: x0 moves by ~y_s theta/2 (0.5e-3 in at
+   * 1e-3 rad, 1.5e-3 in at 3e-3: the tolerance) */
+  {
+    wr_model_def d = with_tendon(0.0, 1024, 10.85);
+    d.n_sensors = 3;
+    const double xs[3] = {-6, -2, 2};
+    for (int i = 0; i < 3; ++i) {
+      snprintf(d.sensors[i].name, sizeof d.sensors[i].name, "led%d", i + 1);
+      d.sensors[i].x = xs[i], d.sensors[i].y = 1, d.sensors[i].bottom = 1;
+    }
+    wr_model *m;
+    wr_error err;
+    wr_model_create(&d, &m, &err);
+    double dr[3] = {0.0, 1e-3, 3e-3};
+    wr_table t;
+    wr_status st = wr_model_pushover(m, dr, 3, &t, &err);
+    double W = d.body.mass * d.units.g, kw = d.pad.modulus * d.pad.depth / d.pad.thickness;
+    double T0 = st == WR_OK ? wr_table_at(&t, 0, wr_table_col(&t, "tendon_force")) : NAN, d0 = (W + T0) / (kw * 2 * b);
+    for (size_t i = 1; st == WR_OK && i < t.nrows; ++i) {
+      double th = wr_table_at(&t, i, 1), T = wr_table_at(&t, i, wr_table_col(&t, "tendon_force"));
+      double ux = H * sin(th) / (H + D), V = W + T * sqrt(1 - ux * ux), a = sqrt(2 * V / (kw * th));
+      char what[160];
+      snprintf(what, sizeof what, "pushover na_led at %g rad = -b + a - d0/theta (rigid base on the bed, from rest)", th);
+      CHECK_NEAR(wr_table_at(&t, i, wr_table_col(&t, "na_led")), -b + a - d0 / th, 2e-3, what);
+    }
+    wr_table_free(&t);
+    wr_model_destroy(m);
+  }
   /* ---- energy with the tendon, no damping or friction ---- */
   {
     wr_model_def d = with_tendon(0.02, 32, 5.5);

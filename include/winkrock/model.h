@@ -328,7 +328,10 @@ wr_status wr_model_static_tilt(const wr_model *m, double theta, double extra_loa
  * forces about the base centre), Fv, Fh, contact_length, na_edge, cop,
  * rot_centre (the base-line point that did not move vertically since the
  * previous drift: the rotation centre of that step), tendon_force (sum),
- * tendon_elong and r_pt = elong/(b theta) of tendon 1.
+ * tendon_elong and r_pt = elong/(b theta) of tendon 1, peak_stress, pad_set
+ * and na_led (the zero of the least-squares line through the bottom LEDs'
+ * vertical displacements from the upright rest, as the series' na_led and
+ * the tests' LEDs: a secant from rest, where rot_centre is a step's).
  * `out` is initialised here and must be freed with wr_table_free. */
 wr_status wr_model_pushover(const wr_model *m, const double *drifts, int n, wr_table *out,
                             wr_error *err);
