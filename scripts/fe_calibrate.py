@@ -8,7 +8,8 @@ from the FE; and what is left over.
     /usr/bin/python3 scripts/fe_calibrate.py [--winkrock build/winkrock] [--cases a,b] [--md OUT]
 
 For each case the FE rows (docs/fe/CASE_pushover_fe_r2_nl.csv, R = 2, NLGEOM)
-are matched at the FE's base rotation by the pushover of the case with the pad
+are matched at the FE's base rotation (from its LEDs, as in
+scripts/fe_compare.py) by the pushover of the case with the pad
 modulus E, minimising (scipy's bounded scalar search over log E) the sum of
   (M_winkler / M_fe - 1)^2 over every drift  and  ln(a_winkler / a_fe)^2 at
   0.25-1% (beyond, the FE's contact is not converged in the mesh: docs/base.md).
@@ -30,6 +31,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..")
 sys.path.insert(0, HERE)
 from fe_plot import read  # noqa: E402
+from fe_compare import led_rotation  # noqa: E402  (the base's rotation from the FE's LEDs)
 
 CASES = ["system1_free_3pct", "system1_cr_0p18kip_3pct", "system1_cr_5p5kip_3pct", "system1_cr_10p85kip_3pct",
          "system2_cr_6p8kip_3pct"]
@@ -58,7 +60,7 @@ def at(w, key, th):
 
 
 def misfit(w, fe):
-    th = np.abs(fe["theta"])
+    th = fe["theta_base"]
     m = np.abs(at(w, "base_moment", th)) / np.abs(fe["base_moment"]) - 1
     small = fe["drift"] <= 0.01 + 1e-12
     c = np.log(at(w, "contact_length", th[small]) / fe["contact_length"][small])
@@ -68,6 +70,7 @@ def misfit(w, fe):
 def calibrate(winkrock, name, tmp):
     case_path = os.path.abspath(os.path.join(ROOT, "cases", name + ".yaml"))
     fe = read(os.path.join(ROOT, "docs", "fe", name + "_pushover_fe_r2_nl.csv"))
+    fe["theta_base"] = led_rotation(name, fe)
     e0 = 6000.0
     memo = {}
 
@@ -84,7 +87,7 @@ def calibrate(winkrock, name, tmp):
     for label, e in (("declared", e0), ("calibrated", best)):
         w = pushover(winkrock, case_path, e, tmp)
         j, m, c = misfit(w, fe)
-        th = np.abs(fe["theta"])
+        th = fe["theta_base"]
         rpt = None
         if "strand0_elong" in fe:
             rpt = (at(w, "r_pt", th), fe["strand0_elong"] / (7.0 * th))

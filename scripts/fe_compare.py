@@ -5,10 +5,13 @@ quantity, from the CSVs committed in docs/fe/.
 
     /usr/bin/python3 scripts/fe_compare.py [--md OUT.md] [--png docs/img/base_pushover_fe.png]
 
-Each FE row is compared with winkrock at the same base rotation theta (the
-FE's: the top's displacement over H less the base centre's, so it includes
-the column's own bending, 0.5% of the drift here), winkrock's pushover
-interpolated linearly in theta on its 0.025%-drift grid. Quantities: contact
+Each FE row is compared with winkrock at the same base rotation theta: the
+slope of the least-squares line through the bottom LEDs' vertical
+displacements from rest (what the tests' LEDs measure; the FE's top
+displacement over H, its drift, also holds the column's own bending and the
+base region's deformation: the LEDs' slope is 2-8% below it at 0.25% and
+2% at 3%), winkrock's pushover interpolated linearly in theta on its
+0.025%-drift grid (its rigid column's LED slope is its theta). Quantities: contact
 length, peak contact stress, centre of pressure, base moment, the strand's
 force and elongation (from rest), r_PT = elongation / (b theta) (Eq 4-16),
 and the neutral axis the bottom LEDs give (both: the zero of the least-squares
@@ -43,6 +46,21 @@ CASES = [
 HALF_WIDTH = {"system1": 7.0, "system2": 7.0}  # b [in]: both columns are 14 in wide (Table 3-1)
 
 
+def led_rotation(name, d):
+    """The base's rotation from the FE's bottom LEDs: the slope of the
+    least-squares line through their vertical displacements from rest
+    (positions from the case file), or the drift without LEDs."""
+    import yaml
+    with open(os.path.join(HERE, "..", "cases", name + ".yaml")) as f:
+        sensors = [s for s in (yaml.safe_load(f).get("sensors") or []) if s.get("bottom")]
+    cols = [s for s in sensors if s["name"] + "_dy" in d]
+    if len(cols) < 2:
+        return np.abs(d["theta"])
+    x = np.array([float(s["x"]) for s in cols])
+    return np.array([abs(np.polyfit(x, [d[s["name"] + "_dy"][i] for s in cols], 1)[0])
+                     for i in range(len(d["drift"]))])
+
+
 def rows_for(name):
     """The FE rows at each refinement and winkrock at the same theta."""
     wp = os.path.join(FE, name + "_winkler_pushover.csv")
@@ -56,7 +74,7 @@ def rows_for(name):
         if not os.path.exists(p):
             continue
         d = read(p)
-        th = np.abs(d["theta"])
+        th = led_rotation(name, d)
         wt = np.abs(w["theta"])
         o = np.argsort(wt)
 
@@ -91,10 +109,11 @@ def markdown(results):
             continue
         tags = [t for t in ("r1_nl", "r2_nl") if t in r]
         ref = r[tags[-1]]
-        lines.append("**%s** (`cases/%s.yaml`; FE at R = %s, NLGEOM; winkrock N = 64 at the FE's theta)\n"
+        lines.append("**%s** (`cases/%s.yaml`; FE at R = %s, NLGEOM; winkrock N = 64 at the FE's base rotation from its LEDs)\n"
                      % (label, name, ", ".join(t[1] for t in tags)))
         drifts = ref["drift"]
-        lines.append("| quantity | " + " | ".join("%.2g%%" % (100 * x) for x in drifts) + " |")
+        lines.append("| quantity (FE drift; base rotation from its LEDs) | " +
+                     " | ".join("%.2g%% (%.3g%%)" % (100 * x, 100 * t) for x, t in zip(drifts, ref["theta"])) + " |")
         lines.append("|---|" + "---:|" * len(drifts))
         for key, qlabel, fmt in QUANT:
             if key not in ref:
