@@ -395,6 +395,10 @@ def results(blocks, geo, case, drifts):
         if len(dys) >= 2:
             p = np.polyfit(xsens, dys, 1)
             na = -p[1] / p[0] if p[0] != 0 else float("nan")
+        # the top's displacement over H, the base centre's (held) taken off: the
+        # drift, and with an elastic column more than the base's rotation (its
+        # bending and the base region's deformation: scripts/fe_compare.py reads
+        # the base's rotation from the bottom LEDs, as the tests do)
         theta = -(u[geo["jack"]][1] - u[geo["base_centre"]][1]) / geo["H"]
         mean_p = force / (contact * geo["depth"]) if contact > 0 else float("nan")
         sf, se, sl, s0 = [], [], [], []
