@@ -49,6 +49,8 @@ static const char *usage_text =
     "                what the BIC and held-out halves support [--no-window-scan: no search for the\n"
     "                pad's basins on the record's first third] [--no-window-stage: no fit of each\n"
     "                entry the evidence points to on the first third before the whole record]\n"
+    "                [--release-fixed-point: fit and diagnose release the model at the offset each\n"
+    "                run profiles (rerun until they agree), not at the best so far]\n"
     "  synth CASE --out FILE.csv [--set p=v] [--rate HZ] [--noise RAD] [--offset RAD] [--pre S]\n"
     "                a record sampled from the model (tests, studies) [--seed N] [--top]\n"
     "  model options: --springs N, --duration S, --rtol R, --formulation F (full, condensed,\n"

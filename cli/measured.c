@@ -25,6 +25,7 @@ typedef struct mopts {
   double free_lo[WR_FIT_MAX_PARAMS], free_hi[WR_FIT_MAX_PARAMS];
   /* synth */
   int nset;
+  int release_fixed_point;
   char set_names[16][48];
   double set_vals[16];
   wr_synth_opts syn;
@@ -103,6 +104,7 @@ static int parse_mopts(int argc, char **argv, int npos, mopts *o) {
     if (!strcmp(a, "--no-window-scan")) { o->no_window = 1; continue; }
     if (!strcmp(a, "--window-stage")) continue; /* the default; accepted for old commands */
     if (!strcmp(a, "--no-window-stage")) { o->no_window_stage = 1; continue; }
+    if (!strcmp(a, "--release-fixed-point")) { o->release_fixed_point = 1; continue; }
     if (a[0] == '-' && a[1] == '-') {
       if (!need_val(a, v)) return -1;
       ++i;
@@ -407,6 +409,7 @@ static int make_spec(const mopts *o, wr_fit_spec *s) {
   s->global_evals = o->global_evals;
   s->max_evals = o->max_runs;
   s->use_channels = !o->no_channels;
+  s->release_fixed_point = o->release_fixed_point;
   return 0;
 }
 
@@ -538,6 +541,7 @@ int cli_diagnose(int argc, char **argv) {
   dopt.use_channels = !o.no_channels;
   if (o.no_window) dopt.window_scan = 0;
   if (o.no_window_stage) dopt.window_stage = 0;
+  dopt.release_fixed_point = o.release_fixed_point;
   if (o.springs) dopt.springs_auto = 0; /* --springs N: that N, no choice */
   if (!o.quiet) dopt.progress = diagnose_progress;
   wr_diagnosis dg;

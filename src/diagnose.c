@@ -413,7 +413,9 @@ static void spec_starts_nan(wr_fit_spec *s) {
 
 static wr_status fit_counted(diag *g, const wr_model_def *d, const wr_fit_extra *x, const wr_record *rec,
                              const wr_fit_spec *s, wr_fit_result *r, int *runs, wr_error *err) {
-  wr_status st = wr_fit(d, x, rec, s, r, err);
+  wr_fit_spec sf = *s;
+  sf.release_fixed_point = g->o.release_fixed_point;
+  wr_status st = wr_fit(d, x, rec, &sf, r, err);
   if (st == WR_OK) {
     __atomic_fetch_add(&g->out->runs, r->runs, __ATOMIC_RELAXED); /* screening runs in threads */
     if (runs) *runs += r->runs;

@@ -305,8 +305,43 @@ static double friction_demand(const wr_table *s, int w) {
   return dmax;
 }
 
+static wr_status evaluate_once(const wr_model_def *def_in, const wr_fit_extra *x_in, const wr_record *rec,
+                               int use_channels, wr_fit_metrics *m, wr_table *res, wr_error *err);
+
 wr_status wr_fit_evaluate(const wr_model_def *def_in, const wr_fit_extra *x_in, const wr_record *rec,
                           int use_channels, wr_fit_metrics *m, wr_table *res, wr_error *err) {
+  wr_status st = evaluate_once(def_in, x_in, rec, use_channels, m, res, err);
+  int runs = 1;
+  if (x_in && x_in->release_fixed_point && (x_in->profile & WR_PROFILE_OFFSET) && st == WR_OK &&
+      rec->theta0 != 0 && isfinite(rec->theta0)) {
+    /* the release at the offset this run profiled, until the two agree */
+    wr_fit_extra x = *x_in;
+    double used_release = isfinite(x.release_offset) ? x.release_offset : x.offset;
+    double tol = isfinite(rec->noise) && rec->noise > 0 ? 0.1 * rec->noise : 1e-7;
+    /* the profiled offset as a function of the release's, o(r): fixed point
+     * by the secant through the last two runs (o is close to linear in r:
+     * the first secant step lands within the tolerance), at most 3 more runs */
+    double r_prev = NAN, o_prev = NAN;
+    for (int it = 0; it < 3 && st == WR_OK && fabs(m->used.offset - used_release) > tol; ++it) {
+      double o = m->used.offset, r_next = o;
+      if (isfinite(r_prev) && used_release != r_prev) {
+        double slope = (o - o_prev) / (used_release - r_prev);
+        if (isfinite(slope) && fabs(1 - slope) > 0.1) r_next = used_release + (o - used_release) / (1 - slope);
+      }
+      r_prev = used_release, o_prev = o;
+      x.release_offset = used_release = r_next;
+      if (res) wr_table_free(res);
+      st = evaluate_once(def_in, &x, rec, use_channels, m, res, err);
+      ++runs;
+    }
+    m->used.release_offset = used_release;
+  }
+  m->runs = runs;
+  return st;
+}
+
+static wr_status evaluate_once(const wr_model_def *def_in, const wr_fit_extra *x_in, const wr_record *rec,
+                               int use_channels, wr_fit_metrics *m, wr_table *res, wr_error *err) {
   wr_fit_extra x = x_in ? *x_in : (wr_fit_extra){0};
   metrics_nan(m);
   if (res) wr_table_init(res);
@@ -583,7 +618,9 @@ static double objective(unsigned n, const double *u, double *grad, void *data) {
     c->failed++;
     return 10.0;
   }
-  if (wr_fit_evaluate(&d, &x, c->rec, c->spec->use_channels, &m, NULL, &c->last_err) != WR_OK) {
+  wr_status est = wr_fit_evaluate(&d, &x, c->rec, c->spec->use_channels, &m, NULL, &c->last_err);
+  c->runs += m.runs > 1 ? m.runs - 1 : 0; /* the release's fixed point: its extra runs */
+  if (est != WR_OK) {
     c->failed++;
     return 10.0;
   }
@@ -631,6 +668,7 @@ wr_status wr_fit(const wr_model_def *def, const wr_fit_extra *extra0, const wr_r
   clock_gettime(CLOCK_MONOTONIC, &t0);
   wr_fit_extra x0 = extra0 ? *extra0 : (wr_fit_extra){.release_offset = NAN};
   x0.profile = 0;
+  x0.release_fixed_point = spec->release_fixed_point;
   out->np = spec->np;
   for (int k = 0; k < spec->np; ++k) {
     wr_param_id id = spec->ids[k];

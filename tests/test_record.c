@@ -256,6 +256,26 @@ int main(void) {
                  "fit: the kept metrics are a fresh run's of the fitted definition (bitwise)");
       CHECK_REL(ok ? fr.value[0] : NAN, t.pad.modulus, 0.05, "fit: pad modulus from half its value [ksi]");
     }
+    /* release_fixed_point (fit.h): the model released at a wrong offset
+     * (5e-4 rad) comes back to the release the record's offset implies: the
+     * profiled offset and the release's agree to a tenth of the noise, and
+     * the offset found is the synthetic record's own (2e-4 rad, less what
+     * the reader removed), as known; without the flag the release stays at
+     * 5e-4 rad and J is larger */
+    {
+      wr_fit_extra x0 = {.profile = WR_PROFILE_OFFSET, .release_offset = 5e-4, .release_fixed_point = 1};
+      wr_fit_metrics m1, m0;
+      int ok = wr_fit_evaluate(&t, &x0, &r, 0, &m1, NULL, &e) == WR_OK;
+      x0.release_fixed_point = 0;
+      ok = ok && wr_fit_evaluate(&t, &x0, &r, 0, &m0, NULL, &e) == WR_OK;
+      printf("     release fixed point: offset %.4g rad, release %.4g rad (%d runs), J %.4g; without: J %.4g\n",
+             m1.used.offset, m1.used.release_offset, m1.runs, m1.objective, m0.objective);
+      CHECK_NEAR(ok ? m1.used.offset - m1.used.release_offset : NAN, 0.0, 0.1 * r.noise,
+                 "release fixed point: the release at the offset the run profiles");
+      CHECK_NEAR(ok ? m1.used.offset : NAN, 2e-4 - r.offset, 3e-5, "release fixed point: the record's own offset (known)");
+      CHECK_TRUE(ok && m0.used.release_offset == 5e-4 && m1.objective < m0.objective && m1.runs > 1 && m0.runs == 1,
+                 "without it: the release stays where it was given, one run, J larger");
+    }
     /* the LEDs' noise level, from their first differences over the rest
      * before the release (record.h) */
     {

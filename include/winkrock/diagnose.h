@@ -142,6 +142,7 @@ typedef struct wr_diagnose_opts {
   double holdout_gain; /* keep an effect only if its held-out J^2 above the noise (2 sigma_J^2)
                           is below this fraction of the current model's (default 0.3) */
   int threads;       /* the screening's threads (default: the online cores) */
+  int release_fixed_point; /* every fit's runs with wr_fit_extra.release_fixed_point (default 0) */
   int n_search;      /* the screening in two stages: every entry's start points are
                         evaluated, and the n_search best entries by them, and every entry
                         whose evidence points to it, get the local search (default 5; 0 or

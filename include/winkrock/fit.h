@@ -95,6 +95,13 @@ typedef struct wr_fit_extra {
    * release_offset (when finite) is the offset the release used, so that a
    * fitted state evaluates again to the same numbers (NaN: use offset). */
   double release_offset;
+  /* release_fixed_point: the release and the profiled offset made consistent
+   * (wr_fit_evaluate reruns with the release at the offset just profiled,
+   * until they agree to a tenth of the record's noise, at most 3 more runs).
+   * Without it J depends on the fit's history (the best offset so far) and a
+   * local search sees an inconsistent objective: docs/measured.md, the
+   * fourteenth session.  Default 0 (the bed's benchmark is at 0). */
+  int release_fixed_point;
 } wr_fit_extra;
 
 /* WR_PROFILE_T0 / _OFFSET / _DRIFT for the nuisances wr_fit profiles, 0 for the rest */
@@ -131,6 +138,7 @@ typedef struct wr_fit_metrics {
                            base force columns) */
   wr_status run_status; /* of the model run */
   wr_fit_extra used;    /* the nuisance values used (profiled ones as found) */
+  int runs;             /* model runs this evaluation took (1, more with release_fixed_point) */
 } wr_fit_metrics;
 
 typedef struct wr_fit_spec {
@@ -141,6 +149,7 @@ typedef struct wr_fit_spec {
   int max_evals;      /* local stage budget (default 20 + 12 np when <= 0) */
   double xtol;        /* on the unit box (default 2e-3) */
   int use_channels;   /* include LED / tendon channels in J (default 1) */
+  int release_fixed_point; /* wr_fit_extra.release_fixed_point for every run of the fit (default 0) */
   /* extra start points (values in the order of ids; NaN: the definition's
    * value), each evaluated after the global stage; the local stage starts
    * from the best point seen */
