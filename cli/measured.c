@@ -268,6 +268,10 @@ int cli_synth(int argc, char **argv) {
   if (parse_mopts(argc, argv, 1, &o) != 0) return EXIT_USAGE;
   /* here the positional is the CASE; the record goes to --out */
   o.case_path = o.data_path;
+  if (o.release_fixed_point) {
+    fprintf(stderr, "winkrock: --release-fixed-point is an option of fit and diagnose\n");
+    return EXIT_USAGE;
+  }
   wr_model_def d;
   int rc = load_model(&o, &d);
   if (rc) return rc;
@@ -309,9 +313,17 @@ int cli_analyze(int argc, char **argv) {
   if (parse_mopts(argc, argv, 1, &o) != 0) return EXIT_USAGE;
   wr_model_def d;
   int rc = 0;
+  if (o.release_fixed_point) {
+    fprintf(stderr, "winkrock: --release-fixed-point is an option of fit and diagnose\n");
+    return EXIT_USAGE;
+  }
   if (o.case_path) {
     if ((rc = load_model(&o, &d))) return rc;
   } else {
+    if (o.nset) {
+      fprintf(stderr, "winkrock: --set needs --case (analyze without a case has no parameters to set)\n");
+      return EXIT_USAGE;
+    }
     /* no specimen: impacts, COR, peaks, T/4 and the decay only, in the
      * units the record's header names (--units, default kip-in-s) */
     d = wr_default_model_def();

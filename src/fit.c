@@ -323,6 +323,8 @@ wr_status wr_fit_evaluate(const wr_model_def *def_in, const wr_fit_extra *x_in, 
      * the first secant step lands within the tolerance), at most 3 more runs */
     double r_prev = NAN, o_prev = NAN;
     for (int it = 0; it < 3 && st == WR_OK && fabs(m->used.offset - used_release) > tol; ++it) {
+      wr_fit_metrics good = *m;
+      double good_release = used_release;
       double o = m->used.offset, r_next = o;
       if (isfinite(r_prev) && used_release != r_prev) {
         double slope = (o - o_prev) / (used_release - r_prev);
@@ -333,6 +335,17 @@ wr_status wr_fit_evaluate(const wr_model_def *def_in, const wr_fit_extra *x_in, 
       if (res) wr_table_free(res);
       st = evaluate_once(def_in, &x, rec, use_channels, m, res, err);
       ++runs;
+      if (st != WR_OK) { /* a failed rerun: the last good run stands (run again for its residual table) */
+        x.release_offset = used_release = good_release;
+        if (res) {
+          wr_table_free(res);
+          st = evaluate_once(def_in, &x, rec, use_channels, m, res, err);
+          ++runs;
+        } else {
+          *m = good, st = WR_OK;
+        }
+        break;
+      }
     }
     m->used.release_offset = used_release;
   }
@@ -718,7 +731,7 @@ wr_status wr_fit(const wr_model_def *def, const wr_fit_extra *extra0, const wr_r
   wr_fit_extra x;
   if (apply(&c, u, &d, &x, err) != 0) return err ? err->status : WR_ERR_INPUT;
   wr_fit_evaluate(&d, &x, rec, spec->use_channels, &out->before, NULL, &c.last_err);
-  c.runs = 1;
+  c.runs = out->before.runs > 0 ? out->before.runs : 1; /* (more than one with release_fixed_point) */
   c.best_j = out->before.objective;
   c.best_in = x;
   c.best_m = out->before;

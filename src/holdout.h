@@ -12,12 +12,6 @@ typedef struct wr_holdout {
   double score[2]; /* J on fold 1 - f after the refit on fold f */
 } wr_holdout;
 
-/* The held-out test: the fit `with` (the effect) must remove at least
- * (1 - gain) of the held-out misfit above the noise of `without`: the summed
- * held-out J^2 of both directions, less the noise's 2 j_floor^2, each
- * excess at least a tenth of that floor.  Returns 1 when `with` passes.
- * *cv_with and *cv_without (may be NULL) get the summed held-out J^2.  A NaN
- * score (a refit that failed) fails. */
 /* The time that splits the record (samples t, theta, n of them, sensor
  * noise `noise`, NaN if unknown) into the two folds: the first fold holds
  * the samples before it.  The record's midpoint, unless the body comes to
@@ -30,6 +24,12 @@ typedef struct wr_holdout {
 #define WR_HOLDOUT_MIN_SAMPLES 48
 double wr_holdout_split(const double *t, const double *theta, unsigned long n, double noise, double *motion_end);
 
+/* The held-out test: the fit `with` (the effect) must remove at least
+ * (1 - gain) of the held-out misfit above the noise of `without`: the summed
+ * held-out J^2 of both directions, less the noise's 2 j_floor^2, each
+ * excess at least a tenth of that floor.  Returns 1 when `with` passes.
+ * *cv_with and *cv_without (may be NULL) get the summed held-out J^2.  A NaN
+ * score (a refit that failed) fails. */
 int wr_holdout_compare(const wr_holdout *with, const wr_holdout *without, double j_floor, double gain,
                        double *cv_with, double *cv_without);
 

@@ -675,6 +675,10 @@ int main(void) {
     double start = st ? atof(st + 9) : NAN;
     CHECK_TRUE(code == 0 && fabs(start - 1234.5) < 1e-9, "CLI fit --set pad.modulus=1234.5: the fit starts from 1234.5");
     free(js);
+    expect_cli(1, "--set", "CLI analyze --set without --case: usage error (nothing to set it on)",
+               "analyze tests/bed/records/s1_free_control.csv --set pad.modulus=1");
+    expect_cli(1, "--release-fixed-point", "CLI synth --release-fixed-point: usage error (an option of fit and diagnose)",
+               "synth cases/system1_free_3pct.yaml --release-fixed-point --out %s/x.csv", dir);
     expect_cli(2, "sensor.offset", "CLI fit --set sensor.offset: refused, naming it (a record's parameter, not the case's)",
                "fit cases/system1_free_3pct.yaml tests/bed/records/s1_free_control.csv --free pad.modulus "
                "--set sensor.offset=0.001 --out %s/fitset2", dir);

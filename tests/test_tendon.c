@@ -163,7 +163,7 @@ int main(void) {
     }
     wr_model *m;
     wr_error err;
-    wr_model_create(&d, &m, &err);
+    if (wr_model_create(&d, &m, &err) != WR_OK) { printf("%s\n", err.message); exit(1); }
     double dr[3] = {0.0, 1e-3, 3e-3};
     wr_table t;
     wr_status st = wr_model_pushover(m, dr, 3, &t, &err);
