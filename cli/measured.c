@@ -23,9 +23,9 @@ typedef struct mopts {
   int nfree;
   char free_names[WR_FIT_MAX_PARAMS][48];
   double free_lo[WR_FIT_MAX_PARAMS], free_hi[WR_FIT_MAX_PARAMS];
-  /* synth */
+  int release_fixed_point; /* fit, diagnose */
+  /* --set (every command that loads a case) */
   int nset;
-  int release_fixed_point;
   char set_names[16][48];
   double set_vals[16];
   wr_synth_opts syn;
@@ -191,6 +191,13 @@ static int parse_mopts(int argc, char **argv, int npos, mopts *o) {
   return 0;
 }
 
+/* an option of fit and diagnose given to another command */
+static int fit_option_refused(const mopts *o) {
+  if (!o->release_fixed_point) return 0;
+  fprintf(stderr, "winkrock: --release-fixed-point is an option of fit and diagnose\n");
+  return 1;
+}
+
 static int load_model(const mopts *o, wr_model_def *d) {
   wr_case c;
   wr_error err;
@@ -214,7 +221,7 @@ static int load_model(const mopts *o, wr_model_def *d) {
    * synth applied it and the others accepted it silently */
   for (int i = 0; i < o->nset; ++i) {
     wr_param_id id = (wr_param_id)wr_param_lookup(o->set_names[i]);
-    if (id == WR_PAR_OFFSET || id == WR_PAR_DRIFT || id == WR_PAR_T0) { /* not the case's: the record's */
+    if (wr_param_profile_bit(id)) { /* sensor.offset, sensor.drift, release.t0: the record's, not the case's */
       fprintf(stderr, "winkrock: --set %s: a sensor or release parameter is not the case's (synth: --offset, "
               "--drift; fit and diagnose: --free)\n", o->set_names[i]);
       return EXIT_INPUT;
@@ -268,10 +275,7 @@ int cli_synth(int argc, char **argv) {
   if (parse_mopts(argc, argv, 1, &o) != 0) return EXIT_USAGE;
   /* here the positional is the CASE; the record goes to --out */
   o.case_path = o.data_path;
-  if (o.release_fixed_point) {
-    fprintf(stderr, "winkrock: --release-fixed-point is an option of fit and diagnose\n");
-    return EXIT_USAGE;
-  }
+  if (fit_option_refused(&o)) return EXIT_USAGE;
   wr_model_def d;
   int rc = load_model(&o, &d);
   if (rc) return rc;
@@ -313,10 +317,7 @@ int cli_analyze(int argc, char **argv) {
   if (parse_mopts(argc, argv, 1, &o) != 0) return EXIT_USAGE;
   wr_model_def d;
   int rc = 0;
-  if (o.release_fixed_point) {
-    fprintf(stderr, "winkrock: --release-fixed-point is an option of fit and diagnose\n");
-    return EXIT_USAGE;
-  }
+  if (fit_option_refused(&o)) return EXIT_USAGE;
   if (o.case_path) {
     if ((rc = load_model(&o, &d))) return rc;
   } else {

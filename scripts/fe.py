@@ -415,20 +415,27 @@ def results(blocks, geo, case, drifts):
     return out
 
 
-def strand_elongation(step, geo, j):
-    """Strand j's elongation in one step's solution: (the linearised one the
-    FE's spring carries, the exact one |A + u_A - F| - |A - F| of the anchors'
-    displacements, as winkrock's tendon geometry has it)."""
+def strand_stretch(step, geo, j, with_foundation):
+    """Strand j's stretch in one step's solution from its anchors'
+    displacements (the foundation anchor's, the prestress pull, counted only
+    with_foundation): (along the initial line, along the current one)."""
     stn = geo["strands"][j]
     u = {int(r[0]): r for r in step["US"][1.0]}
     ua = u[stn["anchor"]]
+    uf = u[stn["found"]] if with_foundation else (0.0, 0.0, 0.0, 0.0)
     A = geo["nodes"][stn["anchor"] - 1]
     F = stn["f"]
     L0 = math.hypot(A[0] - F[0], A[1] - F[1])
     ex, ey = (A[0] - F[0]) / L0, (A[1] - F[1]) / L0
-    lin = ua[1] * ex + ua[2] * ey
-    exact = math.hypot(A[0] + ua[1] - F[0], A[1] + ua[2] - F[1]) - L0
-    return lin, exact
+    dx, dy = ua[1] - uf[1], ua[2] - uf[2]
+    return dx * ex + dy * ey, math.hypot(A[0] + dx - F[0], A[1] + dy - F[1]) - L0
+
+
+def strand_elongation(step, geo, j):
+    """Strand j's elongation in one step's solution: (the linearised one the
+    FE's spring carries, the exact one |A + u_A - F| - |A - F| of the anchors'
+    displacements, as winkrock's tendon geometry has it)."""
+    return strand_stretch(step, geo, j, False)
 
 
 def strand_force(step, geo, j):
@@ -436,16 +443,8 @@ def strand_force(step, geo, j):
     displacements (the foundation anchor's is the prestress pull): along the
     current line with NLGEOM, along the initial one without (as ccx's
     SPRINGA has it in each)."""
-    stn = geo["strands"][j]
-    u = {int(r[0]): r for r in step["US"][1.0]}
-    ua, uf = u[stn["anchor"]], u[stn["found"]]
-    A = geo["nodes"][stn["anchor"] - 1]
-    F = stn["f"]
-    L0 = math.hypot(A[0] - F[0], A[1] - F[1])
-    if geo.get("nlgeom"):
-        return stn["k"] * (math.hypot(A[0] + ua[1] - F[0] - uf[1], A[1] + ua[2] - F[1] - uf[2]) - L0)
-    ex, ey = (A[0] - F[0]) / L0, (A[1] - F[1]) / L0
-    return stn["k"] * ((ua[1] - uf[1]) * ex + (ua[2] - uf[2]) * ey)
+    lin, exact = strand_stretch(step, geo, j, True)
+    return geo["strands"][j]["k"] * (exact if geo.get("nlgeom") else lin)
 
 
 def rest_strand_loads(args, case, out, job, refine, geo_kw):

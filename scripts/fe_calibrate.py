@@ -31,7 +31,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..")
 sys.path.insert(0, HERE)
 from fe_plot import read  # noqa: E402
-from fe_compare import led_rotation  # noqa: E402  (the base's rotation from the FE's LEDs)
+from fe_compare import at, led_rotation  # noqa: E402  (the pushover at a rotation; the base's rotation from the FE's LEDs)
 
 CASES = ["system1_free_3pct", "system1_cr_0p18kip_3pct", "system1_cr_5p5kip_3pct", "system1_cr_10p85kip_3pct",
          "system2_cr_6p8kip_3pct"]
@@ -51,12 +51,6 @@ def pushover(winkrock, case_path, modulus, tmp):
     subprocess.run([winkrock, "pushover", path, "--max", "0.03", "--steps", "120", "--out", out],
                    check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=os.path.dirname(case_path))
     return read(os.path.join(out, "pushover.csv"))
-
-
-def at(w, key, th):
-    wt = np.abs(w["theta"])
-    o = np.argsort(wt)
-    return np.interp(th, wt[o], w[key][o])
 
 
 def misfit(w, fe):

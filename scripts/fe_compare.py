@@ -61,6 +61,15 @@ def led_rotation(name, d):
                      for i in range(len(d["drift"]))])
 
 
+def at(w, key, th):
+    """winkrock's pushover column `key` at the rotations th (linear in |theta|; NaN where it has no such column)."""
+    if key not in w:
+        return np.full_like(th, np.nan)
+    wt = np.abs(w["theta"])
+    o = np.argsort(wt)
+    return np.interp(th, wt[o], w[key][o])
+
+
 def rows_for(name):
     """The FE rows at each refinement and winkrock at the same theta."""
     wp = os.path.join(FE, name + "_winkler_pushover.csv")
@@ -75,11 +84,9 @@ def rows_for(name):
             continue
         d = read(p)
         th = led_rotation(name, d)
-        wt = np.abs(w["theta"])
-        o = np.argsort(wt)
 
         def wi(key):
-            return np.interp(th, wt[o], w[key][o]) if key in w else np.full_like(th, np.nan)
+            return at(w, key, th)
 
         r = dict(drift=d["drift"], theta=th,
                  contact=(d["contact_length"], wi("contact_length")),

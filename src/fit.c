@@ -312,40 +312,34 @@ wr_status wr_fit_evaluate(const wr_model_def *def_in, const wr_fit_extra *x_in, 
                           int use_channels, wr_fit_metrics *m, wr_table *res, wr_error *err) {
   wr_status st = evaluate_once(def_in, x_in, rec, use_channels, m, res, err);
   int runs = 1;
-  if (x_in && x_in->release_fixed_point && (x_in->profile & WR_PROFILE_OFFSET) && st == WR_OK &&
+  /* the fit's own runs (no residual table asked: the tables are of fitted
+   * definitions, whose nuisances are no longer profiled) */
+  if (!res && x_in && x_in->release_fixed_point && (x_in->profile & WR_PROFILE_OFFSET) && st == WR_OK &&
       rec->theta0 != 0 && isfinite(rec->theta0)) {
-    /* the release at the offset this run profiled, until the two agree */
+    /* the release at the offset this run profiled, until the two agree: the
+     * profiled offset as a function of the release's, o(r), has its fixed
+     * point found by the secant through the last two runs (o is close to
+     * linear in r: the first secant step lands within the tolerance), at
+     * most 3 more runs; a failed rerun leaves the last good run standing */
     wr_fit_extra x = *x_in;
     double used_release = isfinite(x.release_offset) ? x.release_offset : x.offset;
     double tol = isfinite(rec->noise) && rec->noise > 0 ? 0.1 * rec->noise : 1e-7;
-    /* the profiled offset as a function of the release's, o(r): fixed point
-     * by the secant through the last two runs (o is close to linear in r:
-     * the first secant step lands within the tolerance), at most 3 more runs */
     double r_prev = NAN, o_prev = NAN;
-    for (int it = 0; it < 3 && st == WR_OK && fabs(m->used.offset - used_release) > tol; ++it) {
+    for (int it = 0; it < 3 && fabs(m->used.offset - used_release) > tol; ++it) {
       wr_fit_metrics good = *m;
-      double good_release = used_release;
       double o = m->used.offset, r_next = o;
       if (isfinite(r_prev) && used_release != r_prev) {
         double slope = (o - o_prev) / (used_release - r_prev);
         if (isfinite(slope) && fabs(1 - slope) > 0.1) r_next = used_release + (o - used_release) / (1 - slope);
       }
       r_prev = used_release, o_prev = o;
-      x.release_offset = used_release = r_next;
-      if (res) wr_table_free(res);
-      st = evaluate_once(def_in, &x, rec, use_channels, m, res, err);
+      x.release_offset = r_next;
       ++runs;
-      if (st != WR_OK) { /* a failed rerun: the last good run stands (run again for its residual table) */
-        x.release_offset = used_release = good_release;
-        if (res) {
-          wr_table_free(res);
-          st = evaluate_once(def_in, &x, rec, use_channels, m, res, err);
-          ++runs;
-        } else {
-          *m = good, st = WR_OK;
-        }
+      if (evaluate_once(def_in, &x, rec, use_channels, m, NULL, err) != WR_OK) {
+        *m = good;
         break;
       }
+      used_release = r_next;
     }
     m->used.release_offset = used_release;
   }

@@ -1,7 +1,7 @@
 /* The held-out comparison of two fits (internal; src/diagnose.c does the
  * refits).  Two folds, the halves of the record's motion in time (the
  * record's halves, or the halves of its motion when the body comes to rest
- * before the record's midpoint: make_folds in src/diagnose.c): each fit is
+ * before the record's midpoint: wr_holdout_split below): each fit is
  * refitted on fold f (from its whole-record values) and scored on the other.
  * The rule that compares them is here, apart from the refits, so that a test
  * can check it on given numbers. */
