@@ -114,6 +114,13 @@ if(VALGRIND AND NOT WR_SANITIZE AND NOT WR_FUZZ)
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(valgrind_run valgrind_analyze PROPERTIES TIMEOUT 600)
 endif()
+# the toe's and the foundation's compliance (pad.compliance) against the
+# separately written study scripts/compliance_study.py (numpy, scipy, yaml)
+if(NOT WR_SANITIZE AND NOT WR_FUZZ)
+  add_test(NAME test_compliance COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/test_compliance.py
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(test_compliance PROPERTIES TIMEOUT 300 ENVIRONMENT "WR_CLI=$<TARGET_FILE:winkrock_cli>")
+endif()
 # the FE reference's closed-form checks (issue 12, scripts/fe.py --check):
 # only where CalculiX (ccx) is installed; skipped otherwise (status 77)
 if(NOT WR_SANITIZE AND NOT WR_FUZZ)

@@ -314,7 +314,7 @@ static wr_status parse_pad(parser *p, yaml_node_t *pn) {
                                      "spacing_power", "integration", "damping_law", "damping_ratio", "hc_alpha",
                                      "tangential_ratio", "tangential_damping_ratio", "friction", "slip_time", "inclination",
                                      "left_factor", "right_factor", "profile", "strength", "plastic",
-                                     "yield_time", NULL};
+                                     "yield_time", "compliance", NULL};
   TRY(check_keys(p, pn, "pad", keys));
   TRY(get_req(p, pn, "pad", "modulus", &pd->modulus));
   TRY(get_req(p, pn, "pad", "thickness", &pd->thickness));
@@ -349,6 +349,29 @@ static wr_status parse_pad(parser *p, yaml_node_t *pn) {
   TRY(get_num(p, pn, "pad", "strength", &pd->strength, NULL));
   TRY(get_bool(p, pn, "pad", "plastic", &pd->plastic));
   TRY(get_num(p, pn, "pad", "yield_time", &pd->yield_time, NULL));
+  yaml_node_t *cn = map_get(p, pn, "compliance");
+  if (cn) {
+    /* the column's toe and the foundation as half-planes (docs/compliance.md) */
+    static const char *const ckeys[] = {"modulus", "poisson", "foundation_modulus", "foundation_poisson",
+                                        "foundation_depth", NULL};
+    if (cn->type != YAML_MAPPING_NODE)
+      return wr_error_set(p->err, WR_ERR_CASE, "pad.compliance", NAN,
+                          "'pad.compliance' must be a mapping: {modulus, poisson, foundation_depth, ...}");
+    TRY(check_keys(p, cn, "pad.compliance", ckeys));
+    TRY(get_req(p, cn, "pad.compliance", "modulus", &pd->compliance_modulus));
+    TRY(get_req(p, cn, "pad.compliance", "foundation_depth", &pd->foundation_depth));
+    TRY(get_num(p, cn, "pad.compliance", "poisson", &pd->compliance_poisson, NULL));
+    TRY(get_num(p, cn, "pad.compliance", "foundation_modulus", &pd->foundation_modulus, NULL));
+    int has_fp = 0;
+    TRY(get_num(p, cn, "pad.compliance", "foundation_poisson", &pd->foundation_poisson, &has_fp));
+    if (has_fp && !(pd->foundation_poisson >= 0 && pd->foundation_poisson < 0.5))
+      return wr_error_set(p->err, WR_ERR_CASE, "pad.compliance.foundation_poisson", NAN,
+                          "Poisson's ratio must lie in [0, 0.5), got %g", pd->foundation_poisson);
+    if (!(pd->compliance_modulus > 0))
+      return wr_error_set(p->err, WR_ERR_CASE, "pad.compliance.modulus", NAN,
+                          "'pad.compliance.modulus' must be positive (a stress [F/L^2]), got %g",
+                          pd->compliance_modulus);
+  }
   yaml_node_t *pr = map_get(p, pn, "profile");
   if (pr) {
     if (pr->type != YAML_SEQUENCE_NODE)

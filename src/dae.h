@@ -64,6 +64,13 @@ typedef struct wr_foundation {
   double *dy;         /* yield penetration of spring i, strength depth w_i / k_i [L] */
   double tau_p;       /* the pad's yield relaxation time [s] */
   double depth;       /* the pad's depth [L]: stress = pressure per length / depth */
+  int compliant;      /* pad.compliance: the column's toe and the foundation as elastic
+                         half-planes in series with the pad; a sink g_i per spring
+                         (differential), after the springs' other unknowns */
+  long goff;          /* index of spring 0's sink */
+  double *C;          /* n x n cell-averaged Flamant compliance [L/F], row-major (owned) */
+  double *Cs;         /* n_sensors x n: the toe's surface field at each bottom sensor's x
+                         [L/F] (rows of zeros for the other sensors; owned) */
 } wr_foundation;
 
 /* Kinematics of a base point at body-frame s: vector from CG to the point. */
@@ -175,6 +182,21 @@ double wr_foundation_force(const wr_model *m, int i, const double *y, double *fi
  * *pset when not NULL), and d_yg is the total derivative (0 for a yielded cell). */
 double wr_foundation_static_force(const wr_model *m, int i, const double *yb, double *first_moment,
                                   double *d_yg, double *pset);
+/* The static forces of all springs at a pose yb (velocities 0): fn, first
+ * moments q, and with pad.compliance the sinks g solved from g = C F(g)
+ * (zeros without it); any output may be NULL.  Returns the sum of fn, or NaN
+ * when the sinks' Newton iteration fails. */
+double wr_foundation_static_all(const wr_model *m, const double *yb, double *fn, double *q,
+                                double *g);
+/* Put spring i's sink into a state (no-op without pad.compliance). */
+void wr_foundation_set_sink(const wr_model *m, int i, double g, double *y);
+/* The toe's surface displacement (up, into the column) at sensor j's x from
+ * the springs' forces in a state (0 without pad.compliance or for a sensor
+ * that is not at the bottom); yp may be NULL (a static state). */
+double wr_foundation_sensor_field(const wr_model *m, int j, const double *y, const double *yp);
+/* Length of the base in contact (a cell's loaded part; the pad's compression
+ * is linear over a cell), with the compliance's sinks. */
+double wr_foundation_contact_length(const wr_model *m, const double *y);
 /* Put spring i's permanent set into a state (no-op without pad.plastic). */
 void wr_foundation_set_plastic(const wr_model *m, int i, double p, double *y);
 /* Spring i's normal force in a DAE state: the unknown f_n (full formulation)

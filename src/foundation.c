@@ -106,10 +106,33 @@
  * of a rocking body, swinging about W, would cross the ramp's end at every
  * swing).  Its entries are those of one spring with F -> sum F_i and
  * G -> sum G_i.  Stored energy 1/2 kt e^2, dissipation -f_t X' - kt e e', as
- * a spring's. */
+ * a spring's.
+ *
+ * Compliance of the toe and the foundation (pad.compliance; docs/compliance.md).
+ * The column's toe and the foundation are elastic half-planes (plane strain)
+ * each side of the pad; under the pad's elastic forces Fe (k' d+ integrated
+ * over each cell) their surfaces move by the Flamant field, cell-averaged:
+ * g = C Fe (C symmetric positive definite, [L/F]).  Spring i's pad spring is
+ * compressed by u_i = d_i - g_i: the sink g_i enters the law exactly as yg does
+ * (d = -(yg + g_i + ry)).  The dashpot spans the pad and the half-planes (in
+ * parallel with the series springs, to the ground): it works on the body's
+ * own rate d', and only the elastic force loads the half-planes.  (With the
+ * dashpot in series, on u' = d' - g', the sinks' rates entered the dashpot
+ * and IDA's corrector failed at h ~ 1e-11 s within the first impact, at every
+ * rtol and in both formulations.)  Unknowns: g_i per spring (at goff + i,
+ * algebraic), with the rows
+ *   Rg_k = g_k - sum_j C_kj Fe_j(y)
+ * Jacobian: every entry of spring i's force in the column of yg (G_yg, MQ_yg)
+ * repeats in the column of g_i; Rg_k: g_k 1; g_j C_kj FeG_yg,j; yg and th
+ * sum_j C_kj FeG_q,j (FeG = -dFe/dq: k'[u > 0] and k' rx [u > 0] integrated).
+ * Energy: sum F_i d_i' = sum Fe_i (u_i' + g_i') + (F_i - Fe_i) d_i', with
+ * sum Fe_i g_i' = d/dt (1/2 Fe^T C Fe) while g = C Fe: stored 1/2 k' u+^2
+ * and 1/2 sum Fe_i g_i; dissipated (F - Fe) d' >= 0 (the pad's, as before). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include <sundials/sundials_dense.h>
 
 #include "dae.h"
 
@@ -135,6 +158,11 @@ wr_pad_def wr_default_pad_def(void) {
   p.strength = 0.0;
   p.plastic = 0;
   p.yield_time = 0.0;
+  p.compliance_modulus = 0.0;
+  p.compliance_poisson = 0.2;
+  p.foundation_modulus = 0.0;
+  p.foundation_poisson = -1.0;
+  p.foundation_depth = 0.0;
   return p;
 }
 
@@ -158,8 +186,44 @@ static double stiffness_factor(const wr_pad_def *p, double s, double b) {
   return f;
 }
 
+/* G(u) = u^2/2 ln|u| - 3u^2/4 (G'' = ln|u|) and F(u) = u ln|u| - u (F' = ln|u|) */
+static double g_log2(double u) { return u == 0 ? 0.0 : 0.5 * u * u * log(fabs(u)) - 0.75 * u * u; }
+static double f_log1(double u) { return u == 0 ? 0.0 : u * log(fabs(u)) - u; }
+
+/* Add a half-plane's cell-averaged Flamant compliance to C: the mean surface
+ * displacement over cell i from spring j's force spread uniformly over cell j
+ * and the depth D,
+ *   C_ij += c / (D w_i w_j) int_i int_j ln(R / |x - s|) ds dx,  c = 2 (1 - nu^2) / (pi E)
+ * (the double integral of ln|x - s| is G(b-c) - G(a-c) - G(b-d) + G(a-d) for
+ * cells [a, b] and [c, d]); with `sensors`, the field at each bottom sensor's x
+ * into Cs (the toe's: what an LED on the column reads beyond its rigid motion). */
+static void compliance_add(wr_foundation *f, double E, double nu, double R, double D, int toe,
+                           const wr_sensor_def *sensors, int ns) {
+  int n = f->n;
+  double c = 2.0 * (1.0 - nu * nu) / (M_PI * E * D);
+  for (int i = 0; i < n; ++i) {
+    double a = f->sa[i], b = f->sb[i], wi = b - a;
+    for (int j = 0; j < n; ++j) {
+      double cc = f->sa[j], d = f->sb[j], wj = d - cc;
+      double II = g_log2(b - cc) - g_log2(a - cc) - g_log2(b - d) + g_log2(a - d);
+      f->C[(size_t)i * n + j] += c * (wi * wj * log(R) - II) / (wi * wj);
+    }
+  }
+  for (int s = 0; toe && s < ns; ++s) {
+    if (!sensors[s].bottom) continue;
+    double x = sensors[s].x;
+    for (int j = 0; j < n; ++j) {
+      double cc = f->sa[j], d = f->sb[j], wj = d - cc;
+      double I = f_log1(x - cc) - f_log1(x - d);
+      f->Cs[(size_t)s * n + j] += c * (wj * log(R) - I) / wj;
+    }
+  }
+}
+
 void wr_foundation_free(wr_foundation *f) {
   free(f->s);
+  free(f->C);
+  free(f->Cs);
   memset(f, 0, sizeof *f);
 }
 
@@ -259,6 +323,20 @@ wr_status wr_foundation_build(wr_model *m, wr_error *err) {
   for (int j = 0; j < n; ++j) {
     f->kt_sum += f->kt[j];
     f->ct_sum += f->ct[j];
+  }
+  f->compliant = p->compliance_modulus > 0;
+  if (f->compliant) {
+    int ns = m->def.n_sensors;
+    f->goff = f->off + f->nunk;
+    f->nunk += n;
+    f->C = calloc((size_t)n * (size_t)n, sizeof *f->C);
+    f->Cs = calloc((size_t)(ns > 0 ? ns : 1) * (size_t)n, sizeof *f->Cs);
+    if (!f->C || !f->Cs) return wr_error_set(err, WR_ERR_NOMEM, "pad.compliance", NAN, "out of memory");
+    double et = p->compliance_modulus, nt = p->compliance_poisson;
+    double ef = p->foundation_modulus > 0 ? p->foundation_modulus : et;
+    double nf = p->foundation_poisson >= 0 ? p->foundation_poisson : nt;
+    compliance_add(f, et, nt, B, depth, 1, m->def.sensors, ns);         /* the toe: R = the width */
+    compliance_add(f, ef, nf, p->foundation_depth, depth, 0, NULL, 0); /* the foundation */
   }
   return WR_OK;
 }
@@ -384,6 +462,7 @@ typedef struct cell_sums {
   double Qd, Qdx, Qr, Qrx, Qry;      /* the same with the weight (s - s_i) */
   double E, D;                       /* int k' d+^2/2, int (p - k' d+) d' */
   double Fe;                         /* int k' d+ (the elastic part of F) */
+  double Fed, Fedx;                  /* int k' [d > 0], int k' rx [d > 0]: its partials */
 } cell_sums;
 
 /* interior root t in (0, 1) of the linear function with end values fa, fb */
@@ -393,8 +472,10 @@ static int lin_root(double fa, double fb, double *t) {
   return *t > 0 && *t < 1;
 }
 
-/* pset: the cell's permanent set (a plastic pad; else 0), which the bed's
- * penetration is measured from: d(s) = -(yg + ry(s)) - pset */
+/* pset: the cell's permanent set (a plastic pad; else 0) and its sink (the
+ * compliance), which the bed's penetration is measured from: d(s) = -(yg +
+ * ry(s)) - pset (its rate stays the body's: the dashpot spans the pad and the
+ * half-planes, see the header) */
 static void cell_integrate(const wr_foundation *f, const kin *k, int i, const double *y,
                            double pset, int want_jac, cell_sums *o) {
   memset(o, 0, sizeof *o);
@@ -442,6 +523,8 @@ static void cell_integrate(const wr_foundation *f, const kin *k, int i, const do
       if (!want_jac) continue;
       double rx = pa.rx + tg * (pb.rx - pa.rx), ry = pa.ry + tg * (pb.ry - pa.ry);
       double a1 = W * dp, a2 = W * dr;
+      o->Fed += W * kp;
+      o->Fedx += W * kp * rx;
       o->Fd += a1; o->Fdx += a1 * rx;
       o->Fr += a2; o->Frx += a2 * rx; o->Fry += a2 * ry;
       a1 *= ds; a2 *= ds;
@@ -457,6 +540,11 @@ static inline long p_index(const wr_foundation *f, int i) {
 }
 static inline double set_of(const wr_foundation *f, int i, const double *y) {
   return f->plastic ? y[p_index(f, i)] : 0.0;
+}
+/* the compliance's sink g_i of spring i (0 without) */
+static inline long g_index(const wr_foundation *f, int i) { return f->goff + i; }
+static inline double sink_of(const wr_foundation *f, int i, const double *y) {
+  return f->compliant ? y[g_index(f, i)] : 0.0;
 }
 
 /* the normal force of spring i with the set pset (body rows of y only) */
@@ -482,7 +570,7 @@ static double force_with_set(const wr_model *m, int i, const double *y, double p
 
 double wr_foundation_force(const wr_model *m, int i, const double *y, double *first_moment,
                            double *d_yg) {
-  return force_with_set(m, i, y, set_of(&m->fnd, i, y), first_moment, d_yg);
+  return force_with_set(m, i, y, set_of(&m->fnd, i, y) + sink_of(&m->fnd, i, y), first_moment, d_yg);
 }
 
 double wr_foundation_static_force(const wr_model *m, int i, const double *yb, double *first_moment,
@@ -500,6 +588,101 @@ double wr_foundation_static_force(const wr_model *m, int i, const double *yb, do
   return v;
 }
 
+/* The sinks at a static pose: g = C F(g), F_i decreasing in g_i, by Newton
+ * on r(g) = g - C F(g) with J = I + C diag(-dF_i/dg_i) (nonsingular: C is
+ * positive definite, the diagonal >= 0), backtracking on |r|; SUNDIALS' dense
+ * LU.  The root is the minimum of the convex 1/2 g^T C^-1 g + sum P_i(g_i)
+ * (P_i' = -F_i), so it is unique. */
+static int static_sinks(const wr_model *m, const double *yb, double *g) {
+  const wr_foundation *f = &m->fnd;
+  int n = f->n, ok = 0;
+  double *F = malloc((size_t)n * 4 * sizeof *F), *dF = F ? F + n : NULL, *r = F ? F + 2 * n : NULL,
+         *gt = F ? F + 3 * n : NULL;
+  realtype **J = SUNDlsMat_newDenseMat(n, n);
+  sunindextype *piv = SUNDlsMat_newIndexArray(n);
+  if (!F || !J || !piv) goto done;
+  for (int i = 0; i < n; ++i) g[i] = 0.0;
+  double rn = INFINITY;
+  for (int it = 0; it < 200; ++it) {
+    double gmax = 0;
+    for (int i = 0; i < n; ++i) {
+      F[i] = force_with_set(m, i, yb, g[i], NULL, &dF[i]); /* dF = dF/dyg = dF/dg_i */
+      gmax = fmax(gmax, fabs(g[i]));
+    }
+    rn = 0;
+    for (int kk = 0; kk < n; ++kk) {
+      const double *Ck = f->C + (size_t)kk * n;
+      double acc = 0;
+      for (int j = 0; j < n; ++j) acc += Ck[j] * F[j];
+      r[kk] = g[kk] - acc;
+      rn = fmax(rn, fabs(r[kk]));
+    }
+    /* the penetration -(yg + ry) - g_i is a difference of lengths of the
+     * body's size: its roundoff, not the sink's, sets the floor */
+    if (rn <= 1e-15 * sqrt((double)n) * (fabs(yb[Y_YG]) + 2 * m->def.body.half_width + gmax)) {
+      ok = 1;
+      break;
+    }
+    for (int j = 0; j < n; ++j)
+      for (int kk = 0; kk < n; ++kk) J[j][kk] = (kk == j) - f->C[(size_t)kk * n + j] * dF[j];
+    if (SUNDlsMat_denseGETRF(J, n, n, piv) != 0) goto done;
+    for (int kk = 0; kk < n; ++kk) r[kk] = -r[kk];
+    SUNDlsMat_denseGETRS(J, n, piv, r); /* r: the Newton step */
+    double lam = 1.0;
+    for (int ls = 0; ls < 40; ++ls, lam *= 0.5) {
+      double tn = 0;
+      for (int i = 0; i < n; ++i) gt[i] = g[i] + lam * r[i];
+      for (int i = 0; i < n; ++i) F[i] = force_with_set(m, i, yb, gt[i], NULL, NULL);
+      for (int kk = 0; kk < n; ++kk) {
+        const double *Ck = f->C + (size_t)kk * n;
+        double acc = 0;
+        for (int j = 0; j < n; ++j) acc += Ck[j] * F[j];
+        tn = fmax(tn, fabs(gt[kk] - acc));
+      }
+      if (tn < rn) break;
+    }
+    if (!(lam > 0x1p-39)) { /* no descent left: converged to roundoff, or failed */
+      ok = rn <= 1e-10 * (gmax + f->d_static);
+      break;
+    }
+    for (int i = 0; i < n; ++i) g[i] = gt[i];
+  }
+done:
+  free(F);
+  if (J) SUNDlsMat_destroyMat(J);
+  if (piv) SUNDlsMat_destroyArray(piv);
+  return ok;
+}
+
+double wr_foundation_static_all(const wr_model *m, const double *yb, double *fn, double *q,
+                                double *g) {
+  const wr_foundation *f = &m->fnd;
+  double sum = 0, qi;
+  double *gs = NULL;
+  if (f->compliant) {
+    gs = g ? g : malloc((size_t)f->n * sizeof *gs);
+    if (!gs || !static_sinks(m, yb, gs)) {
+      if (gs != g) free(gs);
+      return NAN;
+    }
+  } else if (g) {
+    for (int i = 0; i < f->n; ++i) g[i] = 0.0;
+  }
+  for (int i = 0; i < f->n; ++i) {
+    double v = f->compliant ? force_with_set(m, i, yb, gs[i], &qi, NULL)
+                            : wr_foundation_static_force(m, i, yb, &qi, NULL, NULL);
+    if (fn) fn[i] = v;
+    if (q) q[i] = qi;
+    sum += v;
+  }
+  if (gs != g) free(gs);
+  return sum;
+}
+
+void wr_foundation_set_sink(const wr_model *m, int i, double g, double *y) {
+  if (m->fnd.compliant) y[g_index(&m->fnd, i)] = g;
+}
+
 void wr_foundation_set_plastic(const wr_model *m, int i, double p, double *y) {
   if (m->fnd.plastic) y[p_index(&m->fnd, i)] = p;
 }
@@ -511,18 +694,23 @@ void wr_foundation_set_plastic(const wr_model *m, int i, double p, double *y) {
 static const long NCOL[4] = {Y_YG, Y_TH, Y_VY, Y_OM};
 typedef struct normal_eval {
   double F, Q, G[4], MQ[4];
+  double Fe, FeG[2]; /* the elastic part k d+ (its integral over a cell) and -dFe/d(yg, th) */
   double QG[4]; /* -dQ/dq (a cell's first moment about its node; 0 for a point spring) */
 } normal_eval;
 
 static void normal_at(const wr_foundation *f, const kin *k, int i, const double *y,
-                      wr_basepoint bp, int want_jac, normal_eval *o) {
-  double om = y[Y_OM], pset = set_of(f, i, y);
+                      const double *yp, wr_basepoint bp, int want_jac, normal_eval *o) {
+  double om = y[Y_OM], pset = set_of(f, i, y) + sink_of(f, i, y);
+  (void)yp;
   if (f->cell) {
     cell_sums c;
     cell_integrate(f, k, i, y, pset, want_jac, &c);
     o->F = c.F;
     o->Q = c.Q;
+    o->Fe = c.Fe;
     if (!want_jac) return;
+    o->FeG[0] = c.Fed;
+    o->FeG[1] = c.Fedx;
     o->G[0] = c.Fd;
     o->G[1] = c.Fdx - om * c.Fry;
     o->G[2] = c.Fr;
@@ -538,9 +726,13 @@ static void normal_at(const wr_foundation *f, const kin *k, int i, const double 
     return;
   }
   double pd, pr;
-  o->F = wr_foundation_normal_law(f, i, -(y[Y_YG] + bp.ry) - pset, -(y[Y_VY] + om * bp.rx), &pd, &pr);
+  double pen = -(y[Y_YG] + bp.ry) - pset;
+  o->F = wr_foundation_normal_law(f, i, pen, -(y[Y_VY] + om * bp.rx), &pd, &pr);
   o->Q = 0.0;
+  o->Fe = pen > 0 ? f->k[i] * pen : 0.0;
   if (!want_jac) return;
+  o->FeG[0] = pen > 0 ? f->k[i] : 0.0;
+  o->FeG[1] = o->FeG[0] * bp.rx;
   o->G[0] = pd;
   o->G[1] = pd * bp.rx - pr * om * bp.ry;
   o->G[2] = pr;
@@ -599,12 +791,18 @@ void wr_foundation_residual(const wr_model *m, const double *y, const double *yp
   double om = y[Y_OM], vx = y[Y_VX];
   double sfn = 0, sft = 0, mom = 0, s1 = 0;
   int per_spring_t = f->tangential && !f->lumped;
+  double *fall = f->compliant ? malloc((size_t)f->n * sizeof *fall) : NULL;
+  if (f->compliant && !fall) { /* no memory: a residual that IDA cannot converge, not a wrong one */
+    for (int i = 0; i < f->n; ++i) res[g_index(f, i)] = NAN;
+    return;
+  }
   for (int i = 0; i < f->n; ++i) {
     long r = f->off + (long)f->per * i;
     wr_basepoint bp = kin_point(&k, f->s[i]);
     normal_eval ne;
-    normal_at(f, &k, i, y, bp, 0, &ne);
+    normal_at(f, &k, i, y, yp, bp, 0, &ne);
     double fn = f->condensed ? ne.F : y[r];
+    if (fall) fall[i] = ne.Fe;
     if (!f->condensed) res[r] = fn - ne.F;
     if (f->cell) mom += k.c * ne.Q; /* (two sums, in this order: the full DAE's results of before) */
     sfn += fn;
@@ -640,6 +838,16 @@ void wr_foundation_residual(const wr_model *m, const double *y, const double *yp
   res[Y_VX] -= sft;
   res[Y_VY] -= sfn;
   res[Y_OM] -= mom;
+  if (fall) {
+    /* the sinks: Rg_k = g_k - sum_j C_kj Fe_j (the pad's elastic forces) */
+    for (int kk = 0; kk < f->n; ++kk) {
+      const double *Ck = f->C + (size_t)kk * f->n;
+      double acc = 0;
+      for (int j = 0; j < f->n; ++j) acc += Ck[j] * fall[j];
+      res[g_index(f, kk)] = y[g_index(f, kk)] - acc;
+    }
+    free(fall);
+  }
 }
 
 /* Jacobian of a condensed tangential element: its force T(e, X', F) enters
@@ -647,7 +855,8 @@ void wr_foundation_residual(const wr_model *m, const double *y, const double *yp
  * row of e: Re = e' - H(F) X' + psi(e, F)/tau. */
 static void condensed_tangential_jac(wr_emitter *e, double cj, const tpar *p, double tau,
                                      long re, double ev, double xd, double fn, const double *G,
-                                     long pcol, wr_basepoint bp, double om, double *th_entry) {
+                                     long pcol, long gcol, double gval, wr_basepoint bp, double om,
+                                     double *th_entry) {
   double dH, H = tracking(p, fn, &dH), pe, pf;
   (void)slip_excess(p, ev, fn, &pe, &pf);
   tforce t = tangential_force(p, ev, xd, fn);
@@ -670,6 +879,11 @@ static void condensed_tangential_jac(wr_emitter *e, double cj, const tpar *p, do
     wr_emit(e, Y_VX, pcol, -t.d_fn * G[0]);
     wr_emit(e, Y_OM, pcol, bp.ry * t.d_fn * G[0]);
     wr_emit(e, re, pcol, -a * G[0]);
+  }
+  if (gcol >= 0) { /* the compliance's sink moves F as yg, its rate as vy: gval = G_yg + cj G_vy */
+    wr_emit(e, Y_VX, gcol, -t.d_fn * gval);
+    wr_emit(e, Y_OM, gcol, bp.ry * t.d_fn * gval);
+    wr_emit(e, re, gcol, -a * gval);
   }
   wr_emit(e, re, re, cj + pe / tau);
   wr_emit(e, re, Y_VX, -H);
@@ -730,26 +944,38 @@ double wr_foundation_lumped_point(const wr_model *m, const double *y) {
 void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const double *yp,
                             wr_emitter *e) {
   const wr_foundation *f = &m->fnd;
-  (void)yp;
   kin k = kin_of(m, y);
   double om = y[Y_OM], vx = y[Y_VX];
   int per_spring_t = f->tangential && !f->lumped;
   double sfn = 0, sG[4] = {0, 0, 0, 0}, s1 = 0, sSG[4] = {0, 0, 0, 0};
+  /* the compliance: each spring's G (body columns) and its sink's entry G_yg + cj G_vy */
+  double *Gall = f->compliant ? malloc((size_t)f->n * 2 * sizeof *Gall) : NULL;
+  if (f->compliant && !Gall) {
+    e->oom = 1;
+    return;
+  }
   for (int i = 0; i < f->n; ++i) {
     long r = f->off + (long)f->per * i;
     wr_basepoint bp = kin_point(&k, f->s[i]);
     normal_eval ne;
-    normal_at(f, &k, i, y, bp, 1, &ne);
+    normal_at(f, &k, i, y, yp, bp, 1, &ne);
     double fn = f->condensed ? ne.F : y[r];
     double th_entry = bp.ry * fn;
     /* a plastic pad: the set p_i enters F and Q exactly as yg does (d - p_i =
      * -(yg + p_i + ry)), so its column repeats the yg column of this cell's
      * force; its own row Rp = p' - max(0, d_i - p_i - d_y)/tau_p */
     long pc = f->plastic ? p_index(f, i) : -1;
+    long gc = f->compliant ? g_index(f, i) : -1;
+    double gv = ne.G[0];
+    if (Gall) {
+      Gall[2 * i] = ne.FeG[0];
+      Gall[2 * i + 1] = ne.FeG[1];
+    }
     if (!f->condensed) {
       wr_emit(e, r, r, 1.0);
       for (int q = 0; q < 4; ++q) wr_emit(e, r, NCOL[q], ne.G[q]);
       if (pc >= 0) wr_emit(e, r, pc, ne.G[0]);
+      if (gc >= 0) wr_emit(e, r, gc, gv);
       wr_emit(e, Y_VY, r, -1.0);
       wr_emit(e, Y_OM, r, -bp.rx);
     } else {
@@ -762,6 +988,10 @@ void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const
         wr_emit(e, Y_VY, pc, ne.G[0]);
         wr_emit(e, Y_OM, pc, bp.rx * ne.G[0]);
       }
+      if (gc >= 0) {
+        wr_emit(e, Y_VY, gc, gv);
+        wr_emit(e, Y_OM, gc, bp.rx * gv);
+      }
     }
     if (f->cell) {
       /* the cell's moment about its node, cos th Q(y), in the moment row */
@@ -769,6 +999,7 @@ void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const
       wr_emit(e, Y_OM, Y_VY, ne.MQ[2]);
       wr_emit(e, Y_OM, Y_OM, ne.MQ[3]);
       if (pc >= 0) wr_emit(e, Y_OM, pc, ne.MQ[0]);
+      if (gc >= 0) wr_emit(e, Y_OM, gc, ne.MQ[0]);
       th_entry += ne.MQ[1];
     }
     if (pc >= 0) {
@@ -788,8 +1019,8 @@ void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const
     if (per_spring_t && f->condensed) {
       tpar tp = spring_tpar(f, i);
       long re = e_index(f, i);
-      condensed_tangential_jac(e, cj, &tp, f->tau, re, y[re], vx - om * bp.ry, fn, ne.G, pc, bp, om,
-                               &th_entry);
+      condensed_tangential_jac(e, cj, &tp, f->tau, re, y[re], vx - om * bp.ry, fn, ne.G, pc, gc, gv, bp,
+                               om, &th_entry);
     } else if (per_spring_t) {
       tpar tp = spring_tpar(f, i);
       double ft = y[r + 1], ev = y[r + 2], pe, pf, xd = vx - om * bp.ry;
@@ -814,6 +1045,24 @@ void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const
     wr_emit(e, Y_OM, Y_TH, th_entry);
   }
   if (f->lumped && f->tangential) lumped_jac(f, &k, cj, y, sfn, s1, sG, sSG, e);
+  if (Gall) {
+    /* the sinks' rows Rg_k = g_k - sum_j C_kj Fe_j(y) (both formulations:
+     * Fe is a function of the state); Fe_j moves with g_j as with yg */
+    for (int kk = 0; kk < f->n; ++kk) {
+      const double *Ck = f->C + (size_t)kk * f->n;
+      long rk = g_index(f, kk);
+      double acc[2] = {0, 0};
+      wr_emit(e, rk, rk, 1.0);
+      for (int j = 0; j < f->n; ++j) {
+        wr_emit(e, rk, g_index(f, j), Ck[j] * Gall[2 * j]);
+        acc[0] += Ck[j] * Gall[2 * j];
+        acc[1] += Ck[j] * Gall[2 * j + 1];
+      }
+      wr_emit(e, rk, Y_YG, acc[0]);
+      wr_emit(e, rk, Y_TH, acc[1]);
+    }
+    free(Gall);
+  }
 }
 
 void wr_foundation_energy_eval(const wr_model *m, const double *y, const double *yp,
@@ -828,12 +1077,12 @@ void wr_foundation_energy_eval(const wr_model *m, const double *y, const double 
   for (int i = 0; i < f->n; ++i) {
     long r = f->off + (long)f->per * i;
     wr_basepoint bp = kin_point(&k, f->s[i]);
-    double pset = set_of(f, i, y);
-    double pen = -(y[Y_YG] + bp.ry) - pset, rate = -(y[Y_VY] + om * bp.rx);
+    double pset = set_of(f, i, y), gs = sink_of(f, i, y);
+    double pen = -(y[Y_YG] + bp.ry) - pset - gs, rate = -(y[Y_VY] + om * bp.rx);
     double pp = pen > 0 ? pen : 0.0, q = 0.0, fn, fel;
     if (f->cell) {
       cell_sums c;
-      cell_integrate(f, &k, i, y, pset, 0, &c);
+      cell_integrate(f, &k, i, y, pset + gs, 0, &c);
       q = c.Q;
       fn = f->condensed ? c.F : y[r];
       fel = c.Fe;
@@ -852,7 +1101,7 @@ void wr_foundation_energy_eval(const wr_model *m, const double *y, const double 
       const double *pts = f->plastic ? at_node : at;
       for (int j = 0; j < (f->plastic ? 1 : 2); ++j) {
         wr_basepoint pq = kin_point(&k, pts[j]);
-        double v = law_eval(f->law, kp, cp, f->d_static, -(y[Y_YG] + pq.ry) - pset,
+        double v = law_eval(f->law, kp, cp, f->d_static, -(y[Y_YG] + pq.ry) - pset - gs,
                             -(y[Y_VY] + om * pq.rx), &dd, &dr);
         out->peak_stress = fmax(out->peak_stress, v / f->depth);
       }
@@ -870,6 +1119,8 @@ void wr_foundation_energy_eval(const wr_model *m, const double *y, const double 
       out->power_plastic += fel * yield_rate(f, i, y, bp, NULL);
       out->max_set = fmax(out->max_set, pset);
     }
+    /* the half-planes' stored energy 1/2 Fe^T C Fe = 1/2 sum Fe_i g_i (g = C Fe) */
+    out->spring_n += 0.5 * fel * gs;
     out->fv += fn;
     fs += fn * f->s[i] + q;
     double ft = 0;
@@ -898,4 +1149,33 @@ void wr_foundation_energy_eval(const wr_model *m, const double *y, const double 
     out->moment_base -= (bc.ry - c0.ry) * ft;
   }
   out->cop = out->fv > 0 ? fs / out->fv : NAN;
+}
+
+double wr_foundation_sensor_field(const wr_model *m, int j, const double *y, const double *yp) {
+  const wr_foundation *f = &m->fnd;
+  if (!f->compliant || !m->def.sensors[j].bottom) return 0.0;
+  kin k = kin_of(m, y);
+  const double *Cs = f->Cs + (size_t)j * f->n;
+  double w = 0;
+  for (int i = 0; i < f->n; ++i) {
+    normal_eval ne;
+    normal_at(f, &k, i, y, yp, kin_point(&k, f->s[i]), 0, &ne);
+    w += Cs[i] * ne.Fe; /* the toe carries the pad's elastic force */
+  }
+  return w;
+}
+
+double wr_foundation_contact_length(const wr_model *m, const double *y) {
+  const wr_foundation *f = &m->fnd;
+  kin k = kin_of(m, y);
+  double len = 0;
+  for (int i = 0; i < f->n; ++i) {
+    /* the pad's compression u(s) = -(yg + ry(s)) - g_i is linear over the cell */
+    double off = set_of(f, i, y) + sink_of(f, i, y);
+    double ua = -(y[Y_YG] + kin_point(&k, f->sa[i]).ry) - off, ub = -(y[Y_YG] + kin_point(&k, f->sb[i]).ry) - off;
+    double w = f->sb[i] - f->sa[i];
+    if (ua > 0 && ub > 0) len += w;
+    else if (ua > 0 || ub > 0) len += w * (ua > 0 ? ua : ub) / fabs(ua - ub);
+  }
+  return len;
 }

@@ -127,6 +127,34 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
                            d->solver.tangential == WR_TANGENTIAL_LUMPED),
           "pad.plastic", "a plastic pad has a permanent set per spring; the lumped tangential element "
           "(solver.tangential: lumped) is not available with it: use tangential: springs");
+  if (p->compliance_modulus != 0) {
+    double ef = p->foundation_modulus > 0 ? p->foundation_modulus : p->compliance_modulus;
+    double nf = p->foundation_poisson >= 0 ? p->foundation_poisson : p->compliance_poisson;
+    REQUIRE(isfinite(p->compliance_modulus) && p->compliance_modulus > 0, "pad.compliance.modulus",
+            "the toe's modulus must be positive, got %g", p->compliance_modulus);
+    REQUIRE(isfinite(p->foundation_modulus) && p->foundation_modulus >= 0, "pad.compliance.foundation_modulus",
+            "the foundation's modulus must be positive (or left out: the toe's), got %g", p->foundation_modulus);
+    REQUIRE(isfinite(ef) && ef > 0, "pad.compliance.foundation_modulus", "the foundation's modulus must be positive");
+    REQUIRE(isfinite(p->compliance_poisson) && p->compliance_poisson >= 0 && p->compliance_poisson < 0.5,
+            "pad.compliance.poisson", "Poisson's ratio must lie in [0, 0.5), got %g", p->compliance_poisson);
+    REQUIRE(isfinite(nf) && nf < 0.5, "pad.compliance.foundation_poisson",
+            "Poisson's ratio must lie in [0, 0.5), got %g", nf);
+    /* the log kernel ln(R/|x - s|) is positive definite on the base (length 2b)
+     * only while 2b < 4R (the interval's logarithmic capacity is 2b/4) */
+    REQUIRE(isfinite(p->foundation_depth) && p->foundation_depth > 0.5 * b->half_width,
+            "pad.compliance.foundation_depth",
+            "the foundation's reference depth must exceed a quarter of the base width (%g), got %g: the "
+            "half-plane's compliance is not positive definite below it",
+            0.5 * b->half_width, p->foundation_depth);
+    REQUIRE(!p->plastic, "pad.compliance",
+            "the compliance is not available with a plastic pad (pad.plastic) yet");
+    REQUIRE(!(d->solver.formulation == WR_FORMULATION_CONDENSED && d->solver.tangential == WR_TANGENTIAL_LUMPED),
+            "pad.compliance", "the compliance is not available with the lumped tangential element "
+            "(solver.tangential: lumped) yet: use tangential: springs");
+    REQUIRE(p->n_springs <= 1024, "pad.springs",
+            "with pad.compliance the springs are coupled through a dense %d x %d matrix: at most 1024 springs",
+            p->n_springs, p->n_springs);
+  }
   REQUIRE(p->n_profile >= 0 && p->n_profile <= WR_MAX_PROFILE, "pad.profile",
           "at most %d profile points", WR_MAX_PROFILE);
   for (int i = 0; i < p->n_profile; ++i) {

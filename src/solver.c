@@ -96,6 +96,12 @@ static int ewt_fn(N_Vector yy, N_Vector ew, void *ud) {
     w[r] = 1.0 / (1e-2 * rtol * fabs(y[r]) + m->atol_force);
     if (m->tdn.yielding) w[r + 1] = 1.0 / (rtol * fabs(y[r + 1]) + m->atol_len);
   }
+  for (int i = 0; i < f->n && f->compliant; ++i) {
+    /* the compliance's sinks (algebraic): lengths, converged to the position
+     * tolerance (in the error test only with suppress_alg off) */
+    long r = f->goff + i;
+    w[r] = 1.0 / (rtol * fabs(y[r]) + m->atol_len);
+  }
   for (int i = 0; i < f->n && f->plastic; ++i) {
     /* a plastic pad's set: a length, at the position tolerance */
     long r = f->off + (long)f->per * i + f->per - 1;
@@ -291,6 +297,7 @@ static double line_zero(double vm, double vp, double b) {
 
 typedef struct rest_state {
   double xg, yg, Eg, En; /* upright rest on the springs */
+  double field[WR_MAX_SENSORS]; /* the toe's field at each bottom sensor at rest (pad.compliance) */
 } rest_state;
 
 static void fill_row(const wr_model *m, const rest_state *rest, double t, const double *y,
@@ -320,8 +327,14 @@ static void fill_row(const wr_model *m, const rest_state *rest, double t, const 
   if (pm > 0 && pp > 0) cl = 2 * hb;
   else if (pm <= 0 && pp <= 0) cl = 0;
   else cl = pm > 0 ? s0 + hb : hb - s0;
+  if (m->fnd.compliant) {
+    /* the sinks move the contact's edge: the loaded parts of the cells, from
+     * the corner that is down */
+    cl = wr_foundation_contact_length(m, y);
+    s0 = cl > 0 && cl < 2 * hb ? (pm > pp ? -hb + cl : hb - cl) : NAN;
+  }
   row[C_CL] = cl;
-  row[C_NA] = (pm > 0) != (pp > 0) ? s0 : NAN;
+  row[C_NA] = (pm > 0) != (pp > 0) || (m->fnd.compliant && isfinite(s0)) ? s0 : NAN;
   /* LED way (Fig 3-37): line through the vertical displacements from rest of
    * the bottom-edge sensors, at their rest positions; its zero crossing.
    * Without such sensors, the base line's own corners stand in. */
@@ -333,7 +346,8 @@ static void fill_row(const wr_model *m, const rest_state *rest, double t, const 
       if (!s->bottom) continue;
       wr_basepoint p = wr_body_point(m, s->x, s->y, th);
       lx[nl] = s->x;
-      ld[nl++] = y[Y_YG] + p.ry - (rest->yg + s->y - b->cg_y);
+      ld[nl++] = y[Y_YG] + p.ry - (rest->yg + s->y - b->cg_y) + wr_foundation_sensor_field(m, i, y, yp) -
+                 rest->field[i];
     }
     if (nl < 2) {
       nl = 0;
@@ -421,7 +435,8 @@ static void fill_row(const wr_model *m, const rest_state *rest, double t, const 
     wr_basepoint p = wr_body_point(m, s->x, s->y, th);
     double us = wr_flex_deflection(m, y, s->y), ua = wr_flex_axial_displacement(m, y, s->y);
     row[C_NFIXED + 2 * i] = y[Y_XG] + p.rx + us * cos(th) - ua * sin(th) - (rest->xg + s->x - b->cg_x);
-    row[C_NFIXED + 2 * i + 1] = y[Y_YG] + p.ry + us * sin(th) + ua * cos(th) - (rest->yg + s->y - b->cg_y);
+    row[C_NFIXED + 2 * i + 1] = y[Y_YG] + p.ry + us * sin(th) + ua * cos(th) - (rest->yg + s->y - b->cg_y) +
+                                wr_foundation_sensor_field(m, i, y, yp) - rest->field[i];
   }
 }
 
@@ -432,10 +447,32 @@ static int compute_rest(const wr_model *m, rest_state *rest) {
   yr[Y_YG] = m->rest_yg;
   yr[Y_XG] = m->rest_xg;
   wr_foundation_energy fr;
-  for (int i = 0; i < m->fnd.n; ++i)
-    wr_foundation_set_static(m, i, wr_foundation_force(m, i, yr, NULL, NULL), 0.0, 0.0, yr);
-  wr_foundation_energy_eval(m, yr, yr, &fr);
-  *rest = (rest_state){yr[Y_XG], yr[Y_YG], wr_body_gravity(m, yr), fr.spring_n};
+  if (m->fnd.compliant) {
+    double *fg = malloc((size_t)m->fnd.n * 2 * sizeof *fg);
+    if (!fg || !isfinite(wr_foundation_static_all(m, yr, fg, NULL, fg + m->fnd.n))) {
+      free(fg);
+      free(yr);
+      return -1;
+    }
+    for (int i = 0; i < m->fnd.n; ++i) {
+      wr_foundation_set_static(m, i, fg[i], 0.0, 0.0, yr);
+      wr_foundation_set_sink(m, i, fg[m->fnd.n + i], yr);
+    }
+    free(fg);
+  } else {
+    for (int i = 0; i < m->fnd.n; ++i)
+      wr_foundation_set_static(m, i, wr_foundation_force(m, i, yr, NULL, NULL), 0.0, 0.0, yr);
+  }
+  double *zp = calloc((size_t)m->neq, sizeof *zp);
+  if (!zp) {
+    free(yr);
+    return -1;
+  }
+  wr_foundation_energy_eval(m, yr, zp, &fr);
+  *rest = (rest_state){yr[Y_XG], yr[Y_YG], wr_body_gravity(m, yr), fr.spring_n, {0}};
+  for (int i = 0; i < m->def.n_sensors && i < WR_MAX_SENSORS; ++i)
+    rest->field[i] = wr_foundation_sensor_field(m, i, yr, NULL);
+  free(zp);
   free(yr);
   return 0;
 }
@@ -568,6 +605,7 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
     if (m->fnd.tangential) idv[k + 1] = 0.0;
   }
   for (int j = 0; j < m->tdn.n; ++j) idv[m->tdn.off + (long)m->tdn.per * j] = 0.0;
+  for (int i = 0; i < m->fnd.n && m->fnd.compliant; ++i) idv[m->fnd.goff + i] = 0.0; /* the sinks */
   N_VConst(0.0, yq);
 
   mem = IDACreate(ctx);
@@ -724,6 +762,7 @@ wr_status wr_model_pushover(const wr_model *m, const double *drifts, int n, wr_t
   wr_table_add_col(out, "peak_stress", u->stress);
   wr_table_add_col(out, "pad_set", u->length);
   wr_table_add_col(out, "na_led", u->length);
+  wr_table_add_col(out, "theta_led", "rad");
   rest_state rest;
   wr_table series;
   double *y = calloc((size_t)m->neq, sizeof *y), *yp = calloc((size_t)m->neq, sizeof *yp);
@@ -761,9 +800,24 @@ wr_status wr_model_pushover(const wr_model *m, const double *drifts, int n, wr_t
     if (!(fabs(rc) <= 10 * hb)) rc = NAN;
     prev_m = ym;
     prev_p = ypp;
-    double prow[17] = {drifts[k], row[C_TH], row[C_TOP], sol.jack, row[C_MB], row[C_FV], row[C_FH],
+    /* the base's rotation as the bottom LEDs read it: the slope of the least-
+     * squares line through their vertical displacements from rest (with the
+     * toe's field under pad.compliance; theta itself without LEDs) */
+    double thl = row[C_TH];
+    {
+      double sx = 0, sy = 0, sxx = 0, sxy = 0;
+      int nl = 0;
+      for (int i = 0; i < m->def.n_sensors; ++i)
+        if (m->def.sensors[i].bottom) {
+          double x = m->def.sensors[i].x, dy = row[C_NFIXED + 2 * i + 1];
+          sx += x; sy += dy; sxx += x * x; sxy += x * dy; ++nl;
+        }
+      double den = nl * sxx - sx * sx;
+      if (nl >= 2 && den > 0) thl = (nl * sxy - sx * sy) / den;
+    }
+    double prow[18] = {drifts[k], row[C_TH], row[C_TOP], sol.jack, row[C_MB], row[C_FV], row[C_FH],
                        row[C_CL], row[C_NA], row[C_COP], rc, T, el, rpt, row[C_PSTRESS], row[C_PSET],
-                       row[C_NALED]};
+                       row[C_NALED], thl};
     if (wr_table_push(out, prow) != WR_OK) {
       st = wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
       goto cleanup;

@@ -14,7 +14,11 @@ static double vertical_residual(const wr_model *m, double th, double xg, double 
                                 int tendons_at_prestress) {
   const wr_foundation *f = &m->fnd;
   double sum = 0;
-  if (f->cell || f->plastic) {
+  if (f->compliant) {
+    /* the springs coupled through the toe's and the foundation's sinks */
+    const double yb[WR_NBODY] = {xg, yg, th, 0.0, 0.0, 0.0};
+    sum = wr_foundation_static_all(m, yb, NULL, NULL, NULL);
+  } else if (f->cell || f->plastic) {
     const double yb[WR_NBODY] = {xg, yg, th, 0.0, 0.0, 0.0};
     for (int i = 0; i < f->n; ++i) sum += wr_foundation_static_force(m, i, yb, NULL, NULL, NULL);
   } else {
@@ -55,7 +59,9 @@ double wr_static_vertical(const wr_model *m, double theta, double xg, double ext
     else hi = mid;
   }
   double yg = 0.5 * (lo + hi);
-  if (m->tdn.n == 0 && (f->cell || f->plastic)) {
+  if (f->compliant) {
+    /* coupled springs: the bisection's 1e-15 stands (no per-spring polish) */
+  } else if (m->tdn.n == 0 && (f->cell || f->plastic)) {
     /* cells only: Newton on the C1, piecewise quadratic force (to roundoff);
      * a plastic pad's yielded cells add no stiffness */
     double load = -m->def.body.mass * m->gy + extra;
@@ -158,14 +164,24 @@ wr_status wr_static_initial(const wr_model *m, double theta, double *y, double *
     }
     y[r] = T;
   }
-  double *fn = malloc((size_t)f->n * sizeof *fn);
+  double *fn = malloc((size_t)f->n * 3 * sizeof *fn), *qc = fn ? fn + f->n : NULL, *gc = fn ? fn + 2 * f->n : NULL;
   if (!fn) return wr_error_set(err, WR_ERR_NOMEM, "", 0.0, "out of memory");
+  if (f->compliant && !isfinite(wr_foundation_static_all(m, y, fn, qc, gc))) {
+    free(fn);
+    return wr_error_set(err, WR_ERR_STATIC, "pad.compliance", theta,
+                        "the static sinks of the toe and the foundation did not converge at theta = %g rad", theta);
+  }
   double A = 0, sfn = 0;
   for (int i = 0; i < f->n; ++i) {
     double q;
     wr_basepoint bp = wr_body_point(m, f->s[i], 0.0, theta);
-    double pset;
-    fn[i] = wr_foundation_static_force(m, i, y, &q, NULL, &pset); /* velocities are 0 here */
+    double pset = 0.0;
+    if (f->compliant) {
+      q = qc[i];
+      wr_foundation_set_sink(m, i, gc[i], y);
+    } else {
+      fn[i] = wr_foundation_static_force(m, i, y, &q, NULL, &pset); /* velocities are 0 here */
+    }
     A += bp.rx * fn[i] + cos(theta) * q;
     sfn += fn[i];
     wr_foundation_set_static(m, i, fn[i], 0.0, 0.0, y);
@@ -260,10 +276,33 @@ wr_status wr_model_static_tilt(const wr_model *m, double theta, double extra_loa
   }
   wr_basepoint c0 = wr_body_point(m, 0.0, 0.0, theta);
   double sfn = 0, sfs = 0, mom = 0;
+  double *fa = NULL, *qa = NULL, *ga = NULL;
+  if (f->compliant) {
+    fa = malloc((size_t)f->n * 3 * sizeof *fa);
+    if (!fa) {
+      free(y);
+      return wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
+    }
+    qa = fa + f->n;
+    ga = fa + 2 * f->n;
+    if (!isfinite(wr_foundation_static_all(m, y, fa, qa, ga))) {
+      free(fa);
+      free(y);
+      return wr_error_set(err, WR_ERR_STATIC, "pad.compliance", theta,
+                          "the static sinks of the toe and the foundation did not converge at theta = %g rad", theta);
+    }
+    for (int i = 0; i < f->n; ++i) wr_foundation_set_sink(m, i, ga[i], y);
+  }
   for (int i = 0; i < f->n; ++i) {
     double q;
     wr_basepoint bp = wr_body_point(m, f->s[i], 0.0, theta);
-    double fn = wr_foundation_static_force(m, i, y, &q, NULL, NULL);
+    double fn;
+    if (fa) {
+      fn = fa[i];
+      q = qa[i];
+    } else {
+      fn = wr_foundation_static_force(m, i, y, &q, NULL, NULL);
+    }
     sfn += fn;
     sfs += fn * f->s[i] + q;
     mom += (bp.rx - c0.rx) * fn + cos(theta) * q;
@@ -272,12 +311,14 @@ wr_status wr_model_static_tilt(const wr_model *m, double theta, double extra_loa
   double b = m->def.body.half_width, s0, len;
   double pm = -(y[Y_YG] + wr_body_point(m, -b, 0.0, theta).ry);
   double pp = -(y[Y_YG] + wr_body_point(m, b, 0.0, theta).ry);
-  if (pm > 0 && pp > 0) len = 2 * b;
+  if (f->compliant) len = wr_foundation_contact_length(m, y);
+  else if (pm > 0 && pp > 0) len = 2 * b;
   else if (pm <= 0 && pp <= 0) len = 0;
   else {
     s0 = -b + 2 * b * pm / (pm - pp);
     len = pm > 0 ? s0 + b : b - s0;
   }
+  free(fa);
   out->theta = theta;
   out->yg = y[Y_YG];
   out->contact_length = len;

@@ -498,6 +498,22 @@ int main(void) {
     snprintf(t, sizeof t, "%s  formulation: condensed\n  tangential: lumped\n",
              edit_case("  thickness: 1\n", 0, "  strength: 6\n  plastic: true\n"));
     expect_case_error(t, "pad.plastic", "a plastic pad with the lumped tangential element");
+    /* the toe's and the foundation's compliance (docs/compliance.md) */
+    expect_case_error(edit_case("  thickness: 1\n", 0, "  compliance: {modulus: 3825}\n"), "pad.compliance.foundation_depth",
+                      "compliance without the foundation's depth");
+    expect_case_error(edit_case("  thickness: 1\n", 0, "  compliance: {modulus: -3825, foundation_depth: 24}\n"),
+                      "pad.compliance.modulus", "a negative toe modulus");
+    expect_case_error(edit_case("  thickness: 1\n", 0, "  compliance: {modulus: 3825, foundation_depth: 24, poisson: 0.5}\n"),
+                      "pad.compliance.poisson", "Poisson 0.5");
+    expect_case_error(edit_case("  thickness: 1\n", 0, "  compliance: {modulus: 3825, foundation_depth: 1}\n"),
+                      "pad.compliance.foundation_depth", "a foundation depth below b/2 (not positive definite)");
+    expect_case_error(edit_case("  thickness: 1\n", 0, "  compliance: {modulus: 3825, foundation_depth: 24, depht: 3}\n"),
+                      "pad.compliance", "a misspelt compliance key");
+    expect_case_error(edit_case("  thickness: 1\n", 0, "  compliance: 3825\n"), "pad.compliance",
+                      "compliance not a mapping");
+    expect_case_error(edit_case("  thickness: 1\n", 0,
+                                "  strength: 6\n  plastic: true\n  compliance: {modulus: 3825, foundation_depth: 24}\n"),
+                      "pad.compliance", "compliance with a plastic pad (not yet)");
   }
   {
     /* outputs are written whole or not at all (atomic.h): the target is

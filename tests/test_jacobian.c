@@ -107,46 +107,70 @@ int main(void) {
       wr_model_destroy(m);
     }
   }
-  /* A plastic pad (pad.plastic, docs/pad-strength.md): released from 3%
-   * (the corner yielded by the jack), moving, with the sets moved off the
-   * flow rule's kink so that some springs flow (d - p - d_y > 0) and some
-   * are elastic with a set (loaded or lifted): the set's own row and its
-   * column in the force rows (it enters F and Q as yg does). */
+  /* kind 0, a plastic pad (pad.plastic, docs/pad-strength.md): released from
+   * 3% (the corner yielded by the jack), moving, with the sets moved off the
+   * flow rule's kink so that some springs flow (d - p - d_y > 0) and some are
+   * elastic with a set (loaded or lifted): the set's own row and its column in
+   * the force rows (it enters F and Q as yg does).
+   * kind 1, the toe's and the foundation's compliance (pad.compliance,
+   * docs/compliance.md): a sink g_i per spring coupled to all the springs'
+   * elastic forces through the dense Flamant matrix; from 1%, moving, with
+   * springs compressed and lifted and the sinks moved off their equilibrium
+   * (g != C Fe), so that every entry of the sink rows and columns is
+   * exercised. */
+  const char *kind_name[] = {"plastic pad", "compliance"};
+  for (int kind = 0; kind <= 1; ++kind)
   for (int form = 0; form <= 1; ++form)
   for (int integ = 0; integ <= 1; ++integ)
   for (int law = 1; law <= 2; ++law) {
-    wr_model_def d = system1_def(0.03, 24);
+    double th0 = kind ? 0.01 : 0.03;
+    wr_model_def d = system1_def(th0, kind ? 12 : 24);
     d.solver.formulation = form ? WR_FORMULATION_CONDENSED : WR_FORMULATION_FULL;
     d.pad.integration = (wr_pad_integration)integ;
     d.pad.law = (wr_dashpot_law)law;
     d.pad.damping_ratio = 0.1;
-    d.pad.strength = 6.0;
-    d.pad.plastic = 1;
+    if (kind) {
+      d.pad.compliance_modulus = 3825.0;
+      d.pad.foundation_depth = 24.0;
+    } else {
+      d.pad.strength = 6.0;
+      d.pad.plastic = 1;
+    }
     wr_model *m;
     wr_error err;
     if (wr_model_create(&d, &m, &err) != WR_OK) { printf("create: %s\n", err.message); return 1; }
     double *y = calloc((size_t)m->neq, sizeof *y), *yp = calloc((size_t)m->neq, sizeof *yp);
     wr_static_solution sol;
-    CHECK_TRUE(wr_static_initial(m, 0.03, y, yp, &sol, &err) == WR_OK, "plastic pad: static state at 3%");
+    char what[112];
+    snprintf(what, sizeof what, "%s: static state at %g%%", kind_name[kind], 100 * th0);
+    CHECK_TRUE(wr_static_initial(m, th0, y, yp, &sol, &err) == WR_OK, what);
     perturb_state(m, y, yp);
-    int flowing = 0, set_elastic = 0;
+    int n1 = 0, n2 = 0;
     for (int i = 0; i < m->fnd.n; ++i) {
-      long rp = m->fnd.off + (long)m->fnd.per * i + m->fnd.per - 1;
       double dn = -(y[Y_YG] + wr_body_point(m, m->fnd.s[i], 0.0, y[Y_TH]).ry);
+      if (kind) {
+        long rg = m->fnd.goff + i;
+        y[rg] *= 1.0 + 0.05 * ((i % 3) - 1);
+        if (dn - y[rg] > 0) ++n1; /* the pad compressed */
+        else ++n2;
+        continue;
+      }
+      long rp = m->fnd.off + (long)m->fnd.per * i + m->fnd.per - 1;
       double over = dn - m->fnd.dy[i];
       if (over > 0) {
         /* flowing (set 0.6 of the excess) or elastic with a set past it (1.5) */
         y[rp] = (i % 2 ? 0.6 : 1.5) * over;
         yp[rp] = 0.01;
-        flowing += i % 2;
-        set_elastic += !(i % 2);
+        n1 += i % 2;
+        n2 += !(i % 2);
       }
     }
-    printf("     plastic pad: %d spring(s) flowing, %d with a set and elastic\n", flowing, set_elastic);
-    CHECK_TRUE(flowing >= 1 && set_elastic >= 1, "plastic pad: the state has flowing and elastic sets");
+    printf(kind ? "     compliance: %d spring(s) with the pad compressed, %d lifted\n"
+                : "     plastic pad: %d spring(s) flowing, %d with a set and elastic\n", n1, n2);
+    CHECK_TRUE(n1 >= 1 && n2 >= 1, kind ? "compliance: the state has compressed and lifted springs"
+                                        : "plastic pad: the state has flowing and elastic sets");
     double scale, err_rel = max_jac_error(m, y, yp, 1e3, &scale);
-    char what[112];
-    snprintf(what, sizeof what, "Jacobian vs difference quotient (plastic pad, %s, %s, %s)",
+    snprintf(what, sizeof what, "Jacobian vs difference quotient (%s, %s, %s, %s)", kind_name[kind],
              form_name[form], integ_name[integ], law_name[law]);
     CHECK_NEAR(err_rel, 0.0, 1e-5, what);
     free(y); free(yp);

@@ -143,6 +143,14 @@ typedef struct wr_pad_def {
   int plastic;           /* 1: the pad yields at `strength` (elastic-perfectly plastic bed with
                             a permanent set per spring, viscoplastic; docs/pad-strength.md) */
   double yield_time;     /* relaxation time of the pad's yielding [s]; <= 0: T_v / 20 */
+  /* pad.compliance (docs/compliance.md): the column's toe and the foundation as
+   * elastic half-planes (plane strain, Flamant) in series with the pad */
+  double compliance_modulus; /* E of the column's toe [F/L^2]; 0: no compliance */
+  double compliance_poisson; /* its Poisson ratio (default 0.2) */
+  double foundation_modulus; /* the foundation's E [F/L^2]; 0: compliance_modulus */
+  double foundation_poisson; /* < 0: compliance_poisson */
+  double foundation_depth;   /* the foundation half-plane's reference depth R [L] (required);
+                                the toe's is the column's width */
 } wr_pad_def;
 wr_pad_def wr_default_pad_def(void);
 

@@ -1,0 +1,123 @@
+#!/usr/bin/env python3
+"""ctest test_compliance: the toe's and the foundation's compliance
+(pad.compliance, docs/compliance.md) against answers made apart from the C code.
+
+1. `winkrock pushover` of the bundled compliant System 1 case (10.85 kip) held to
+   scripts/compliance_study.py, a separate implementation (numpy: its own cells,
+   2-3x finer, an active-set solve of f = k max(0, pen - C f), small-angle
+   geometry, the strand's length from its anchors) at the same rotations: the
+   strand force and r_PT, the neutral axis the bottom LEDs read (with the toe's
+   field at the LEDs), the contact length.
+2. The limit of a stiff toe and foundation (modulus x 1e6): the pushover is the
+   bed's own (the case without compliance) to 1e-5 in r_PT.
+3. Energy conservation with dissipation off: the free System 1 case, pad and
+   body undamped, no friction loss, rtol 1e-8: the run's balance column (work
+   of every force against the stored and kinetic energies, the half-planes'
+   1/2 Fe.g included) stays below 2e-4 of the released energy.
+"""
+import csv
+import os
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+import numpy as np  # noqa: E402
+import yaml  # noqa: E402
+
+import compliance_study as cs  # noqa: E402
+from fe_plot import read  # noqa: E402
+
+CLI = os.environ.get("WR_CLI", os.path.join(ROOT, "build", "winkrock"))
+failures = []
+
+
+def check(cond, what):
+    print(("ok   " if cond else "FAIL ") + what)
+    if not cond:
+        failures.append(what)
+
+
+def pushover(case, out, extra=()):
+    subprocess.run([CLI, "pushover", case, "--max", "0.03", "--steps", "60", "--out", out, *extra],
+                   check=True, stdout=subprocess.DEVNULL, cwd=ROOT)
+    return read(os.path.join(out, "pushover.csv"))
+
+
+def main():
+    tmp = tempfile.mkdtemp(prefix="wr-compliance-")
+    name = "system1_cr_10p85kip_3pct_compliant"
+    case = os.path.join(ROOT, "cases", name + ".yaml")
+    w = pushover(case, os.path.join(tmp, "po"))
+    bs = cs.Base(name, True)
+    bs.set_rest()
+    worst = dict(T=0.0, rpt=0.0, na=0.0, cl=0.0)
+    for d in (0.0025, 0.005, 0.01, 0.02, 0.03):
+        i = int(np.argmin(np.abs(w["drift"] - d)))
+        th = float(w["theta"][i])
+        y0, f, T = bs.state(th)
+        r = bs.row(th)
+        rpt = (bs.tendon(y0, th)[0] - bs.rest["L"]) / (bs.b * th)
+        worst["T"] = max(worst["T"], abs(w["tendon_force"][i] - T) / T)
+        worst["rpt"] = max(worst["rpt"], abs(w["r_pt"][i] - rpt))
+        worst["na"] = max(worst["na"], abs(bs.b + w["na_led"][i] - r["na_from_corner"]))
+        worst["cl"] = max(worst["cl"], abs(w["contact_length"][i] - r["contact"]) / r["contact"])
+        print("     drift %.4f: r_PT %.4f / %.4f, LED NA %.4f / %.4f in, contact %.4f / %.4f in"
+              % (d, w["r_pt"][i], rpt, bs.b + w["na_led"][i], r["na_from_corner"], w["contact_length"][i],
+                 r["contact"]))
+    # tolerances: the two discretisations (N = 64 power-spaced cells against
+    # ~250 graded ones) and the study's small angles; measured 3.6e-4 in r_PT,
+    # 0.003 in in the LED neutral axis, 6% in the contact (a cell of the 64 is
+    # 0.02-0.3 in wide where the contact ends)
+    check(worst["T"] < 2e-4, "strand force within 2e-4 of the independent study (%.2e)" % worst["T"])
+    check(worst["rpt"] < 2e-3, "r_PT within 2e-3 of the independent study (%.2e)" % worst["rpt"])
+    check(worst["na"] < 0.02, "LED neutral axis within 0.02 in of the independent study (%.3f in)" % worst["na"])
+    check(worst["cl"] < 0.12, "contact length within 12%% of the independent study (%.3f)" % worst["cl"])
+    # and the effect itself is there: at 0.25% the compliance takes r_PT
+    # 0.05 below the bed's (the study: 0.938 -> 0.879, docs/compliance.md)
+    bed = pushover(os.path.join(ROOT, "cases", "system1_cr_10p85kip_3pct.yaml"), os.path.join(tmp, "bed"))
+    i = int(np.argmin(np.abs(w["drift"] - 0.0025)))
+    check(bed["r_pt"][i] - w["r_pt"][i] > 0.04,
+          "r_PT at 0.25%%: compliance %.4f below the bed's %.4f by > 0.04" % (w["r_pt"][i], bed["r_pt"][i]))
+
+    # 2. the stiff limit
+    with open(case) as f:
+        c = yaml.safe_load(f)
+    c["pad"]["compliance"]["modulus"] = 3825e6
+    stiff = os.path.join(tmp, "stiff.yaml")
+    with open(stiff, "w") as f:
+        yaml.safe_dump(c, f)
+    s = pushover(stiff, os.path.join(tmp, "stiff"))
+    dr = float(np.max(np.abs(s["r_pt"][1:] - bed["r_pt"][1:])))
+    check(dr < 1e-5, "modulus x 1e6: r_PT is the bed's to 1e-5 (%.1e)" % dr)
+
+    # 3. energy with dissipation off
+    with open(os.path.join(ROOT, "cases", "system1_free_3pct_compliant.yaml")) as f:
+        c = yaml.safe_load(f)
+    c["pad"]["damping_ratio"] = 0.0
+    c["pad"]["tangential_damping_ratio"] = 0.0
+    c["pad"]["friction"] = 100.0
+    c["body"]["rayleigh_alpha"] = 0.0
+    c["solver"].update(rtol=1e-8, duration=0.5)
+    free = os.path.join(tmp, "free.yaml")
+    with open(free, "w") as f:
+        yaml.safe_dump(c, f)
+    p = subprocess.run([CLI, "run", free, "--quiet", "--out", os.path.join(tmp, "run")], cwd=ROOT)
+    check(p.returncode == 0, "undamped compliant run: exit 0 (%d)" % p.returncode)
+    with open(os.path.join(tmp, "run", "winkler_series.csv")) as f:
+        rows = list(csv.reader(f))
+    hdr = [h.split(" [")[0] for h in rows[0]]
+    bal = np.array([float(r[hdr.index("balance_error")]) for r in rows[1:]])
+    e0 = float(rows[1][hdr.index("E_total")])  # the released energy: the total at t = 0 over the rest
+    rel = float(np.max(np.abs(bal))) / e0
+    check(rel < 2e-4, "undamped: energy balance within 2e-4 of the released energy (%.1e)" % rel)
+    if failures:
+        print("test_compliance: %d failure(s)" % len(failures))
+        sys.exit(1)
+    print("test_compliance: all passed")
+
+
+if __name__ == "__main__":
+    main()
