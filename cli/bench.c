@@ -203,6 +203,11 @@ static int bench_case(const char *case_path, const bench_opts *o, int repeat, in
     d.pad.n_springs = ns_all[k];
     d.solver.formulation = (wr_formulation)forms[fi][0];
     d.solver.tangential = (wr_tangential_element)forms[fi][1];
+    if (nf > 1 && d.pad.compliance_modulus > 0 && d.solver.tangential == WR_TANGENTIAL_LUMPED) {
+      /* side by side: the lumped element is not available with pad.compliance */
+      printf("%6d %-16s (not with pad.compliance)\n", ns_all[k], form_label(&d));
+      continue;
+    }
     wr_result r;
     double med, t4 = NAN;
     int rc = timed_runs(&d, repeat, &r, &med);

@@ -20,12 +20,21 @@ static inline int fnd_role(const wr_model *m, long j) {
   return k;
 }
 
-static inline double max_jac_error(wr_model *m, const double *y, const double *yp, double cj,
-                            double *scale_out) {
+/* The worst column-normalised error (each entry's difference against the
+ * largest analytic entry of its column); with rows_from >= 0, the worst
+ * row-normalised error over the rows from rows_from on instead (against the
+ * largest analytic entry of the row: a block of small entries in columns
+ * that carry large ones elsewhere is checked at its own scale). */
+static inline double jac_error(wr_model *m, const double *y, const double *yp, double cj,
+                               double *scale_out, long rows_from) {
   long n = m->neq;
   double *data = calloc((size_t)m->nnz, sizeof *data);
   wr_emitter e = {.values = 1, .slot = m->slot, .data = data};
   wr_dae_jacobian(m, cj, y, yp, &e);
+  double *rowref = calloc((size_t)n, sizeof *rowref), *rowdiff = calloc((size_t)n, sizeof *rowdiff);
+  for (long j = 0; j < n; ++j)
+    for (long k = m->colptr[j]; k < m->colptr[j + 1]; ++k)
+      rowref[m->rowval[k]] = fmax(rowref[m->rowval[k]], fabs(data[k]));
   double *yv = malloc((size_t)n * sizeof *yv), *ypv = malloc((size_t)n * sizeof *ypv);
   double *rp = malloc((size_t)n * sizeof *rp), *rm = malloc((size_t)n * sizeof *rm);
   double *col = malloc((size_t)n * sizeof *col);
@@ -62,11 +71,21 @@ static inline double max_jac_error(wr_model *m, const double *y, const double *y
       scale = fmax(scale, ref);
       if (fabs(col[i]) / (ref + 1e-30) > worst && getenv("WR_DEBUG")) printf("  worst now at row %ld col %ld: diff %g ref %g\n", i, j, col[i], ref);
       worst = fmax(worst, fabs(col[i]) / (ref + 1e-30));
+      rowdiff[i] = fmax(rowdiff[i], fabs(col[i]));
     }
   }
-  free(data); free(yv); free(ypv); free(rp); free(rm); free(col);
+  if (rows_from >= 0) {
+    worst = 0;
+    for (long i = rows_from; i < n; ++i) worst = fmax(worst, rowdiff[i] / (rowref[i] + 1e-30));
+  }
+  free(data); free(yv); free(ypv); free(rp); free(rm); free(col); free(rowref); free(rowdiff);
   *scale_out = scale;
   return worst;
+}
+
+static inline double max_jac_error(wr_model *m, const double *y, const double *yp, double cj,
+                                   double *scale_out) {
+  return jac_error(m, y, yp, cj, scale_out, -1);
 }
 
 /* Perturb a static state so that every branch is exercised: moving body,

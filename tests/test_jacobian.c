@@ -173,6 +173,14 @@ int main(void) {
     snprintf(what, sizeof what, "Jacobian vs difference quotient (%s, %s, %s, %s)", kind_name[kind],
              form_name[form], integ_name[integ], law_name[law]);
     CHECK_NEAR(err_rel, 0.0, 1e-5, what);
+    if (kind) {
+      /* the sink rows at their own scale (their entries are small beside the
+       * body block's in the columns they share) */
+      err_rel = jac_error(m, y, yp, 1e3, &scale, m->fnd.goff);
+      snprintf(what, sizeof what, "Jacobian vs difference quotient, sink rows (%s, %s, %s)", form_name[form],
+               integ_name[integ], law_name[law]);
+      CHECK_NEAR(err_rel, 0.0, 1e-5, what);
+    }
     free(y); free(yp);
     wr_model_destroy(m);
   }
