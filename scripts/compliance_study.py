@@ -53,7 +53,8 @@ from fe_plot import read  # noqa: E402
 
 E_CONC, NU_CONC = 3825.0, 0.2     # thesis A.6 (as scripts/fe.py)
 FDEPTH = 24.0                     # the foundation block's depth (thesis 4.5.1; scripts/fe.py default)
-OPT = dict(h0=0.002, ratio=1.08, r_col=None, r_fdn=FDEPTH)   # cells from h0 at the corners; R of each half-plane
+OPT = dict(h0=0.002, ratio=1.08, r_col=None, r_fdn=FDEPTH,   # cells from h0 at the corners; R of each half-plane
+           e_fdn=None)                                          # the foundation's E if not the concrete's
 CASES = ["system1_free_3pct", "system1_cr_0p18kip_3pct", "system1_cr_5p5kip_3pct",
          "system1_cr_10p85kip_3pct", "system2_cr_6p8kip_3pct"]
 
@@ -115,7 +116,7 @@ class Base:
         if compliance:
             rc = OPT["r_col"] or 2 * self.b
             self.C = (flamant(self.edges, E_CONC, NU_CONC, rc, D)
-                      + flamant(self.edges, E_CONC, NU_CONC, OPT["r_fdn"], D))
+                      + flamant(self.edges, OPT["e_fdn"] or E_CONC, NU_CONC, OPT["r_fdn"], D))
             self.Cled = field_at(self.leds, self.edges, E_CONC, NU_CONC, rc, D)
         self.td = None
         for td in c.get("tendons") or []:

@@ -66,7 +66,7 @@ typedef struct wr_foundation {
   double depth;       /* the pad's depth [L]: stress = pressure per length / depth */
   int compliant;      /* pad.compliance: the column's toe and the foundation as elastic
                          half-planes in series with the pad; a sink g_i per spring
-                         (differential), after the springs' other unknowns */
+                         (algebraic), after the springs' other unknowns */
   long goff;          /* index of spring 0's sink */
   double *C;          /* n x n cell-averaged Flamant compliance [L/F], row-major (owned) */
   double *Cs;         /* n_sensors x n: the toe's surface field at each bottom sensor's x
@@ -191,9 +191,9 @@ double wr_foundation_static_all(const wr_model *m, const double *yb, double *fn,
 /* Put spring i's sink into a state (no-op without pad.compliance). */
 void wr_foundation_set_sink(const wr_model *m, int i, double g, double *y);
 /* The toe's surface displacement (up, into the column) at sensor j's x from
- * the springs' forces in a state (0 without pad.compliance or for a sensor
- * that is not at the bottom); yp may be NULL (a static state). */
-double wr_foundation_sensor_field(const wr_model *m, int j, const double *y, const double *yp);
+ * the pad's elastic forces in a state (0 without pad.compliance or for a
+ * sensor that is not at the bottom). */
+double wr_foundation_sensor_field(const wr_model *m, int j, const double *y);
 /* Length of the base in contact (a cell's loaded part; the pad's compression
  * is linear over a cell), with the compliance's sinks. */
 double wr_foundation_contact_length(const wr_model *m, const double *y);
@@ -321,7 +321,8 @@ wr_status wr_static_initial(const wr_model *m, double theta, double *y, double *
                             wr_static_solution *sol, wr_error *err);
 /* Vertical equilibrium at rotation theta (CG at xg): yg such that springs +
  * tendons + gravity balance an extra downward load.  With
- * tendons_at_prestress the tendons pull exactly F_PT (the rest pose). */
+ * tendons_at_prestress the tendons pull exactly F_PT (the rest pose).  NaN
+ * when a residual is not a number (pad.compliance's sinks did not converge). */
 double wr_static_vertical(const wr_model *m, double theta, double xg, double extra,
                           int tendons_at_prestress);
 

@@ -604,7 +604,7 @@ static int static_sinks(const wr_model *m, const double *yb, double *g) {
   for (int i = 0; i < n; ++i) g[i] = 0.0;
   double rn = INFINITY;
   for (int it = 0; it < 200; ++it) {
-    double gmax = 0;
+    double gmax = 0, amp = 0;
     for (int i = 0; i < n; ++i) {
       F[i] = force_with_set(m, i, yb, g[i], NULL, &dF[i]); /* dF = dF/dyg = dF/dg_i */
       gmax = fmax(gmax, fabs(g[i]));
@@ -612,14 +612,21 @@ static int static_sinks(const wr_model *m, const double *yb, double *g) {
     rn = 0;
     for (int kk = 0; kk < n; ++kk) {
       const double *Ck = f->C + (size_t)kk * n;
-      double acc = 0;
-      for (int j = 0; j < n; ++j) acc += Ck[j] * F[j];
+      double acc = 0, a = 0;
+      for (int j = 0; j < n; ++j) {
+        acc += Ck[j] * F[j];
+        a += fabs(Ck[j] * dF[j]);
+      }
       r[kk] = g[kk] - acc;
       rn = fmax(rn, fabs(r[kk]));
+      amp = fmax(amp, a);
     }
     /* the penetration -(yg + ry) - g_i is a difference of lengths of the
-     * body's size: its roundoff, not the sink's, sets the floor */
-    if (rn <= 1e-15 * sqrt((double)n) * (fabs(yb[Y_YG]) + 2 * m->def.body.half_width + gmax)) {
+     * body's size: its roundoff, amplified by the coupling (the row sums of
+     * |C dF|: ~7 for concrete under the 1 in grout pad, ~270 for a 100 ksi
+     * foundation), not the sink's, sets the floor */
+    double floor_r = 1e-15 * sqrt((double)n) * (fabs(yb[Y_YG]) + 2 * m->def.body.half_width + gmax) * (1 + amp);
+    if (rn <= floor_r) {
       ok = 1;
       break;
     }
@@ -628,8 +635,10 @@ static int static_sinks(const wr_model *m, const double *yb, double *g) {
     if (SUNDlsMat_denseGETRF(J, n, n, piv) != 0) goto done;
     for (int kk = 0; kk < n; ++kk) r[kk] = -r[kk];
     SUNDlsMat_denseGETRS(J, n, piv, r); /* r: the Newton step */
+    /* backtracking with a sufficient decrease of max|r| (Armijo) */
     double lam = 1.0;
-    for (int ls = 0; ls < 40; ++ls, lam *= 0.5) {
+    int accepted = 0;
+    for (int ls = 0; ls < 40 && !accepted; ++ls, lam *= 0.5) {
       double tn = 0;
       for (int i = 0; i < n; ++i) gt[i] = g[i] + lam * r[i];
       for (int i = 0; i < n; ++i) F[i] = force_with_set(m, i, yb, gt[i], NULL, NULL);
@@ -639,9 +648,9 @@ static int static_sinks(const wr_model *m, const double *yb, double *g) {
         for (int j = 0; j < n; ++j) acc += Ck[j] * F[j];
         tn = fmax(tn, fabs(gt[kk] - acc));
       }
-      if (tn < rn) break;
+      accepted = tn <= (1.0 - 1e-4 * lam) * rn;
     }
-    if (!(lam > 0x1p-39)) { /* no descent left: converged to roundoff, or failed */
+    if (!accepted) { /* no sufficient decrease: at the roundoff floor, or failed */
       ok = rn <= 1e-10 * (gmax + f->d_static);
       break;
     }
@@ -699,9 +708,8 @@ typedef struct normal_eval {
 } normal_eval;
 
 static void normal_at(const wr_foundation *f, const kin *k, int i, const double *y,
-                      const double *yp, wr_basepoint bp, int want_jac, normal_eval *o) {
+                      wr_basepoint bp, int want_jac, normal_eval *o) {
   double om = y[Y_OM], pset = set_of(f, i, y) + sink_of(f, i, y);
-  (void)yp;
   if (f->cell) {
     cell_sums c;
     cell_integrate(f, k, i, y, pset, want_jac, &c);
@@ -791,16 +799,14 @@ void wr_foundation_residual(const wr_model *m, const double *y, const double *yp
   double om = y[Y_OM], vx = y[Y_VX];
   double sfn = 0, sft = 0, mom = 0, s1 = 0;
   int per_spring_t = f->tangential && !f->lumped;
-  double *fall = f->compliant ? malloc((size_t)f->n * sizeof *fall) : NULL;
-  if (f->compliant && !fall) { /* no memory: a residual that IDA cannot converge, not a wrong one */
-    for (int i = 0; i < f->n; ++i) res[g_index(f, i)] = NAN;
-    return;
-  }
+  /* the compliance's elastic forces (on the stack: at most 1024 springs with it, model.c) */
+  double fbuf[f->compliant ? f->n : 1];
+  double *fall = f->compliant ? fbuf : NULL;
   for (int i = 0; i < f->n; ++i) {
     long r = f->off + (long)f->per * i;
     wr_basepoint bp = kin_point(&k, f->s[i]);
     normal_eval ne;
-    normal_at(f, &k, i, y, yp, bp, 0, &ne);
+    normal_at(f, &k, i, y, bp, 0, &ne);
     double fn = f->condensed ? ne.F : y[r];
     if (fall) fall[i] = ne.Fe;
     if (!f->condensed) res[r] = fn - ne.F;
@@ -846,7 +852,6 @@ void wr_foundation_residual(const wr_model *m, const double *y, const double *yp
       for (int j = 0; j < f->n; ++j) acc += Ck[j] * fall[j];
       res[g_index(f, kk)] = y[g_index(f, kk)] - acc;
     }
-    free(fall);
   }
 }
 
@@ -880,7 +885,7 @@ static void condensed_tangential_jac(wr_emitter *e, double cj, const tpar *p, do
     wr_emit(e, Y_OM, pcol, bp.ry * t.d_fn * G[0]);
     wr_emit(e, re, pcol, -a * G[0]);
   }
-  if (gcol >= 0) { /* the compliance's sink moves F as yg, its rate as vy: gval = G_yg + cj G_vy */
+  if (gcol >= 0) { /* the compliance's sink moves F as yg does: gval = G_yg */
     wr_emit(e, Y_VX, gcol, -t.d_fn * gval);
     wr_emit(e, Y_OM, gcol, bp.ry * t.d_fn * gval);
     wr_emit(e, re, gcol, -a * gval);
@@ -944,21 +949,20 @@ double wr_foundation_lumped_point(const wr_model *m, const double *y) {
 void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const double *yp,
                             wr_emitter *e) {
   const wr_foundation *f = &m->fnd;
+  (void)yp;
   kin k = kin_of(m, y);
   double om = y[Y_OM], vx = y[Y_VX];
   int per_spring_t = f->tangential && !f->lumped;
   double sfn = 0, sG[4] = {0, 0, 0, 0}, s1 = 0, sSG[4] = {0, 0, 0, 0};
-  /* the compliance: each spring's G (body columns) and its sink's entry G_yg + cj G_vy */
-  double *Gall = f->compliant ? malloc((size_t)f->n * 2 * sizeof *Gall) : NULL;
-  if (f->compliant && !Gall) {
-    e->oom = 1;
-    return;
-  }
+  /* the compliance: each spring's FeG (the elastic force's -dFe/d(yg, th)), on
+   * the stack (at most 1024 springs with it, model.c) */
+  double gbuf[f->compliant ? 2 * f->n : 1];
+  double *Gall = f->compliant ? gbuf : NULL;
   for (int i = 0; i < f->n; ++i) {
     long r = f->off + (long)f->per * i;
     wr_basepoint bp = kin_point(&k, f->s[i]);
     normal_eval ne;
-    normal_at(f, &k, i, y, yp, bp, 1, &ne);
+    normal_at(f, &k, i, y, bp, 1, &ne);
     double fn = f->condensed ? ne.F : y[r];
     double th_entry = bp.ry * fn;
     /* a plastic pad: the set p_i enters F and Q exactly as yg does (d - p_i =
@@ -1061,7 +1065,6 @@ void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const
       wr_emit(e, rk, Y_YG, acc[0]);
       wr_emit(e, rk, Y_TH, acc[1]);
     }
-    free(Gall);
   }
 }
 
@@ -1151,7 +1154,7 @@ void wr_foundation_energy_eval(const wr_model *m, const double *y, const double 
   out->cop = out->fv > 0 ? fs / out->fv : NAN;
 }
 
-double wr_foundation_sensor_field(const wr_model *m, int j, const double *y, const double *yp) {
+double wr_foundation_sensor_field(const wr_model *m, int j, const double *y) {
   const wr_foundation *f = &m->fnd;
   if (!f->compliant || !m->def.sensors[j].bottom) return 0.0;
   kin k = kin_of(m, y);
@@ -1159,7 +1162,7 @@ double wr_foundation_sensor_field(const wr_model *m, int j, const double *y, con
   double w = 0;
   for (int i = 0; i < f->n; ++i) {
     normal_eval ne;
-    normal_at(f, &k, i, y, yp, kin_point(&k, f->s[i]), 0, &ne);
+    normal_at(f, &k, i, y, kin_point(&k, f->s[i]), 0, &ne);
     w += Cs[i] * ne.Fe; /* the toe carries the pad's elastic force */
   }
   return w;

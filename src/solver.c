@@ -346,7 +346,7 @@ static void fill_row(const wr_model *m, const rest_state *rest, double t, const 
       if (!s->bottom) continue;
       wr_basepoint p = wr_body_point(m, s->x, s->y, th);
       lx[nl] = s->x;
-      ld[nl++] = y[Y_YG] + p.ry - (rest->yg + s->y - b->cg_y) + wr_foundation_sensor_field(m, i, y, yp) -
+      ld[nl++] = y[Y_YG] + p.ry - (rest->yg + s->y - b->cg_y) + wr_foundation_sensor_field(m, i, y) -
                  rest->field[i];
     }
     if (nl < 2) {
@@ -436,11 +436,13 @@ static void fill_row(const wr_model *m, const rest_state *rest, double t, const 
     double us = wr_flex_deflection(m, y, s->y), ua = wr_flex_axial_displacement(m, y, s->y);
     row[C_NFIXED + 2 * i] = y[Y_XG] + p.rx + us * cos(th) - ua * sin(th) - (rest->xg + s->x - b->cg_x);
     row[C_NFIXED + 2 * i + 1] = y[Y_YG] + p.ry + us * sin(th) + ua * cos(th) - (rest->yg + s->y - b->cg_y) +
-                                wr_foundation_sensor_field(m, i, y, yp) - rest->field[i];
+                                wr_foundation_sensor_field(m, i, y) - rest->field[i];
   }
 }
 
-/* the upright rest state on the springs: reference for displacements and energies */
+/* the upright rest state on the springs: reference for displacements and
+ * energies; -1: out of memory, -2: pad.compliance's sinks did not converge */
+#define REST_FAILED "the upright rest's sinks of the toe and the foundation did not converge"
 static int compute_rest(const wr_model *m, rest_state *rest) {
   double *yr = calloc((size_t)m->neq, sizeof *yr);
   if (!yr) return -1;
@@ -449,10 +451,12 @@ static int compute_rest(const wr_model *m, rest_state *rest) {
   wr_foundation_energy fr;
   if (m->fnd.compliant) {
     double *fg = malloc((size_t)m->fnd.n * 2 * sizeof *fg);
-    if (!fg || !isfinite(wr_foundation_static_all(m, yr, fg, NULL, fg + m->fnd.n))) {
+    int conv = fg && isfinite(wr_foundation_static_all(m, yr, fg, NULL, fg + m->fnd.n));
+    if (!conv) {
+      int rc = fg ? -2 : -1;
       free(fg);
       free(yr);
-      return -1;
+      return rc;
     }
     for (int i = 0; i < m->fnd.n; ++i) {
       wr_foundation_set_static(m, i, fg[i], 0.0, 0.0, yr);
@@ -471,7 +475,7 @@ static int compute_rest(const wr_model *m, rest_state *rest) {
   wr_foundation_energy_eval(m, yr, zp, &fr);
   *rest = (rest_state){yr[Y_XG], yr[Y_YG], wr_body_gravity(m, yr), fr.spring_n, {0}};
   for (int i = 0; i < m->def.n_sensors && i < WR_MAX_SENSORS; ++i)
-    rest->field[i] = wr_foundation_sensor_field(m, i, yr, NULL);
+    rest->field[i] = wr_foundation_sensor_field(m, i, yr);
   free(zp);
   free(yr);
   return 0;
@@ -565,8 +569,10 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
 
   /* upright rest on the springs: reference for displacements and energies */
   rest_state rest;
-  if (compute_rest(m, &rest) != 0) {
-    st = wr_error_set(err, WR_ERR_NOMEM, "", 0.0, "out of memory");
+  int rrc = compute_rest(m, &rest);
+  if (rrc != 0) {
+    st = rrc == -2 ? wr_error_set(err, WR_ERR_STATIC, "pad.compliance", 0.0, "%s", REST_FAILED)
+                   : wr_error_set(err, WR_ERR_NOMEM, "", 0.0, "out of memory");
     goto cleanup;
   }
   if (y[Y_TH] >= m->theta_over_pos || y[Y_TH] <= -m->theta_over_neg) {
@@ -769,8 +775,10 @@ wr_status wr_model_pushover(const wr_model *m, const double *drifts, int n, wr_t
   wr_status st = WR_OK;
   setup_columns(m, &series);
   double *row = calloc((size_t)series.ncols, sizeof *row);
-  if (!y || !yp || !row || compute_rest(m, &rest) != 0) {
-    st = wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
+  int rrc = (!y || !yp || !row) ? -1 : compute_rest(m, &rest);
+  if (rrc != 0) {
+    st = rrc == -2 ? wr_error_set(err, WR_ERR_STATIC, "pad.compliance", NAN, "%s", REST_FAILED)
+                   : wr_error_set(err, WR_ERR_NOMEM, "", NAN, "out of memory");
     goto cleanup;
   }
   double q0[NQ] = {0};

@@ -47,17 +47,22 @@ double wr_static_vertical(const wr_model *m, double theta, double xg, double ext
   }
   /* bracket: above qmax no spring touches (net force < 0); below, expand */
   double hi = qmax, step = (fabs(m->def.body.mass * m->gy) + fabs(extra)) / f->k_total + 1e-12;
-  double lo = qmin - step;
-  for (int it = 0; it < 200 && vertical_residual(m, theta, xg, lo, extra, tendons_at_prestress) < 0;
+  double lo = qmin - step, v;
+  int bad = 0; /* a residual that is not a number (the compliance's sinks did not converge) */
+  for (int it = 0; it < 200 && (v = vertical_residual(m, theta, xg, lo, extra, tendons_at_prestress)) < 0;
        ++it) {
     step *= 2;
     lo = qmin - step;
   }
-  for (int it = 0; it < 200 && hi - lo > 1e-15 * (fabs(hi) + fabs(lo) + 1e-300); ++it) {
+  bad |= isnan(v);
+  for (int it = 0; it < 200 && !bad && hi - lo > 1e-15 * (fabs(hi) + fabs(lo) + 1e-300); ++it) {
     double mid = 0.5 * (lo + hi);
-    if (vertical_residual(m, theta, xg, mid, extra, tendons_at_prestress) > 0) lo = mid;
+    v = vertical_residual(m, theta, xg, mid, extra, tendons_at_prestress);
+    bad |= isnan(v);
+    if (v > 0) lo = mid;
     else hi = mid;
   }
+  if (bad) return NAN;
   double yg = 0.5 * (lo + hi);
   if (f->compliant) {
     /* coupled springs: the bisection's 1e-15 stands (no per-spring polish) */
@@ -149,6 +154,10 @@ wr_status wr_static_initial(const wr_model *m, double theta, double *y, double *
   y[Y_XG] = -wr_body_point(m, 0.0, 0.0, theta).rx; /* base centre at x = 0 */
   y[Y_YG] = wr_static_vertical(m, theta, y[Y_XG], 0.0, 0);
   (void)W;
+  if (!isfinite(y[Y_YG]))
+    return wr_error_set(err, WR_ERR_STATIC, "pad.compliance", theta,
+                        "the static state at theta = %g rad could not be solved (the sinks of the toe and "
+                        "the foundation did not converge)", theta);
   double tfx, tfy, tmom;
   wr_tendons_static_load(m, y[Y_XG], y[Y_YG], theta, &tfx, &tfy, &tmom);
   for (int j = 0; j < m->tdn.n; ++j) {
@@ -266,6 +275,12 @@ wr_status wr_model_static_tilt(const wr_model *m, double theta, double extra_loa
   y[Y_TH] = theta;
   y[Y_XG] = -wr_body_point(m, 0.0, 0.0, theta).rx; /* base centre held at x = 0 */
   y[Y_YG] = wr_static_vertical(m, theta, y[Y_XG], extra_load, 0);
+  if (!isfinite(y[Y_YG])) {
+    free(y);
+    return wr_error_set(err, WR_ERR_STATIC, "pad.compliance", theta,
+                        "the static tilt at theta = %g rad could not be solved (the sinks of the toe and "
+                        "the foundation did not converge)", theta);
+  }
   out->tendon_force = 0;
   out->tendon_elongation = NAN;
   for (int j = 0; j < m->tdn.n; ++j) {

@@ -14,6 +14,11 @@
    body undamped, no friction loss, rtol 1e-8: the run's balance column (work
    of every force against the stored and kinetic energies, the half-planes'
    1/2 Fe.g included) stays below 2e-4 of the released energy.
+4. The study's cell-averaged Flamant kernel against numerical quadrature of
+   ln(R/|x - s|) over two cells (scipy's dblquad), so that the chain C code ->
+   study -> quadrature ends at the formula.
+5. A soft foundation (100 ksi) in the pushover: the static solve converges and
+   r_PT is the study's (the sinks then dominate the pad; N = 256).
 """
 import csv
 import os
@@ -24,11 +29,15 @@ import tempfile
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-import numpy as np  # noqa: E402
-import yaml  # noqa: E402
+try:
+    import numpy as np  # noqa: E402
+    import yaml  # noqa: E402
+    from scipy.integrate import dblquad  # noqa: E402
 
-import compliance_study as cs  # noqa: E402
-from fe_plot import read  # noqa: E402
+    import compliance_study as cs  # noqa: E402
+    from fe_plot import read  # noqa: E402
+except ImportError as e:  # CI installs them (scripts/setup.sh): a missing one is a broken setup
+    sys.exit("test_compliance: FAIL: %s (needs numpy, scipy and yaml in /usr/bin/python3)" % e)
 
 CLI = os.environ.get("WR_CLI", os.path.join(ROOT, "build", "winkrock"))
 failures = []
@@ -40,10 +49,20 @@ def check(cond, what):
         failures.append(what)
 
 
-def pushover(case, out, extra=()):
-    subprocess.run([CLI, "pushover", case, "--max", "0.03", "--steps", "60", "--out", out, *extra],
+def pushover(case, out, extra=(), steps=60):
+    subprocess.run([CLI, "pushover", case, "--max", "0.03", "--steps", str(steps), "--out", out, *extra],
                    check=True, stdout=subprocess.DEVNULL, cwd=ROOT)
     return read(os.path.join(out, "pushover.csv"))
+
+
+def variant(src, path, edit):
+    """The case file src edited by edit(dict), written to path."""
+    with open(src) as f:
+        c = yaml.safe_load(f)
+    edit(c)
+    with open(path, "w") as f:
+        yaml.safe_dump(c, f)
+    return path
 
 
 def main():
@@ -82,28 +101,37 @@ def main():
     check(bed["r_pt"][i] - w["r_pt"][i] > 0.04,
           "r_PT at 0.25%%: compliance %.4f below the bed's %.4f by > 0.04" % (w["r_pt"][i], bed["r_pt"][i]))
 
+    # 5. a soft foundation: the static sinks converge, r_PT as the study's
+    soft = variant(case, os.path.join(tmp, "soft.yaml"),
+                   lambda c: c["pad"]["compliance"].update(foundation_modulus=100.0))
+    # (N = 256: the contact, 1-1.7 in long at 0.5%, ends where the power
+    # spacing's cells are wide; at N = 64 r_PT is 0.009 off, at 256 0.0014)
+    ws = pushover(soft, os.path.join(tmp, "soft"), ("--springs", "256"), steps=6)
+    cs.OPT["e_fdn"] = 100.0
+    bsoft = cs.Base(name, True)
+    bsoft.set_rest()
+    cs.OPT["e_fdn"] = None
+    worst_soft = 0.0
+    for d in (0.005, 0.03):
+        i = int(np.argmin(np.abs(ws["drift"] - d)))
+        th = float(ws["theta"][i])
+        y0, _, _ = bsoft.state(th)
+        worst_soft = max(worst_soft, abs(ws["r_pt"][i] - (bsoft.tendon(y0, th)[0] - bsoft.rest["L"]) / (bsoft.b * th)))
+    check(worst_soft < 3e-3, "foundation 100 ksi, N = 256: r_PT within 3e-3 of the study (%.1e)" % worst_soft)
+
     # 2. the stiff limit
-    with open(case) as f:
-        c = yaml.safe_load(f)
-    c["pad"]["compliance"]["modulus"] = 3825e6
-    stiff = os.path.join(tmp, "stiff.yaml")
-    with open(stiff, "w") as f:
-        yaml.safe_dump(c, f)
+    stiff = variant(case, os.path.join(tmp, "stiff.yaml"), lambda c: c["pad"]["compliance"].update(modulus=3825e6))
     s = pushover(stiff, os.path.join(tmp, "stiff"))
     dr = float(np.max(np.abs(s["r_pt"][1:] - bed["r_pt"][1:])))
     check(dr < 1e-5, "modulus x 1e6: r_PT is the bed's to 1e-5 (%.1e)" % dr)
 
     # 3. energy with dissipation off
-    with open(os.path.join(ROOT, "cases", "system1_free_3pct_compliant.yaml")) as f:
-        c = yaml.safe_load(f)
-    c["pad"]["damping_ratio"] = 0.0
-    c["pad"]["tangential_damping_ratio"] = 0.0
-    c["pad"]["friction"] = 100.0
-    c["body"]["rayleigh_alpha"] = 0.0
-    c["solver"].update(rtol=1e-8, duration=0.5)
-    free = os.path.join(tmp, "free.yaml")
-    with open(free, "w") as f:
-        yaml.safe_dump(c, f)
+    def undamped(c):
+        c["pad"].update(damping_ratio=0.0, tangential_damping_ratio=0.0, friction=100.0)
+        c["body"]["rayleigh_alpha"] = 0.0
+        c["solver"].update(rtol=1e-8, duration=0.5)
+    free = variant(os.path.join(ROOT, "cases", "system1_free_3pct_compliant.yaml"), os.path.join(tmp, "free.yaml"),
+                   undamped)
     p = subprocess.run([CLI, "run", free, "--quiet", "--out", os.path.join(tmp, "run")], cwd=ROOT)
     check(p.returncode == 0, "undamped compliant run: exit 0 (%d)" % p.returncode)
     with open(os.path.join(tmp, "run", "winkler_series.csv")) as f:
@@ -113,6 +141,16 @@ def main():
     e0 = float(rows[1][hdr.index("E_total")])  # the released energy: the total at t = 0 over the rest
     rel = float(np.max(np.abs(bal))) / e0
     check(rel < 2e-4, "undamped: energy balance within 2e-4 of the released energy (%.1e)" % rel)
+    # 4. the kernel against quadrature (cells [0, 0.3] and [0.3, 1.0], [0.3, 1.0] and [2, 2.5]; R = 10)
+    e = np.array([0.0, 0.3, 1.0, 2.0, 2.5])
+    C = cs.flamant(e, 1.0, 0.0, 10.0, 1.0)
+    worst_k = 0.0
+    for i, j in ((0, 0), (0, 1), (1, 1), (1, 3)):
+        a, b, c0, d = e[i], e[i + 1], e[j], e[j + 1]
+        v, _ = dblquad(lambda s_, x: np.log(10.0 / abs(x - s_)) if x != s_ else 0.0, a, b, lambda x: c0,
+                       lambda x: d, epsabs=1e-11)
+        worst_k = max(worst_k, abs(C[i, j] - 2 / np.pi * v / ((b - a) * (d - c0))) / abs(C[i, j]))
+    check(worst_k < 1e-7, "Flamant cell kernel = quadrature of ln(R/|x - s|) to 1e-7 (%.1e)" % worst_k)
     if failures:
         print("test_compliance: %d failure(s)" % len(failures))
         sys.exit(1)

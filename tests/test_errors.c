@@ -498,22 +498,34 @@ int main(void) {
     snprintf(t, sizeof t, "%s  formulation: condensed\n  tangential: lumped\n",
              edit_case("  thickness: 1\n", 0, "  strength: 6\n  plastic: true\n"));
     expect_case_error(t, "pad.plastic", "a plastic pad with the lumped tangential element");
-    /* the toe's and the foundation's compliance (docs/compliance.md) */
-    expect_case_error(edit_case("  thickness: 1\n", 0, "  compliance: {modulus: 3825}\n"), "pad.compliance.foundation_depth",
-                      "compliance without the foundation's depth");
-    expect_case_error(edit_case("  thickness: 1\n", 0, "  compliance: {modulus: -3825, foundation_depth: 24}\n"),
-                      "pad.compliance.modulus", "a negative toe modulus");
-    expect_case_error(edit_case("  thickness: 1\n", 0, "  compliance: {modulus: 3825, foundation_depth: 24, poisson: 0.5}\n"),
-                      "pad.compliance.poisson", "Poisson 0.5");
-    expect_case_error(edit_case("  thickness: 1\n", 0, "  compliance: {modulus: 3825, foundation_depth: 1}\n"),
-                      "pad.compliance.foundation_depth", "a foundation depth below b/2 (not positive definite)");
-    expect_case_error(edit_case("  thickness: 1\n", 0, "  compliance: {modulus: 3825, foundation_depth: 24, depht: 3}\n"),
-                      "pad.compliance", "a misspelt compliance key");
-    expect_case_error(edit_case("  thickness: 1\n", 0, "  compliance: 3825\n"), "pad.compliance",
-                      "compliance not a mapping");
-    expect_case_error(edit_case("  thickness: 1\n", 0,
-                                "  strength: 6\n  plastic: true\n  compliance: {modulus: 3825, foundation_depth: 24}\n"),
-                      "pad.compliance", "compliance with a plastic pad (not yet)");
+    /* the toe's and the foundation's compliance (docs/compliance.md): each
+     * line put into the pad section */
+    static const char *const comp_bad[][3] = {
+        {"  compliance: {modulus: 3825}\n", "pad.compliance.foundation_depth", "compliance without the foundation's depth"},
+        {"  compliance: {modulus: -3825, foundation_depth: 24}\n", "pad.compliance.modulus", "a negative toe modulus"},
+        {"  compliance: {modulus: 3825, foundation_depth: 24, poisson: 0.5}\n", "pad.compliance.poisson", "Poisson 0.5"},
+        {"  compliance: {modulus: 3825, foundation_depth: 1}\n", "pad.compliance.foundation_depth",
+         "a foundation depth below b/2 (not positive definite)"},
+        {"  compliance: {modulus: 3825, foundation_depth: 24, depht: 3}\n", "pad.compliance", "a misspelt compliance key"},
+        {"  compliance: 3825\n", "pad.compliance", "compliance not a mapping"},
+        {"  strength: 6\n  plastic: true\n  compliance: {modulus: 3825, foundation_depth: 24}\n", "pad.compliance",
+         "compliance with a plastic pad (not yet)"},
+        {"  integration: point\n  compliance: {modulus: 3825, foundation_depth: 24}\n", "pad.integration",
+         "compliance with point springs"},
+        {"  compliance: {modulus: 3825, foundation_depth: 24, foundation_poisson: 0.7}\n",
+         "pad.compliance.foundation_poisson", "a foundation Poisson ratio of 0.7"},
+    };
+    for (size_t k = 0; k < sizeof comp_bad / sizeof comp_bad[0]; ++k)
+      expect_case_error(edit_case("  thickness: 1\n", 0, comp_bad[k][0]), comp_bad[k][1], comp_bad[k][2]);
+    snprintf(t, sizeof t, "%sflexible: {modulus: 3825, axial_modes: 1}\n",
+             edit_case("  thickness: 1\n", 0, "  compliance: {modulus: 3825, foundation_depth: 24}\n"));
+    expect_case_error(t, "flexible.axial_modes", "compliance with the axial modes (not yet)");
+    snprintf(t, sizeof t, "%s  formulation: condensed\n  tangential: lumped\n",
+             edit_case("  thickness: 1\n", 0, "  compliance: {modulus: 3825, foundation_depth: 24}\n"));
+    expect_case_error(t, "pad.compliance", "compliance with the lumped tangential element (not yet)");
+    expect_case_error(edit_case("  springs: 16\n", strlen("  springs: 16\n"),
+                                "  springs: 2048\n  compliance: {modulus: 3825, foundation_depth: 24}\n"),
+                      "pad.springs", "compliance with 2048 springs (a dense coupling: at most 1024)");
   }
   {
     /* outputs are written whole or not at all (atomic.h): the target is

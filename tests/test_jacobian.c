@@ -114,17 +114,18 @@ int main(void) {
    * the force rows (it enters F and Q as yg does).
    * kind 1, the toe's and the foundation's compliance (pad.compliance,
    * docs/compliance.md): a sink g_i per spring coupled to all the springs'
-   * elastic forces through the dense Flamant matrix; from 1%, moving, with
-   * springs compressed and lifted and the sinks moved off their equilibrium
-   * (g != C Fe), so that every entry of the sink rows and columns is
-   * exercised. */
+   * elastic forces through the dense Flamant matrix; from 0.25%, moving
+   * slowly (no dashpot clipped), with springs compressed and lifted and the
+   * sinks moved off their equilibrium (g != C Fe), so that every entry of the
+   * sink rows and columns is exercised. */
   const char *kind_name[] = {"plastic pad", "compliance"};
   for (int kind = 0; kind <= 1; ++kind)
   for (int form = 0; form <= 1; ++form)
   for (int integ = 0; integ <= 1; ++integ)
   for (int law = 1; law <= 2; ++law) {
+    if (kind && integ == WR_INTEGRATION_POINT) continue; /* the compliance needs cells (model.c) */
     double th0 = kind ? 0.01 : 0.03;
-    wr_model_def d = system1_def(th0, kind ? 12 : 24);
+    wr_model_def d = system1_def(th0, kind ? 16 : 24);
     d.solver.formulation = form ? WR_FORMULATION_CONDENSED : WR_FORMULATION_FULL;
     d.pad.integration = (wr_pad_integration)integ;
     d.pad.law = (wr_dashpot_law)law;
@@ -144,14 +145,18 @@ int main(void) {
     char what[112];
     snprintf(what, sizeof what, "%s: static state at %g%%", kind_name[kind], 100 * th0);
     CHECK_TRUE(wr_static_initial(m, th0, y, yp, &sol, &err) == WR_OK, what);
+    /* the sinks off their equilibrium first, so that perturb_state sets the
+     * tangential deformations against the forces they give (not at a cap's kink) */
+    for (int i = 0; i < m->fnd.n && kind; ++i) y[m->fnd.goff + i] *= 1.0 + 0.02 * ((i % 3) - 1);
     perturb_state(m, y, yp);
+    if (kind) { /* slow rates (no dashpot clipped: G != 0 in every compressed spring, full or condensed) */
+      y[Y_OM] = -0.01; y[Y_VY] = 0.0015; y[Y_VX] = 0.02;
+    }
     int n1 = 0, n2 = 0;
     for (int i = 0; i < m->fnd.n; ++i) {
       double dn = -(y[Y_YG] + wr_body_point(m, m->fnd.s[i], 0.0, y[Y_TH]).ry);
       if (kind) {
-        long rg = m->fnd.goff + i;
-        y[rg] *= 1.0 + 0.05 * ((i % 3) - 1);
-        if (dn - y[rg] > 0) ++n1; /* the pad compressed */
+        if (dn - y[m->fnd.goff + i] > 0) ++n1; /* the pad compressed */
         else ++n2;
         continue;
       }
