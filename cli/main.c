@@ -368,6 +368,15 @@ static void print_props(const wr_case *c) {
          d->pad.damping_ratio, d->pad.friction, d->pad.inclination);
   printf("        vertical pad mode T_v = %.4g ms, static penetration %.3g %s, uplift at %.3g rad\n",
          2000 * M_PI / wv, W / (kw * B), u->length, 2 * W / (kw * B * B));
+  if (d->pad.compliance_modulus > 0) {
+    const wr_pad_def *pd = &d->pad;
+    double ef = pd->foundation_modulus > 0 ? pd->foundation_modulus : pd->compliance_modulus;
+    double nf = pd->foundation_poisson >= 0 ? pd->foundation_poisson : pd->compliance_poisson;
+    printf("        compliance: toe E = %.5g %s (nu %.3g, R = %.4g %s), foundation E = %.5g %s (nu %.3g, R = %.4g "
+           "%s); the line above is the pad's alone (docs/compliance.md)\n",
+           pd->compliance_modulus, u->stress, pd->compliance_poisson, B, u->length, ef, u->stress, nf,
+           pd->foundation_depth, u->length);
+  }
 }
 
 /* the peak contact stress of the run against the pad's strength (pad.strength) */
