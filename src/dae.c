@@ -28,7 +28,7 @@ int wr_dae_residual(const wr_model *m, const double *y, const double *yp, double
     if (!isfinite(y[i]) || !isfinite(yp[i])) return 1; /* recoverable: IDA cuts the step */
   wr_body_residual(m, y, yp, res);
   for (long i = WR_NBODY; i < m->neq; ++i) res[i] = 0.0;
-  wr_foundation_residual(m, y, yp, res);
+  if (wr_foundation_residual(m, y, yp, res)) return 1;
   wr_tendons_residual(m, y, yp, res);
   wr_flex_residual(m, y, yp, res);
   wr_attached_residual(m, y, yp, res);

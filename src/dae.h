@@ -65,9 +65,11 @@ typedef struct wr_foundation {
   double tau_p;       /* the pad's yield relaxation time [s] */
   double depth;       /* the pad's depth [L]: stress = pressure per length / depth */
   int compliant;      /* pad.compliance: the column's toe and the foundation as elastic
-                         half-planes in series with the pad; a sink g_i per spring
-                         (algebraic), after the springs' other unknowns */
-  long goff;          /* index of spring 0's sink */
+                         half-planes in series with the pad; the sink g_i of each spring
+                         is solved from the body's pose inside each evaluation */
+  double *gcache;     /* the last pose's sinks, then Newton's work arrays (8 n; owned) */
+  int gvalid;         /* gcache holds sinks */
+  void *gJ, *gpiv;    /* the sinks' dense Newton matrix and pivots (SUNDIALS dense; owned) */
   double *C;          /* n x n cell-averaged Flamant compliance [L/F], row-major (owned) */
   double *Cs;         /* n_sensors x n: the toe's surface field at each bottom sensor's x
                          [L/F] (rows of zeros for the other sensors; owned) */
@@ -166,7 +168,8 @@ void wr_model_set_time(wr_model *m, double t);
 /* foundation.c */
 wr_status wr_foundation_build(wr_model *m, wr_error *err);
 void wr_foundation_free(wr_foundation *f);
-void wr_foundation_residual(const wr_model *m, const double *y, const double *yp, double *res);
+/* 1: recoverable (pad.compliance's sinks did not converge at this pose) */
+int wr_foundation_residual(const wr_model *m, const double *y, const double *yp, double *res);
 void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const double *yp,
                             wr_emitter *e);
 double wr_foundation_normal_law(const wr_foundation *f, int i, double pen, double pen_rate,
@@ -188,8 +191,6 @@ double wr_foundation_static_force(const wr_model *m, int i, const double *yb, do
  * when the sinks' Newton iteration fails. */
 double wr_foundation_static_all(const wr_model *m, const double *yb, double *fn, double *q,
                                 double *g);
-/* Put spring i's sink into a state (no-op without pad.compliance). */
-void wr_foundation_set_sink(const wr_model *m, int i, double g, double *y);
 /* The toe's surface displacement (up, into the column) at sensor j's x from
  * the pad's elastic forces in a state (0 without pad.compliance or for a
  * sensor that is not at the bottom). */

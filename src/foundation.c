@@ -224,6 +224,9 @@ void wr_foundation_free(wr_foundation *f) {
   free(f->s);
   free(f->C);
   free(f->Cs);
+  free(f->gcache);
+  if (f->gJ) SUNDlsMat_destroyMat((realtype **)f->gJ);
+  if (f->gpiv) SUNDlsMat_destroyArray((sunindextype *)f->gpiv);
   memset(f, 0, sizeof *f);
 }
 
@@ -327,11 +330,13 @@ wr_status wr_foundation_build(wr_model *m, wr_error *err) {
   f->compliant = p->compliance_modulus > 0;
   if (f->compliant) {
     int ns = m->def.n_sensors;
-    f->goff = f->off + f->nunk;
-    f->nunk += n;
     f->C = calloc((size_t)n * (size_t)n, sizeof *f->C);
     f->Cs = calloc((size_t)(ns > 0 ? ns : 1) * (size_t)n, sizeof *f->Cs);
-    if (!f->C || !f->Cs) return wr_error_set(err, WR_ERR_NOMEM, "pad.compliance", NAN, "out of memory");
+    f->gcache = calloc((size_t)n * 8, sizeof *f->gcache);
+    f->gJ = SUNDlsMat_newDenseMat(n, n);
+    f->gpiv = SUNDlsMat_newIndexArray(n);
+    if (!f->C || !f->Cs || !f->gcache || !f->gJ || !f->gpiv)
+      return wr_error_set(err, WR_ERR_NOMEM, "pad.compliance", NAN, "out of memory");
     double et = p->compliance_modulus, nt = p->compliance_poisson;
     double ef = p->foundation_modulus > 0 ? p->foundation_modulus : et;
     double nf = p->foundation_poisson >= 0 ? p->foundation_poisson : nt;
@@ -541,10 +546,25 @@ static inline long p_index(const wr_foundation *f, int i) {
 static inline double set_of(const wr_foundation *f, int i, const double *y) {
   return f->plastic ? y[p_index(f, i)] : 0.0;
 }
-/* the compliance's sink g_i of spring i (0 without) */
-static inline long g_index(const wr_foundation *f, int i) { return f->goff + i; }
-static inline double sink_of(const wr_foundation *f, int i, const double *y) {
-  return f->compliant ? y[g_index(f, i)] : 0.0;
+static int sinks_solve(const wr_model *m, const double *y, double *g, double *dg);
+
+/* Spring i's elastic force Fe (k' d+ over its cell, or k d+ at a point) with
+ * the sink gi at the pose yb (rates 0), and -dFe/dyg, -dFe/dth (NULL: not
+ * wanted) */
+static double elastic_at(const wr_foundation *f, const kin *k, int i, const double *yb, double gi,
+                         double *feg0, double *feg1) {
+  if (f->cell) {
+    cell_sums c;
+    cell_integrate(f, k, i, yb, gi, feg0 != NULL, &c);
+    if (feg0) *feg0 = c.Fed;
+    if (feg1) *feg1 = c.Fedx;
+    return c.Fe;
+  }
+  wr_basepoint bp = kin_point(k, f->s[i]);
+  double pen = -(yb[Y_YG] + bp.ry) - gi;
+  if (feg0) *feg0 = pen > 0 ? f->k[i] : 0.0;
+  if (feg1) *feg1 = pen > 0 ? f->k[i] * bp.rx : 0.0;
+  return pen > 0 ? f->k[i] * pen : 0.0;
 }
 
 /* the normal force of spring i with the set pset (body rows of y only) */
@@ -570,7 +590,13 @@ static double force_with_set(const wr_model *m, int i, const double *y, double p
 
 double wr_foundation_force(const wr_model *m, int i, const double *y, double *first_moment,
                            double *d_yg) {
-  return force_with_set(m, i, y, set_of(&m->fnd, i, y) + sink_of(&m->fnd, i, y), first_moment, d_yg);
+  const wr_foundation *f = &m->fnd;
+  double gi = 0.0;
+  if (f->compliant) { /* the sinks at this pose (the cache makes a repeated pose cheap) */
+    double gs[f->n];
+    gi = sinks_solve(m, y, gs, NULL) ? gs[i] : NAN;
+  }
+  return force_with_set(m, i, y, set_of(f, i, y) + gi, first_moment, d_yg);
 }
 
 double wr_foundation_static_force(const wr_model *m, int i, const double *yb, double *first_moment,
@@ -588,25 +614,30 @@ double wr_foundation_static_force(const wr_model *m, int i, const double *yb, do
   return v;
 }
 
-/* The sinks at a static pose: g = C F(g), F_i decreasing in g_i, by Newton
- * on r(g) = g - C F(g) with J = I + C diag(-dF_i/dg_i) (nonsingular: C is
- * positive definite, the diagonal >= 0), backtracking on |r|; SUNDIALS' dense
- * LU.  The root is the minimum of the convex 1/2 g^T C^-1 g + sum P_i(g_i)
- * (P_i' = -F_i), so it is unique. */
-static int static_sinks(const wr_model *m, const double *yb, double *g) {
+/* The sinks at the body's pose in y (its height and rotation; the rates do not
+ * enter: the half-planes carry the pad's elastic force): g = C Fe(g), Fe_i
+ * decreasing in g_i, by Newton on r(g) = g - C Fe(g) with J = I + C diag(FeG0)
+ * (nonsingular: C is positive definite, the diagonal >= 0), Armijo
+ * backtracking on max|r|; SUNDIALS' dense LU.  The root is the minimum of the
+ * convex 1/2 g^T C^-1 g + sum P_i(g_i) (P_i' = -Fe_i), so it is unique.  It
+ * starts from the last pose's sinks (cached in the model, which a run owns).
+ * With dg (2n): dg/dyg and dg/dth at the root, -J^-1 C FeG_q (the implicit
+ * function theorem).  Returns 1 when converged (to the roundoff floor of the
+ * penetration, amplified by the coupling's row sums). */
+static int sinks_solve(const wr_model *m, const double *y, double *g, double *dg) {
   const wr_foundation *f = &m->fnd;
   int n = f->n, ok = 0;
-  double *F = malloc((size_t)n * 4 * sizeof *F), *dF = F ? F + n : NULL, *r = F ? F + 2 * n : NULL,
-         *gt = F ? F + 3 * n : NULL;
-  realtype **J = SUNDlsMat_newDenseMat(n, n);
-  sunindextype *piv = SUNDlsMat_newIndexArray(n);
-  if (!F || !J || !piv) goto done;
-  for (int i = 0; i < n; ++i) g[i] = 0.0;
+  double *gc = f->gcache, *F = gc + n, *dF = gc + 2 * n, *r = gc + 3 * n, *gt = gc + 4 * n, *dFx = gc + 5 * n;
+  realtype **J = (realtype **)f->gJ;
+  sunindextype *piv = (sunindextype *)f->gpiv;
+  const double yb[WR_NBODY] = {y[Y_XG], y[Y_YG], y[Y_TH], 0.0, 0.0, 0.0}; /* the pose, no rates */
+  kin k = kin_of(m, yb);
+  for (int i = 0; i < n; ++i) g[i] = f->gvalid ? gc[i] : 0.0;
   double rn = INFINITY;
   for (int it = 0; it < 200; ++it) {
     double gmax = 0, amp = 0;
     for (int i = 0; i < n; ++i) {
-      F[i] = force_with_set(m, i, yb, g[i], NULL, &dF[i]); /* dF = dF/dyg = dF/dg_i */
+      F[i] = elastic_at(f, &k, i, yb, g[i], &dF[i], &dFx[i]); /* dF = -dFe/dg_i = FeG0 */
       gmax = fmax(gmax, fabs(g[i]));
     }
     rn = 0;
@@ -631,17 +662,16 @@ static int static_sinks(const wr_model *m, const double *yb, double *g) {
       break;
     }
     for (int j = 0; j < n; ++j)
-      for (int kk = 0; kk < n; ++kk) J[j][kk] = (kk == j) - f->C[(size_t)kk * n + j] * dF[j];
-    if (SUNDlsMat_denseGETRF(J, n, n, piv) != 0) goto done;
+      for (int kk = 0; kk < n; ++kk) J[j][kk] = (kk == j) + f->C[(size_t)kk * n + j] * dF[j];
+    if (SUNDlsMat_denseGETRF(J, n, n, piv) != 0) break;
     for (int kk = 0; kk < n; ++kk) r[kk] = -r[kk];
     SUNDlsMat_denseGETRS(J, n, piv, r); /* r: the Newton step */
-    /* backtracking with a sufficient decrease of max|r| (Armijo) */
     double lam = 1.0;
     int accepted = 0;
     for (int ls = 0; ls < 40 && !accepted; ++ls, lam *= 0.5) {
       double tn = 0;
       for (int i = 0; i < n; ++i) gt[i] = g[i] + lam * r[i];
-      for (int i = 0; i < n; ++i) F[i] = force_with_set(m, i, yb, gt[i], NULL, NULL);
+      for (int i = 0; i < n; ++i) F[i] = elastic_at(f, &k, i, yb, gt[i], NULL, NULL);
       for (int kk = 0; kk < n; ++kk) {
         const double *Ck = f->C + (size_t)kk * n;
         double acc = 0;
@@ -656,11 +686,28 @@ static int static_sinks(const wr_model *m, const double *yb, double *g) {
     }
     for (int i = 0; i < n; ++i) g[i] = gt[i];
   }
-done:
-  free(F);
-  if (J) SUNDlsMat_destroyMat(J);
-  if (piv) SUNDlsMat_destroyArray(piv);
-  return ok;
+  if (!ok) return 0;
+  for (int i = 0; i < n; ++i) gc[i] = g[i];
+  ((wr_foundation *)f)->gvalid = 1;
+  if (dg) {
+    /* J at the root, and dg/dq = -J^-1 C FeG_q for q = yg, th */
+    for (int i = 0; i < n; ++i) (void)elastic_at(f, &k, i, yb, g[i], &dF[i], &dFx[i]);
+    for (int j = 0; j < n; ++j)
+      for (int kk = 0; kk < n; ++kk) J[j][kk] = (kk == j) + f->C[(size_t)kk * n + j] * dF[j];
+    if (SUNDlsMat_denseGETRF(J, n, n, piv) != 0) return 0;
+    for (int q = 0; q < 2; ++q) {
+      const double *FeG = q ? dFx : dF;
+      double *d = dg + (size_t)q * n;
+      for (int kk = 0; kk < n; ++kk) {
+        const double *Ck = f->C + (size_t)kk * n;
+        double acc = 0;
+        for (int j = 0; j < n; ++j) acc += Ck[j] * FeG[j];
+        d[kk] = -acc;
+      }
+      SUNDlsMat_denseGETRS(J, n, piv, d);
+    }
+  }
+  return 1;
 }
 
 double wr_foundation_static_all(const wr_model *m, const double *yb, double *fn, double *q,
@@ -670,7 +717,7 @@ double wr_foundation_static_all(const wr_model *m, const double *yb, double *fn,
   double *gs = NULL;
   if (f->compliant) {
     gs = g ? g : malloc((size_t)f->n * sizeof *gs);
-    if (!gs || !static_sinks(m, yb, gs)) {
+    if (!gs || !sinks_solve(m, yb, gs, NULL)) {
       if (gs != g) free(gs);
       return NAN;
     }
@@ -688,10 +735,6 @@ double wr_foundation_static_all(const wr_model *m, const double *yb, double *fn,
   return sum;
 }
 
-void wr_foundation_set_sink(const wr_model *m, int i, double g, double *y) {
-  if (m->fnd.compliant) y[g_index(&m->fnd, i)] = g;
-}
-
 void wr_foundation_set_plastic(const wr_model *m, int i, double p, double *y) {
   if (m->fnd.plastic) y[p_index(&m->fnd, i)] = p;
 }
@@ -707,9 +750,10 @@ typedef struct normal_eval {
   double QG[4]; /* -dQ/dq (a cell's first moment about its node; 0 for a point spring) */
 } normal_eval;
 
-static void normal_at(const wr_foundation *f, const kin *k, int i, const double *y,
+/* gi: the compliance's sink of spring i (0 without) */
+static void normal_at(const wr_foundation *f, const kin *k, int i, const double *y, double gi,
                       wr_basepoint bp, int want_jac, normal_eval *o) {
-  double om = y[Y_OM], pset = set_of(f, i, y) + sink_of(f, i, y);
+  double om = y[Y_OM], pset = set_of(f, i, y) + gi;
   if (f->cell) {
     cell_sums c;
     cell_integrate(f, k, i, y, pset, want_jac, &c);
@@ -746,6 +790,19 @@ static void normal_at(const wr_foundation *f, const kin *k, int i, const double 
   o->G[2] = pr;
   o->G[3] = pr * bp.rx;
   for (int q = 0; q < 4; ++q) o->MQ[q] = o->QG[q] = 0.0;
+}
+
+/* The compliance: the sink g_i moves with the pose (dg_i/dyg = d0, dg_i/dth =
+ * d1), and enters F, Q as yg does: the totals G_q + G_yg dg_i/dq for q = yg,
+ * th (and so MQ, QG) */
+static void sink_chain(normal_eval *o, double d0, double d1) {
+  double g0 = o->G[0], m0 = o->MQ[0], q0 = o->QG[0];
+  o->G[0] += g0 * d0;
+  o->G[1] += g0 * d1;
+  o->MQ[0] += m0 * d0;
+  o->MQ[1] += m0 * d1;
+  o->QG[0] += q0 * d0;
+  o->QG[1] += q0 * d1;
 }
 
 double wr_foundation_fn(const wr_model *m, int i, const double *y) {
@@ -793,22 +850,22 @@ static double tangential_row(const tpar *p, double tau, double e, double ep, dou
   return ep - tracking(p, fn, NULL) * xd + slip_excess(p, e, fn, &pe, &pf) / tau;
 }
 
-void wr_foundation_residual(const wr_model *m, const double *y, const double *yp, double *res) {
+int wr_foundation_residual(const wr_model *m, const double *y, const double *yp, double *res) {
   const wr_foundation *f = &m->fnd;
   kin k = kin_of(m, y);
   double om = y[Y_OM], vx = y[Y_VX];
   double sfn = 0, sft = 0, mom = 0, s1 = 0;
   int per_spring_t = f->tangential && !f->lumped;
-  /* the compliance's elastic forces (on the stack: at most 1024 springs with it, model.c) */
-  double fbuf[f->compliant ? f->n : 1];
-  double *fall = f->compliant ? fbuf : NULL;
+  /* the compliance's sinks at this pose (on the stack: at most 1024 springs with it, model.c) */
+  double gbuf[f->compliant ? f->n : 1];
+  const double *gs = f->compliant ? gbuf : NULL;
+  if (gs && !sinks_solve(m, y, gbuf, NULL)) return 1; /* recoverable: IDA cuts the step */
   for (int i = 0; i < f->n; ++i) {
     long r = f->off + (long)f->per * i;
     wr_basepoint bp = kin_point(&k, f->s[i]);
     normal_eval ne;
-    normal_at(f, &k, i, y, bp, 0, &ne);
+    normal_at(f, &k, i, y, gs ? gs[i] : 0.0, bp, 0, &ne);
     double fn = f->condensed ? ne.F : y[r];
-    if (fall) fall[i] = ne.Fe;
     if (!f->condensed) res[r] = fn - ne.F;
     if (f->cell) mom += k.c * ne.Q; /* (two sums, in this order: the full DAE's results of before) */
     sfn += fn;
@@ -844,15 +901,7 @@ void wr_foundation_residual(const wr_model *m, const double *y, const double *yp
   res[Y_VX] -= sft;
   res[Y_VY] -= sfn;
   res[Y_OM] -= mom;
-  if (fall) {
-    /* the sinks: Rg_k = g_k - sum_j C_kj Fe_j (the pad's elastic forces) */
-    for (int kk = 0; kk < f->n; ++kk) {
-      const double *Ck = f->C + (size_t)kk * f->n;
-      double acc = 0;
-      for (int j = 0; j < f->n; ++j) acc += Ck[j] * fall[j];
-      res[g_index(f, kk)] = y[g_index(f, kk)] - acc;
-    }
-  }
+  return 0;
 }
 
 /* Jacobian of a condensed tangential element: its force T(e, X', F) enters
@@ -860,8 +909,7 @@ void wr_foundation_residual(const wr_model *m, const double *y, const double *yp
  * row of e: Re = e' - H(F) X' + psi(e, F)/tau. */
 static void condensed_tangential_jac(wr_emitter *e, double cj, const tpar *p, double tau,
                                      long re, double ev, double xd, double fn, const double *G,
-                                     long pcol, long gcol, double gval, wr_basepoint bp, double om,
-                                     double *th_entry) {
+                                     long pcol, wr_basepoint bp, double om, double *th_entry) {
   double dH, H = tracking(p, fn, &dH), pe, pf;
   (void)slip_excess(p, ev, fn, &pe, &pf);
   tforce t = tangential_force(p, ev, xd, fn);
@@ -884,11 +932,6 @@ static void condensed_tangential_jac(wr_emitter *e, double cj, const tpar *p, do
     wr_emit(e, Y_VX, pcol, -t.d_fn * G[0]);
     wr_emit(e, Y_OM, pcol, bp.ry * t.d_fn * G[0]);
     wr_emit(e, re, pcol, -a * G[0]);
-  }
-  if (gcol >= 0) { /* the compliance's sink moves F as yg does: gval = G_yg */
-    wr_emit(e, Y_VX, gcol, -t.d_fn * gval);
-    wr_emit(e, Y_OM, gcol, bp.ry * t.d_fn * gval);
-    wr_emit(e, re, gcol, -a * gval);
   }
   wr_emit(e, re, re, cj + pe / tau);
   wr_emit(e, re, Y_VX, -H);
@@ -954,32 +997,29 @@ void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const
   double om = y[Y_OM], vx = y[Y_VX];
   int per_spring_t = f->tangential && !f->lumped;
   double sfn = 0, sG[4] = {0, 0, 0, 0}, s1 = 0, sSG[4] = {0, 0, 0, 0};
-  /* the compliance: each spring's FeG (the elastic force's -dFe/d(yg, th)), on
-   * the stack (at most 1024 springs with it, model.c) */
-  double gbuf[f->compliant ? 2 * f->n : 1];
-  double *Gall = f->compliant ? gbuf : NULL;
+  /* the compliance: the sinks at this pose and their derivatives dg/d(yg, th),
+   * on the stack (at most 1024 springs with it, model.c); if they do not
+   * converge the entries lack the chain (IDA's Newton then cuts the step) */
+  double gbuf[f->compliant ? 3 * f->n : 1];
+  double *gs = f->compliant ? gbuf : NULL, *dg = gs ? gs + f->n : NULL;
+  if (gs && !sinks_solve(m, y, gs, dg))
+    for (int i = 0; i < 3 * f->n; ++i) gbuf[i] = 0.0;
   for (int i = 0; i < f->n; ++i) {
     long r = f->off + (long)f->per * i;
     wr_basepoint bp = kin_point(&k, f->s[i]);
     normal_eval ne;
-    normal_at(f, &k, i, y, bp, 1, &ne);
+    normal_at(f, &k, i, y, gs ? gs[i] : 0.0, bp, 1, &ne);
+    if (gs) sink_chain(&ne, dg[i], dg[f->n + i]);
     double fn = f->condensed ? ne.F : y[r];
     double th_entry = bp.ry * fn;
     /* a plastic pad: the set p_i enters F and Q exactly as yg does (d - p_i =
      * -(yg + p_i + ry)), so its column repeats the yg column of this cell's
      * force; its own row Rp = p' - max(0, d_i - p_i - d_y)/tau_p */
     long pc = f->plastic ? p_index(f, i) : -1;
-    long gc = f->compliant ? g_index(f, i) : -1;
-    double gv = ne.G[0];
-    if (Gall) {
-      Gall[2 * i] = ne.FeG[0];
-      Gall[2 * i + 1] = ne.FeG[1];
-    }
     if (!f->condensed) {
       wr_emit(e, r, r, 1.0);
       for (int q = 0; q < 4; ++q) wr_emit(e, r, NCOL[q], ne.G[q]);
       if (pc >= 0) wr_emit(e, r, pc, ne.G[0]);
-      if (gc >= 0) wr_emit(e, r, gc, gv);
       wr_emit(e, Y_VY, r, -1.0);
       wr_emit(e, Y_OM, r, -bp.rx);
     } else {
@@ -992,10 +1032,6 @@ void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const
         wr_emit(e, Y_VY, pc, ne.G[0]);
         wr_emit(e, Y_OM, pc, bp.rx * ne.G[0]);
       }
-      if (gc >= 0) {
-        wr_emit(e, Y_VY, gc, gv);
-        wr_emit(e, Y_OM, gc, bp.rx * gv);
-      }
     }
     if (f->cell) {
       /* the cell's moment about its node, cos th Q(y), in the moment row */
@@ -1003,7 +1039,6 @@ void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const
       wr_emit(e, Y_OM, Y_VY, ne.MQ[2]);
       wr_emit(e, Y_OM, Y_OM, ne.MQ[3]);
       if (pc >= 0) wr_emit(e, Y_OM, pc, ne.MQ[0]);
-      if (gc >= 0) wr_emit(e, Y_OM, gc, ne.MQ[0]);
       th_entry += ne.MQ[1];
     }
     if (pc >= 0) {
@@ -1023,8 +1058,8 @@ void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const
     if (per_spring_t && f->condensed) {
       tpar tp = spring_tpar(f, i);
       long re = e_index(f, i);
-      condensed_tangential_jac(e, cj, &tp, f->tau, re, y[re], vx - om * bp.ry, fn, ne.G, pc, gc, gv, bp,
-                               om, &th_entry);
+      condensed_tangential_jac(e, cj, &tp, f->tau, re, y[re], vx - om * bp.ry, fn, ne.G, pc, bp, om,
+                               &th_entry);
     } else if (per_spring_t) {
       tpar tp = spring_tpar(f, i);
       double ft = y[r + 1], ev = y[r + 2], pe, pf, xd = vx - om * bp.ry;
@@ -1049,23 +1084,6 @@ void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const
     wr_emit(e, Y_OM, Y_TH, th_entry);
   }
   if (f->lumped && f->tangential) lumped_jac(f, &k, cj, y, sfn, s1, sG, sSG, e);
-  if (Gall) {
-    /* the sinks' rows Rg_k = g_k - sum_j C_kj Fe_j(y) (both formulations:
-     * Fe is a function of the state); Fe_j moves with g_j as with yg */
-    for (int kk = 0; kk < f->n; ++kk) {
-      const double *Ck = f->C + (size_t)kk * f->n;
-      long rk = g_index(f, kk);
-      double acc[2] = {0, 0};
-      wr_emit(e, rk, rk, 1.0);
-      for (int j = 0; j < f->n; ++j) {
-        wr_emit(e, rk, g_index(f, j), Ck[j] * Gall[2 * j]);
-        acc[0] += Ck[j] * Gall[2 * j];
-        acc[1] += Ck[j] * Gall[2 * j + 1];
-      }
-      wr_emit(e, rk, Y_YG, acc[0]);
-      wr_emit(e, rk, Y_TH, acc[1]);
-    }
-  }
 }
 
 void wr_foundation_energy_eval(const wr_model *m, const double *y, const double *yp,
@@ -1077,10 +1095,15 @@ void wr_foundation_energy_eval(const wr_model *m, const double *y, const double 
   int per_spring_t = f->tangential && !f->lumped;
   /* vector from the CG to the base centre, to take moments about it */
   wr_basepoint c0 = kin_point(&k, 0.0);
+  double gbuf[f->compliant ? f->n : 1];
+  if (f->compliant && !sinks_solve(m, y, gbuf, NULL)) { /* (the run's own residual converged them here) */
+    out->spring_n = out->fv = out->cop = NAN;
+    return;
+  }
   for (int i = 0; i < f->n; ++i) {
     long r = f->off + (long)f->per * i;
     wr_basepoint bp = kin_point(&k, f->s[i]);
-    double pset = set_of(f, i, y), gs = sink_of(f, i, y);
+    double pset = set_of(f, i, y), gs = f->compliant ? gbuf[i] : 0.0;
     double pen = -(y[Y_YG] + bp.ry) - pset - gs, rate = -(y[Y_VY] + om * bp.rx);
     double pp = pen > 0 ? pen : 0.0, q = 0.0, fn, fel;
     if (f->cell) {
@@ -1159,10 +1182,11 @@ double wr_foundation_sensor_field(const wr_model *m, int j, const double *y) {
   if (!f->compliant || !m->def.sensors[j].bottom) return 0.0;
   kin k = kin_of(m, y);
   const double *Cs = f->Cs + (size_t)j * f->n;
-  double w = 0;
+  double gs[f->n], w = 0;
+  if (!sinks_solve(m, y, gs, NULL)) return NAN;
   for (int i = 0; i < f->n; ++i) {
     normal_eval ne;
-    normal_at(f, &k, i, y, kin_point(&k, f->s[i]), 0, &ne);
+    normal_at(f, &k, i, y, gs[i], kin_point(&k, f->s[i]), 0, &ne);
     w += Cs[i] * ne.Fe; /* the toe carries the pad's elastic force */
   }
   return w;
@@ -1171,10 +1195,11 @@ double wr_foundation_sensor_field(const wr_model *m, int j, const double *y) {
 double wr_foundation_contact_length(const wr_model *m, const double *y) {
   const wr_foundation *f = &m->fnd;
   kin k = kin_of(m, y);
-  double len = 0;
+  double len = 0, gs[f->compliant ? f->n : 1];
+  if (f->compliant && !sinks_solve(m, y, gs, NULL)) return NAN;
   for (int i = 0; i < f->n; ++i) {
     /* the pad's compression u(s) = -(yg + ry(s)) - g_i is linear over the cell */
-    double off = set_of(f, i, y) + sink_of(f, i, y);
+    double off = set_of(f, i, y) + (f->compliant ? gs[i] : 0.0);
     double ua = -(y[Y_YG] + kin_point(&k, f->sa[i]).ry) - off, ub = -(y[Y_YG] + kin_point(&k, f->sb[i]).ry) - off;
     double w = f->sb[i] - f->sa[i];
     if (ua > 0 && ub > 0) len += w;

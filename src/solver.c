@@ -96,12 +96,6 @@ static int ewt_fn(N_Vector yy, N_Vector ew, void *ud) {
     w[r] = 1.0 / (1e-2 * rtol * fabs(y[r]) + m->atol_force);
     if (m->tdn.yielding) w[r + 1] = 1.0 / (rtol * fabs(y[r + 1]) + m->atol_len);
   }
-  for (int i = 0; i < f->n && f->compliant; ++i) {
-    /* the compliance's sinks (algebraic): lengths, converged to the position
-     * tolerance (in the error test only with suppress_alg off) */
-    long r = f->goff + i;
-    w[r] = 1.0 / (rtol * fabs(y[r]) + m->atol_len);
-  }
   for (int i = 0; i < f->n && f->plastic; ++i) {
     /* a plastic pad's set: a length, at the position tolerance */
     long r = f->off + (long)f->per * i + f->per - 1;
@@ -460,7 +454,6 @@ static int compute_rest(const wr_model *m, rest_state *rest) {
     }
     for (int i = 0; i < m->fnd.n; ++i) {
       wr_foundation_set_static(m, i, fg[i], 0.0, 0.0, yr);
-      wr_foundation_set_sink(m, i, fg[m->fnd.n + i], yr);
     }
     free(fg);
   } else {
@@ -611,7 +604,6 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
     if (m->fnd.tangential) idv[k + 1] = 0.0;
   }
   for (int j = 0; j < m->tdn.n; ++j) idv[m->tdn.off + (long)m->tdn.per * j] = 0.0;
-  for (int i = 0; i < m->fnd.n && m->fnd.compliant; ++i) idv[m->fnd.goff + i] = 0.0; /* the sinks */
   N_VConst(0.0, yq);
 
   mem = IDACreate(ctx);

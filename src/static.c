@@ -187,7 +187,6 @@ wr_status wr_static_initial(const wr_model *m, double theta, double *y, double *
     double pset = 0.0;
     if (f->compliant) {
       q = qc[i];
-      wr_foundation_set_sink(m, i, gc[i], y);
     } else {
       fn[i] = wr_foundation_static_force(m, i, y, &q, NULL, &pset); /* velocities are 0 here */
     }
@@ -306,7 +305,6 @@ wr_status wr_model_static_tilt(const wr_model *m, double theta, double extra_loa
       return wr_error_set(err, WR_ERR_STATIC, "pad.compliance", theta,
                           "the static sinks of the toe and the foundation did not converge at theta = %g rad", theta);
     }
-    for (int i = 0; i < f->n; ++i) wr_foundation_set_sink(m, i, ga[i], y);
   }
   for (int i = 0; i < f->n; ++i) {
     double q;

@@ -10,10 +10,8 @@
 #include "dae.h"
 
 /* role of foundation unknown j: 0 f_n, 1 f_t, 2 e (the condensed
- * formulation keeps only e), 3 a plastic pad's set (the last of a spring's),
- * 4 the compliance's sink of a spring (after all the springs' others) */
+ * formulation keeps only e), 3 a plastic pad's set (the last of a spring's) */
 static inline int fnd_role(const wr_model *m, long j) {
-  if (m->fnd.compliant && j >= m->fnd.goff) return 4; /* pad.compliance: a spring's sink */
   int k = (int)((j - m->fnd.off) % (m->fnd.per > 0 ? m->fnd.per : 1));
   if (m->fnd.plastic && k == m->fnd.per - 1 && j < m->fnd.off + (long)m->fnd.per * m->fnd.n) return 3;
   if (m->fnd.condensed) return 2;
@@ -42,7 +40,7 @@ static inline double jac_error(wr_model *m, const double *y, const double *yp, d
   /* step: relative to the variable, floored by the size of its class (body
    * state, or f_n / f_t / e over all springs) so that near-zero variables
    * are not perturbed below the residual's roundoff */
-  double cls[5] = {0, 0, 0, 0, 0};
+  double cls[4] = {0, 0, 0, 0};
   long fnd_end = m->fnd.off + m->fnd.nunk;
   for (long j = m->fnd.off; j < fnd_end; ++j) cls[fnd_role(m, j)] = fmax(cls[fnd_role(m, j)], fabs(y[j]));
   for (long j = 0; j < n; ++j) {
@@ -50,9 +48,9 @@ static inline double jac_error(wr_model *m, const double *y, const double *yp, d
      * distances L of O(100) length units: a step below ~1e-7 units is at
      * the round-off of L (ulp(114) = 1.4e-14, amplified by 1/tau in the
      * strand's flow row), so their floor is 1 unit (step >= 1e-7) */
-    /* a plastic pad's set (and the compliance's sink) enters the penetration
-     * as -(yg + p + ry), yg of O(40) length units: the same floor of 1 unit
-     * (a step of 1e-11 at its size showed 1.6e-5 of roundoff) */
+    /* a plastic pad's set enters the penetration as -(yg + p + ry), yg of
+     * O(40) length units: the same floor of 1 unit (a step of 1e-11 at its
+     * size showed 1.6e-5 of roundoff) */
     double floor_j = j < m->fnd.off ? 1e-6
                      : (j < fnd_end ? (fnd_role(m, j) >= 3 ? 1.0 : cls[fnd_role(m, j)]) : 1.0);
     double h = 1e-7 * (fabs(y[j]) + floor_j);

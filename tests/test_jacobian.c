@@ -113,11 +113,10 @@ int main(void) {
    * elastic with a set (loaded or lifted): the set's own row and its column in
    * the force rows (it enters F and Q as yg does).
    * kind 1, the toe's and the foundation's compliance (pad.compliance,
-   * docs/compliance.md): a sink g_i per spring coupled to all the springs'
-   * elastic forces through the dense Flamant matrix; from 0.25%, moving
-   * slowly (no dashpot clipped), with springs compressed and lifted and the
-   * sinks moved off their equilibrium (g != C Fe), so that every entry of the
-   * sink rows and columns is exercised. */
+   * docs/compliance.md): the sinks g(yg, th) solved inside every evaluation,
+   * coupled to all the springs' elastic forces through the dense Flamant
+   * matrix, their derivatives carried into the yg and theta columns; from 1%,
+   * moving slowly (no dashpot clipped), springs loaded and lifted. */
   const char *kind_name[] = {"plastic pad", "compliance"};
   for (int kind = 0; kind <= 1; ++kind)
   for (int form = 0; form <= 1; ++form)
@@ -145,9 +144,6 @@ int main(void) {
     char what[112];
     snprintf(what, sizeof what, "%s: static state at %g%%", kind_name[kind], 100 * th0);
     CHECK_TRUE(wr_static_initial(m, th0, y, yp, &sol, &err) == WR_OK, what);
-    /* the sinks off their equilibrium first, so that perturb_state sets the
-     * tangential deformations against the forces they give (not at a cap's kink) */
-    for (int i = 0; i < m->fnd.n && kind; ++i) y[m->fnd.goff + i] *= 1.0 + 0.02 * ((i % 3) - 1);
     perturb_state(m, y, yp);
     if (kind) { /* slow rates (no dashpot clipped: G != 0 in every compressed spring, full or condensed) */
       y[Y_OM] = -0.01; y[Y_VY] = 0.0015; y[Y_VX] = 0.02;
@@ -156,7 +152,7 @@ int main(void) {
     for (int i = 0; i < m->fnd.n; ++i) {
       double dn = -(y[Y_YG] + wr_body_point(m, m->fnd.s[i], 0.0, y[Y_TH]).ry);
       if (kind) {
-        if (dn - y[m->fnd.goff + i] > 0) ++n1; /* the pad compressed */
+        if (wr_foundation_force(m, i, y, NULL, NULL) > 0) ++n1; /* loaded (the sinks solved at this pose) */
         else ++n2;
         continue;
       }
@@ -179,10 +175,10 @@ int main(void) {
              form_name[form], integ_name[integ], law_name[law]);
     CHECK_NEAR(err_rel, 0.0, 1e-5, what);
     if (kind) {
-      /* the sink rows at their own scale (their entries are small beside the
-       * body block's in the columns they share) */
-      err_rel = jac_error(m, y, yp, 1e3, &scale, m->fnd.goff);
-      snprintf(what, sizeof what, "Jacobian vs difference quotient, sink rows (%s, %s, %s)", form_name[form],
+      /* the body rows at their own scale: the sinks' chain (dg/dq) enters
+       * their yg and theta entries */
+      err_rel = jac_error(m, y, yp, 1e3, &scale, 0);
+      snprintf(what, sizeof what, "Jacobian vs difference quotient, row-scaled (%s, %s, %s)", form_name[form],
                integ_name[integ], law_name[law]);
       CHECK_NEAR(err_rel, 0.0, 1e-5, what);
     }
