@@ -68,8 +68,13 @@ typedef struct wr_foundation {
                          half-planes in series with the pad; the sink g_i of each spring
                          is solved from the body's pose inside each evaluation */
   double *gcache;     /* the last pose's sinks, then Newton's work arrays (8 n; owned) */
-  int gvalid;         /* gcache holds sinks */
-  void *gJ, *gpiv;    /* the sinks' dense Newton matrix and pivots (SUNDIALS dense; owned) */
+  int gvalid;         /* gcache holds sinks, those of the pose gpose (yg, theta) */
+  double gpose[2];
+  int glu;            /* gJ, gpiv hold an LU factorisation of the sinks' Newton matrix near
+                         the last pose (chord steps reuse it) */
+  void *gJ, *gpiv;    /* the sinks' dense Newton matrix (column-major) and pivots (LAPACK; owned) */
+  double crow;        /* max_k sum_j |C_kj| (the stopping floor's coupling bound) */
+  double *Cabs;       /* |C_kj| (the floor's exact coupling near convergence; owned) */
   double *C;          /* n x n cell-averaged Flamant compliance [L/F], row-major (owned) */
   double *Cs;         /* n_sensors x n: the toe's surface field at each bottom sensor's x
                          [L/F] (rows of zeros for the other sensors; owned) */

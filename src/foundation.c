@@ -132,9 +132,16 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <sundials/sundials_dense.h>
-
 #include "dae.h"
+
+/* LAPACK and BLAS (Debian's liblapack, libblas): the sinks' dense LU and
+ * products (pad.compliance) */
+extern void dgetrf_(const int *m, const int *n, double *a, const int *lda, int *ipiv, int *info);
+extern void dgetrs_(const char *trans, const int *n, const int *nrhs, const double *a, const int *lda,
+                    const int *ipiv, double *b, const int *ldb, int *info);
+extern void dgemv_(const char *trans, const int *m, const int *n, const double *alpha, const double *a,
+                   const int *lda, const double *x, const int *incx, const double *beta, double *y,
+                   const int *incy);
 
 wr_pad_def wr_default_pad_def(void) {
   wr_pad_def p;
@@ -225,8 +232,9 @@ void wr_foundation_free(wr_foundation *f) {
   free(f->C);
   free(f->Cs);
   free(f->gcache);
-  if (f->gJ) SUNDlsMat_destroyMat((realtype **)f->gJ);
-  if (f->gpiv) SUNDlsMat_destroyArray((sunindextype *)f->gpiv);
+  free(f->gJ);
+  free(f->gpiv);
+  free(f->Cabs);
   memset(f, 0, sizeof *f);
 }
 
@@ -333,8 +341,8 @@ wr_status wr_foundation_build(wr_model *m, wr_error *err) {
     f->C = calloc((size_t)n * (size_t)n, sizeof *f->C);
     f->Cs = calloc((size_t)(ns > 0 ? ns : 1) * (size_t)n, sizeof *f->Cs);
     f->gcache = calloc((size_t)n * 8, sizeof *f->gcache);
-    f->gJ = SUNDlsMat_newDenseMat(n, n);
-    f->gpiv = SUNDlsMat_newIndexArray(n);
+    f->gJ = malloc((size_t)n * (size_t)n * sizeof(double));
+    f->gpiv = malloc((size_t)n * sizeof(int));
     if (!f->C || !f->Cs || !f->gcache || !f->gJ || !f->gpiv)
       return wr_error_set(err, WR_ERR_NOMEM, "pad.compliance", NAN, "out of memory");
     double et = p->compliance_modulus, nt = p->compliance_poisson;
@@ -342,6 +350,14 @@ wr_status wr_foundation_build(wr_model *m, wr_error *err) {
     double nf = p->foundation_poisson >= 0 ? p->foundation_poisson : nt;
     compliance_add(f, et, nt, B, depth, 1, m->def.sensors, ns);         /* the toe: R = the width */
     compliance_add(f, ef, nf, p->foundation_depth, depth, 0, NULL, 0); /* the foundation */
+    f->crow = 0;
+    f->Cabs = malloc((size_t)n * (size_t)n * sizeof *f->Cabs);
+    if (!f->Cabs) return wr_error_set(err, WR_ERR_NOMEM, "pad.compliance", NAN, "out of memory");
+    for (int i = 0; i < n; ++i) {
+      double a = 0;
+      for (int j = 0; j < n; ++j) a += (f->Cabs[(size_t)i * n + j] = fabs(f->C[(size_t)i * n + j]));
+      f->crow = fmax(f->crow, a);
+    }
   }
   return WR_OK;
 }
@@ -546,7 +562,7 @@ static inline long p_index(const wr_foundation *f, int i) {
 static inline double set_of(const wr_foundation *f, int i, const double *y) {
   return f->plastic ? y[p_index(f, i)] : 0.0;
 }
-static int sinks_solve(const wr_model *m, const double *y, double *g, double *dg);
+static int sinks_solve(const wr_model *m, const double *y, double *g, double *dg, int cold);
 
 /* Spring i's elastic force Fe (k' d+ over its cell, or k d+ at a point) with
  * the sink gi at the pose yb (rates 0), and -dFe/dyg, -dFe/dth (NULL: not
@@ -594,7 +610,7 @@ double wr_foundation_force(const wr_model *m, int i, const double *y, double *fi
   double gi = 0.0;
   if (f->compliant) { /* the sinks at this pose (the cache makes a repeated pose cheap) */
     double gs[f->n];
-    gi = sinks_solve(m, y, gs, NULL) ? gs[i] : NAN;
+    gi = sinks_solve(m, y, gs, NULL, 0) ? gs[i] : NAN;
   }
   return force_with_set(m, i, y, set_of(f, i, y) + gi, first_moment, d_yg);
 }
@@ -624,87 +640,107 @@ double wr_foundation_static_force(const wr_model *m, int i, const double *yb, do
  * With dg (2n): dg/dyg and dg/dth at the root, -J^-1 C FeG_q (the implicit
  * function theorem).  Returns 1 when converged (to the roundoff floor of the
  * penetration, amplified by the coupling's row sums). */
-static int sinks_solve(const wr_model *m, const double *y, double *g, double *dg) {
+static int sinks_solve(const wr_model *m, const double *y, double *g, double *dg, int cold) {
   const wr_foundation *f = &m->fnd;
   int n = f->n, ok = 0;
   double *gc = f->gcache, *F = gc + n, *dF = gc + 2 * n, *r = gc + 3 * n, *gt = gc + 4 * n, *dFx = gc + 5 * n;
-  realtype **J = (realtype **)f->gJ;
-  sunindextype *piv = (sunindextype *)f->gpiv;
+  double *J = (double *)f->gJ; /* column-major n x n */
+  int *piv = (int *)f->gpiv, info, one = 1;
+  const double d1 = 1.0, d0 = 0.0;
   const double yb[WR_NBODY] = {y[Y_XG], y[Y_YG], y[Y_TH], 0.0, 0.0, 0.0}; /* the pose, no rates */
   kin k = kin_of(m, yb);
-  for (int i = 0; i < n; ++i) g[i] = f->gvalid ? gc[i] : 0.0;
-  double rn = INFINITY;
+  wr_foundation *fm = (wr_foundation *)f; /* the cache and the factorisation (the run owns the model) */
+  int same = f->gvalid && !cold && f->gpose[0] == yb[Y_YG] && f->gpose[1] == yb[Y_TH];
+  for (int i = 0; i < n; ++i) g[i] = f->gvalid && !cold ? gc[i] : 0.0;
+  if (same && !dg) return 1; /* this pose's sinks, as solved before */
+  double rn = INFINITY, rn_prev = INFINITY;
   for (int it = 0; it < 200; ++it) {
-    double gmax = 0, amp = 0;
+    double gmax = 0, dmax = 0;
     for (int i = 0; i < n; ++i) {
       F[i] = elastic_at(f, &k, i, yb, g[i], &dF[i], &dFx[i]); /* dF = -dFe/dg_i = FeG0 */
       gmax = fmax(gmax, fabs(g[i]));
+      dmax = fmax(dmax, dF[i]);
     }
+    dgemv_("N", &n, &n, &d1, f->C, &n, F, &one, &d0, r, &one); /* C is symmetric */
     rn = 0;
     for (int kk = 0; kk < n; ++kk) {
-      const double *Ck = f->C + (size_t)kk * n;
-      double acc = 0, a = 0;
-      for (int j = 0; j < n; ++j) {
-        acc += Ck[j] * F[j];
-        a += fabs(Ck[j] * dF[j]);
-      }
-      r[kk] = g[kk] - acc;
+      r[kk] = g[kk] - r[kk];
       rn = fmax(rn, fabs(r[kk]));
-      amp = fmax(amp, a);
     }
     /* the penetration -(yg + ry) - g_i is a difference of lengths of the
      * body's size: its roundoff, amplified by the coupling (the row sums of
-     * |C dF|: ~7 for concrete under the 1 in grout pad, ~270 for a 100 ksi
-     * foundation), not the sink's, sets the floor */
+     * |C dF|, bounded by max_k sum_j |C_kj| max dF: ~7 for concrete under the
+     * 1 in grout pad, ~270 for a 100 ksi foundation), not the sink's, sets the
+     * floor */
+    double amp = f->crow * dmax;
+    double floor_b = 1e-15 * sqrt((double)n) * (fabs(yb[Y_YG]) + 2 * m->def.body.half_width + gmax) * (1 + amp);
+    if (rn <= floor_b) { /* near the floor: the coupling's exact row sums, max_k (|C| dF)_k */
+      double *cf = gc + 7 * n;
+      dgemv_("N", &n, &n, &d1, f->Cabs, &n, dF, &one, &d0, cf, &one);
+      amp = 0;
+      for (int kk = 0; kk < n; ++kk) amp = fmax(amp, cf[kk]);
+    }
     double floor_r = 1e-15 * sqrt((double)n) * (fabs(yb[Y_YG]) + 2 * m->def.body.half_width + gmax) * (1 + amp);
     if (rn <= floor_r) {
       ok = 1;
       break;
     }
-    for (int j = 0; j < n; ++j)
-      for (int kk = 0; kk < n; ++kk) J[j][kk] = (kk == j) + f->C[(size_t)kk * n + j] * dF[j];
-    if (SUNDlsMat_denseGETRF(J, n, n, piv) != 0) break;
-    for (int kk = 0; kk < n; ++kk) r[kk] = -r[kk];
-    SUNDlsMat_denseGETRS(J, n, piv, r); /* r: the Newton step */
-    double lam = 1.0;
-    int accepted = 0;
-    for (int ls = 0; ls < 40 && !accepted; ++ls, lam *= 0.5) {
-      double tn = 0;
-      for (int i = 0; i < n; ++i) gt[i] = g[i] + lam * r[i];
-      for (int i = 0; i < n; ++i) F[i] = elastic_at(f, &k, i, yb, gt[i], NULL, NULL);
-      for (int kk = 0; kk < n; ++kk) {
-        const double *Ck = f->C + (size_t)kk * n;
-        double acc = 0;
-        for (int j = 0; j < n; ++j) acc += Ck[j] * F[j];
-        tn = fmax(tn, fabs(gt[kk] - acc));
+    /* a chord step on the last factorisation while it contracts well (the
+     * poses of successive evaluations are close), else a Newton step on a
+     * fresh one */
+    int fresh = !f->glu || rn > 0.1 * rn_prev;
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      if (fresh) {
+        for (int j = 0; j < n; ++j)
+          for (int kk = 0; kk < n; ++kk) J[(size_t)j * n + kk] = (kk == j) + f->C[(size_t)kk * n + j] * dF[j];
+        dgetrf_(&n, &n, J, &n, piv, &info);
+        fm->glu = info == 0;
+        if (!fm->glu) return 0;
       }
-      accepted = tn <= (1.0 - 1e-4 * lam) * rn;
-    }
-    if (!accepted) { /* no sufficient decrease: at the roundoff floor, or failed */
+      double *st = gc + 6 * n; /* the step (the cache has 8 n) */
+      for (int kk = 0; kk < n; ++kk) st[kk] = -r[kk];
+      dgetrs_("N", &n, &one, J, &n, piv, st, &n, &info);
+      double lam = 1.0;
+      int accepted = 0;
+      for (int ls = 0; ls < (fresh ? 40 : 4) && !accepted; ++ls, lam *= 0.5) {
+        double tn = 0, *cf = gc + 7 * n;
+        for (int i = 0; i < n; ++i) gt[i] = g[i] + lam * st[i];
+        for (int i = 0; i < n; ++i) F[i] = elastic_at(f, &k, i, yb, gt[i], NULL, NULL);
+        dgemv_("N", &n, &n, &d1, f->C, &n, F, &one, &d0, cf, &one);
+        for (int kk = 0; kk < n; ++kk) tn = fmax(tn, fabs(gt[kk] - cf[kk]));
+        accepted = tn <= (1.0 - 1e-4 * lam) * rn;
+      }
+      if (accepted) break;
+      if (!fresh) { /* the old factorisation does not descend: refactor here */
+        fresh = 1;
+        continue;
+      }
+      /* no sufficient decrease on a fresh Newton step: at the roundoff floor, or failed */
       ok = rn <= 1e-10 * (gmax + f->d_static);
-      break;
+      goto out;
     }
     for (int i = 0; i < n; ++i) g[i] = gt[i];
+    rn_prev = rn;
   }
+out:
   if (!ok) return 0;
   for (int i = 0; i < n; ++i) gc[i] = g[i];
-  ((wr_foundation *)f)->gvalid = 1;
+  fm->gvalid = 1;
+  fm->gpose[0] = yb[Y_YG];
+  fm->gpose[1] = yb[Y_TH];
   if (dg) {
     /* J at the root, and dg/dq = -J^-1 C FeG_q for q = yg, th */
     for (int i = 0; i < n; ++i) (void)elastic_at(f, &k, i, yb, g[i], &dF[i], &dFx[i]);
     for (int j = 0; j < n; ++j)
-      for (int kk = 0; kk < n; ++kk) J[j][kk] = (kk == j) + f->C[(size_t)kk * n + j] * dF[j];
-    if (SUNDlsMat_denseGETRF(J, n, n, piv) != 0) return 0;
+      for (int kk = 0; kk < n; ++kk) J[(size_t)j * n + kk] = (kk == j) + f->C[(size_t)kk * n + j] * dF[j];
+    dgetrf_(&n, &n, J, &n, piv, &info);
+    fm->glu = info == 0;
+    if (!fm->glu) return 0;
+    const double dm1 = -1.0;
     for (int q = 0; q < 2; ++q) {
-      const double *FeG = q ? dFx : dF;
       double *d = dg + (size_t)q * n;
-      for (int kk = 0; kk < n; ++kk) {
-        const double *Ck = f->C + (size_t)kk * n;
-        double acc = 0;
-        for (int j = 0; j < n; ++j) acc += Ck[j] * FeG[j];
-        d[kk] = -acc;
-      }
-      SUNDlsMat_denseGETRS(J, n, piv, d);
+      dgemv_("N", &n, &n, &dm1, f->C, &n, q ? dFx : dF, &one, &d0, d, &one);
+      dgetrs_("N", &n, &one, J, &n, piv, d, &n, &info);
     }
   }
   return 1;
@@ -717,7 +753,7 @@ double wr_foundation_static_all(const wr_model *m, const double *yb, double *fn,
   double *gs = NULL;
   if (f->compliant) {
     gs = g ? g : malloc((size_t)f->n * sizeof *gs);
-    if (!gs || !sinks_solve(m, yb, gs, NULL)) {
+    if (!gs || !sinks_solve(m, yb, gs, NULL, 1)) { /* cold: a static state owes nothing to history */
       if (gs != g) free(gs);
       return NAN;
     }
@@ -859,7 +895,7 @@ int wr_foundation_residual(const wr_model *m, const double *y, const double *yp,
   /* the compliance's sinks at this pose (on the stack: at most 1024 springs with it, model.c) */
   double gbuf[f->compliant ? f->n : 1];
   const double *gs = f->compliant ? gbuf : NULL;
-  if (gs && !sinks_solve(m, y, gbuf, NULL)) return 1; /* recoverable: IDA cuts the step */
+  if (gs && !sinks_solve(m, y, gbuf, NULL, 0)) return 1; /* recoverable: IDA cuts the step */
   for (int i = 0; i < f->n; ++i) {
     long r = f->off + (long)f->per * i;
     wr_basepoint bp = kin_point(&k, f->s[i]);
@@ -1002,7 +1038,7 @@ void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const
    * converge the entries lack the chain (IDA's Newton then cuts the step) */
   double gbuf[f->compliant ? 3 * f->n : 1];
   double *gs = f->compliant ? gbuf : NULL, *dg = gs ? gs + f->n : NULL;
-  if (gs && !sinks_solve(m, y, gs, dg))
+  if (gs && !sinks_solve(m, y, gs, dg, 0))
     for (int i = 0; i < 3 * f->n; ++i) gbuf[i] = 0.0;
   for (int i = 0; i < f->n; ++i) {
     long r = f->off + (long)f->per * i;
@@ -1096,7 +1132,7 @@ void wr_foundation_energy_eval(const wr_model *m, const double *y, const double 
   /* vector from the CG to the base centre, to take moments about it */
   wr_basepoint c0 = kin_point(&k, 0.0);
   double gbuf[f->compliant ? f->n : 1];
-  if (f->compliant && !sinks_solve(m, y, gbuf, NULL)) { /* (the run's own residual converged them here) */
+  if (f->compliant && !sinks_solve(m, y, gbuf, NULL, 0)) { /* (the run's own residual converged them here) */
     out->spring_n = out->fv = out->cop = NAN;
     return;
   }
@@ -1183,7 +1219,7 @@ double wr_foundation_sensor_field(const wr_model *m, int j, const double *y) {
   kin k = kin_of(m, y);
   const double *Cs = f->Cs + (size_t)j * f->n;
   double gs[f->n], w = 0;
-  if (!sinks_solve(m, y, gs, NULL)) return NAN;
+  if (!sinks_solve(m, y, gs, NULL, 0)) return NAN;
   for (int i = 0; i < f->n; ++i) {
     normal_eval ne;
     normal_at(f, &k, i, y, gs[i], kin_point(&k, f->s[i]), 0, &ne);
@@ -1196,7 +1232,7 @@ double wr_foundation_contact_length(const wr_model *m, const double *y) {
   const wr_foundation *f = &m->fnd;
   kin k = kin_of(m, y);
   double len = 0, gs[f->compliant ? f->n : 1];
-  if (f->compliant && !sinks_solve(m, y, gs, NULL)) return NAN;
+  if (f->compliant && !sinks_solve(m, y, gs, NULL, 0)) return NAN;
   for (int i = 0; i < f->n; ++i) {
     /* the pad's compression u(s) = -(yg + ry(s)) - g_i is linear over the cell */
     double off = set_of(f, i, y) + (f->compliant ? gs[i] : 0.0);

@@ -148,9 +148,6 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
             0.5 * b->half_width, p->foundation_depth);
     REQUIRE(!p->plastic, "pad.compliance",
             "the compliance is not available with a plastic pad (pad.plastic) yet");
-    REQUIRE(p->integration == WR_INTEGRATION_CELL, "pad.integration",
-            "the compliance needs cell integration (pad.integration: cell): with point springs, whose "
-            "elastic forces are only C0 in the state, IDA's corrector failed at the first impact");
     REQUIRE(!(d->solver.formulation == WR_FORMULATION_CONDENSED && d->solver.tangential == WR_TANGENTIAL_LUMPED),
             "pad.compliance", "the compliance is not available with the lumped tangential element "
             "(solver.tangential: lumped) yet: use tangential: springs");
@@ -229,9 +226,6 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
     REQUIRE(d->n_tendons == 0, "flexible.axial_modes",
             "axial modes with tendons are not modelled yet (the strand's anchor would ride on the "
             "axial deflection): leave out flexible.axial_modes or the tendons");
-    REQUIRE(!(d->pad.compliance_modulus > 0), "flexible.axial_modes",
-            "axial modes with pad.compliance are not available yet: System 1 free from 3%% failed IDA's "
-            "corrector at a lift-off after the third impact (docs/compliance.md); leave out one of them");
   }
   for (int c = 0; c < 2; ++c) {
     const wr_motion_def *g = c ? &d->ground.v : &d->ground.h;

@@ -550,6 +550,16 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
   }
   double *y = N_VGetArrayPointer(yy), *ypd = N_VGetArrayPointer(yp);
   wr_static_solution sol;
+  /* upright rest on the springs: reference for displacements and energies
+   * (before the release's static state, so that pad.compliance's sinks last
+   * solved are the release's: the first row's) */
+  rest_state rest;
+  int rrc = compute_rest(m, &rest);
+  if (rrc != 0) {
+    st = rrc == -2 ? wr_error_set(err, WR_ERR_STATIC, "pad.compliance", 0.0, "%s", REST_FAILED)
+                   : wr_error_set(err, WR_ERR_NOMEM, "", 0.0, "out of memory");
+    goto cleanup;
+  }
   wr_model_set_time(m, -1.0); /* the static state under gravity alone: the ground at rest */
   st = wr_static_initial(m, m->def.initial.drift, y, ypd, &sol, err);
   if (st == WR_OK) st = wr_flex_initial(m, sol.jack_is_couple ? 0.0 : sol.jack, y, ypd, err);
@@ -559,15 +569,6 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
     st = wr_dae_accelerations(m, y, ypd, err);
   }
   if (st != WR_OK) goto cleanup;
-
-  /* upright rest on the springs: reference for displacements and energies */
-  rest_state rest;
-  int rrc = compute_rest(m, &rest);
-  if (rrc != 0) {
-    st = rrc == -2 ? wr_error_set(err, WR_ERR_STATIC, "pad.compliance", 0.0, "%s", REST_FAILED)
-                   : wr_error_set(err, WR_ERR_NOMEM, "", 0.0, "out of memory");
-    goto cleanup;
-  }
   if (y[Y_TH] >= m->theta_over_pos || y[Y_TH] <= -m->theta_over_neg) {
     st = wr_error_set(err, WR_OVERTURNED, "initial.drift", 0.0,
                       "the body is released at theta = %.4f rad, beyond its overturning angle "

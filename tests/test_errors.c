@@ -510,16 +510,11 @@ int main(void) {
         {"  compliance: 3825\n", "pad.compliance", "compliance not a mapping"},
         {"  strength: 6\n  plastic: true\n  compliance: {modulus: 3825, foundation_depth: 24}\n", "pad.compliance",
          "compliance with a plastic pad (not yet)"},
-        {"  integration: point\n  compliance: {modulus: 3825, foundation_depth: 24}\n", "pad.integration",
-         "compliance with point springs"},
         {"  compliance: {modulus: 3825, foundation_depth: 24, foundation_poisson: 0.7}\n",
          "pad.compliance.foundation_poisson", "a foundation Poisson ratio of 0.7"},
     };
     for (size_t k = 0; k < sizeof comp_bad / sizeof comp_bad[0]; ++k)
       expect_case_error(edit_case("  thickness: 1\n", 0, comp_bad[k][0]), comp_bad[k][1], comp_bad[k][2]);
-    snprintf(t, sizeof t, "%sflexible: {modulus: 3825, axial_modes: 1}\n",
-             edit_case("  thickness: 1\n", 0, "  compliance: {modulus: 3825, foundation_depth: 24}\n"));
-    expect_case_error(t, "flexible.axial_modes", "compliance with the axial modes (not yet)");
     snprintf(t, sizeof t, "%s  formulation: condensed\n  tangential: lumped\n",
              edit_case("  thickness: 1\n", 0, "  compliance: {modulus: 3825, foundation_depth: 24}\n"));
     expect_case_error(t, "pad.compliance", "compliance with the lumped tangential element (not yet)");
