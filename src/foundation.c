@@ -340,7 +340,7 @@ wr_status wr_foundation_build(wr_model *m, wr_error *err) {
     int ns = m->def.n_sensors;
     f->C = calloc((size_t)n * (size_t)n, sizeof *f->C);
     f->Cs = calloc((size_t)(ns > 0 ? ns : 1) * (size_t)n, sizeof *f->Cs);
-    f->gcache = calloc((size_t)n * 8, sizeof *f->gcache);
+    f->gcache = calloc((size_t)n * 12, sizeof *f->gcache);
     f->gJ = malloc((size_t)n * (size_t)n * sizeof(double));
     f->gpiv = malloc((size_t)n * sizeof(int));
     if (!f->C || !f->Cs || !f->gcache || !f->gJ || !f->gpiv)
@@ -654,18 +654,25 @@ static int sinks_solve(const wr_model *m, const double *y, double *g, double *dg
   for (int i = 0; i < n; ++i) g[i] = f->gvalid && !cold ? gc[i] : 0.0;
   if (same && !dg) return 1; /* this pose's sinks, as solved before */
   double rn = INFINITY, rn_prev = INFINITY;
+  /* the line search's trial point: its forces, partials and residual, which
+   * become the next iterate's when accepted */
+  double *Ft = gc + 8 * n, *dFt = gc + 9 * n, *dFxt = gc + 10 * n, *rt = gc + 11 * n;
+  int have = 0; /* F, dF, dFx, r, rn hold g's */
   for (int it = 0; it < 200; ++it) {
     double gmax = 0, dmax = 0;
+    if (!have) {
+      for (int i = 0; i < n; ++i) F[i] = elastic_at(f, &k, i, yb, g[i], &dF[i], &dFx[i]); /* dF = FeG0 */
+      dgemv_("N", &n, &n, &d1, f->C, &n, F, &one, &d0, r, &one); /* C is symmetric */
+      rn = 0;
+      for (int kk = 0; kk < n; ++kk) {
+        r[kk] = g[kk] - r[kk];
+        rn = fmax(rn, fabs(r[kk]));
+      }
+      have = 1;
+    }
     for (int i = 0; i < n; ++i) {
-      F[i] = elastic_at(f, &k, i, yb, g[i], &dF[i], &dFx[i]); /* dF = -dFe/dg_i = FeG0 */
       gmax = fmax(gmax, fabs(g[i]));
       dmax = fmax(dmax, dF[i]);
-    }
-    dgemv_("N", &n, &n, &d1, f->C, &n, F, &one, &d0, r, &one); /* C is symmetric */
-    rn = 0;
-    for (int kk = 0; kk < n; ++kk) {
-      r[kk] = g[kk] - r[kk];
-      rn = fmax(rn, fabs(r[kk]));
     }
     /* the penetration -(yg + ry) - g_i is a difference of lengths of the
      * body's size: its roundoff, amplified by the coupling (the row sums of
@@ -702,15 +709,27 @@ static int sinks_solve(const wr_model *m, const double *y, double *g, double *dg
       dgetrs_("N", &n, &one, J, &n, piv, st, &n, &info);
       double lam = 1.0;
       int accepted = 0;
+      double tn = 0;
       for (int ls = 0; ls < (fresh ? 40 : 4) && !accepted; ++ls, lam *= 0.5) {
-        double tn = 0, *cf = gc + 7 * n;
+        tn = 0;
         for (int i = 0; i < n; ++i) gt[i] = g[i] + lam * st[i];
-        for (int i = 0; i < n; ++i) F[i] = elastic_at(f, &k, i, yb, gt[i], NULL, NULL);
-        dgemv_("N", &n, &n, &d1, f->C, &n, F, &one, &d0, cf, &one);
-        for (int kk = 0; kk < n; ++kk) tn = fmax(tn, fabs(gt[kk] - cf[kk]));
+        for (int i = 0; i < n; ++i) Ft[i] = elastic_at(f, &k, i, yb, gt[i], &dFt[i], &dFxt[i]);
+        dgemv_("N", &n, &n, &d1, f->C, &n, Ft, &one, &d0, rt, &one);
+        for (int kk = 0; kk < n; ++kk) {
+          rt[kk] = gt[kk] - rt[kk];
+          tn = fmax(tn, fabs(rt[kk]));
+        }
         accepted = tn <= (1.0 - 1e-4 * lam) * rn;
       }
-      if (accepted) break;
+      if (accepted) {
+        memcpy(F, Ft, (size_t)n * sizeof *F);
+        memcpy(dF, dFt, (size_t)n * sizeof *dF);
+        memcpy(dFx, dFxt, (size_t)n * sizeof *dFx);
+        memcpy(r, rt, (size_t)n * sizeof *r);
+        rn_prev = rn;
+        rn = tn;
+        break;
+      }
       if (!fresh) { /* the old factorisation does not descend: refactor here */
         fresh = 1;
         continue;
@@ -720,7 +739,6 @@ static int sinks_solve(const wr_model *m, const double *y, double *g, double *dg
       goto out;
     }
     for (int i = 0; i < n; ++i) g[i] = gt[i];
-    rn_prev = rn;
   }
 out:
   if (!ok) return 0;
@@ -729,8 +747,7 @@ out:
   fm->gpose[0] = yb[Y_YG];
   fm->gpose[1] = yb[Y_TH];
   if (dg) {
-    /* J at the root, and dg/dq = -J^-1 C FeG_q for q = yg, th */
-    for (int i = 0; i < n; ++i) (void)elastic_at(f, &k, i, yb, g[i], &dF[i], &dFx[i]);
+    /* J at the root (dF, dFx are the root's), and dg/dq = -J^-1 C FeG_q for q = yg, th */
     for (int j = 0; j < n; ++j)
       for (int kk = 0; kk < n; ++kk) J[(size_t)j * n + kk] = (kk == j) + f->C[(size_t)kk * n + j] * dF[j];
     dgetrf_(&n, &n, J, &n, piv, &info);
