@@ -116,15 +116,18 @@
  * compressed by u_i = d_i - g_i: the sink g_i enters the law exactly as yg does
  * (d = -(yg + g_i + ry)).  The dashpot spans the pad and the half-planes (in
  * parallel with the series springs, to the ground): it works on the body's
- * own rate d', and only the elastic force loads the half-planes.  (With the
- * dashpot in series, on u' = d' - g', the sinks' rates entered the dashpot
- * and IDA's corrector failed at h ~ 1e-11 s within the first impact, at every
- * rtol and in both formulations.)  Unknowns: g_i per spring (at goff + i,
- * algebraic), with the rows
- *   Rg_k = g_k - sum_j C_kj Fe_j(y)
- * Jacobian: every entry of spring i's force in the column of yg (G_yg, MQ_yg)
- * repeats in the column of g_i; Rg_k: g_k 1; g_j C_kj FeG_yg,j; yg and th
- * sum_j C_kj FeG_q,j (FeG = -dFe/dq: k'[u > 0] and k' rx [u > 0] integrated).
+ * own rate d', and only the elastic force loads the half-planes, so the sinks
+ * are a function of the body's pose alone, g(yg, th): sinks_solve finds them
+ * inside every evaluation (Newton / chord steps with LAPACK's LU, warm from the
+ * last pose), and they are not unknowns of the DAE.  (As algebraic unknowns,
+ * rows g - C Fe, IDA's corrector failed at impacts with point springs, a soft
+ * foundation or the axial modes: its Newton on the dense coupled rows does not
+ * get easier as h shrinks; and with the dashpot in series, on u' = d' - g', it
+ * failed at every first impact.)
+ * Jacobian: F_i(q, g_i(q)) for q = yg, th: the total G_q + G_yg dg_i/dq (and so
+ * MQ, QG), with dg/dq = -(I + C diag(FeG_yg))^-1 C FeG_q by the implicit function
+ * theorem (FeG = -dFe/dq: k' [u > 0] and k' rx [u > 0] integrated); vy, om as
+ * before.  The pattern is the bed's.
  * Energy: sum F_i d_i' = sum Fe_i (u_i' + g_i') + (F_i - Fe_i) d_i', with
  * sum Fe_i g_i' = d/dt (1/2 Fe^T C Fe) while g = C Fe: stored 1/2 k' u+^2
  * and 1/2 sum Fe_i g_i; dissipated (F - Fe) d' >= 0 (the pad's, as before). */
@@ -570,11 +573,28 @@ static int sinks_solve(const wr_model *m, const double *y, double *g, double *dg
 static double elastic_at(const wr_foundation *f, const kin *k, int i, const double *yb, double gi,
                          double *feg0, double *feg1) {
   if (f->cell) {
-    cell_sums c;
-    cell_integrate(f, k, i, yb, gi, feg0 != NULL, &c);
-    if (feg0) *feg0 = c.Fed;
-    if (feg1) *feg1 = c.Fedx;
-    return c.Fe;
+    /* closed form: the penetration is linear over the cell, so its positive
+     * part integrates to a trapezoid or a triangle (what cell_integrate's
+     * Gauss rule gives for the elastic part, at a fraction of its cost) */
+    double kp = f->k[i] / f->w[i], w = f->sb[i] - f->sa[i];
+    wr_basepoint pa = kin_point(k, f->sa[i]), pb = kin_point(k, f->sb[i]);
+    double da = -(yb[Y_YG] + pa.ry) - gi, db = -(yb[Y_YG] + pb.ry) - gi, L, fe, rxm;
+    if (da > 0 && db > 0) {
+      L = w;
+      fe = 0.5 * (da + db) * w;
+      rxm = 0.5 * (pa.rx + pb.rx);
+    } else if (da > 0 || db > 0) {
+      double t = da > 0 ? da / (da - db) : db / (db - da); /* loaded fraction, from the loaded end */
+      double rx0 = da > 0 ? pa.rx : pb.rx, rx1 = da > 0 ? pb.rx : pa.rx;
+      L = t * w;
+      fe = 0.5 * (da > 0 ? da : db) * L;
+      rxm = rx0 + 0.5 * t * (rx1 - rx0);
+    } else {
+      L = fe = rxm = 0.0;
+    }
+    if (feg0) *feg0 = kp * L;
+    if (feg1) *feg1 = kp * L * rxm;
+    return kp * fe;
   }
   wr_basepoint bp = kin_point(k, f->s[i]);
   double pen = -(yb[Y_YG] + bp.ry) - gi;

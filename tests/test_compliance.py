@@ -19,6 +19,9 @@
    study -> quadrature ends at the formula.
 5. A soft foundation (100 ksi) in the pushover: the static solve converges and
    r_PT is the study's (the sinks then dominate the pad; N = 256).
+6. The dynamic runs that failed IDA's corrector while the sinks were unknowns
+   of the DAE (docs/compliance.md) run, with their energy balance: a 100 ksi
+   foundation, point springs, the column's axial modes (System 1 free, 3%).
 """
 import csv
 import os
@@ -141,6 +144,36 @@ def main():
     e0 = float(rows[1][hdr.index("E_total")])  # the released energy: the total at t = 0 over the rest
     rel = float(np.max(np.abs(bal))) / e0
     check(rel < 2e-4, "undamped: energy balance within 2e-4 of the released energy (%.1e)" % rel)
+    # 6. the runs that failed with the sinks as unknowns
+    free_case = os.path.join(ROOT, "cases", "system1_free_3pct_compliant.yaml")
+
+    def soft_f(c):
+        c["pad"]["compliance"]["foundation_modulus"] = 100.0
+
+    def point(c):
+        c["pad"]["integration"] = "point"
+
+    def axial(c):
+        c["body"]["rayleigh_alpha"] = 0.0
+        c["flexible"] = {"modulus": 3825, "modes": 0, "axial_modes": 1, "axial_damping": 0.02}
+
+    # durations past the failures seen (the first impact at 0.2255 s; the axial
+    # modes' after the third, at 1.043 s)
+    for label, edit, dur in (("a 100 ksi foundation", soft_f, 0.5), ("point springs", point, 0.5),
+                             ("the axial modes", axial, 1.2)):
+        def edit_d(c, edit=edit, dur=dur):
+            edit(c)
+            c["solver"]["duration"] = dur
+        path = variant(free_case, os.path.join(tmp, "dyn.yaml"), edit_d)
+        out = os.path.join(tmp, "dyn")
+        p = subprocess.run([CLI, "run", path, "--quiet", "--out", out], cwd=ROOT)
+        with open(os.path.join(out, "winkler_series.csv")) as f:
+            rows = list(csv.reader(f))
+        t_end = float(rows[-1][0])
+        # exit 0: it ran to the end with its energy balance within the case's tolerance
+        check(p.returncode == 0 and abs(t_end - dur) < 1e-9,
+              "%s: runs to %.1f s with its energy balance (exit %d, t = %.4f s)" % (label, dur, p.returncode, t_end))
+
     # 4. the kernel against quadrature (cells [0, 0.3] and [0.3, 1.0], [0.3, 1.0] and [2, 2.5]; R = 10)
     e = np.array([0.0, 0.3, 1.0, 2.0, 2.5])
     C = cs.flamant(e, 1.0, 0.0, 10.0, 1.0)
