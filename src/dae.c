@@ -65,12 +65,18 @@ wr_status wr_dae_accelerations(const wr_model *m, const double *y, double *yp, w
     goto cleanup;
   }
   for (int i = 0; i < n; ++i) yp[idx[i]] = 0.0;
-  wr_dae_residual(m, y, yp, res0);
-  for (int c = 0; c < n; ++c) {
+  int bad = wr_dae_residual(m, y, yp, res0);
+  for (int c = 0; c < n && !bad; ++c) {
     yp[idx[c]] = 1.0;
-    wr_dae_residual(m, y, yp, res1);
+    bad |= wr_dae_residual(m, y, yp, res1);
     yp[idx[c]] = 0.0;
     for (int r = 0; r < n; ++r) A[r * n + c] = res1[idx[r]] - res0[idx[r]];
+  }
+  if (bad) {
+    st = wr_error_set(err, WR_ERR_STATIC, "", 0.0,
+                      "the residual could not be evaluated at the released state (pad.compliance's sinks, or a "
+                      "non-finite state)");
+    goto cleanup;
   }
   for (int r = 0; r < n; ++r) b[r] = -res0[idx[r]];
   /* Gaussian elimination with partial pivoting (the coupled mass matrix is SPD) */

@@ -36,6 +36,16 @@ static inline void wr_emit(wr_emitter *e, long row, long col, double v) {
 }
 
 /* ---- the Winkler foundation element ------------------------------------- */
+/* pad.compliance: a workspace of the sinks' solve (src/foundation.c) */
+typedef struct wr_sink_ws {
+  double *cache;      /* the last pose's sinks, then Newton's work arrays (12 n) */
+  int valid;          /* cache holds the sinks of the pose `pose` (yg, theta) */
+  double pose[2];
+  int lu;             /* J, piv hold an LU factorisation near that pose (chord steps reuse it) */
+  double *J;          /* the dense Newton matrix, column-major n x n (LAPACK) */
+  int *piv;
+} wr_sink_ws;
+
 typedef struct wr_foundation {
   int n;              /* springs */
   double *s;          /* body-frame position along the base [L] */
@@ -67,12 +77,8 @@ typedef struct wr_foundation {
   int compliant;      /* pad.compliance: the column's toe and the foundation as elastic
                          half-planes in series with the pad; the sink g_i of each spring
                          is solved from the body's pose inside each evaluation */
-  double *gcache;     /* the last pose's sinks, then Newton's work arrays (8 n; owned) */
-  int gvalid;         /* gcache holds sinks, those of the pose gpose (yg, theta) */
-  double gpose[2];
-  int glu;            /* gJ, gpiv hold an LU factorisation of the sinks' Newton matrix near
-                         the last pose (chord steps reuse it) */
-  void *gJ, *gpiv;    /* the sinks' dense Newton matrix (column-major) and pivots (LAPACK; owned) */
+  wr_sink_ws gws[2];  /* the sinks' workspaces: the integration's, the outputs' (owned) */
+  int gsel;           /* 1 while the outputs are written: the outputs' workspace */
   double crow;        /* max_k sum_j |C_kj| (the stopping floor's coupling bound) */
   double *Cabs;       /* |C_kj| (the floor's exact coupling near convergence; owned) */
   double *C;          /* n x n cell-averaged Flamant compliance [L/F], row-major (owned) */

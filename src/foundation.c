@@ -234,9 +234,11 @@ void wr_foundation_free(wr_foundation *f) {
   free(f->s);
   free(f->C);
   free(f->Cs);
-  free(f->gcache);
-  free(f->gJ);
-  free(f->gpiv);
+  for (int w = 0; w < 2; ++w) {
+    free(f->gws[w].cache);
+    free(f->gws[w].J);
+    free(f->gws[w].piv);
+  }
   free(f->Cabs);
   memset(f, 0, sizeof *f);
 }
@@ -343,11 +345,14 @@ wr_status wr_foundation_build(wr_model *m, wr_error *err) {
     int ns = m->def.n_sensors;
     f->C = calloc((size_t)n * (size_t)n, sizeof *f->C);
     f->Cs = calloc((size_t)(ns > 0 ? ns : 1) * (size_t)n, sizeof *f->Cs);
-    f->gcache = calloc((size_t)n * 12, sizeof *f->gcache);
-    f->gJ = malloc((size_t)n * (size_t)n * sizeof(double));
-    f->gpiv = malloc((size_t)n * sizeof(int));
-    if (!f->C || !f->Cs || !f->gcache || !f->gJ || !f->gpiv)
-      return wr_error_set(err, WR_ERR_NOMEM, "pad.compliance", NAN, "out of memory");
+    int wok = 1;
+    for (int w = 0; w < 2; ++w) {
+      f->gws[w].cache = calloc((size_t)n * 12, sizeof(double));
+      f->gws[w].J = malloc((size_t)n * (size_t)n * sizeof(double));
+      f->gws[w].piv = malloc((size_t)n * sizeof(int));
+      wok &= f->gws[w].cache && f->gws[w].J && f->gws[w].piv;
+    }
+    if (!f->C || !f->Cs || !wok) return wr_error_set(err, WR_ERR_NOMEM, "pad.compliance", NAN, "out of memory");
     double et = p->compliance_modulus, nt = p->compliance_poisson;
     double ef = p->foundation_modulus > 0 ? p->foundation_modulus : et;
     double nf = p->foundation_poisson >= 0 ? p->foundation_poisson : nt;
@@ -630,7 +635,8 @@ double wr_foundation_force(const wr_model *m, int i, const double *y, double *fi
   double gi = 0.0;
   if (f->compliant) { /* the sinks at this pose (the cache makes a repeated pose cheap) */
     double gs[f->n];
-    gi = sinks_solve(m, y, gs, NULL, 0) ? gs[i] : NAN;
+    if (!sinks_solve(m, y, gs, NULL, 0)) return NAN;
+    gi = gs[i];
   }
   return force_with_set(m, i, y, set_of(f, i, y) + gi, first_moment, d_yg);
 }
@@ -654,7 +660,7 @@ double wr_foundation_static_force(const wr_model *m, int i, const double *yb, do
  * enter: the half-planes carry the pad's elastic force): g = C Fe(g), Fe_i
  * decreasing in g_i, by Newton on r(g) = g - C Fe(g) with J = I + C diag(FeG0)
  * (nonsingular: C is positive definite, the diagonal >= 0), Armijo
- * backtracking on max|r|; SUNDIALS' dense LU.  The root is the minimum of the
+ * backtracking on max|r|; LAPACK's LU.  The root is the minimum of the
  * convex 1/2 g^T C^-1 g + sum P_i(g_i) (P_i' = -Fe_i), so it is unique.  It
  * starts from the last pose's sinks (cached in the model, which a run owns).
  * With dg (2n): dg/dyg and dg/dth at the root, -J^-1 C FeG_q (the implicit
@@ -662,17 +668,23 @@ double wr_foundation_static_force(const wr_model *m, int i, const double *yb, do
  * penetration, amplified by the coupling's row sums). */
 static int sinks_solve(const wr_model *m, const double *y, double *g, double *dg, int cold) {
   const wr_foundation *f = &m->fnd;
+  /* the workspace: the integration's (residual, Jacobian, quadrature, static
+   * states), or, while the outputs are written (gsel), the outputs' own, warm
+   * from the integration's sinks but never writing them: the integration does
+   * not depend on the output grid */
+  wr_sink_ws *ws = (wr_sink_ws *)&f->gws[f->gsel ? 1 : 0];
+  const wr_sink_ws *w0 = &f->gws[0];
   int n = f->n, ok = 0;
-  double *gc = f->gcache, *F = gc + n, *dF = gc + 2 * n, *r = gc + 3 * n, *gt = gc + 4 * n, *dFx = gc + 5 * n;
-  double *J = (double *)f->gJ; /* column-major n x n */
-  int *piv = (int *)f->gpiv, info, one = 1;
+  double *gc = ws->cache, *F = gc + n, *dF = gc + 2 * n, *r = gc + 3 * n, *gt = gc + 4 * n, *dFx = gc + 5 * n;
+  double *J = ws->J; /* column-major n x n */
+  int *piv = ws->piv, info, one = 1;
   const double d1 = 1.0, d0 = 0.0;
   const double yb[WR_NBODY] = {y[Y_XG], y[Y_YG], y[Y_TH], 0.0, 0.0, 0.0}; /* the pose, no rates */
   kin k = kin_of(m, yb);
-  wr_foundation *fm = (wr_foundation *)f; /* the cache and the factorisation (the run owns the model) */
-  int same = f->gvalid && !cold && f->gpose[0] == yb[Y_YG] && f->gpose[1] == yb[Y_TH];
-  for (int i = 0; i < n; ++i) g[i] = f->gvalid && !cold ? gc[i] : 0.0;
+  int same = w0->valid && !cold && w0->pose[0] == yb[Y_YG] && w0->pose[1] == yb[Y_TH];
+  for (int i = 0; i < n; ++i) g[i] = w0->valid && !cold ? w0->cache[i] : 0.0;
   if (same && !dg) return 1; /* this pose's sinks, as solved before */
+  if (cold || ws != w0) ws->lu = 0; /* a cold solve takes no chord step on an older factorisation */
   double rn = INFINITY, rn_prev = INFINITY;
   /* the line search's trial point: its forces, partials and residual, which
    * become the next iterate's when accepted */
@@ -715,16 +727,16 @@ static int sinks_solve(const wr_model *m, const double *y, double *g, double *dg
     /* a chord step on the last factorisation while it contracts well (the
      * poses of successive evaluations are close), else a Newton step on a
      * fresh one */
-    int fresh = !f->glu || rn > 0.1 * rn_prev;
+    int fresh = !ws->lu || rn > 0.1 * rn_prev;
     for (int attempt = 0; attempt < 2; ++attempt) {
       if (fresh) {
         for (int j = 0; j < n; ++j)
           for (int kk = 0; kk < n; ++kk) J[(size_t)j * n + kk] = (kk == j) + f->C[(size_t)kk * n + j] * dF[j];
         dgetrf_(&n, &n, J, &n, piv, &info);
-        fm->glu = info == 0;
-        if (!fm->glu) return 0;
+        ws->lu = info == 0;
+        if (!ws->lu) return 0;
       }
-      double *st = gc + 6 * n; /* the step (the cache has 8 n) */
+      double *st = gc + 6 * n; /* the step (the workspace has 12 n) */
       for (int kk = 0; kk < n; ++kk) st[kk] = -r[kk];
       dgetrs_("N", &n, &one, J, &n, piv, st, &n, &info);
       double lam = 1.0;
@@ -763,16 +775,16 @@ static int sinks_solve(const wr_model *m, const double *y, double *g, double *dg
 out:
   if (!ok) return 0;
   for (int i = 0; i < n; ++i) gc[i] = g[i];
-  fm->gvalid = 1;
-  fm->gpose[0] = yb[Y_YG];
-  fm->gpose[1] = yb[Y_TH];
+  ws->valid = 1;
+  ws->pose[0] = yb[Y_YG];
+  ws->pose[1] = yb[Y_TH];
   if (dg) {
     /* J at the root (dF, dFx are the root's), and dg/dq = -J^-1 C FeG_q for q = yg, th */
     for (int j = 0; j < n; ++j)
       for (int kk = 0; kk < n; ++kk) J[(size_t)j * n + kk] = (kk == j) + f->C[(size_t)kk * n + j] * dF[j];
     dgetrf_(&n, &n, J, &n, piv, &info);
-    fm->glu = info == 0;
-    if (!fm->glu) return 0;
+    ws->lu = info == 0;
+    if (!ws->lu) return 0;
     const double dm1 = -1.0;
     for (int q = 0; q < 2; ++q) {
       double *d = dg + (size_t)q * n;
@@ -1170,7 +1182,7 @@ void wr_foundation_energy_eval(const wr_model *m, const double *y, const double 
   wr_basepoint c0 = kin_point(&k, 0.0);
   double gbuf[f->compliant ? f->n : 1];
   if (f->compliant && !sinks_solve(m, y, gbuf, NULL, 0)) { /* (the run's own residual converged them here) */
-    out->spring_n = out->fv = out->cop = NAN;
+    out->spring_n = out->fv = out->cop = out->power_pad = out->power_friction = NAN;
     return;
   }
   for (int i = 0; i < f->n; ++i) {

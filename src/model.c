@@ -148,6 +148,10 @@ static wr_status validate(const wr_model_def *d, wr_error *err) {
             0.5 * b->half_width, p->foundation_depth);
     REQUIRE(!p->plastic, "pad.compliance",
             "the compliance is not available with a plastic pad (pad.plastic) yet");
+    REQUIRE(p->integration == WR_INTEGRATION_CELL, "pad.integration",
+            "the compliance needs cell integration (pad.integration: cell): with point springs, whose "
+            "elastic forces are piecewise linear, the sinks' Newton stalls on soft foundations (a 20 ksi "
+            "foundation's static state did not converge)");
     REQUIRE(!(d->solver.formulation == WR_FORMULATION_CONDENSED && d->solver.tangential == WR_TANGENTIAL_LUMPED),
             "pad.compliance", "the compliance is not available with the lumped tangential element "
             "(solver.tangential: lumped) yet: use tangential: springs");

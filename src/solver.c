@@ -137,6 +137,7 @@ static int quad_fn(realtype t, N_Vector yy, N_Vector yp, N_Vector rq, void *ud) 
   wr_foundation_energy fe;
   const double *y = N_VGetArrayPointer(yy);
   wr_foundation_energy_eval(c->m, y, N_VGetArrayPointer(yp), &fe);
+  if (!isfinite(fe.power_pad)) return 1; /* pad.compliance's sinks did not converge here: recoverable */
   double *q = N_VGetArrayPointer(rq);
   q[Q_PAD] = fe.power_pad;
   q[Q_FRICTION] = fe.power_friction;
@@ -667,7 +668,9 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
       break;
     }
     wr_model_set_time(m, tret);
+    m->fnd.gsel = 1; /* pad.compliance: the outputs' own workspace (the integration is not touched) */
     fill_row(m, &rest, tret, y, ypd, qv, E0, row);
+    m->fnd.gsel = 0;
     /* a balance that is not finite is the worst, not skipped (fmax drops a NaN);
      * relative (below) to the larger of the energy released and the largest
      * input work of a ground motion */

@@ -21,7 +21,10 @@
    r_PT is the study's (the sinks then dominate the pad; N = 256).
 6. The dynamic runs that failed IDA's corrector while the sinks were unknowns
    of the DAE (docs/compliance.md) run, with their energy balance: a 100 ksi
-   foundation, point springs, the column's axial modes (System 1 free, 3%).
+   foundation and the column's axial modes (System 1 free, 3%).
+7. The integration does not depend on the output grid (the outputs solve the
+   sinks in their own workspace): the same run at 1000 and 997 Hz output takes
+   the same steps and residuals, as the bed's does.
 """
 import csv
 import os
@@ -150,17 +153,13 @@ def main():
     def soft_f(c):
         c["pad"]["compliance"]["foundation_modulus"] = 100.0
 
-    def point(c):
-        c["pad"]["integration"] = "point"
-
     def axial(c):
         c["body"]["rayleigh_alpha"] = 0.0
         c["flexible"] = {"modulus": 3825, "modes": 0, "axial_modes": 1, "axial_damping": 0.02}
 
     # durations past the failures seen (the first impact at 0.2255 s; the axial
     # modes' after the third, at 1.043 s)
-    for label, edit, dur in (("a 100 ksi foundation", soft_f, 0.5), ("point springs", point, 0.5),
-                             ("the axial modes", axial, 1.2)):
+    for label, edit, dur in (("a 100 ksi foundation", soft_f, 0.5), ("the axial modes", axial, 1.2)):
         def edit_d(c, edit=edit, dur=dur):
             edit(c)
             c["solver"]["duration"] = dur
@@ -173,6 +172,19 @@ def main():
         # exit 0: it ran to the end with its energy balance within the case's tolerance
         check(p.returncode == 0 and abs(t_end - dur) < 1e-9,
               "%s: runs to %.1f s with its energy balance (exit %d, t = %.4f s)" % (label, dur, p.returncode, t_end))
+
+    # 7. the output grid
+    counts = []
+    for rate in (1000.0, 997.0):
+        def edit_r(c, rate=rate):
+            c["solver"].update(duration=1.0, output_rate=rate)
+        path = variant(free_case, os.path.join(tmp, "grid.yaml"), edit_r)
+        out = os.path.join(tmp, "grid")
+        subprocess.run([CLI, "run", path, "--quiet", "--out", out], cwd=ROOT, check=True)
+        with open(os.path.join(out, "winkler_solver.csv")) as f:
+            last = list(csv.reader(f))[-1]
+        counts.append((int(float(last[1])), int(float(last[2]))))
+    check(counts[0] == counts[1], "output at 1000 and 997 Hz: the same steps and residuals (%s, %s)" % tuple(counts))
 
     # 4. the kernel against quadrature (cells [0, 0.3] and [0.3, 1.0], [0.3, 1.0] and [2, 2.5]; R = 10)
     e = np.array([0.0, 0.3, 1.0, 2.0, 2.5])

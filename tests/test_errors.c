@@ -510,6 +510,8 @@ int main(void) {
         {"  compliance: 3825\n", "pad.compliance", "compliance not a mapping"},
         {"  strength: 6\n  plastic: true\n  compliance: {modulus: 3825, foundation_depth: 24}\n", "pad.compliance",
          "compliance with a plastic pad (not yet)"},
+        {"  integration: point\n  compliance: {modulus: 3825, foundation_depth: 24}\n", "pad.integration",
+         "compliance with point springs"},
         {"  compliance: {modulus: 3825, foundation_depth: 24, foundation_poisson: 0.7}\n",
          "pad.compliance.foundation_poisson", "a foundation Poisson ratio of 0.7"},
     };

@@ -122,6 +122,7 @@ int main(void) {
   for (int form = 0; form <= 1; ++form)
   for (int integ = 0; integ <= 1; ++integ)
   for (int law = 1; law <= 2; ++law) {
+    if (kind && integ == WR_INTEGRATION_POINT) continue; /* the compliance needs cells (model.c) */
     double th0 = kind ? 0.01 : 0.03;
     wr_model_def d = system1_def(th0, kind ? 16 : 24);
     d.solver.formulation = form ? WR_FORMULATION_CONDENSED : WR_FORMULATION_FULL;
