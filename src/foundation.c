@@ -681,10 +681,12 @@ static int sinks_solve(const wr_model *m, const double *y, double *g, double *dg
   const double d1 = 1.0, d0 = 0.0;
   const double yb[WR_NBODY] = {y[Y_XG], y[Y_YG], y[Y_TH], 0.0, 0.0, 0.0}; /* the pose, no rates */
   kin k = kin_of(m, yb);
-  int same = w0->valid && !cold && w0->pose[0] == yb[Y_YG] && w0->pose[1] == yb[Y_TH];
-  for (int i = 0; i < n; ++i) g[i] = w0->valid && !cold ? w0->cache[i] : 0.0;
-  if (same && !dg) return 1; /* this pose's sinks, as solved before */
-  if (cold || ws != w0) ws->lu = 0; /* a cold solve takes no chord step on an older factorisation */
+  /* this pose's sinks, as solved before (in this workspace or the integration's) */
+  const wr_sink_ws *src = ws->valid && ws->pose[0] == yb[Y_YG] && ws->pose[1] == yb[Y_TH] ? ws : w0;
+  int same = src->valid && !cold && src->pose[0] == yb[Y_YG] && src->pose[1] == yb[Y_TH];
+  for (int i = 0; i < n; ++i) g[i] = w0->valid && !cold ? src->cache[i] : 0.0;
+  if (same && !dg) return 1;
+  if (cold) ws->lu = 0; /* a cold solve takes no chord step on an older factorisation */
   double rn = INFINITY, rn_prev = INFINITY;
   /* the line search's trial point: its forces, partials and residual, which
    * become the next iterate's when accepted */
