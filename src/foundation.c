@@ -491,7 +491,6 @@ typedef struct cell_sums {
   double Qd, Qdx, Qr, Qrx, Qry;      /* the same with the weight (s - s_i) */
   double E, D;                       /* int k' d+^2/2, int (p - k' d+) d' */
   double Fe;                         /* int k' d+ (the elastic part of F) */
-  double Fed, Fedx;                  /* int k' [d > 0], int k' rx [d > 0]: its partials */
 } cell_sums;
 
 /* interior root t in (0, 1) of the linear function with end values fa, fb */
@@ -552,8 +551,6 @@ static void cell_integrate(const wr_foundation *f, const kin *k, int i, const do
       if (!want_jac) continue;
       double rx = pa.rx + tg * (pb.rx - pa.rx), ry = pa.ry + tg * (pb.ry - pa.ry);
       double a1 = W * dp, a2 = W * dr;
-      o->Fed += W * kp;
-      o->Fedx += W * kp * rx;
       o->Fd += a1; o->Fdx += a1 * rx;
       o->Fr += a2; o->Frx += a2 * rx; o->Fry += a2 * ry;
       a1 *= ds; a2 *= ds;
@@ -666,6 +663,31 @@ double wr_foundation_static_force(const wr_model *m, int i, const double *yb, do
  * With dg (2n): dg/dyg and dg/dth at the root, -J^-1 C FeG_q (the implicit
  * function theorem).  Returns 1 when converged (to the roundoff floor of the
  * penetration, amplified by the coupling's row sums). */
+/* The sinks' residual at g: F = Fe(g), dF, dFx its partials -dFe/d(yg, th),
+ * r = g - C F; returns max |r| */
+static double sinks_eval(const wr_foundation *f, const kin *k, const double *yb, const double *g, double *F,
+                         double *dF, double *dFx, double *r) {
+  int n = f->n, one = 1;
+  const double d1 = 1.0, d0 = 0.0;
+  for (int i = 0; i < n; ++i) F[i] = elastic_at(f, k, i, yb, g[i], &dF[i], &dFx[i]);
+  dgemv_("N", &n, &n, &d1, f->C, &n, F, &one, &d0, r, &one); /* C is symmetric */
+  double rn = 0;
+  for (int kk = 0; kk < n; ++kk) {
+    r[kk] = g[kk] - r[kk];
+    rn = fmax(rn, fabs(r[kk]));
+  }
+  return rn;
+}
+
+/* The LU of J = I + C diag(dF) into the workspace; 0 when singular */
+static int sinks_factor(const wr_foundation *f, wr_sink_ws *ws, const double *dF) {
+  int n = f->n, info;
+  for (int j = 0; j < n; ++j)
+    for (int kk = 0; kk < n; ++kk) ws->J[(size_t)j * n + kk] = (kk == j) + f->C[(size_t)kk * n + j] * dF[j];
+  dgetrf_(&n, &n, ws->J, &n, ws->piv, &info);
+  return ws->lu = info == 0;
+}
+
 static int sinks_solve(const wr_model *m, const double *y, double *g, double *dg, int cold) {
   const wr_foundation *f = &m->fnd;
   /* the workspace: the integration's (residual, Jacobian, quadrature, static
@@ -687,23 +709,12 @@ static int sinks_solve(const wr_model *m, const double *y, double *g, double *dg
   for (int i = 0; i < n; ++i) g[i] = w0->valid && !cold ? src->cache[i] : 0.0;
   if (same && !dg) return 1;
   if (cold) ws->lu = 0; /* a cold solve takes no chord step on an older factorisation */
-  double rn = INFINITY, rn_prev = INFINITY;
-  /* the line search's trial point: its forces, partials and residual, which
-   * become the next iterate's when accepted */
+  /* F, dF, dFx, r, rn: g's; the line search's trial point's (Ft ... rt) become
+   * the next iterate's when accepted */
   double *Ft = gc + 8 * n, *dFt = gc + 9 * n, *dFxt = gc + 10 * n, *rt = gc + 11 * n;
-  int have = 0; /* F, dF, dFx, r, rn hold g's */
+  double rn = sinks_eval(f, &k, yb, g, F, dF, dFx, r), rn_prev = INFINITY;
   for (int it = 0; it < 200; ++it) {
     double gmax = 0, dmax = 0;
-    if (!have) {
-      for (int i = 0; i < n; ++i) F[i] = elastic_at(f, &k, i, yb, g[i], &dF[i], &dFx[i]); /* dF = FeG0 */
-      dgemv_("N", &n, &n, &d1, f->C, &n, F, &one, &d0, r, &one); /* C is symmetric */
-      rn = 0;
-      for (int kk = 0; kk < n; ++kk) {
-        r[kk] = g[kk] - r[kk];
-        rn = fmax(rn, fabs(r[kk]));
-      }
-      have = 1;
-    }
     for (int i = 0; i < n; ++i) {
       gmax = fmax(gmax, fabs(g[i]));
       dmax = fmax(dmax, dF[i]);
@@ -714,15 +725,14 @@ static int sinks_solve(const wr_model *m, const double *y, double *g, double *dg
      * 1 in grout pad, ~270 for a 100 ksi foundation), not the sink's, sets the
      * floor */
     double amp = f->crow * dmax;
-    double floor_b = 1e-15 * sqrt((double)n) * (fabs(yb[Y_YG]) + 2 * m->def.body.half_width + gmax) * (1 + amp);
-    if (rn <= floor_b) { /* near the floor: the coupling's exact row sums, max_k (|C| dF)_k */
+    double base = 1e-15 * sqrt((double)n) * (fabs(yb[Y_YG]) + 2 * m->def.body.half_width + gmax);
+    if (rn <= base * (1 + amp)) { /* near the floor: the coupling's exact row sums, max_k (|C| dF)_k */
       double *cf = gc + 7 * n;
       dgemv_("N", &n, &n, &d1, f->Cabs, &n, dF, &one, &d0, cf, &one);
       amp = 0;
       for (int kk = 0; kk < n; ++kk) amp = fmax(amp, cf[kk]);
     }
-    double floor_r = 1e-15 * sqrt((double)n) * (fabs(yb[Y_YG]) + 2 * m->def.body.half_width + gmax) * (1 + amp);
-    if (rn <= floor_r) {
+    if (rn <= base * (1 + amp)) {
       ok = 1;
       break;
     }
@@ -731,13 +741,7 @@ static int sinks_solve(const wr_model *m, const double *y, double *g, double *dg
      * fresh one */
     int fresh = !ws->lu || rn > 0.1 * rn_prev;
     for (int attempt = 0; attempt < 2; ++attempt) {
-      if (fresh) {
-        for (int j = 0; j < n; ++j)
-          for (int kk = 0; kk < n; ++kk) J[(size_t)j * n + kk] = (kk == j) + f->C[(size_t)kk * n + j] * dF[j];
-        dgetrf_(&n, &n, J, &n, piv, &info);
-        ws->lu = info == 0;
-        if (!ws->lu) return 0;
-      }
+      if (fresh && !sinks_factor(f, ws, dF)) return 0;
       double *st = gc + 6 * n; /* the step (the workspace has 12 n) */
       for (int kk = 0; kk < n; ++kk) st[kk] = -r[kk];
       dgetrs_("N", &n, &one, J, &n, piv, st, &n, &info);
@@ -745,14 +749,8 @@ static int sinks_solve(const wr_model *m, const double *y, double *g, double *dg
       int accepted = 0;
       double tn = 0;
       for (int ls = 0; ls < (fresh ? 40 : 4) && !accepted; ++ls, lam *= 0.5) {
-        tn = 0;
         for (int i = 0; i < n; ++i) gt[i] = g[i] + lam * st[i];
-        for (int i = 0; i < n; ++i) Ft[i] = elastic_at(f, &k, i, yb, gt[i], &dFt[i], &dFxt[i]);
-        dgemv_("N", &n, &n, &d1, f->C, &n, Ft, &one, &d0, rt, &one);
-        for (int kk = 0; kk < n; ++kk) {
-          rt[kk] = gt[kk] - rt[kk];
-          tn = fmax(tn, fabs(rt[kk]));
-        }
+        tn = sinks_eval(f, &k, yb, gt, Ft, dFt, dFxt, rt);
         accepted = tn <= (1.0 - 1e-4 * lam) * rn;
       }
       if (accepted) {
@@ -782,11 +780,7 @@ out:
   ws->pose[1] = yb[Y_TH];
   if (dg) {
     /* J at the root (dF, dFx are the root's), and dg/dq = -J^-1 C FeG_q for q = yg, th */
-    for (int j = 0; j < n; ++j)
-      for (int kk = 0; kk < n; ++kk) J[(size_t)j * n + kk] = (kk == j) + f->C[(size_t)kk * n + j] * dF[j];
-    dgetrf_(&n, &n, J, &n, piv, &info);
-    ws->lu = info == 0;
-    if (!ws->lu) return 0;
+    if (!sinks_factor(f, ws, dF)) return 0;
     const double dm1 = -1.0;
     for (int q = 0; q < 2; ++q) {
       double *d = dg + (size_t)q * n;
@@ -833,7 +827,6 @@ void wr_foundation_set_plastic(const wr_model *m, int i, double p, double *y) {
 static const long NCOL[4] = {Y_YG, Y_TH, Y_VY, Y_OM};
 typedef struct normal_eval {
   double F, Q, G[4], MQ[4];
-  double Fe, FeG[2]; /* the elastic part k d+ (its integral over a cell) and -dFe/d(yg, th) */
   double QG[4]; /* -dQ/dq (a cell's first moment about its node; 0 for a point spring) */
 } normal_eval;
 
@@ -846,10 +839,7 @@ static void normal_at(const wr_foundation *f, const kin *k, int i, const double 
     cell_integrate(f, k, i, y, pset, want_jac, &c);
     o->F = c.F;
     o->Q = c.Q;
-    o->Fe = c.Fe;
     if (!want_jac) return;
-    o->FeG[0] = c.Fed;
-    o->FeG[1] = c.Fedx;
     o->G[0] = c.Fd;
     o->G[1] = c.Fdx - om * c.Fry;
     o->G[2] = c.Fr;
@@ -868,10 +858,7 @@ static void normal_at(const wr_foundation *f, const kin *k, int i, const double 
   double pen = -(y[Y_YG] + bp.ry) - pset;
   o->F = wr_foundation_normal_law(f, i, pen, -(y[Y_VY] + om * bp.rx), &pd, &pr);
   o->Q = 0.0;
-  o->Fe = pen > 0 ? f->k[i] * pen : 0.0;
   if (!want_jac) return;
-  o->FeG[0] = pen > 0 ? f->k[i] : 0.0;
-  o->FeG[1] = o->FeG[0] * bp.rx;
   o->G[0] = pd;
   o->G[1] = pd * bp.rx - pr * om * bp.ry;
   o->G[2] = pr;
@@ -1271,11 +1258,8 @@ double wr_foundation_sensor_field(const wr_model *m, int j, const double *y) {
   const double *Cs = f->Cs + (size_t)j * f->n;
   double gs[f->n], w = 0;
   if (!sinks_solve(m, y, gs, NULL, 0)) return NAN;
-  for (int i = 0; i < f->n; ++i) {
-    normal_eval ne;
-    normal_at(f, &k, i, y, gs[i], kin_point(&k, f->s[i]), 0, &ne);
-    w += Cs[i] * ne.Fe; /* the toe carries the pad's elastic force */
-  }
+  for (int i = 0; i < f->n; ++i)
+    w += Cs[i] * elastic_at(f, &k, i, y, gs[i], NULL, NULL); /* the toe carries the pad's elastic force */
   return w;
 }
 
