@@ -127,6 +127,12 @@ if(NOT WR_SANITIZE AND NOT WR_FUZZ)
   add_test(NAME fe_check COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/fe.py --check
            --out ${CMAKE_BINARY_DIR}/fe-check WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(fe_check PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+  # the explicit FE of the dynamic release (scripts/fe_release.py, numpy/scipy):
+  # cantilever frequencies, the body's M, CG and I_o, the hold's statics and
+  # energy through an impact, each against its closed form
+  add_test(NAME fe_release_check COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/fe_release.py --check
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(fe_release_check PROPERTIES TIMEOUT 300)
 endif()
 if(NOT WR_SANITIZE)  # the gallery runs once, in the release build
   add_test(NAME gallery_short
