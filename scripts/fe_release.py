@@ -24,10 +24,12 @@ The model:
   * the grout pad (2b x pad.thickness, pad.depth thick, pad.modulus) on a
     foundation block (--foundation-width x --foundation-depth, concrete,
     fixed along its bottom), as scripts/fe.py's static model;
-  * four-node quadrilaterals, 2 x 2 Gauss points, total Lagrangian with the
-    Saint Venant-Kirchhoff law (the column turns 0.03 rad: small-strain
-    elements would strain by theta^2 / 2 = 4.5e-4, 100x the stresses'
-    strains), lumped masses;
+  * four-node quadrilaterals, 2 x 2 Gauss points, lumped masses; the body
+    linear elastic in one frame that turns with it (the polar factor of its
+    mass-weighted deformation: small-strain elements turned 0.03 rad would
+    strain by theta^2 / 2 = 4.5e-4, 100x the stresses' strains; the force
+    R K d leaves out a term of the order of d, 2e-6 of it at 3%), the pad
+    and foundation small-strain;
   * node-to-node contact between the column's base and the pad's top (the
     same x lines), Coulomb mu = pad.friction (--mu), either a penalty
     (--penalty P: P x the pad's own stiffness per node, E_pad w d / t,
@@ -430,7 +432,14 @@ class Model:
         om = L / I
         ke_rigid = 0.5 * M * float(vc @ vc) + 0.5 * I * om ** 2
         ke = 0.5 * float(np.sum(m[:, None] * V ** 2))
-        return dict(theta=th, omega=om, xc=xc, vc=vc, ke_rigid=ke_rigid, ke=ke, M=M, I=I)
+        # the vibration's velocities (less the rigid motion) in the body's frame:
+        # along the column (axial) and across it (bending and shear)
+        wv = w - om * np.column_stack([-r[:, 1], r[:, 0]])
+        c, s_ = math.cos(th), math.sin(th)
+        ax = -s_ * wv[:, 0] + c * wv[:, 1]
+        lat = c * wv[:, 0] + s_ * wv[:, 1]
+        return dict(theta=th, omega=om, xc=xc, vc=vc, ke_rigid=ke_rigid, ke=ke, M=M, I=I,
+                    ke_axial=0.5 * float(np.sum(m * ax ** 2)), ke_lateral=0.5 * float(np.sum(m * lat ** 2)))
 
 
 def body_props(model):
@@ -488,7 +497,7 @@ def run(case, args, h, penalty, alpha, out_rate=4000.0, log=print):
     free_hold = model.free.copy()
     free_hold[jack] = False
 
-    def accel(u, damp_free):
+    def accel(u):
         fc, _, _ = model.contact(u)
         return model.minv * (model.fext - model.internal(u) + fc)
 
@@ -497,7 +506,7 @@ def run(case, args, h, penalty, alpha, out_rate=4000.0, log=print):
     t = 0.0
     nsettle = int(math.ceil(args.settle / dt))
     for k in range(nsettle):
-        a = accel(u, free_hold)
+        a = accel(u)
         v = ((1 - 0.5 * a_s * dt) * v + dt * a) / (1 + 0.5 * a_s * dt)
         v[~free_hold] = 0.0
         model.enforce(u, v, dt)
@@ -520,48 +529,52 @@ def run(case, args, h, penalty, alpha, out_rate=4000.0, log=print):
     ub0, uf0 = model.strain_energy(u)
     static = dict(ub=ub0, uf=uf0, uc=ec0)
     # the release
-    model.free = model.free.copy()
     nsteps = int(math.ceil(args.duration / dt))
     every = max(1, int(round(1.0 / (out_rate * dt))))
     rows = []
-    v_prev = v.copy()
     sw0 = model.slip_work
     e_start = None
+    d_alpha = 0.0  # the Rayleigh damping's work after the release
+    m2 = np.repeat(model.mass, 2)
+    inb = np.repeat(model.body, 2)
     for k in range(nsteps + 1):
         fc, econ, fn = model.contact(u)
         a = model.minv * (model.fext - model.internal(u) + fc)
         a[~model.free] = 0.0
+        v_old = v.copy()
+        v = ((1 - 0.5 * alpha * dt) * v + dt * a) / (1 + 0.5 * alpha * dt) if alpha > 0 else v + dt * a
+        v[~model.free] = 0.0
+        model.enforce(u, v, dt)
+        vn = 0.5 * (v_old + v)  # the velocity at t_k, where u is
+        if alpha > 0:
+            d_alpha += alpha * float(np.sum(m2 * vn ** 2)) * dt
         if k % every == 0:
-            # energies at t_n: velocities averaged over the two half steps
-            vn = v if k == 0 else 0.5 * (v_prev + v)
             rb = model.rigid(u, vn)
             ub, uf = model.strain_energy(u)
-            m2 = np.repeat(model.mass, 2)
-            keb = 0.5 * float(np.sum((m2 * vn ** 2)[np.repeat(model.body, 2)]))
-            kef = 0.5 * float(np.sum((m2 * vn ** 2)[~np.repeat(model.body, 2)]))
+            keb = 0.5 * float(np.sum((m2 * vn ** 2)[inb]))
+            kef = 0.5 * float(np.sum((m2 * vn ** 2)[~inb]))
             pe = -float(model.fext @ u)  # the weight's potential from the hold's reference
             ephys = keb + kef + ub + uf + econ + pe
             if e_start is None:
                 e_start = ephys
-            dint = model.slip_work - sw0 if not model.hard else e_start - ephys
-            etot = ephys + dint
+            # hard contact: the interface takes what the mechanical energy loses
+            # beyond the Rayleigh work (its impulses are not booked one by one)
+            dint = model.slip_work - sw0 if not model.hard else e_start - ephys - d_alpha
+            etot = ephys + dint + d_alpha
             rows.append([t, rb["theta"], rb["omega"], rb["xc"][0], rb["xc"][1], rb["ke_rigid"], keb, kef,
                          ub, uf, econ, pe, dint, etot, float(fn.sum()),
-                         int(np.count_nonzero(fn > 0))])
+                         int(np.count_nonzero(fn > 0)), rb["ke_axial"], rb["ke_lateral"], d_alpha])
         if k == nsteps:
             break
         if k % 100000 == 0 and k:
             print("  ... t = %.4f s of %.3g (%.0f s)" % (t, args.duration, time.time() - t0), file=sys.stderr, flush=True)
-        v_prev = v.copy()
-        v = ((1 - 0.5 * alpha * dt) * v + dt * a) / (1 + 0.5 * alpha * dt) if alpha > 0 else v + dt * a
-        v[~model.free] = 0.0
-        model.enforce(u, v, dt)
         u += dt * v
         t += dt
     cols = ["t [s]", "theta [rad]", "omega [rad/s]", "x_cg [in]", "y_cg [in]", "KE_rigid [kip*in]",
             "KE_body [kip*in]", "KE_foundation [kip*in]", "U_body [kip*in]", "U_foundation [kip*in]",
             "U_contact [kip*in]", "PE_gravity [kip*in]", "D_interface [kip*in]", "E_total [kip*in]",
-            "Fv [kip]", "contact_nodes [1]"]
+            "Fv [kip]", "contact_nodes [1]", "KE_vib_axial [kip*in]", "KE_vib_lateral [kip*in]",
+            "D_rayleigh [kip*in]"]
     rows = np.array(rows)
     info = dict(h=h, penalty=penalty, alpha=alpha, dt=dt, nodes=model.n, elements=len(model.conn), M=M, I_o=I_o,
                 Xcg=float(Xc[1]), R=R, alpha_s=alpha_s, W=W, theta0=theta0, theta_hold=th_h, jack=jack_force,
@@ -581,14 +594,12 @@ def impacts_and_peaks(t, th):
     cross = [t[i] - th[i] * (t[i + 1] - t[i]) / (th[i + 1] - th[i]) for i in idx]
     bounds = [0] + [i + 1 for i in idx] + [len(t)]
     peaks = []
-    for a, b in zip(bounds[:-1], bounds[1:]):
-        if b - a < 3:
-            continue
+    for a, b in zip(bounds[:-1], bounds[1:]):  # (one peak a segment: the crossings stay aligned)
         seg = np.abs(th[a:b])
         j = a + int(np.argmax(seg))
         if j == len(t) - 1:
             continue  # the record ends before this peak
-        if j == 0 or j == b - 1:
+        if j == 0 or j == b - 1 or b - a < 3:
             peaks.append((t[j], abs(th[j]), j == 0))
             continue
         y0, y1, y2 = abs(th[j - 1]), abs(th[j]), abs(th[j + 1])
@@ -656,17 +667,32 @@ def report(case, cols, rows, info, args, wk=None):
     st = info["static"]
     c = {n: k for k, n in enumerate(cols)}
     part = []
+    col = lambda n: rows[:, c[n]]
+    rock = col("KE_rigid [kip*in]") + col("PE_gravity [kip*in]")  # the rigid body's, the bounce's included
+    terms = dict(lost=rock[0] - rock,
+                 body=col("KE_body [kip*in]") - col("KE_rigid [kip*in]") + col("U_body [kip*in]") - st["ub"],
+                 foundation=col("KE_foundation [kip*in]") + col("U_foundation [kip*in]") - st["uf"],
+                 contact=col("U_contact [kip*in]") - st["uc"], slip=col("D_interface [kip*in]"),
+                 integrator=-(col("E_total [kip*in]") - rows[0, c["E_total [kip*in]"]]),
+                 ke_rigid=col("KE_rigid [kip*in]"))
     for i in range(1, len(peaks)):
+        # each term averaged over 10 ms about the peak: the body bounces on its
+        # corner at ~100 Hz after an impact, and its energy cycles among the
+        # rigid motion, the weight, the pad and the column within a bounce
+        w = (t >= peaks[i][0] - 0.005) & (t <= peaks[i][0] + 0.005)
+        if not np.any(w):
+            continue
+        d = {k: float(np.mean(v[w])) for k, v in terms.items()}
+        d.update({k + "_range": (float(np.min(v[w])), float(np.max(v[w]))) for k, v in terms.items()})
+        # over the flight from 2 ms after the impact to this peak: the share of the
+        # body's vibration kinetic energy along the column (axial) and across it
         j = int(np.argmin(abs(t - peaks[i][0])))
-        row = rows[j]
-        vib_b = row[c["KE_body [kip*in]"]] - row[c["KE_rigid [kip*in]"]] + row[c["U_body [kip*in]"]] - st["ub"]
-        vib_f = row[c["KE_foundation [kip*in]"]] + row[c["U_foundation [kip*in]"]] - st["uf"]
-        con = row[c["U_contact [kip*in]"]] - st["uc"]
-        slip = row[c["D_interface [kip*in]"]]
-        drift = row[c["E_total [kip*in]"]] - rows[0, c["E_total [kip*in]"]]
-        lost = E[0] - E[i]
-        part.append(dict(peak=i, t=float(peaks[i][0]), lost=lost, body=float(vib_b), foundation=float(vib_f),
-                         contact=float(con), slip=float(slip), integrator=float(-drift)))
+        k0 = int(np.searchsorted(t, cross[i - 1] + 0.002)) if i - 1 < len(cross) else j
+        kax = float(np.mean(col("KE_vib_axial [kip*in]")[k0:j + 1])) if j > k0 else float("nan")
+        klat = float(np.mean(col("KE_vib_lateral [kip*in]")[k0:j + 1])) if j > k0 else float("nan")
+        d.update(peak=i, t=float(peaks[i][0]), lost_peaks=E[0] - E[i],
+                 axial_share=kax / (kax + klat) if kax + klat > 0 else float("nan"))
+        part.append(d)
     return dict(cross=cross, peaks=[(float(a), float(b)) for a, b, _ in peaks], E=E, ratios=ratios,
                 housner=r_h, winkrock=wkr, table="\n".join(lines), where=part)
 
@@ -754,6 +780,39 @@ def body_closed_form(case):
     return M, ycg, I_o
 
 
+def timoshenko_first(E, Gs, kappa, width, depth, L, mlen):
+    """The first bending frequency [Hz] of a uniform Timoshenko cantilever, the
+    lowest root of its frequency equation (Huang 1961):
+      2 + (b^2 (r^2 - s^2)^2 + 2) cosh(b al) cos(b be)
+        - b (r^2 + s^2) / sqrt(1 - b^2 r^2 s^2) sinh(b al) sin(b be) = 0,
+    b^2 = m L^4 w^2 / (E I), r^2 = I / (A L^2), s^2 = E I / (kappa A G L^2),
+    al, be = sqrt(-+(r^2 + s^2) + sqrt((r^2 - s^2)^2 + 4 / b^2)) / sqrt 2;
+    r, s -> 0 gives Euler-Bernoulli's 1 + cosh cos = 0."""
+    A = width * depth
+    I = depth * width ** 3 / 12
+    r2, s2 = I / (A * L * L), E * I / (kappa * A * Gs * L * L)
+
+    def f(w):
+        b2 = mlen * L ** 4 * w * w / (E * I)
+        b = math.sqrt(b2)
+        q = math.sqrt((r2 - s2) ** 2 + 4 / b2)
+        al, be = math.sqrt((q - (r2 + s2)) / 2), math.sqrt((q + (r2 + s2)) / 2)
+        return (2 + (b2 * (r2 - s2) ** 2 + 2) * math.cosh(b * al) * math.cos(b * be)
+                - b * (r2 + s2) / math.sqrt(1 - b2 * r2 * s2) * math.sinh(b * al) * math.sin(b * be))
+
+    w_eb = 1.8751 ** 2 * math.sqrt(E * I / (mlen * L ** 4))
+    lo, hi = 0.3 * w_eb, 1.0001 * w_eb
+    if f(lo) * f(hi) > 0:
+        return float("nan")
+    for _ in range(100):
+        mid = 0.5 * (lo + hi)
+        if f(lo) * f(mid) <= 0:
+            hi = mid
+        else:
+            lo = mid
+    return 0.5 * (lo + hi) / (2 * math.pi)
+
+
 def check(args):
     """The closed forms first; exit 1 when one fails."""
     fails = []
@@ -768,8 +827,18 @@ def check(args):
     # the second computed frequency is the first axial one (above the first bending, below the second)
     ax = fr[np.argmin(abs(fr - f_ax))]
     want(abs(ax / f_ax - 1) < 0.01, "first axial frequency %.1f Hz against the bar's %.1f Hz (1%%)" % (ax, f_ax))
-    want(0.9 < fr[0] / f_eb < 1.0, "first bending %.1f Hz within 10%% below Euler-Bernoulli's %.1f Hz "
-         "(shear and rotary inertia lower it)" % (fr[0], f_eb))
+    # plane strain: the bending modulus E / (1 - nu^2), the shear modulus E / (2 (1 + nu)), kappa 5/6
+    E_ps = args.concrete_modulus / (1 - NU ** 2)
+    f_t = timoshenko_first(E_ps, args.concrete_modulus / (2 * (1 + NU)), 5.0 / 6.0, 14.0, 14.0, 66.0,
+                           1.18 / G / 66.0)
+    def f_eb_of(L):  # Euler-Bernoulli's cantilever, the same section and mass per length
+        return 1.8751 ** 2 / (2 * math.pi) * math.sqrt(E_ps * 14.0 * 14.0 ** 3 / 12 / (1.18 / G / 66.0 * L ** 4))
+
+    f_slender = timoshenko_first(E_ps, 1e6 * E_ps, 5.0 / 6.0, 14.0, 14.0, 6600.0, 1.18 / G / 66.0)
+    want(abs(f_slender / f_eb_of(6600.0) - 1) < 1e-4, "the Timoshenko equation's slender, shear-rigid limit "
+         "%.6g Hz against Euler-Bernoulli's %.6g Hz (1e-4)" % (f_slender, f_eb_of(6600.0)))
+    want(abs(fr[0] / f_t - 1) < 0.015, "first bending %.2f Hz against the Timoshenko cantilever's %.2f Hz (1.5%%; "
+         "Euler-Bernoulli %.1f)" % (fr[0], f_t, f_eb))
     case = load_case(args.case or os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "cases",
                                                "system1_free_3pct.yaml"))
     M0, y0, I0 = body_closed_form(case)
@@ -785,11 +854,18 @@ def check(args):
          "statics %.5g kip (0.2%%)" % (info["jack"], info["jack_rigid"]))
     e = rows[:, cols.index("E_total [kip*in]")]
     cross, peaks = impacts_and_peaks(rows[:, 0], rows[:, 1])
-    e_rock = float(peak_energy(info["W"], info["R"], info["alpha_s"], info["theta0"]))
+    e_rock = float(peak_energy(info["W"], info["R"], info["alpha_s"], info["theta_hold"]))
     drift = float(np.max(np.abs(e - e[0])))
     want(len(cross) >= 1 and drift < 1e-3 * e_rock, "energy through the first impact (t = %s s): E_total "
          "within %.2g of the rocking energy %.3g kip in (1e-3)" % ("%.4f" % cross[0] if cross else "-",
                                                                   drift / e_rock, e_rock))
+    cols, rows, info = run(case, args, h, 0.0, 0.0, log=lambda s: print(s))  # hard contact, same release
+    dint = rows[:, cols.index("D_interface [kip*in]")]
+    back = float(np.max(np.maximum.accumulate(dint) - dint))
+    # (the integrator's own energy error, measured by the penalty run above at
+    # ~1e-4, is what a step back can be)
+    want(back < 1e-4 * e_rock and dint[-1] > 0, "hard contact: the interface only takes energy (largest step "
+         "back %.2g of the rocking energy; 1e-4), %.3g of it taken through the impact" % (back / e_rock, dint[-1] / e_rock))
     print("fe_release --check: %s" % ("all passed" if not fails else "%d failed" % len(fails)))
     return 1 if fails else 0
 
@@ -843,10 +919,13 @@ def main(argv):
                   % (e[-1] - e[0], (e[-1] - e[0]) / rep["E"][0], rep["E"][0]))
             print(rep["table"])
             for w in rep["where"]:
-                print("  at peak %d (t = %.4f s): rocking energy lost %.4g kip in; in the body's vibration %.4g, "
-                      "the pad's and foundation's %.4g, the contact %.3g, the interface's dissipation (slip; with hard contact also the nodes' impacts) %.3g, the integrator %.3g"
-                      % (w["peak"], w["t"], w["lost"], w["body"], w["foundation"], w["contact"], w["slip"],
-                         w["integrator"]))
+                print("  at peak %d (t = %.4f s; means over +-5 ms): the rigid body's energy lost %.4g kip in (by the peaks %.4g; "
+                      "its kinetic energy there %.3g, the bounce's); in the body's vibration %.4g, "
+                      "the pad's and foundation's %.4g, the contact %.3g, the interface's dissipation (slip; with hard contact also the nodes' impacts) %.3g, the integrator %.3g; "
+                      "the vibration's kinetic energy over the flight %.0f%% axial, %.0f%% across the column"
+                      % (w["peak"], w["t"], w["lost"], w["lost_peaks"], w["ke_rigid"], w["body"], w["foundation"],
+                         w["contact"], w["slip"],
+                         w["integrator"], 100 * w["axial_share"], 100 * (1 - w["axial_share"])))
             print("  cpu %.0f s, %d steps" % (info["cpu"], info["steps"]))
             summary.append(dict(info=info, report={k: v for k, v in rep.items() if k != "table"}, table=rep["table"]))
             if args.plot:
