@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
-# Set up, build with warnings as errors, and run the test suite twice:
+# Set up, build with warnings as errors, and run the test suite twice (on
+# every core: the tests share no files and none is timed):
 # the release build, then an AddressSanitizer + UBSan build; then the MPI
 # sweep's checks in an MPI build and the fuzzers' CI pass.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
-ctest --test-dir build --output-on-failure
+ctest --test-dir build --output-on-failure -j "$(nproc)"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DWR_WERROR=ON -DWR_SANITIZE=ON >/dev/null
 cmake --build build-asan -j2
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build-asan --output-on-failure -LE slow
+  ctest --test-dir build-asan --output-on-failure -LE slow -j "$(nproc)"
 # the sweep on MPI ranks (issue 15): a -DWR_MPI=ON build of the CLI and the
 # sweep test, and its MPI checks (mpirun -np 3 on the loopback)
 bash scripts/setup.sh mpi
