@@ -318,6 +318,20 @@ class Model:
         f[self.fdof] = self.Kf @ u[self.fdof]
         return f
 
+    def damping(self, u, v, beta):
+        """Stiffness-proportional (Rayleigh BETA) damping forces, beta K v, on the
+        deformation rates: the body's in its own frame (R beta K R^T v; K takes no
+        force from a rigid motion), the pad's and foundation's as they are."""
+        th, _ = self.frame(u)
+        c, s_ = math.cos(th), math.sin(th)
+        vb = v[self.bdof].reshape(-1, 2)
+        vl = np.column_stack([c * vb[:, 0] + s_ * vb[:, 1], -s_ * vb[:, 0] + c * vb[:, 1]]).ravel()
+        fl = (self.Kb @ vl).reshape(-1, 2)
+        f = np.empty(2 * self.n)
+        f[self.bdof] = beta * np.column_stack([c * fl[:, 0] - s_ * fl[:, 1], s_ * fl[:, 0] + c * fl[:, 1]]).ravel()
+        f[self.fdof] = beta * (self.Kf @ v[self.fdof])
+        return f
+
     def strain_energy(self, u):
         _, d = self.body_local(u)
         uf = u[self.fdof]
@@ -480,7 +494,11 @@ def run(case, args, h, penalty, alpha, out_rate=4000.0, log=print):
     jack = 2 * mesh["top"]
     model = Model(mesh, case, penalty)
     dt_lim, wmax = model.stable_dt()
-    dt = args.dt_factor * dt_lim
+    beta = getattr(args, "beta", 0.0) or 0.0
+    # with stiffness-proportional damping the central-difference limit is
+    # (2 / w)(sqrt(1 + xi^2) - xi), xi = beta w / 2 at the highest frequency w
+    xi = 0.5 * beta * wmax
+    dt = args.dt_factor * dt_lim * (math.sqrt(1 + xi * xi) - xi)
     M, Xc, I_cg = body_props(model)
     R = math.hypot(case["b"], Xc[1])
     alpha_s = math.atan2(case["b"], Xc[1])
@@ -489,6 +507,9 @@ def run(case, args, h, penalty, alpha, out_rate=4000.0, log=print):
     log("fe_release: %s, h = %.3g in: %d nodes, %d elements, %s, dt %.3g s (limit %.3g)"
         % (case["name"], h, model.n, len(model.conn),
            "hard contact" if model.hard else "penalty %.3g x the pad's" % penalty, dt, dt_lim))
+    if beta > 0:
+        log("  Rayleigh BETA %.3g s after the release: the step %.3g s (xi %.2f at the highest frequency)"
+            % (beta, dt, xi))
     log("  body: M = %.6g kip s^2/in, I_o = %.5g kip s^2 in, Xcg = %.5g in, R = %.5g in, alpha = %.4f rad"
         % (M, I_o, Xc[1], R, alpha_s))
     theta0 = args.theta0 if args.theta0 else theta_for_drift(case, case["drift"])
@@ -504,14 +525,15 @@ def run(case, args, h, penalty, alpha, out_rate=4000.0, log=print):
     # the hold: damped until the velocities are gone
     a_s = args.settle_alpha
     t = 0.0
-    nsettle = int(math.ceil(args.settle / dt))
+    dth = args.dt_factor * dt_lim  # (the hold has no BETA: its own, longer step)
+    nsettle = int(math.ceil(args.settle / dth))
     for k in range(nsettle):
         a = accel(u)
-        v = ((1 - 0.5 * a_s * dt) * v + dt * a) / (1 + 0.5 * a_s * dt)
+        v = ((1 - 0.5 * a_s * dth) * v + dth * a) / (1 + 0.5 * a_s * dth)
         v[~free_hold] = 0.0
-        model.enforce(u, v, dt)
+        model.enforce(u, v, dth)
         v[~free_hold] = 0.0
-        u += dt * v
+        u += dth * v
     # the jack force: the body's x balance with the jack fixed (the residual on that DOF)
     fc, ec0, fn0 = model.contact(u, update=False)
     res = model.fext - model.internal(u) + fc
@@ -534,12 +556,13 @@ def run(case, args, h, penalty, alpha, out_rate=4000.0, log=print):
     rows = []
     sw0 = model.slip_work
     e_start = None
-    d_alpha = 0.0  # the Rayleigh damping's work after the release
+    d_alpha = 0.0  # the Rayleigh damping's work after the release (ALPHA's and BETA's)
     m2 = np.repeat(model.mass, 2)
     inb = np.repeat(model.body, 2)
     for k in range(nsteps + 1):
         fc, econ, fn = model.contact(u)
-        a = model.minv * (model.fext - model.internal(u) + fc)
+        fb = model.damping(u, v, beta) if beta > 0 else None  # (on the half step's velocity: explicit)
+        a = model.minv * (model.fext - model.internal(u) + fc - (fb if fb is not None else 0.0))
         a[~model.free] = 0.0
         v_old = v.copy()
         v = ((1 - 0.5 * alpha * dt) * v + dt * a) / (1 + 0.5 * alpha * dt) if alpha > 0 else v + dt * a
@@ -548,6 +571,8 @@ def run(case, args, h, penalty, alpha, out_rate=4000.0, log=print):
         vn = 0.5 * (v_old + v)  # the velocity at t_k, where u is
         if alpha > 0:
             d_alpha += alpha * float(np.sum(m2 * vn ** 2)) * dt
+        if fb is not None:
+            d_alpha += float(fb @ v_old) * dt
         if k % every == 0:
             rb = model.rigid(u, vn)
             ub, uf = model.strain_energy(u)
@@ -576,7 +601,7 @@ def run(case, args, h, penalty, alpha, out_rate=4000.0, log=print):
             "Fv [kip]", "contact_nodes [1]", "KE_vib_axial [kip*in]", "KE_vib_lateral [kip*in]",
             "D_rayleigh [kip*in]"]
     rows = np.array(rows)
-    info = dict(h=h, penalty=penalty, alpha=alpha, dt=dt, nodes=model.n, elements=len(model.conn), M=M, I_o=I_o,
+    info = dict(h=h, penalty=penalty, alpha=alpha, beta=beta, dt=dt, nodes=model.n, elements=len(model.conn), M=M, I_o=I_o,
                 Xcg=float(Xc[1]), R=R, alpha_s=alpha_s, W=W, theta0=theta0, theta_hold=th_h, jack=jack_force,
                 jack_rigid=jack_rigid, static=static, cpu=time.time() - t0, steps=nsteps + nsettle)
     return cols, rows, info
@@ -673,6 +698,7 @@ def report(case, cols, rows, info, args, wk=None):
                  body=col("KE_body [kip*in]") - col("KE_rigid [kip*in]") + col("U_body [kip*in]") - st["ub"],
                  foundation=col("KE_foundation [kip*in]") + col("U_foundation [kip*in]") - st["uf"],
                  contact=col("U_contact [kip*in]") - st["uc"], slip=col("D_interface [kip*in]"),
+                 damping=col("D_rayleigh [kip*in]") if "D_rayleigh [kip*in]" in c else 0 * rows[:, 0],
                  integrator=-(col("E_total [kip*in]") - rows[0, c["E_total [kip*in]"]]),
                  ke_rigid=col("KE_rigid [kip*in]"))
     for i in range(1, len(peaks)):
@@ -859,6 +885,14 @@ def check(args):
     want(len(cross) >= 1 and drift < 1e-3 * e_rock, "energy through the first impact (t = %s s): E_total "
          "within %.2g of the rocking energy %.3g kip in (1e-3)" % ("%.4f" % cross[0] if cross else "-",
                                                                   drift / e_rock, e_rock))
+    args.beta, args.duration = 1e-5, 0.004  # BETA: the release's vibration damped, its work booked
+    cols, rows, info = run(case, args, h, 1.0, 0.0, log=lambda s: print(s))  # (a soft penalty: a longer step)
+    e = rows[:, cols.index("E_total [kip*in]")]
+    db = rows[-1, cols.index("D_rayleigh [kip*in]")]
+    want(db > 0 and float(np.max(np.abs(e - e[0]))) < 1e-2 * db, "with BETA %.3g s: E_total within %.2g of the "
+         "damping's work %.3g kip in (1e-2)" % (args.beta, float(np.max(np.abs(e - e[0]))) / db if db > 0 else
+                                                float("nan"), db))
+    args.beta, args.duration = 0.0, 0.035
     cols, rows, info = run(case, args, h, 0.0, 0.0, log=lambda s: print(s))  # hard contact, same release
     dint = rows[:, cols.index("D_interface [kip*in]")]
     back = float(np.max(np.maximum.accumulate(dint) - dint))
@@ -877,6 +911,8 @@ def main(argv):
     ap.add_argument("--h", default="0.5", help="element size(s) at the base [in], comma separated")
     ap.add_argument("--penalty", default="10", help="contact penalty(s), x the pad's own stiffness per node")
     ap.add_argument("--alpha", type=float, default=0.0, help="Rayleigh ALPHA after the release [1/s]")
+    ap.add_argument("--beta", type=float, default=0.0, help="Rayleigh BETA after the release [s] (on the body in "
+                                                            "its frame, the pad and the foundation; it shortens the step)")
     ap.add_argument("--duration", type=float, default=None, help="after the release [s] (default: to the peak "
                                                                   "after --impacts impacts)")
     ap.add_argument("--impacts", type=int, default=2)
@@ -909,7 +945,7 @@ def main(argv):
     for h in [float(x) for x in args.h.split(",")]:
         for pen in [float(x) for x in args.penalty.split(",")]:
             cols, rows, info = run(case, args, h, pen, args.alpha)
-            tag = "h%g_p%g_a%g_mu%g" % (h, pen, args.alpha, case["mu"])
+            tag = "h%g_p%g_a%g_mu%g%s" % (h, pen, args.alpha, case["mu"], "_b%g" % args.beta if args.beta else "")
             np.savetxt(os.path.join(out, "%s_%s.csv" % (case["name"], tag)), rows, delimiter=",",
                        header=",".join(cols), comments="", fmt="%.9g")
             wk = winkrock_peaks(args, case, args.alpha, args.duration) if args.winkrock else None
@@ -921,11 +957,11 @@ def main(argv):
             for w in rep["where"]:
                 print("  at peak %d (t = %.4f s; means over +-5 ms): the rigid body's energy lost %.4g kip in (by the peaks %.4g; "
                       "its kinetic energy there %.3g, the bounce's); in the body's vibration %.4g, "
-                      "the pad's and foundation's %.4g, the contact %.3g, the interface's dissipation (slip; with hard contact also the nodes' impacts) %.3g, the integrator %.3g; "
+                      "the pad's and foundation's %.4g, the contact %.3g, the interface's dissipation (slip; with hard contact also the nodes' impacts) %.3g, the integrator %.3g, Rayleigh damping %.3g; "
                       "the vibration's kinetic energy over the flight %.0f%% axial, %.0f%% across the column"
                       % (w["peak"], w["t"], w["lost"], w["lost_peaks"], w["ke_rigid"], w["body"], w["foundation"],
                          w["contact"], w["slip"],
-                         w["integrator"], 100 * w["axial_share"], 100 * (1 - w["axial_share"])))
+                         w["integrator"], w["damping"], 100 * w["axial_share"], 100 * (1 - w["axial_share"])))
             print("  cpu %.0f s, %d steps" % (info["cpu"], info["steps"]))
             summary.append(dict(info=info, report={k: v for k, v in rep.items() if k != "table"}, table=rep["table"]))
             if args.plot:
