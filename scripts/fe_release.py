@@ -64,7 +64,7 @@ contact's, and what the integrator lost).
 and bending frequencies, the body's M, CG and I_o against the case's
 rectangles, the hold's jack force against the rigid body's statics, the
 conservation of energy through an impact), prints them and exits 1 if one
-fails (ctest fe_release_check, ~15 s).  docs/fe/release.md has the results.
+fails (ctest fe_release_check, ~25 s).  docs/fe/release.md has the results.
 """
 import argparse
 import json
