@@ -634,7 +634,11 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
   IDA_CHECK(IDASetJacFn(mem, jac_fn), "IDASetJacFn");
   IDA_CHECK(IDASetMaxNumSteps(mem, sd->max_steps), "IDASetMaxNumSteps");
   IDA_CHECK(IDASetMaxNonlinIters(mem, sd->max_nonlin_iters), "IDASetMaxNonlinIters");
-  IDA_CHECK(IDARootInit(mem, 2, root_fn), "IDARootInit");
+  /* the overturning angle as a root (its time exact); a lean run (the fits')
+   * checks it at each output instead: the root check's interpolation at every
+   * step was ~7% of a fit run's instructions, and a fit needs only to know
+   * that the run overturned (within one output interval) */
+  if (!sd->no_energy) IDA_CHECK(IDARootInit(mem, 2, root_fn), "IDARootInit");
   if (!sd->no_energy) {
     IDA_CHECK(IDAQuadInit(mem, quad_fn, yq), "IDAQuadInit");
     IDA_CHECK(IDASetQuadErrCon(mem, SUNTRUE), "IDASetQuadErrCon");
@@ -688,12 +692,14 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
       st = wr_error_set(err, WR_ERR_NOMEM, "", tret, "out of memory at t = %g s", tret);
       break;
     }
-    if (wr_interrupt_requested() && flag != IDA_ROOT_RETURN) {
+    int over = flag == IDA_ROOT_RETURN ||
+               (sd->no_energy && (y[Y_TH] >= m->theta_over_pos || y[Y_TH] <= -m->theta_over_neg));
+    if (wr_interrupt_requested() && !over) {
       st = wr_error_set(err, WR_INTERRUPTED, "", tret, "interrupted at t = %.4f s: the rows up to then are kept",
                         tret);
       break;
     }
-    if (flag == IDA_ROOT_RETURN) {
+    if (over) {
       /* impacts before it: sign changes of theta in the rows so far */
       int impacts = 0;
       for (size_t i = 1; i < r->series.nrows; ++i)

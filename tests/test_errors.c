@@ -608,6 +608,24 @@ int main(void) {
     CHECK_TRUE(st == WR_OVERTURNED && isfinite(err.time) && err.time > 0,
                "released beyond alpha -> WR_OVERTURNED with the time");
     CHECK_TRUE(r.series.nrows > 10 && last > 0.2, "the series up to the overturn is kept");
+    /* a lean run (the fits': no energy books, the overturning angle checked at
+     * each output instead of as a root) overturns too, at most one output
+     * interval after the exact root's time */
+    wr_model_def dl = d;
+    dl.solver.no_energy = 1;
+    wr_model *ml;
+    wr_error el;
+    wr_model_create(&dl, &ml, &el);
+    wr_result rl;
+    wr_status sl = wr_model_run(ml, &rl, &el);
+    char what[300];
+    snprintf(what, sizeof what, "lean run released beyond alpha -> WR_OVERTURNED at t = %.6g s (root: %.6g s)",
+             el.time, err.time);
+    CHECK_TRUE(sl == WR_OVERTURNED && el.time >= err.time - 1e-9 &&
+                   el.time <= err.time + 1.0 / d.solver.output_rate + 1e-9,
+               what);
+    wr_result_free(&rl);
+    wr_model_destroy(ml);
     wr_result_free(&r);
     wr_model_destroy(m);
   }
