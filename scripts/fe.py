@@ -120,7 +120,8 @@ def load_case(path):
         name=c.get("name", os.path.splitext(os.path.basename(path))[0]),
         b=col["width"] / 2.0, H=float(col["height"]), depth=float(col["depth"]),
         w_col=float(col["weight"]),
-        blocks=[dict(bottom=float(bk["bottom"]), height=float(bk["height"]), weight=float(bk["weight"]))
+        blocks=[dict(bottom=float(bk["bottom"]), height=float(bk["height"]), weight=float(bk["weight"]),
+                     width=float(bk["width"]))
                 for bk in body.get("blocks", []) or []],
         e_pad=float(pad["modulus"]), t_pad=float(pad["thickness"]),
         d_pad=float(pad.get("depth", col["depth"])), mu=float(pad.get("friction", 0.6)),

@@ -80,6 +80,9 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 import yaml
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import fe  # noqa: E402  (scripts/fe.py: the static FE's case reader)
+
 G = 386.089  # in/s^2, as the library's kip-in-s
 NU = 0.2
 RHO_CONC = 150.0 / 1728.0 / 1000.0 / G  # 150 pcf for the pad and the foundation [kip s^2 / in^4]
@@ -139,31 +142,21 @@ class Mesh:
 
 
 def load_case(path):
+    """scripts/fe.py's reading of the case, with the release's own refusals and fields."""
     with open(path) as f:
         c = yaml.safe_load(f)
-    if c.get("units") != "kip-in-s":
-        sys.exit("fe_release: %s: only kip-in-s cases are meshed (units: %s)" % (path, c.get("units")))
-    body = c.get("body") or {}
-    col = body.get("column")
-    if not col:
+    if not (c.get("body") or {}).get("column"):
         sys.exit("fe_release: %s: the body must be given by geometry (body.column)" % path)
     if c.get("tendons"):
         sys.exit("fe_release: %s: tendons are not modelled here (free rocking only)" % path)
-    pad = c["pad"]
-    blocks = []
-    for bk in body.get("blocks") or []:
-        blocks.append(dict(width=float(bk["width"]), height=float(bk["height"]), bottom=float(bk["bottom"]),
-                           weight=float(bk["weight"])))
-    return dict(name=c.get("name", os.path.splitext(os.path.basename(path))[0]), path=path,
-                b=float(col["width"]) / 2, H=float(col["height"]), depth=float(col["depth"]),
-                w_col=float(col["weight"]), blocks=blocks, e_pad=float(pad["modulus"]),
-                t_pad=float(pad["thickness"]), d_pad=float(pad.get("depth", col["depth"])),
-                mu=float(pad.get("friction", 0.6)), drift=float((c.get("initial") or {}).get("drift", 0.0)),
-                alpha_case=float(body.get("rayleigh_alpha", 0.0)))
+    case = fe.load_case(path)
+    case.update(path=path, drift=float((c.get("initial") or {}).get("drift", 0.0)))
+    return case
 
 
 def build(case, h, e_conc, fwidth, fdepth):
-    """Materials: 0 column, 1 column inside a block, 2 block slab, 3 pad, 4 foundation."""
+    """The mesh: the body (part 0: the column, and each block as a slab across it) and the pad and
+    foundation (part 1); one material per distinct (E, rho, thickness)."""
     b, H, t = case["b"], case["H"], case["t_pad"]
     rho_col = case["w_col"] / G / (2 * b * H * case["depth"])
     # a block's slab: its weight over its width x height at the column's thickness
@@ -207,12 +200,10 @@ def build(case, h, e_conc, fwidth, fdepth):
     # contact pairs: the column's base nodes over the pad's top nodes, same x
     cb = np.array([m.key[(0, round(x, 9), 0.0)] for x in xs_col])
     cp = np.array([m.key[(1, round(x, 9), 0.0)] for x in xs_col])
-    trib = np.gradient(xs_col) * 1.0
-    trib[0] = (xs_col[1] - xs_col[0]) / 2
-    trib[-1] = (xs_col[-1] - xs_col[-2]) / 2
-    trib[1:-1] = (xs_col[2:] - xs_col[:-2]) / 2
+    cell = np.diff(xs_col)
+    trib = 0.5 * (np.append(cell, 0.0) + np.insert(cell, 0, 0.0))  # each base node's share of the width
     fixed = np.where(abs(xy[:, 1] - ys_f[0]) < 1e-9)[0]
-    top = m.key[(0, round(0.0, 9), round(H, 9))] if (0, 0.0, round(H, 9)) in m.key else None
+    top = m.key.get((0, 0.0, round(H, 9)))
     if top is None:
         sys.exit("fe_release: no node at the top centre (use an h that divides the width into an even count)")
     return dict(xy=xy, part=part, conn=conn, matid=matid, mats=np.array(mats), cb=cb, cp=cp, trib=trib,
@@ -220,8 +211,8 @@ def build(case, h, e_conc, fwidth, fdepth):
 
 
 # ------------------------------------------------------------- elements ----
-GP = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]]) / math.sqrt(3.0)
-XI = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]], dtype=float)
+XI = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]], dtype=float)  # the corners in (xi, eta)
+GP = XI / math.sqrt(3.0)  # the 2 x 2 Gauss points
 
 
 def shape_derivs(xy, conn):
@@ -301,36 +292,35 @@ class Model:
         th = math.atan2(A[1, 0] - A[0, 1], A[0, 0] + A[1, 1])
         return th, xc
 
+    @staticmethod
+    def turn(th, a):
+        """The rows of a (n x 2) turned by th."""
+        c, s_ = math.cos(th), math.sin(th)
+        return np.column_stack([c * a[:, 0] - s_ * a[:, 1], s_ * a[:, 0] + c * a[:, 1]])
+
+    def stiff(self, th, db, uf):
+        """K applied: the body's K db (db in its frame, the result turned back by th), the
+        pad's and foundation's K uf."""
+        f = np.empty(2 * self.n)
+        f[self.bdof] = self.turn(th, (self.Kb @ db).reshape(-1, 2)).ravel()
+        f[self.fdof] = self.Kf @ uf
+        return f
+
     def body_local(self, u):
         th, xc = self.frame(u)
-        c, s_ = math.cos(th), math.sin(th)
         x = self.X[self.body] + u.reshape(-1, 2)[self.body] - xc
-        d = np.column_stack([c * x[:, 0] + s_ * x[:, 1], -s_ * x[:, 0] + c * x[:, 1]]) - self.Xb0
-        return th, d.ravel()
+        return th, (self.turn(-th, x) - self.Xb0).ravel()
 
-    def internal(self, u):
+    def internal(self, u, v=None, beta=0.0):
+        """The internal forces at u; with v and beta also the stiffness-proportional
+        (Rayleigh BETA) damping forces beta K v on the deformation rates (the body's in
+        its own frame: K takes no force from a rigid motion), in the same frame."""
         th, d = self.body_local(u)
-        fl = (self.Kb @ d).reshape(-1, 2)
-        c, s_ = math.cos(th), math.sin(th)
-        f = np.empty(2 * self.n)
-        fb = np.column_stack([c * fl[:, 0] - s_ * fl[:, 1], s_ * fl[:, 0] + c * fl[:, 1]]).ravel()
-        f[self.bdof] = fb
-        f[self.fdof] = self.Kf @ u[self.fdof]
-        return f
-
-    def damping(self, u, v, beta):
-        """Stiffness-proportional (Rayleigh BETA) damping forces, beta K v, on the
-        deformation rates: the body's in its own frame (R beta K R^T v; K takes no
-        force from a rigid motion), the pad's and foundation's as they are."""
-        th, _ = self.frame(u)
-        c, s_ = math.cos(th), math.sin(th)
-        vb = v[self.bdof].reshape(-1, 2)
-        vl = np.column_stack([c * vb[:, 0] + s_ * vb[:, 1], -s_ * vb[:, 0] + c * vb[:, 1]]).ravel()
-        fl = (self.Kb @ vl).reshape(-1, 2)
-        f = np.empty(2 * self.n)
-        f[self.bdof] = beta * np.column_stack([c * fl[:, 0] - s_ * fl[:, 1], s_ * fl[:, 0] + c * fl[:, 1]]).ravel()
-        f[self.fdof] = beta * (self.Kf @ v[self.fdof])
-        return f
+        f = self.stiff(th, d, u[self.fdof])
+        if v is None:
+            return f
+        vl = self.turn(-th, v[self.bdof].reshape(-1, 2)).ravel()
+        return f, beta * self.stiff(th, vl, v[self.fdof])
 
     def strain_energy(self, u):
         _, d = self.body_local(u)
@@ -561,8 +551,11 @@ def run(case, args, h, penalty, alpha, out_rate=4000.0, log=print):
     inb = np.repeat(model.body, 2)
     for k in range(nsteps + 1):
         fc, econ, fn = model.contact(u)
-        fb = model.damping(u, v, beta) if beta > 0 else None  # (on the half step's velocity: explicit)
-        a = model.minv * (model.fext - model.internal(u) + fc - (fb if fb is not None else 0.0))
+        if beta > 0:  # (the damping on the half step's velocity: explicit)
+            fi, fb = model.internal(u, v, beta)
+        else:
+            fi, fb = model.internal(u), None
+        a = model.minv * (model.fext - fi + fc - (fb if fb is not None else 0.0))
         a[~model.free] = 0.0
         v_old = v.copy()
         v = ((1 - 0.5 * alpha * dt) * v + dt * a) / (1 + 0.5 * alpha * dt) if alpha > 0 else v + dt * a
@@ -758,10 +751,19 @@ def plot(path, case, cols, rows, info, wk, title):
 
 
 # ---------------------------------------------------------------- check ----
+# the bare column of System 1 as a cantilever (--check)
+CANTILEVER = dict(b=7.0, H=66.0, depth=14.0, w_col=1.18, blocks=[], e_pad=6000.0, t_pad=1.0, d_pad=14.0, mu=0.6)
+
+
+def euler_bernoulli_first(E, width, depth, L, mlen):
+    """The first bending frequency [Hz] of a uniform Euler-Bernoulli cantilever."""
+    return 1.8751 ** 2 / (2 * math.pi) * math.sqrt(E * depth * width ** 3 / 12 / (mlen * L ** 4))
+
+
 def modal_check(args, log=print):
     """A cantilever (the bare column, fixed at its base): lowest frequencies of
     the FE's stiffness and masses against Euler-Bernoulli and the bar."""
-    case = dict(b=7.0, H=66.0, depth=14.0, w_col=1.18, blocks=[], e_pad=6000.0, t_pad=1.0, d_pad=14.0, mu=0.6)
+    case = CANTILEVER
     out = []
     for h in (1.0, 0.5):
         xs = spaced(-case["b"], case["b"], h)
@@ -774,7 +776,7 @@ def modal_check(args, log=print):
                     cb=np.array([0]), cp=np.array([0]), trib=np.array([1.0]),
                     fixed=np.where(abs(np.array(m.xy)[:, 1]) < 1e-9)[0])
         mod = Model(mesh, case, 0.0)
-        K = mod.stiffness()
+        K = mod.stiffness(contacts=False)
         f = np.where(mod.free)[0]
         Mv = np.repeat(mod.mass, 2)[f]
         vals = sla.eigsh(K[f][:, f], k=4, M=sp.diags(Mv), sigma=0, which="LM", return_eigenvectors=False)
@@ -782,10 +784,9 @@ def modal_check(args, log=print):
         out.append((h, fr))
     E = args.concrete_modulus / (1 - NU ** 2)  # plane strain: the bar's and the beam's modulus
     A = 2 * case["b"] * case["depth"]
-    I = case["depth"] * (2 * case["b"]) ** 3 / 12
     mlen = case["w_col"] / G / case["H"]
     L = case["H"]
-    f_eb = 1.8751 ** 2 / (2 * math.pi) * math.sqrt(E * I / (mlen * L ** 4))
+    f_eb = euler_bernoulli_first(E, 2 * case["b"], case["depth"], L, mlen)
     f_ax = math.sqrt(E / (mlen / A)) / (4 * L)
     log("  cantilever (the bare column, fixed base): FE lowest frequencies vs closed forms")
     for h, fr in out:
@@ -855,14 +856,14 @@ def check(args):
     want(abs(ax / f_ax - 1) < 0.01, "first axial frequency %.1f Hz against the bar's %.1f Hz (1%%)" % (ax, f_ax))
     # plane strain: the bending modulus E / (1 - nu^2), the shear modulus E / (2 (1 + nu)), kappa 5/6
     E_ps = args.concrete_modulus / (1 - NU ** 2)
-    f_t = timoshenko_first(E_ps, args.concrete_modulus / (2 * (1 + NU)), 5.0 / 6.0, 14.0, 14.0, 66.0,
-                           1.18 / G / 66.0)
-    def f_eb_of(L):  # Euler-Bernoulli's cantilever, the same section and mass per length
-        return 1.8751 ** 2 / (2 * math.pi) * math.sqrt(E_ps * 14.0 * 14.0 ** 3 / 12 / (1.18 / G / 66.0 * L ** 4))
-
-    f_slender = timoshenko_first(E_ps, 1e6 * E_ps, 5.0 / 6.0, 14.0, 14.0, 6600.0, 1.18 / G / 66.0)
-    want(abs(f_slender / f_eb_of(6600.0) - 1) < 1e-4, "the Timoshenko equation's slender, shear-rigid limit "
-         "%.6g Hz against Euler-Bernoulli's %.6g Hz (1e-4)" % (f_slender, f_eb_of(6600.0)))
+    cw, cd, cL = 2 * CANTILEVER["b"], CANTILEVER["depth"], CANTILEVER["H"]
+    mlen = CANTILEVER["w_col"] / G / cL
+    f_t = timoshenko_first(E_ps, args.concrete_modulus / (2 * (1 + NU)), 5.0 / 6.0, cw, cd, cL, mlen)
+    # (a column 100x longer and shear-rigid: the equation's Euler-Bernoulli limit)
+    f_slender = timoshenko_first(E_ps, 1e6 * E_ps, 5.0 / 6.0, cw, cd, 100 * cL, mlen)
+    f_eb_slender = euler_bernoulli_first(E_ps, cw, cd, 100 * cL, mlen)
+    want(abs(f_slender / f_eb_slender - 1) < 1e-4, "the Timoshenko equation's slender, shear-rigid limit "
+         "%.6g Hz against Euler-Bernoulli's %.6g Hz (1e-4)" % (f_slender, f_eb_slender))
     want(abs(fr[0] / f_t - 1) < 0.015, "first bending %.2f Hz against the Timoshenko cantilever's %.2f Hz (1.5%%; "
          "Euler-Bernoulli %.1f)" % (fr[0], f_t, f_eb))
     case = load_case(args.case or os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "cases",

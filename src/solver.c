@@ -634,12 +634,13 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
   IDA_CHECK(IDASetJacFn(mem, jac_fn), "IDASetJacFn");
   IDA_CHECK(IDASetMaxNumSteps(mem, sd->max_steps), "IDASetMaxNumSteps");
   IDA_CHECK(IDASetMaxNonlinIters(mem, sd->max_nonlin_iters), "IDASetMaxNonlinIters");
-  /* the overturning angle as a root (its time exact); a lean run (the fits')
-   * checks it at each output instead: the root check's interpolation at every
-   * step was ~7% of a fit run's instructions, and a fit needs only to know
-   * that the run overturned (within one output interval) */
-  if (!sd->no_energy) IDA_CHECK(IDARootInit(mem, 2, root_fn), "IDARootInit");
+  /* the overturning angle as a root (its time exact) and the energy
+   * quadratures; a lean run (the fits') has neither and checks the angle at
+   * each output: the root check's interpolation at every step was ~10% of a
+   * fit run's instructions, and a fit needs only to know that the run
+   * overturned (within one output interval) */
   if (!sd->no_energy) {
+    IDA_CHECK(IDARootInit(mem, 2, root_fn), "IDARootInit");
     IDA_CHECK(IDAQuadInit(mem, quad_fn, yq), "IDAQuadInit");
     IDA_CHECK(IDASetQuadErrCon(mem, SUNTRUE), "IDASetQuadErrCon");
     IDA_CHECK(IDAQuadSStolerances(mem, sd->rtol, 1e-6 * r->stats.energy_ref), "IDAQuadSStolerances");

@@ -111,6 +111,17 @@ static void expect_cli(int want, const char *needle, const char *label, const ch
   CHECK_TRUE(code == want && strstr(msg, needle), label);
 }
 
+/* a model of d created, run and destroyed; the result (and err) as the run left them */
+static wr_status run_def(const wr_model_def *d, wr_result *r, wr_error *err) {
+  wr_model *m;
+  memset(r, 0, sizeof *r);
+  wr_status st = wr_model_create(d, &m, err);
+  if (st != WR_OK) return st;
+  st = wr_model_run(m, r, err);
+  wr_model_destroy(m);
+  return st;
+}
+
 static void write_file(const char *path, const char *text) {
   FILE *f = fopen(path, "w");
   fputs(text, f);
@@ -585,24 +596,19 @@ int main(void) {
   {
     wr_model_def d = system1_def(0.03, 32);
     d.pad.friction = 0.01;
-    wr_model *m;
     wr_error err;
-    wr_model_create(&d, &m, &err);
     wr_result r;
-    wr_status st = wr_model_run(m, &r, &err);
+    wr_status st = run_def(&d, &r, &err);
     CHECK_TRUE(st == WR_ERR_STATIC && !strcmp(err.field, "initial.drift"),
                "mu = 0.01 cannot hold 3% drift -> WR_ERR_STATIC naming initial.drift");
     wr_result_free(&r);
-    wr_model_destroy(m);
   }
   /* ---- overturning: System 1 released at 0.2 rad > alpha = 0.176 ---- */
   {
     wr_model_def d = system1_def(0.2, 32);
-    wr_model *m;
     wr_error err;
-    wr_model_create(&d, &m, &err);
     wr_result r;
-    wr_status st = wr_model_run(m, &r, &err);
+    wr_status st = run_def(&d, &r, &err);
     int ct = wr_table_col(&r.series, "theta");
     double last = r.series.nrows ? wr_table_at(&r.series, r.series.nrows - 1, ct) : NAN;
     CHECK_TRUE(st == WR_OVERTURNED && isfinite(err.time) && err.time > 0,
@@ -613,11 +619,9 @@ int main(void) {
      * interval after the exact root's time */
     wr_model_def dl = d;
     dl.solver.no_energy = 1;
-    wr_model *ml;
     wr_error el;
-    wr_model_create(&dl, &ml, &el);
     wr_result rl;
-    wr_status sl = wr_model_run(ml, &rl, &el);
+    wr_status sl = run_def(&dl, &rl, &el);
     char what[300];
     snprintf(what, sizeof what, "lean run released beyond alpha -> WR_OVERTURNED at t = %.6g s (root: %.6g s)",
              el.time, err.time);
@@ -625,26 +629,21 @@ int main(void) {
                    el.time <= err.time + 1.0 / d.solver.output_rate + 1e-9,
                what);
     wr_result_free(&rl);
-    wr_model_destroy(ml);
     wr_result_free(&r);
-    wr_model_destroy(m);
   }
   /* ---- solver failure: too few steps allowed ---- */
   {
     wr_model_def d = system1_def(0.03, 32);
     d.solver.max_steps = 20;
     d.solver.output_rate = 100;
-    wr_model *m;
     wr_error err;
-    wr_model_create(&d, &m, &err);
     wr_result r;
-    wr_status st = wr_model_run(m, &r, &err);
+    wr_status st = run_def(&d, &r, &err);
     char what[800];
     snprintf(what, sizeof what, "max_steps 20 -> WR_ERR_SOLVER with time and flag (%s)", err.message);
     CHECK_TRUE(st == WR_ERR_SOLVER && isfinite(err.time) && strstr(err.message, "IDA_TOO_MUCH_WORK"), what);
     CHECK_TRUE(r.series.nrows >= 1 && r.status == st, "the partial series is kept in the result");
     wr_result_free(&r);
-    wr_model_destroy(m);
   }
   /* ---- a NaN state makes the residual ask IDA for a smaller step ---- */
   {
