@@ -650,7 +650,7 @@ static wr_status declared_fit(diag *g, wr_error *err) {
  * beta alpha/10, the search reached 5850 ksi, 0.80, beta 0.0089 (window
  * NRMS 0.0009 against 0.0030 from the best start point's own basin), and
  * the whole record from there beta 0.0085 (+7%), NRMS 0.0026. */
-static void window_stage(diag *g, const wr_fit_result *cur, wr_fit_spec *s, int *runs) {
+static void window_stage(diag *g, const wr_model_def *d, const wr_fit_result *cur, wr_fit_spec *s, int *runs) {
   wr_record w;
   if (s->n_starts >= WR_FIT_MAX_STARTS || !first_third(g, &w)) return;
   wr_fit_spec sw = *s;
@@ -660,7 +660,7 @@ static void window_stage(diag *g, const wr_fit_result *cur, wr_fit_spec *s, int 
   sw.forced_max_evals = 0;
   wr_fit_result rw;
   wr_error e2;
-  if (fit_counted(g, &cur->def, &cur->extra, &w, &sw, &rw, runs, &e2) != WR_OK) return;
+  if (fit_counted(g, d, &cur->extra, &w, &sw, &rw, runs, &e2) != WR_OK) return;
   s->start_group[s->n_starts] = -1;
   double *x = s->starts[s->n_starts++];
   for (int k = 0; k < s->np; ++k)
@@ -758,10 +758,33 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
    * README's inclination record from NRMS 0.0008 to 0.0046 (0582995,
    * reverted). */
   wr_error e2;
-  if (!probe && tr->points && nb > 0 && g->o.window_stage) window_stage(g, cur, &s, &tr->runs);
   tr->j_before = cur->after.objective;
   tr->error_before = cur->after.nrms_theta;
-  if (fit_counted(g, &cur->def, &cur->extra, g->rec, &s, fit_out, &tr->runs, &e2) != WR_OK) {
+  /* the entry's form: with several, the one whose best start fits best (its
+   * start points evaluated in each; for a probe that is the probe) */
+  wr_model_def dform = cur->def;
+  int have_fit = 0;
+  if (en->form && en->n_forms > 1) {
+    double jbest = INFINITY;
+    for (int k = 0; k < en->n_forms && k < WR_EFFECT_MAX_FORMS; ++k) {
+      wr_model_def dk = cur->def;
+      en->form(&dk, k);
+      wr_fit_spec sp = s;
+      sp.n_local = -1;
+      wr_fit_result pr;
+      if (fit_counted(g, &dk, &cur->extra, g->rec, &sp, &pr, &tr->runs, &e2) != WR_OK) continue;
+      say(g, "round %d: %-38s in form %d (%s): best start NRMS %.4f", round, en->name, k, en->form_names[k],
+          pr.after.nrms_theta);
+      if (pr.after.objective < jbest) {
+        jbest = pr.after.objective, tr->form = k, dform = dk;
+        if (probe) *fit_out = pr, have_fit = 1;
+      }
+    }
+    size_t l = strlen(tr->evidence);
+    snprintf(tr->evidence + l, sizeof tr->evidence - l, "; form: %s", en->form_names[tr->form]);
+  } else if (en->form) en->form(&dform, 0);
+  if (!probe && tr->points && nb > 0 && g->o.window_stage) window_stage(g, &dform, cur, &s, &tr->runs);
+  if (!have_fit && fit_counted(g, &dform, &cur->extra, g->rec, &s, fit_out, &tr->runs, &e2) != WR_OK) {
     size_t l = strlen(tr->evidence);
     snprintf(tr->evidence + l, sizeof tr->evidence - l, "; refit failed: %.80s", e2.message);
     tr->j_after = tr->j_before, tr->error_after = tr->error_before, tr->dbic = 0, tr->dbic_disc = 0;

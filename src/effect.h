@@ -21,6 +21,7 @@
 
 #define WR_EFFECT_MAX_PARAMS 2
 #define WR_EFFECT_MAX_STARTS 8
+#define WR_EFFECT_MAX_FORMS 2
 
 typedef struct wr_effect_start {
   int n;                                            /* start points given */
@@ -46,6 +47,13 @@ typedef struct wr_effect_entry {
   /* what the equivalence changes in the base besides (NULL: nothing): d is
    * the current definition, v this entry's values, d0 the declared case */
   void (*twin_base)(const wr_model_def *d0, const double *v, wr_model_def *d);
+  /* the forms of what it adds (0 or 1: one form, nothing to set): form(d, k)
+   * puts form k into the definition the entry's parameters then go into.
+   * The screening evaluates the start points in every form and searches in
+   * the one whose best start fits best (diagnose.c, screen) */
+  int n_forms;
+  void (*form)(wr_model_def *d, int k);
+  const char *form_names[WR_EFFECT_MAX_FORMS];
 } wr_effect_entry;
 
 /* the registered entries (src/effects.c) */

@@ -124,13 +124,9 @@ wr_status wr_param_set(wr_model_def *d, wr_fit_extra *x, wr_param_id id, double 
       return wr_error_set(err, WR_ERR_INPUT, PARAMS[id].name, NAN,
                           "%s: a flexible column needs the body given by geometry (body.column)", PARAMS[id].name);
     if (d->flex.modes <= 0) {
-      /* the first mode alone.  Three stiffness-proportionally damped modes
-       * reproduce the bed's flexible column far better (theta 3.9e-5 rad
-       * RMS off it at its own EI, against 1.58e-3 with one mode;
-       * tests/bed/flexcheck.py) and named the bed's flexible record
-       * (11.53 Hz, 4.3x), but with them test_diagnose's one-mode record was
-       * never searched (the entry's start points ranked it last): not yet
-       * the catalogue's form (docs/measured.md) */
+      /* the first mode alone (a fit's --free adds this form; diagnose's
+       * flexible entry also screens three stiffness-proportionally damped
+       * modes: src/effects/flex_mode.c) */
       d->flex.modes = 1;
       if (!(d->flex.modulus > 0)) d->flex.modulus = default_column_modulus(d);
       if (d->flex.elements <= 0) d->flex.elements = 20;

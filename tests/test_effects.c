@@ -43,7 +43,25 @@ int main(void) {
     int ok = e && e->name && wr_effect_lookup(e->name) == i && e->np >= 1 && e->np <= WR_EFFECT_MAX_PARAMS &&
              e->evidence && e->adds;
     for (int k = 0; ok && k < e->np; ++k) ok = wr_param_describe(e->ids[k]) != NULL;
+    /* several forms: a hook that sets them and a name for each */
+    ok = ok && e->n_forms <= WR_EFFECT_MAX_FORMS && (e->n_forms <= 1 || e->form);
+    for (int k = 0; ok && k < e->n_forms; ++k) ok = e->form_names[k] && e->form_names[k][0];
     CHECK_TRUE(ok, what);
+  }
+  /* the flexible column's forms on System 2 (geometry, no modes declared):
+   * one mode under the modal law, three under the stiffness-proportional
+   * law, each with the parameter setter's defaults (2%, EI factor 1) */
+  {
+    const wr_effect_entry *fe = wr_effect_entry_get(wr_effect_lookup("flexible column mode"));
+    wr_model_def d0 = load_case_def("cases/system2_free_3pct.yaml");
+    CHECK_TRUE(fe && fe->n_forms == 2 && d0.flex.modes == 0, "flexible column mode: two forms, System 2 declared rigid");
+    for (int k = 0; fe && k < 2; ++k) {
+      wr_model_def d = d0;
+      fe->form(&d, k);
+      CHECK_NEAR(d.flex.modes, k ? 3 : 1, 0, k ? "form 1: three modes" : "form 0: one mode");
+      CHECK_NEAR(d.flex.damping_law, k ? WR_MODAL_DAMPING_STIFFNESS : WR_MODAL_DAMPING_RATIOS, 0, "form's damping law");
+      CHECK_NEAR(d.flex.damping[0], 0.02, 0, "form's first-mode damping: the setter's 2%");
+    }
   }
   CHECK_TRUE(wr_effect_lookup("no such effect") == -1, "unknown name: -1");
   /* the inclination start against the nonlinear SRM's quarter periods */

@@ -108,6 +108,9 @@ typedef struct wr_effect_trial {
   int round;
   int runs;
   int points;   /* its evidence points to it (the residual shows what it would explain) */
+  int form;     /* the entry's form searched (0 for an entry of one form;
+                   the flexible column: 0 one mode, 1 three modes damped
+                   stiffness-proportionally) */
   int searched; /* 1: a local search was run; 0: only its start points were evaluated
                    (it did not rank among the screening's best by them, and its
                    evidence did not point to it) */

@@ -1,13 +1,22 @@
-/* A flexible column mode: the first bending mode of the column (with its
- * blocks) coupled to the rocking (src/flex.c), its stiffness as the EI
- * factor of the gross section and its modal damping (three stiffness-
- * proportional modes are the better form on the bed, but not yet this
- * entry's: src/fit.c).  Needs the body by geometry.  Evidence: a peak in the residual's spectrum above the rocking
- * band.  Start: the EI factor whose fixed-base first mode sits at that
- * peak, and 2, 4, 8, 16 and 32 times it (a factor 1.4 in frequency apart): the rocking column's coupled frequency
- * lies below its fixed-base one (the corner acts as a pin), so the peak
- * reads low.  And the rigid limit (EI x 100), so that adding the mode can
- * never fit worse than the column without it. */
+/* A flexible column: the column's bending (with its blocks) coupled to the
+ * rocking (src/flex.c), its stiffness as the EI factor of the gross section
+ * and its damping.  Two forms: (0) the first mode alone with its own modal
+ * damping ratio, (1) the first three modes damped stiffness-proportionally
+ * (flexible.damping_law: stiffness; zeta_k = zeta_1 omega_k / omega_1, the
+ * damping a material's stiffness-proportional loss gives a beam).  The
+ * bed's flexible column is three modes of that law: winkrock's one mode
+ * rang 2x after each impact (theta 1.58e-3 rad RMS off the bed at its own
+ * EI, three stiffness-proportional modes 3.9e-5; tests/bed/flexcheck.py),
+ * while test_diagnose's record is winkrock's own one mode at 2%, whose
+ * start points in the three-mode form all fit worse than the current model
+ * (docs/measured.md): so both forms are screened and the search goes on in
+ * the one whose best start fits best.  Needs the body by geometry.
+ * Evidence: a peak in the residual's spectrum above the rocking band.
+ * Start: the EI factor whose fixed-base first mode sits at that peak, and 2,
+ * 4, 8, 16 and 32 times it (a factor 1.4 in frequency apart): the rocking
+ * column's coupled frequency lies below its fixed-base one (the corner acts
+ * as a pin), so the peak reads low.  And the rigid limit (EI x 100), so that
+ * adding the mode can never fit worse than the column without it. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -60,6 +69,16 @@ static void start(const wr_model_def *d, const wr_record *rec, const wr_residual
 
 static int no_attached(const wr_model_def *d) { return wr_effect_has_geometry_no_modes(d) && !d->attached.enabled; }
 
+/* form k into a definition without modes: the first mode with the defaults
+ * of fit.c's parameter setter (column modulus, 20 elements, 2%), then for
+ * form 1 three modes under the stiffness-proportional law */
+static void form(wr_model_def *d, int k) {
+  wr_error e;
+  if (d->flex.modes <= 0 && wr_param_set(d, NULL, WR_PAR_EI_FACTOR, 1.0, &e) != WR_OK) return;
+  d->flex.modes = k == 1 ? 3 : 1;
+  d->flex.damping_law = k == 1 ? WR_MODAL_DAMPING_STIFFNESS : WR_MODAL_DAMPING_RATIOS;
+}
+
 const wr_effect_entry wr_effect_flex_mode = {
     .name = "flexible column mode",
     .adds = "the column's first bending mode (EI factor, modal damping)",
@@ -68,4 +87,7 @@ const wr_effect_entry wr_effect_flex_mode = {
     .applicable = no_attached,
     .evidence = wr_effect_spectral_evidence,
     .start = start,
+    .n_forms = 2,
+    .form = form,
+    .form_names = {"one mode, its own damping ratio", "three modes, stiffness-proportional damping"},
 };
