@@ -1742,6 +1742,11 @@ void wr_diagnosis_write_json(const wr_diagnosis *d, const wr_model_def *def, con
         fputs(", \"frequency_hz\": ", f);
         wr_json_num(f, wr_effect_flex_frequency(def, tr->value[k]));
       }
+    const wr_effect_entry *en = wr_effect_entry_get(tr->effect);
+    if (en && en->n_forms > 1) {
+      fputs(", \"form\": ", f);
+      wr_json_str(f, en->form_names[tr->form]);
+    }
     fputs(", \"cv_before\": ", f); wr_json_num(f, tr->cv_done ? tr->cv_before : NAN);
     fputs(", \"cv_after\": ", f); wr_json_num(f, tr->cv_done ? tr->cv_after : NAN);
     fprintf(f, ", \"runs\": %d, \"searched\": %s, \"kept\": %s, \"dropped\": %s}", tr->runs,

@@ -50,7 +50,8 @@ static char *subst(const char *modulus, const char *drift) {
   snprintf(tmp, sizeof tmp, "%s", buf);
   p = strstr(tmp, "DRIFT");
   *p = '\0';
-  snprintf(buf, sizeof buf, "%s%s%s", tmp, drift, p + 5);
+  int n = snprintf(buf, sizeof buf, "%s%s%s", tmp, drift, p + 5);
+  if (n < 0 || n >= (int)sizeof buf) abort(); /* the test's own case text: never */
   return buf;
 }
 
