@@ -678,6 +678,8 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
   wr_diagnosis *out = g->out;
   const wr_effect_entry *en = wr_effect_entry_get(e);
   int runs0 = probe ? 0 : tr->runs; /* the probe's runs, when this is its search */
+  /* the form the probe chose, when this is its search (the same starts) */
+  int probed_form = !probe && tr->runs > 0 && !tr->searched && tr->effect == e ? tr->form : -1;
   memset(tr, 0, sizeof *tr);
   tr->runs = runs0;
   tr->searched = !probe;
@@ -764,7 +766,10 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
    * start points evaluated in each; for a probe that is the probe) */
   wr_model_def dform = cur->def;
   int have_fit = 0;
-  if (en->form && en->n_forms > 1) {
+  if (en->form && en->n_forms > 1 && probed_form >= 0 && probed_form < en->n_forms) {
+    tr->form = probed_form;
+    en->form(&dform, probed_form);
+  } else if (en->form && en->n_forms > 1) {
     double jbest = INFINITY;
     for (int k = 0; k < en->n_forms && k < WR_EFFECT_MAX_FORMS; ++k) {
       wr_model_def dk = cur->def;
@@ -780,9 +785,11 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
         if (probe) *fit_out = pr, have_fit = 1;
       }
     }
+  } else if (en->form) en->form(&dform, 0);
+  if (en->form && en->n_forms > 1) {
     size_t l = strlen(tr->evidence);
     snprintf(tr->evidence + l, sizeof tr->evidence - l, "; form: %s", en->form_names[tr->form]);
-  } else if (en->form) en->form(&dform, 0);
+  }
   if (!probe && tr->points && nb > 0 && g->o.window_stage) window_stage(g, &dform, cur, &s, &tr->runs);
   if (!have_fit && fit_counted(g, &dform, &cur->extra, g->rec, &s, fit_out, &tr->runs, &e2) != WR_OK) {
     size_t l = strlen(tr->evidence);
