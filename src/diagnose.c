@@ -679,7 +679,7 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
   const wr_effect_entry *en = wr_effect_entry_get(e);
   int runs0 = probe ? 0 : tr->runs; /* the probe's runs, when this is its search */
   /* the form the probe chose, when this is its search (the same starts) */
-  int probed_form = !probe && tr->runs > 0 && !tr->searched && tr->effect == e ? tr->form : -1;
+  int probed_form = !probe && tr->runs > 0 && !tr->searched && tr->effect == e && tr->round == round ? tr->form : -1;
   memset(tr, 0, sizeof *tr);
   tr->runs = runs0;
   tr->searched = !probe;
@@ -771,6 +771,7 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
     en->form(&dform, probed_form);
   } else if (en->form && en->n_forms > 1) {
     double jbest = INFINITY;
+    int fitted = 0;
     for (int k = 0; k < en->n_forms && k < WR_EFFECT_MAX_FORMS; ++k) {
       wr_model_def dk = cur->def;
       en->form(&dk, k);
@@ -780,10 +781,17 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
       if (fit_counted(g, &dk, &cur->extra, g->rec, &sp, &pr, &tr->runs, &e2) != WR_OK) continue;
       say(g, "round %d: %-38s in form %d (%s): best start NRMS %.4f", round, en->name, k, en->form_names[k],
           pr.after.nrms_theta);
-      if (pr.after.objective < jbest) {
+      if (!fitted++ || pr.after.objective < jbest) {
         jbest = pr.after.objective, tr->form = k, dform = dk;
         if (probe) *fit_out = pr, have_fit = 1;
       }
+    }
+    if (!fitted) { /* no form's start points could be run */
+      size_t l = strlen(tr->evidence);
+      snprintf(tr->evidence + l, sizeof tr->evidence - l, "; refit failed in every form: %.80s", e2.message);
+      tr->j_after = tr->j_before, tr->error_after = tr->error_before, tr->dbic = 0, tr->dbic_disc = 0;
+      tr->applicable = 0;
+      return;
     }
   } else if (en->form) en->form(&dform, 0);
   if (en->form && en->n_forms > 1) {
@@ -1601,6 +1609,10 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
 }
 
 /* ---- reports ----------------------------------------------------------------------------- */
+static const char *flex_law_name(int law) {
+  return law == WR_MODAL_DAMPING_STIFFNESS ? "stiffness-proportional damping" : "a damping ratio per mode";
+}
+
 static double noise_nrms(const wr_diagnosis *d) { return d->noise_nrms > 0 ? d->noise_nrms : NAN; }
 
 static void fmt_values(const wr_effect_trial *t, const wr_model_def *d, char *buf, size_t n) {
@@ -1681,6 +1693,9 @@ void wr_diagnosis_write_markdown(const wr_diagnosis *d, const wr_model_def *def,
   if ((int)d->final.def.pad.law != d->law)
     fprintf(f, "\nPad damping law of the final fit: %s (the refinement with the effects tried both laws).\n",
             law_name(d->final.def.pad.law));
+  if (d->final.def.flex.modes > 0 && def->flex.modes <= 0)
+    fprintf(f, "\nFlexible column of the final fit: %d mode%s, %s (flexible.damping is the first mode's ratio).\n",
+            d->final.def.flex.modes, d->final.def.flex.modes > 1 ? "s" : "", flex_law_name(d->final.def.flex.damping_law));
   fprintf(f, "\nError before/after: NRMS(theta) %.4f -> %.4f; peak envelope %.4f -> %.4f; T/4 rms %.4f -> %.4f; "
              "J (the fit's objective, over the channels it weighs) %.4g -> %.4g\n\n%s\n",
           d->declared.after.nrms_theta, d->final.after.nrms_theta, d->declared.after.peak_env, d->final.after.peak_env,
@@ -1771,6 +1786,9 @@ void wr_diagnosis_write_json(const wr_diagnosis *d, const wr_model_def *def, con
   fputs(", \"final_objective\": ", f); wr_json_num(f, d->final.after.objective);
   fputs(", \"verdict\": ", f); wr_json_str(f, d->verdict);
   fputs(", \"final_pad_law\": ", f); wr_json_str(f, law_name(d->final.def.pad.law));
+  fprintf(f, ", \"final_flex\": {\"modes\": %d, \"damping_law\": ", d->final.def.flex.modes > 0 ? d->final.def.flex.modes : 0);
+  wr_json_str(f, d->final.def.flex.modes > 0 ? flex_law_name(d->final.def.flex.damping_law) : "");
+  fputs("}", f);
   fputs(", \"ambiguity\": ", f); wr_json_str(f, d->ambiguity);
   if (d->twin >= 0) {
     fputs(", \"twin\": {\"effect\": ", f); wr_json_str(f, wr_effect_name(d->twin));

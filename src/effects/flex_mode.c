@@ -81,7 +81,8 @@ static void form(wr_model_def *d, int k) {
 
 const wr_effect_entry wr_effect_flex_mode = {
     .name = "flexible column mode",
-    .adds = "the column's first bending mode (EI factor, modal damping)",
+    .adds = "the column's bending: its first mode with its own damping ratio, or three modes damped "
+            "stiffness-proportionally (EI factor, first-mode damping ratio)",
     .np = 2,
     .ids = {WR_PAR_EI_FACTOR, WR_PAR_MODE_DAMPING},
     .applicable = no_attached,
