@@ -668,6 +668,40 @@ static void window_stage(diag *g, const wr_model_def *d, const wr_fit_result *cu
   s->n_local++;
 }
 
+/* a trial whose fit could not be run: not applicable, the reason in its evidence */
+static void trial_failed(wr_effect_trial *tr, const char *what, const char *why) {
+  size_t l = strlen(tr->evidence);
+  snprintf(tr->evidence + l, sizeof tr->evidence - l, "%s%.80s", what, why);
+  tr->j_after = tr->j_before, tr->error_after = tr->error_before, tr->dbic = 0, tr->dbic_disc = 0;
+  tr->applicable = 0;
+}
+
+/* The form of an entry of several whose best start point fits best: each
+ * form put into the current definition and the spec's start points run in
+ * it (no local search).  *d gets the form, tr->form its index; for a probe
+ * the chosen form's run is the probe's result (*fit_out, returns 1).
+ * Returns 0 when the search is still to run, -1 when no form could run. */
+static int pick_form(diag *g, const wr_effect_entry *en, const wr_fit_result *cur, const wr_fit_spec *s, int probe,
+                     wr_effect_trial *tr, wr_model_def *d, wr_fit_result *fit_out, wr_error *err) {
+  int fitted = 0, have_fit = 0;
+  double jbest = INFINITY;
+  for (int k = 0; k < en->n_forms && k < WR_EFFECT_MAX_FORMS; ++k) {
+    wr_model_def dk = cur->def;
+    en->form(&dk, k);
+    wr_fit_spec sp = *s;
+    sp.n_local = -1;
+    wr_fit_result pr;
+    if (fit_counted(g, &dk, &cur->extra, g->rec, &sp, &pr, &tr->runs, err) != WR_OK) continue;
+    say(g, "round %d: %-38s in form %d (%s): best start NRMS %.4f", tr->round, en->name, k, en->form_names[k],
+        pr.after.nrms_theta);
+    if (!fitted++ || pr.after.objective < jbest) {
+      jbest = pr.after.objective, tr->form = k, *d = dk;
+      if (probe) *fit_out = pr, have_fit = 1;
+    }
+  }
+  return fitted ? have_fit : -1;
+}
+
 /* The entry's parameters with the physical base parameters and the kept
  * effects, fitted jointly on the whole record (the nuisances profiled),
  * from the entry's evidence starts, each with the base at the current fit's
@@ -762,48 +796,23 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
   wr_error e2;
   tr->j_before = cur->after.objective;
   tr->error_before = cur->after.nrms_theta;
-  /* the entry's form: with several, the one whose best start fits best (its
-   * start points evaluated in each; for a probe that is the probe) */
+  /* the entry's form: with several, the one whose best start fits best */
   wr_model_def dform = cur->def;
   int have_fit = 0;
-  if (en->form && en->n_forms > 1 && probed_form >= 0 && probed_form < en->n_forms) {
-    tr->form = probed_form;
-    en->form(&dform, probed_form);
-  } else if (en->form && en->n_forms > 1) {
-    double jbest = INFINITY;
-    int fitted = 0;
-    for (int k = 0; k < en->n_forms && k < WR_EFFECT_MAX_FORMS; ++k) {
-      wr_model_def dk = cur->def;
-      en->form(&dk, k);
-      wr_fit_spec sp = s;
-      sp.n_local = -1;
-      wr_fit_result pr;
-      if (fit_counted(g, &dk, &cur->extra, g->rec, &sp, &pr, &tr->runs, &e2) != WR_OK) continue;
-      say(g, "round %d: %-38s in form %d (%s): best start NRMS %.4f", round, en->name, k, en->form_names[k],
-          pr.after.nrms_theta);
-      if (!fitted++ || pr.after.objective < jbest) {
-        jbest = pr.after.objective, tr->form = k, dform = dk;
-        if (probe) *fit_out = pr, have_fit = 1;
-      }
-    }
-    if (!fitted) { /* no form's start points could be run */
-      size_t l = strlen(tr->evidence);
-      snprintf(tr->evidence + l, sizeof tr->evidence - l, "; refit failed in every form: %.80s", e2.message);
-      tr->j_after = tr->j_before, tr->error_after = tr->error_before, tr->dbic = 0, tr->dbic_disc = 0;
-      tr->applicable = 0;
+  if (en->n_forms > 1) {
+    if (probed_form >= 0 && probed_form < en->n_forms) {
+      tr->form = probed_form;
+      en->form(&dform, probed_form);
+    } else if ((have_fit = pick_form(g, en, cur, &s, probe, tr, &dform, fit_out, &e2)) < 0) {
+      trial_failed(tr, "; refit failed in every form: ", e2.message);
       return;
     }
-  } else if (en->form) en->form(&dform, 0);
-  if (en->form && en->n_forms > 1) {
     size_t l = strlen(tr->evidence);
     snprintf(tr->evidence + l, sizeof tr->evidence - l, "; form: %s", en->form_names[tr->form]);
   }
   if (!probe && tr->points && nb > 0 && g->o.window_stage) window_stage(g, &dform, cur, &s, &tr->runs);
   if (!have_fit && fit_counted(g, &dform, &cur->extra, g->rec, &s, fit_out, &tr->runs, &e2) != WR_OK) {
-    size_t l = strlen(tr->evidence);
-    snprintf(tr->evidence + l, sizeof tr->evidence - l, "; refit failed: %.80s", e2.message);
-    tr->j_after = tr->j_before, tr->error_after = tr->error_before, tr->dbic = 0, tr->dbic_disc = 0;
-    tr->applicable = 0;
+    trial_failed(tr, "; refit failed: ", e2.message);
     return;
   }
   tr->j_after = fit_out->after.objective;

@@ -47,7 +47,7 @@ typedef struct wr_effect_entry {
   /* what the equivalence changes in the base besides (NULL: nothing): d is
    * the current definition, v this entry's values, d0 the declared case */
   void (*twin_base)(const wr_model_def *d0, const double *v, wr_model_def *d);
-  /* the forms of what it adds (0 or 1: one form, nothing to set): form(d, k)
+  /* the forms of what it adds (0 or 1: one form, no hook): form(d, k)
    * puts form k into the definition the entry's parameters then go into.
    * The screening evaluates the start points in every form and searches in
    * the one whose best start fits best (diagnose.c, screen) */
