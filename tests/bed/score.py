@@ -43,6 +43,34 @@ def norm(s):
     return " ".join(str(s).lower().replace("_", " ").split())
 
 
+def stale(out, winkrock, record, case, extra):
+    """Why OUT's diagnose.json is not this run's (None when it is): the
+    manifest.json winkrock writes beside it must say the diagnose finished,
+    and name this binary, this record, this case and these extra arguments."""
+    jpath, mpath = os.path.join(out, "diagnose.json"), os.path.join(out, "manifest.json")
+    if not os.path.exists(jpath):
+        return "no diagnose.json"
+    try:
+        with open(mpath) as f:
+            man = json.load(f)
+    except (OSError, ValueError) as e:
+        return "no readable manifest.json (%s)" % e
+    cmd = man.get("command") or []
+    if man.get("status") != "complete" or len(cmd) < 4:
+        return "the run that wrote it did not finish (manifest status %s)" % man.get("status")
+    if os.path.abspath(cmd[0]) != winkrock:
+        return "written by another binary (%s)" % cmd[0]
+    if os.path.abspath(cmd[3]) != os.path.abspath(record) or os.path.abspath(cmd[2]) != os.path.abspath(case):
+        return "written for another record or case (%s, %s)" % (cmd[2], cmd[3])
+    rest = cmd[4:]
+    if "--out" in rest:
+        i = rest.index("--out")
+        rest = rest[:i] + rest[i + 2:]
+    if rest != list(extra):
+        return "written with other arguments (%s)" % " ".join(rest)
+    return None
+
+
 def run_one(winkrock, rec_dir, name, outroot, extra, reuse=False):
     with open(os.path.join(rec_dir, name + ".truth.json")) as f:
         truth = json.load(f)
@@ -51,8 +79,9 @@ def run_one(winkrock, rec_dir, name, outroot, extra, reuse=False):
     case = os.path.join(ROOT, truth["case"])
     jpath = os.path.join(out, "diagnose.json")
     if reuse:
-        if not os.path.exists(jpath):
-            return dict(name=name, truth=truth, status=None, error="--reuse: no diagnose.json", cpu=None,
+        why = stale(out, winkrock, os.path.join(rec_dir, truth["record"]), case, extra)
+        if why:
+            return dict(name=name, truth=truth, status=None, error="--reuse: " + why, cpu=None,
                         wall=0.0, result=None)
         with open(jpath) as f:
             res = json.load(f)
@@ -285,7 +314,7 @@ def main(argv):
     ap.add_argument("--out", default=os.path.join("out", "bed"))
     ap.add_argument("--md", help="also write the table here")
     ap.add_argument("--reuse", action="store_true",
-                    help="score the diagnose.json already in OUT/NAME (no runs; CPU unknown)")
+                    help="score the diagnose.json already in OUT/NAME when its manifest.json says a diagnose by this binary of this record, case and arguments finished (no runs; CPU unknown)")
     a, extra = ap.parse_known_args(argv)
     if extra and extra[0] == "--":
         extra = extra[1:]
