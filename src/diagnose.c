@@ -921,10 +921,43 @@ static void other_law_start(diag *g, const wr_fit_result *fit, int nsearch, wr_m
   ps->n_local = g->nbasin[d->pad.law] > 0 ? 2 : 1; /* with basins: from the two best starts */
 }
 
+/* An entry of several forms was searched in the form whose best start fit
+ * best; a candidate worth refining is searched in its other forms too (the
+ * same screening, the form forced), and the form whose search ends lower is
+ * refined.  The start points rank the forms by where they start, not where
+ * they end: the blind flexible record of seed 20261225 (a bed column with
+ * three stiffness-damped modes) started best in the one-mode form (NRMS
+ * 0.0057 against 0.0062), whose search stopped at 0.0033 at the wrong
+ * stiffness and failed the held-out test; the three-mode search reached
+ * 0.0020.  Returns 1 when another form replaced *fit. */
+static int other_forms(diag *g, wr_effect_trial *tr, wr_fit_result *fit, const round_tasks *r) {
+  const wr_effect_entry *en = wr_effect_entry_get(tr->effect);
+  if (en->n_forms < 2 || !tr->searched || !r->cur) return 0;
+  int switched = 0, form0 = tr->form;
+  for (int k = 0; k < en->n_forms && k < WR_EFFECT_MAX_FORMS && !wr_interrupt_requested(); ++k) {
+    if (k == form0) continue;
+    wr_effect_trial alt = *tr;
+    alt.runs = 1, alt.searched = 0, alt.form = k; /* screen: the search in form k (its probed form) */
+    wr_fit_result fk;
+    screen(g, tr->effect, &alt, r->cur, r->kept_ids, r->nkept, tr->round, 0, &fk);
+    tr->runs += alt.runs - 1;
+    int better = alt.applicable && fk.after.objective < fit->after.objective;
+    say(g, "round %d: %-38s in form %d (%s) too: NRMS %.4f against %.4f in form %d: %s", tr->round, en->name, k,
+        en->form_names[k], alt.error_after, fit->after.nrms_theta, tr->form, better ? "that form kept" : "not taken");
+    if (!better) continue;
+    int runs = tr->runs;
+    *tr = alt, tr->runs = runs, tr->searched = 1;
+    *fit = fk;
+    switched = 1;
+  }
+  return switched;
+}
+
 /* A longer local search from a screened fit (the screening's is short):
  * the candidates that go to the held-out test, and what is kept, are
  * converged fits, not the screening's first approximation. */
-static void refine(diag *g, wr_effect_trial *tr, wr_fit_result *fit) {
+static void refine(diag *g, wr_effect_trial *tr, wr_fit_result *fit, const round_tasks *r) {
+  int improved = other_forms(g, tr, fit, r);
   wr_fit_spec ps;
   memset(&ps, 0, sizeof ps);
   ps.use_channels = g->o.use_channels;
@@ -937,7 +970,6 @@ static void refine(diag *g, wr_effect_trial *tr, wr_fit_result *fit) {
    * have been mimicking (the bed's MFRM record: Hunt-Crossley chosen for a
    * Kelvin-Voigt pad) */
   int nlaw = g->o.try_laws && g->def0->pad.law != WR_DASHPOT_NONE ? 2 : 1;
-  int improved = 0;
   for (int l = 0; l < nlaw; ++l) {
     wr_model_def d = fit->def;
     if (l == 1) other_law_start(g, fit, nsearch, &d, &ps);
@@ -964,7 +996,7 @@ static void refine(diag *g, wr_effect_trial *tr, wr_fit_result *fit) {
 
 static void refine_task(void *ctx, int q) {
   round_tasks *r = ctx;
-  refine(r->g, &r->g->out->trials[r->t[q]], &r->fits[r->e[q]]);
+  refine(r->g, &r->g->out->trials[r->t[q]], &r->fits[r->e[q]], r);
 }
 
 /* ---- the kept model's pad basin ----------------------------------------------------------- */
@@ -1381,7 +1413,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
     /* the three best by the BIC are refined (in parallel), then the best
      * by the criterion that also holds on held-out data is kept */
     {
-      round_tasks rj = {.g = &g, .fits = fits};
+      round_tasks rj = {.g = &g, .cur = &cur, .kept_ids = kept_ids, .nkept = nkept_ids, .round = round, .fits = fits};
       for (int pass = 0; pass < 3; ++pass) {
         int pick = -1;
         for (int e = 0; e < ne && e < 64; ++e) {
