@@ -24,6 +24,7 @@ typedef struct mopts {
   char free_names[WR_FIT_MAX_PARAMS][48];
   double free_lo[WR_FIT_MAX_PARAMS], free_hi[WR_FIT_MAX_PARAMS];
   int release_fixed_point; /* fit, diagnose */
+  int damping_profile;     /* diagnose */
   /* --set (every command that loads a case) */
   int nset;
   char set_names[16][48];
@@ -105,6 +106,7 @@ static int parse_mopts(int argc, char **argv, int npos, mopts *o) {
     if (!strcmp(a, "--window-stage")) continue; /* the default; accepted for old commands */
     if (!strcmp(a, "--no-window-stage")) { o->no_window_stage = 1; continue; }
     if (!strcmp(a, "--release-fixed-point")) { o->release_fixed_point = 1; continue; }
+    if (!strcmp(a, "--damping-profile")) { o->damping_profile = 1; continue; }
     if (a[0] == '-' && a[1] == '-') {
       if (!need_val(a, v)) return -1;
       ++i;
@@ -555,6 +557,7 @@ int cli_diagnose(int argc, char **argv) {
   if (o.no_window) dopt.window_scan = 0;
   if (o.no_window_stage) dopt.window_stage = 0;
   dopt.release_fixed_point = o.release_fixed_point;
+  dopt.damping_profile = o.damping_profile;
   if (o.springs) dopt.springs_auto = 0; /* --springs N: that N, no choice */
   if (!o.quiet) dopt.progress = diagnose_progress;
   wr_diagnosis dg;

@@ -531,6 +531,39 @@ static double *basin_start(const diag *g, wr_fit_spec *s, int law, int b, int km
   return x;
 }
 
+/* The damping profile at the declared modulus on the whole record: the
+ * start points of a fine ladder of damping levels (17.5% apart, 0.03 to
+ * 4.5), the best a further start of the declared fit with a search of its
+ * own.  The misfit can lie in a valley too narrow in damping for the window
+ * scan's ladder (the blind controlled-rocking control of seed 20261225,
+ * Kelvin-Voigt zeta 0.647: ~0.1 wide at twice its floor, along zeta ~
+ * E^(-1/4), with local minima on its floor; the declared fit from the first
+ * third's basin stopped at 10976 ksi, NRMS 0.0066, and a plain fit from
+ * 6000 ksi, 0.647 ends at 5716 ksi, 0.643, NRMS 0.0025: docs/measured.md,
+ * eighteenth session). */
+static void damping_profile(diag *g, const wr_model_def *d, wr_fit_spec *sl, int km, int kz) {
+  if (sl->n_starts >= WR_FIT_MAX_STARTS) return;
+  wr_fit_spec s = g->base;
+  spec_starts_nan(&s);
+  for (double z = 0.03; s.n_starts < WR_FIT_MAX_STARTS && z <= 5.0; z *= 1.175) {
+    if (z < s.lo[kz] || z > s.hi[kz]) continue;
+    s.starts[s.n_starts][km] = g->def0->pad.modulus;
+    s.starts[s.n_starts++][kz] = z;
+  }
+  if (!s.n_starts) return;
+  s.n_local = -1; /* the start points' own J only */
+  wr_fit_result r;
+  wr_error e2;
+  if (fit_counted(g, d, NULL, g->rec, &s, &r, NULL, &e2) != WR_OK) return;
+  double z = wr_param_get(&r.def, NULL, WR_PAR_PAD_DAMPING);
+  say(g, "%s pad, damping profile at the declared modulus: best at damping %.3g (J %.4f, %d runs)", law_name(d->pad.law),
+      z, r.after.objective, r.runs);
+  sl->start_group[sl->n_starts] = 1 + DIAG_MAX_BASINS;
+  sl->starts[sl->n_starts][km] = g->def0->pad.modulus;
+  sl->starts[sl->n_starts++][kz] = z;
+  sl->n_local++;
+}
+
 /* ---- 1. the declared model ---------------------------------------------------------------- */
 /* The declared model's parameters (`base`, by default the pad's modulus and
  * damping and the release time, plus the sensor offset when the record ends
@@ -568,6 +601,7 @@ static wr_status declared_fit(diag *g, wr_error *err) {
       window_scan(g, dl.pad.law);
       for (int b = 0; b < g->nbasin[dl.pad.law]; ++b) basin_start(g, &sl, dl.pad.law, b, km, kz, 1 + b, 0);
       sl.n_local = 2 + g->nbasin[dl.pad.law];
+      if (g->o.damping_profile) damping_profile(g, &dl, &sl, km, kz);
     }
     wr_fit_result r;
     wr_error e2;

@@ -146,6 +146,10 @@ typedef struct wr_diagnose_opts {
                           is below this fraction of the current model's (default 0.3) */
   int threads;       /* the screening's threads (default: the online cores) */
   int release_fixed_point; /* every fit's runs with wr_fit_extra.release_fixed_point (default 0) */
+  int damping_profile; /* the declared fit also searched from the best of a fine ladder of pad
+                          damping levels at the declared modulus on the whole record (default 0:
+                          its effect on the bed's other records is not yet measured;
+                          docs/measured.md, eighteenth session) */
   int n_search;      /* the screening in two stages: every entry's start points are
                         evaluated, and the n_search best entries by them, and every entry
                         whose evidence points to it, get the local search (default 5; 0 or
