@@ -193,8 +193,16 @@ static int parse_mopts(int argc, char **argv, int npos, mopts *o) {
   return 0;
 }
 
+/* an option of diagnose given to another command */
+static int diagnose_option_refused(const mopts *o) {
+  if (!o->damping_profile) return 0;
+  fprintf(stderr, "winkrock: --damping-profile is an option of diagnose\n");
+  return 1;
+}
+
 /* an option of fit and diagnose given to another command */
 static int fit_option_refused(const mopts *o) {
+  if (diagnose_option_refused(o)) return 1;
   if (!o->release_fixed_point) return 0;
   fprintf(stderr, "winkrock: --release-fixed-point is an option of fit and diagnose\n");
   return 1;
@@ -436,6 +444,7 @@ int cli_fit(int argc, char **argv) {
     fprintf(stderr, "winkrock: fit needs --free p1,p2,... (e.g. --free pad.modulus,pad.damping_ratio,release.t0)\n");
     return EXIT_USAGE;
   }
+  if (diagnose_option_refused(&o)) return EXIT_USAGE;
   wr_model_def d;
   int rc = load_model(&o, &d);
   if (rc) return rc;

@@ -722,6 +722,9 @@ int main(void) {
                "analyze tests/bed/records/s1_free_control.csv --set pad.modulus=1");
     expect_cli(1, "--release-fixed-point", "CLI synth --release-fixed-point: usage error (an option of fit and diagnose)",
                "synth cases/system1_free_3pct.yaml --release-fixed-point --out %s/x.csv", dir);
+    expect_cli(1, "--damping-profile", "CLI fit --damping-profile: usage error (an option of diagnose)",
+               "fit cases/system1_free_3pct.yaml tests/bed/records/s1_free_control.csv --free pad.modulus "
+               "--damping-profile --out %s/fitdp", dir);
     expect_cli(2, "sensor.offset", "CLI fit --set sensor.offset: refused, naming it (a record's parameter, not the case's)",
                "fit cases/system1_free_3pct.yaml tests/bed/records/s1_free_control.csv --free pad.modulus "
                "--set sensor.offset=0.001 --out %s/fitset2", dir);
