@@ -601,8 +601,8 @@ static wr_status declared_fit(diag *g, wr_error *err) {
       window_scan(g, dl.pad.law);
       for (int b = 0; b < g->nbasin[dl.pad.law]; ++b) basin_start(g, &sl, dl.pad.law, b, km, kz, 1 + b, 0);
       sl.n_local = 2 + g->nbasin[dl.pad.law];
-      if (g->o.damping_profile) damping_profile(g, &dl, &sl, km, kz);
     }
+    if (km >= 0 && kz >= 0 && g->o.damping_profile) damping_profile(g, &dl, &sl, km, kz);
     wr_fit_result r;
     wr_error e2;
     wr_status st = fit_counted(g, &dl, NULL, g->rec, &sl, &r, NULL, have ? &e2 : err);
@@ -956,8 +956,9 @@ static void other_law_start(diag *g, const wr_fit_result *fit, int nsearch, wr_m
 }
 
 /* An entry of several forms was searched in the form whose best start fit
- * best; a candidate worth refining is searched in its other forms too (the
- * same screening, the form forced), and the form whose search ends lower is
+ * best; a searched candidate worth refining is searched in its other forms
+ * too (one whose start points alone were evaluated is not), by the same
+ * screening with the form forced, and the form whose search ends lower is
  * refined.  The start points rank the forms by where they start, not where
  * they end: the blind flexible record of seed 20261225 (a bed column with
  * three stiffness-damped modes) started best in the one-mode form (NRMS
@@ -976,8 +977,9 @@ static int other_forms(diag *g, wr_effect_trial *tr, wr_fit_result *fit, const r
     screen(g, tr->effect, &alt, r->cur, r->kept_ids, r->nkept, tr->round, 0, &fk);
     tr->runs += alt.runs - 1;
     int better = alt.applicable && fk.after.objective < fit->after.objective;
-    say(g, "round %d: %-38s in form %d (%s) too: NRMS %.4f against %.4f in form %d: %s", tr->round, en->name, k,
-        en->form_names[k], alt.error_after, fit->after.nrms_theta, tr->form, better ? "that form kept" : "not taken");
+    say(g, "round %d: %-38s in form %d (%s) too: J %.5f (NRMS %.4f) against %.5f (%.4f) in form %d: %s", tr->round,
+        en->name, k, en->form_names[k], alt.j_after, alt.error_after, fit->after.objective, fit->after.nrms_theta,
+        tr->form, better ? "that form kept" : "not taken");
     if (!better) continue;
     int runs = tr->runs;
     *tr = alt, tr->runs = runs, tr->searched = 1;

@@ -56,11 +56,16 @@ def stale(out, winkrock, record, case, extra):
     except (OSError, ValueError) as e:
         return "no readable manifest.json (%s)" % e
     cmd = man.get("command") or []
-    if man.get("status") != "complete" or len(cmd) < 4:
+    if len(cmd) < 4 or cmd[1] != "diagnose":
+        return "manifest.json names no diagnose run (%s)" % " ".join(cmd)
+    if man.get("status") != "complete" or "diagnose.json" not in [f.get("name") for f in man.get("files", [])]:
         return "the run that wrote it did not finish (manifest status %s)" % man.get("status")
-    if os.path.abspath(cmd[0]) != winkrock:
+    here = lambda p: os.path.abspath(os.path.join(ROOT, p))  # the runs' cwd is ROOT
+    if here(cmd[0]) != winkrock:
         return "written by another binary (%s)" % cmd[0]
-    if os.path.abspath(cmd[3]) != os.path.abspath(record) or os.path.abspath(cmd[2]) != os.path.abspath(case):
+    if os.path.getmtime(jpath) < os.path.getmtime(winkrock):
+        return "older than the binary %s (a build since)" % winkrock
+    if here(cmd[3]) != here(record) or here(cmd[2]) != here(case):
         return "written for another record or case (%s, %s)" % (cmd[2], cmd[3])
     rest = cmd[4:]
     if "--out" in rest:
@@ -85,7 +90,9 @@ def run_one(winkrock, rec_dir, name, outroot, extra, reuse=False):
                         wall=0.0, result=None)
         with open(jpath) as f:
             res = json.load(f)
-        return dict(name=name, truth=truth, status=0, cpu=None, wall=0.0, result=res)
+        with open(os.path.join(out, "manifest.json")) as f:
+            status = json.load(f).get("exit_status", 0)
+        return dict(name=name, truth=truth, status=status, cpu=None, wall=0.0, result=res)
     cmd = [winkrock, "diagnose", case, os.path.join(rec_dir, truth["record"]), "--out", out] + extra
     log = open(os.path.join(out, "diagnose.log"), "w")
     t0 = time.time()
