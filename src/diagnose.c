@@ -981,8 +981,8 @@ static int other_forms(diag *g, wr_effect_trial *tr, wr_fit_result *fit, const r
         en->name, k, en->form_names[k], alt.j_after, alt.error_after, fit->after.objective, fit->after.nrms_theta,
         tr->form, better ? "that form kept" : "not taken");
     if (!better) continue;
-    int runs = tr->runs;
-    *tr = alt, tr->runs = runs, tr->searched = 1;
+    alt.runs = tr->runs; /* (screen marked it searched) */
+    *tr = alt;
     *fit = fk;
     switched = 1;
   }

@@ -43,37 +43,38 @@ def norm(s):
     return " ".join(str(s).lower().replace("_", " ").split())
 
 
-def stale(out, winkrock, record, case, extra):
-    """Why OUT's diagnose.json is not this run's (None when it is): the
-    manifest.json winkrock writes beside it must say the diagnose finished,
-    and name this binary, this record, this case and these extra arguments."""
+def reusable(out, winkrock, record, case, extra):
+    """(manifest, None) when OUT's diagnose.json is this run's, else (None,
+    why not): the manifest.json winkrock writes beside it must say the
+    diagnose finished, and name this binary, this record, this case and these
+    extra arguments."""
     jpath, mpath = os.path.join(out, "diagnose.json"), os.path.join(out, "manifest.json")
     if not os.path.exists(jpath):
-        return "no diagnose.json"
+        return None, "no diagnose.json"
     try:
         with open(mpath) as f:
             man = json.load(f)
     except (OSError, ValueError) as e:
-        return "no readable manifest.json (%s)" % e
+        return None, "no readable manifest.json (%s)" % e
     cmd = man.get("command") or []
     if len(cmd) < 4 or cmd[1] != "diagnose":
-        return "manifest.json names no diagnose run (%s)" % " ".join(cmd)
+        return None, "manifest.json names no diagnose run (%s)" % " ".join(cmd)
     if man.get("status") != "complete" or "diagnose.json" not in [f.get("name") for f in man.get("files", [])]:
-        return "the run that wrote it did not finish (manifest status %s)" % man.get("status")
+        return None, "the run that wrote it did not finish (manifest status %s)" % man.get("status")
     here = lambda p: os.path.abspath(os.path.join(ROOT, p))  # the runs' cwd is ROOT
     if here(cmd[0]) != winkrock:
-        return "written by another binary (%s)" % cmd[0]
+        return None, "written by another binary (%s)" % cmd[0]
     if os.path.getmtime(jpath) < os.path.getmtime(winkrock):
-        return "older than the binary %s (a build since)" % winkrock
+        return None, "older than the binary %s (a build since)" % winkrock
     if here(cmd[3]) != here(record) or here(cmd[2]) != here(case):
-        return "written for another record or case (%s, %s)" % (cmd[2], cmd[3])
+        return None, "written for another record or case (%s, %s)" % (cmd[2], cmd[3])
     rest = cmd[4:]
     if "--out" in rest:
         i = rest.index("--out")
         rest = rest[:i] + rest[i + 2:]
     if rest != list(extra):
-        return "written with other arguments (%s)" % " ".join(rest)
-    return None
+        return None, "written with other arguments (%s)" % " ".join(rest)
+    return man, None
 
 
 def run_one(winkrock, rec_dir, name, outroot, extra, reuse=False):
@@ -84,15 +85,13 @@ def run_one(winkrock, rec_dir, name, outroot, extra, reuse=False):
     case = os.path.join(ROOT, truth["case"])
     jpath = os.path.join(out, "diagnose.json")
     if reuse:
-        why = stale(out, winkrock, os.path.join(rec_dir, truth["record"]), case, extra)
+        man, why = reusable(out, winkrock, os.path.join(rec_dir, truth["record"]), case, extra)
         if why:
             return dict(name=name, truth=truth, status=None, error="--reuse: " + why, cpu=None,
                         wall=0.0, result=None)
         with open(jpath) as f:
             res = json.load(f)
-        with open(os.path.join(out, "manifest.json")) as f:
-            status = json.load(f).get("exit_status", 0)
-        return dict(name=name, truth=truth, status=status, cpu=None, wall=0.0, result=res)
+        return dict(name=name, truth=truth, status=man.get("exit_status", 0), cpu=None, wall=0.0, result=res)
     cmd = [winkrock, "diagnose", case, os.path.join(rec_dir, truth["record"]), "--out", out] + extra
     log = open(os.path.join(out, "diagnose.log"), "w")
     t0 = time.time()
