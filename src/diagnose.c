@@ -356,6 +356,7 @@ typedef struct diag {
   wr_record fold[2];
   wr_fit_result alt;        /* the declared fit with the other pad law (have_alt) */
   int have_alt;
+  double alt_floor;         /* that law's best J without an effect (other_law_floor) */
   /* the pad's basins by law (window_scan): modulus and damping ratio */
   double basin[3][DIAG_MAX_BASINS][2];
   int nbasin[3];
@@ -741,8 +742,94 @@ static int pick_form(diag *g, const wr_effect_entry *en, const wr_fit_result *cu
  * from the entry's evidence starts, each with the base at the current fit's
  * values and at the declared case's (the declared fit may have bent them to
  * mimic the missing effect), then a local search from the best. */
+static void screen_from(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur, const wr_fit_result *from,
+                        const wr_param_id *kept_ids, int nkept, int round, int probe, wr_fit_result *fit_out);
+
+/* The other law's best J without an effect at the bases the probes start
+ * from: its declared fit, the modulus as declared with the rest as fitted,
+ * and the base all as declared (an effect's start that only moves the base
+ * is no evidence for the effect). */
+static void other_law_floor(diag *g) {
+  g->alt_floor = NAN;
+  if (!g->have_alt) return;
+  g->alt.def.pad.n_springs = g->out->springs; /* the spring count chosen with the declared law */
+  wr_fit_spec s = g->base;
+  spec_starts_nan(&s);
+  int km = spec_index(&s, WR_PAR_PAD_MODULUS);
+  for (int v = 0; v < 3; ++v) { /* (a row of NaN: as fitted) */
+    double *x = s.starts[s.n_starts++];
+    for (int k = 0; v && k < g->base.np; ++k) {
+      wr_param_id id = g->base.ids[k];
+      if (!wr_param_profile_bit(id) && (v == 2 || k == km)) x[k] = wr_param_get(g->def0, NULL, id);
+    }
+  }
+  s.n_local = -1;
+  wr_fit_result r;
+  wr_error e2;
+  if (fit_counted(g, &g->alt.def, &g->alt.extra, g->rec, &s, &r, NULL, &e2) != WR_OK) return;
+  g->alt_floor = r.after.objective;
+  say(g, "the %s pad without an effect: J %.5f at the best of the probes' bases (its declared fit: %.5f)",
+      law_name(g->alt.def.pad.law), g->alt_floor, g->alt.after.objective);
+}
+
+/* The first round's probe of an entry again with the pad law the declared
+ * fit did not choose, from that law's declared fit (g->alt): the law was
+ * chosen without the effect, and the chosen one may be the law that mimics
+ * it (the blind MFRM record of seed 20261225: Hunt-Crossley at five times
+ * critical, J 0.046, where the dissipation-while-falling starts moved
+ * nothing; the Kelvin-Voigt pad, which cannot mimic it, fitted J 0.178
+ * without it).  When the effect's best start cuts that law's J below half
+ * of what its base alone reaches (alt_floor), and by more than in the
+ * chosen law, its evidence points to it: it is searched (in the chosen
+ * law: screen) and, among the best, refined with both laws. */
+static void other_law_probe(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur, const wr_param_id *kept_ids,
+                            int nkept, int round) {
+  if (!(g->have_alt && g->o.try_laws && round == 1 && nkept == 0 && tr->applicable && isfinite(g->alt_floor) &&
+        g->alt.def.pad.law != cur->def.pad.law))
+    return;
+  wr_effect_trial ta;
+  memset(&ta, 0, sizeof ta);
+  wr_fit_result fa;
+  screen_from(g, e, &ta, &g->alt, &g->alt, kept_ids, nkept, round, 1, &fa);
+  tr->runs += ta.runs;
+  if (!ta.applicable) return;
+  double r_alt = ta.j_after / g->alt_floor, r_cur = tr->j_after / tr->j_before;
+  int points = r_alt < 0.5 && r_alt < r_cur;
+  say(g, "round %d: %-38s with the %s pad too: best start J %.5f against %.5f without it (%.2f; %.2f with the "
+      "%s pad)%s", round, wr_effect_name(e), law_name(g->alt.def.pad.law), ta.j_after, g->alt_floor, r_alt, r_cur,
+      law_name(cur->def.pad.law), !points ? "" : tr->points ? ": points to it (its evidence does too)" : ": points to it");
+  if (!points) return;
+  tr->points = 1, tr->other_law = 1;
+  size_t l = strlen(tr->evidence);
+  snprintf(tr->evidence + l, sizeof tr->evidence - l, "; with the %s pad its start cuts J %.4f -> %.4f",
+           law_name(g->alt.def.pad.law), g->alt_floor, ta.j_after);
+}
+
 static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur, const wr_param_id *kept_ids,
                    int nkept, int round, int probe, wr_fit_result *fit_out) {
+  /* The search of an entry whose probe with the other law pointed to it
+   * stays in the current law: the refinement tries the other law from the
+   * effect's fit (the blind MFRM record: searched from the Kelvin-Voigt
+   * pad's declared fit, 18 evaluations a local search left it at NRMS
+   * 0.0214; searched with Hunt-Crossley, 0.0109, and refined with
+   * Kelvin-Voigt, 0.0020). */
+  char ol[160] = "";
+  int other = !probe && tr->runs > 0 && !tr->searched && tr->effect == e && tr->round == round && tr->other_law;
+  const char *w = other ? strstr(tr->evidence, "; with the ") : NULL;
+  if (w) snprintf(ol, sizeof ol, "%s", w);
+  screen_from(g, e, tr, cur, cur, kept_ids, nkept, round, probe, fit_out);
+  if (other) {
+    tr->other_law = 1, tr->points = 1;
+    size_t l = strlen(tr->evidence);
+    snprintf(tr->evidence + l, sizeof tr->evidence - l, "%s", ol);
+  }
+  if (probe) other_law_probe(g, e, tr, cur, kept_ids, nkept, round);
+}
+
+/* screen's work: the starts and the search from `from` (the current fit, or
+ * the other law's declared fit), the J before from `cur` */
+static void screen_from(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur, const wr_fit_result *from,
+                        const wr_param_id *kept_ids, int nkept, int round, int probe, wr_fit_result *fit_out) {
   wr_diagnosis *out = g->out;
   const wr_effect_entry *en = wr_effect_entry_get(e);
   int runs0 = probe ? 0 : tr->runs; /* the probe's runs, when this is its search */
@@ -798,7 +885,7 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
   /* each evidence start with the base at each of the pad's basins for the
    * current law (window_scan): the declared fit chose its basin without the
    * effect, and another may be the effect's (the bed's drift record) */
-  int law = cur->def.pad.law, nb = law >= 0 && law < 3 ? g->nbasin[law] : 0;
+  int law = from->def.pad.law, nb = law >= 0 && law < 3 ? g->nbasin[law] : 0;
   int skm = spec_index(&s, WR_PAR_PAD_MODULUS), skz = spec_index(&s, WR_PAR_PAD_DAMPING);
   if (skm < 0 || skz < 0) nb = 0;
   for (int p = 0; p < (es.n > 0 ? (es.n < 2 ? es.n : 2) : 1) && nb; ++p) /* the two first evidence starts */
@@ -831,21 +918,21 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
   tr->j_before = cur->after.objective;
   tr->error_before = cur->after.nrms_theta;
   /* the entry's form: with several, the one whose best start fits best */
-  wr_model_def dform = cur->def;
+  wr_model_def dform = from->def;
   int have_fit = 0;
   if (en->n_forms > 1) {
     if (probed_form >= 0 && probed_form < en->n_forms) {
       tr->form = probed_form;
       en->form(&dform, probed_form);
-    } else if ((have_fit = pick_form(g, en, cur, &s, probe, tr, &dform, fit_out, &e2)) < 0) {
+    } else if ((have_fit = pick_form(g, en, from, &s, probe, tr, &dform, fit_out, &e2)) < 0) {
       trial_failed(tr, "; refit failed in every form: ", e2.message);
       return;
     }
     size_t l = strlen(tr->evidence);
     snprintf(tr->evidence + l, sizeof tr->evidence - l, "; form: %s", en->form_names[tr->form]);
   }
-  if (!probe && tr->points && nb > 0 && g->o.window_stage) window_stage(g, &dform, cur, &s, &tr->runs);
-  if (!have_fit && fit_counted(g, &dform, &cur->extra, g->rec, &s, fit_out, &tr->runs, &e2) != WR_OK) {
+  if (!probe && tr->points && nb > 0 && g->o.window_stage) window_stage(g, &dform, from, &s, &tr->runs);
+  if (!have_fit && fit_counted(g, &dform, &from->extra, g->rec, &s, fit_out, &tr->runs, &e2) != WR_OK) {
     trial_failed(tr, "; refit failed: ", e2.message);
     return;
   }
@@ -1301,6 +1388,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
   out->twin_value = out->twin_error = out->twin_dbic = out->twin_dbic_disc = NAN;
   if (rec->n < 16) return wr_error_set(err, WR_ERR_DATA, "", NAN, "the record has too few samples (%zu) to diagnose", rec->n);
   diag g = {.def0 = def, .rec = rec, .out = out};
+  g.alt_floor = NAN;
   g.o = oin ? *oin : wr_default_diagnose_opts();
   if (g.o.bic_threshold >= 0) g.o.bic_threshold = -10;
   if (!(g.o.holdout_gain > 0 && g.o.holdout_gain <= 1)) g.o.holdout_gain = 0.3;
@@ -1398,6 +1486,7 @@ wr_status wr_diagnose(const wr_model_def *def, const wr_record *rec, const wr_di
           "discretisation error): nothing more to look for", cur.after.nrms_theta, out->sigma_j, rec->noise / thmax);
       break;
     }
+    if (round == 1 && g.o.try_laws) other_law_floor(&g);
     int first = out->n_trials;
     wr_fit_result *fits = calloc(64, sizeof *fits);
     if (!fits) break;
@@ -1848,8 +1937,9 @@ void wr_diagnosis_write_json(const wr_diagnosis *d, const wr_model_def *def, con
     }
     fputs(", \"cv_before\": ", f); wr_json_num(f, tr->cv_done ? tr->cv_before : NAN);
     fputs(", \"cv_after\": ", f); wr_json_num(f, tr->cv_done ? tr->cv_after : NAN);
-    fprintf(f, ", \"runs\": %d, \"searched\": %s, \"kept\": %s, \"dropped\": %s}", tr->runs,
-            tr->searched ? "true" : "false", tr->kept ? "true" : "false", tr->dropped ? "true" : "false");
+    fprintf(f, ", \"runs\": %d, \"searched\": %s, \"other_law\": %s, \"kept\": %s, \"dropped\": %s}", tr->runs,
+            tr->searched ? "true" : "false", tr->other_law ? "true" : "false", tr->kept ? "true" : "false",
+            tr->dropped ? "true" : "false");
   }
   fputs("], \"final_parameters\": {", f);
   for (int k = 0; k < d->final.np; ++k) {

@@ -111,6 +111,8 @@ typedef struct wr_effect_trial {
   int form;     /* the entry's form searched (0 for an entry of one form;
                    the flexible column: 0 one mode, 1 three modes damped
                    stiffness-proportionally) */
+  int other_law; /* 1: the first round's probe with the pad law the declared fit did not
+                    choose pointed to it (its start cut that law's J below half) */
   int searched; /* 1: a local search was run; 0: only its start points were evaluated
                    (it did not rank among the screening's best by them, and its
                    evidence did not point to it) */
