@@ -737,18 +737,15 @@ static int pick_form(diag *g, const wr_effect_entry *en, const wr_fit_result *cu
   return fitted ? have_fit : -1;
 }
 
-/* The entry's parameters with the physical base parameters and the kept
- * effects, fitted jointly on the whole record (the nuisances profiled),
- * from the entry's evidence starts, each with the base at the current fit's
- * values and at the declared case's (the declared fit may have bent them to
- * mimic the missing effect), then a local search from the best. */
 static void screen_from(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur, const wr_fit_result *from,
                         const wr_param_id *kept_ids, int nkept, int round, int probe, wr_fit_result *fit_out);
 
-/* The other law's best J without an effect at the bases the probes start
- * from: its declared fit, the modulus as declared with the rest as fitted,
- * and the base all as declared (an effect's start that only moves the base
- * is no evidence for the effect). */
+/* The other law's best J without an effect at three of the bases the
+ * probes start from: its declared fit, the modulus as declared with the
+ * rest as fitted, and the base all as declared (an effect's start that only
+ * moves the base is no evidence for the effect).  The probes' starts at
+ * that law's first-third basins are not among them: its declared fit was
+ * searched from those. */
 static void other_law_floor(diag *g) {
   g->alt_floor = NAN;
   if (!g->have_alt) return;
@@ -768,7 +765,8 @@ static void other_law_floor(diag *g) {
   wr_error e2;
   if (fit_counted(g, &g->alt.def, &g->alt.extra, g->rec, &s, &r, NULL, &e2) != WR_OK) return;
   g->alt_floor = r.after.objective;
-  say(g, "the %s pad without an effect: J %.5f at the best of the probes' bases (its declared fit: %.5f)",
+  say(g, "the %s pad without an effect: J %.5f at the best of its declared fit, the declared modulus and the "
+      "declared base (its declared fit: %.5f at the declared fit's N)",
       law_name(g->alt.def.pad.law), g->alt_floor, g->alt.after.objective);
 }
 
@@ -818,7 +816,7 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
   const char *w = other ? strstr(tr->evidence, "; with the ") : NULL;
   if (w) snprintf(ol, sizeof ol, "%s", w);
   screen_from(g, e, tr, cur, cur, kept_ids, nkept, round, probe, fit_out);
-  if (other) {
+  if (other && tr->applicable) {
     tr->other_law = 1, tr->points = 1;
     size_t l = strlen(tr->evidence);
     snprintf(tr->evidence + l, sizeof tr->evidence - l, "%s", ol);
@@ -826,8 +824,14 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
   if (probe) other_law_probe(g, e, tr, cur, kept_ids, nkept, round);
 }
 
-/* screen's work: the starts and the search from `from` (the current fit, or
- * the other law's declared fit), the J before from `cur` */
+/* The entry's parameters with the physical base parameters and the kept
+ * effects, fitted jointly on the whole record (the nuisances profiled),
+ * from the entry's evidence starts, each with the base at the current fit's
+ * values and at the declared case's (the declared fit may have bent them to
+ * mimic the missing effect), then a local search from the best.  `from` is
+ * the fit whose law and values the starts take (the current fit, or in the
+ * other-law probe the other law's declared fit); J before is cur's. */
+
 static void screen_from(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur, const wr_fit_result *from,
                         const wr_param_id *kept_ids, int nkept, int round, int probe, wr_fit_result *fit_out) {
   wr_diagnosis *out = g->out;
@@ -882,8 +886,8 @@ static void screen_from(diag *g, int e, wr_effect_trial *tr, const wr_fit_result
       }
     }
   }
-  /* each evidence start with the base at each of the pad's basins for the
-   * current law (window_scan): the declared fit chose its basin without the
+  /* each evidence start with the base at each of the pad's basins for
+   * from's law (window_scan): the declared fit chose its basin without the
    * effect, and another may be the effect's (the bed's drift record) */
   int law = from->def.pad.law, nb = law >= 0 && law < 3 ? g->nbasin[law] : 0;
   int skm = spec_index(&s, WR_PAR_PAD_MODULUS), skz = spec_index(&s, WR_PAR_PAD_DAMPING);
@@ -1807,10 +1811,12 @@ void wr_diagnosis_write_markdown(const wr_diagnosis *d, const wr_model_def *def,
                "J %.5g -> %.5g (%d runs; kept only when lower).\n", d->polish_j_before, d->polish_j_after, d->polish_runs);
   else if (isfinite(d->polish_j_before))
     fprintf(f, "\nThe kept model's refit from the pad's damping ladder failed or was interrupted: not used.\n");
-  char stages[240];
+  char stages[400];
   if (d->n_search > 0)
-    snprintf(stages, sizeof stages, "The screening is in two stages: every entry's start points are evaluated, and "
-             "the %d best by them, and every entry whose evidence points to it, get the local search.", d->n_search);
+    snprintf(stages, sizeof stages, "The screening is in two stages: every entry's start points are evaluated (in "
+             "the first round with each pad damping law), and the %d best by them, and every entry whose evidence "
+             "points to it or whose start cuts the other law's J below half of its base's, get the local search.",
+             d->n_search);
   else
     snprintf(stages, sizeof stages, "Every entry gets the local search.");
   fprintf(f, "\nNRMS(theta) %.4f (%.1f x the sensor noise), peak envelope %.4f, T/4 error rms %.4f (max %+.4f)", a->nrms_theta,

@@ -107,15 +107,17 @@ typedef struct wr_effect_trial {
   double dbic_final; /* keeping it vs refitting without it, at the end */
   int round;
   int runs;
-  int points;   /* its evidence points to it (the residual shows what it would explain) */
+  int points;   /* its evidence points to it (the residual shows what it would explain),
+                   or its first-round probe with the other pad law did (other_law) */
   int form;     /* the entry's form searched (0 for an entry of one form;
                    the flexible column: 0 one mode, 1 three modes damped
                    stiffness-proportionally) */
   int other_law; /* 1: the first round's probe with the pad law the declared fit did not
-                    choose pointed to it (its start cut that law's J below half) */
+                    choose pointed to it (its best start cut that law's J below half of
+                    its base's, and by more than with the chosen law) */
   int searched; /* 1: a local search was run; 0: only its start points were evaluated
-                   (it did not rank among the screening's best by them, and its
-                   evidence did not point to it) */
+                   (it did not rank among the screening's best by them, and neither
+                   its evidence nor the other-law probe pointed to it) */
   /* held-out check (2-fold over the record's halves: fitted on one half,
    * scored on the other; the sum of both held-out mean squares of J) */
   int cv_done;
