@@ -140,7 +140,8 @@ RECORDS = [
 # side), and physical for the specimen (friction that slides at the impacts
 # but still rocks: 0.137-0.15, see s1_free_friction's note).
 # 20261224: scored once at 33f9c1b (docs/measured.md, twelfth session); spent
-BLIND_SEED = 20261225
+# 20261225: scored once over the 17th-19th sessions (named 8 of 12); spent
+BLIND_SEED = 20261226
 BLIND_ZETA = (0.4, 1.5)   # the bed's Kelvin-Voigt level in each blind record
 BLIND = {
     # name: (option, lo, hi, signed, truth parameter, scale of the truth value)
