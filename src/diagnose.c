@@ -727,8 +727,8 @@ static int pick_form(diag *g, const wr_effect_entry *en, const wr_fit_result *cu
     sp.n_local = -1;
     wr_fit_result pr;
     if (fit_counted(g, &dk, &cur->extra, g->rec, &sp, &pr, &tr->runs, err) != WR_OK) continue;
-    say(g, "round %d: %-38s in form %d (%s): best start NRMS %.4f", tr->round, en->name, k, en->form_names[k],
-        pr.after.nrms_theta);
+    say(g, "round %d: %-38s in form %d (%s), %s pad: best start NRMS %.4f", tr->round, en->name, k,
+        en->form_names[k], law_name(dk.pad.law), pr.after.nrms_theta);
     if (!fitted++ || pr.after.objective < jbest) {
       jbest = pr.after.objective, tr->form = k, *d = dk;
       if (probe) *fit_out = pr, have_fit = 1;
@@ -946,8 +946,11 @@ static void screen_from(diag *g, int e, wr_effect_trial *tr, const wr_fit_result
   tr->joint = 1;
   tr->dbic = dbic(tr->j_after, tr->j_before, out->j_floor, g->rec->n, tr->np);
   tr->dbic_disc = dbic_disc(out, tr->j_after, tr->j_before, tr->np);
-  say(g, "round %d: %-38s NRMS %.4f -> %.4f, dBIC %.1f, discrepancy dBIC %.1f (%d runs%s)", round, en->name,
-      tr->error_before, tr->error_after, tr->dbic, tr->dbic_disc, tr->runs, probe ? ", start points" : "");
+  /* (the other-law probe's line names its law: its NRMS before is that law's declared fit's) */
+  char with[64] = "";
+  if (from == &g->alt) snprintf(with, sizeof with, ", with the %s pad", law_name(from->def.pad.law));
+  say(g, "round %d: %-38s NRMS %.4f -> %.4f, dBIC %.1f, discrepancy dBIC %.1f (%d runs%s%s)", round, en->name,
+      tr->error_before, tr->error_after, tr->dbic, tr->dbic_disc, tr->runs, probe ? ", start points" : "", with);
 }
 
 /* Tasks 0..n-1 on the machine's cores (the screening and the refinement:
