@@ -737,8 +737,13 @@ static int pick_form(diag *g, const wr_effect_entry *en, const wr_fit_result *cu
   return fitted ? have_fit : -1;
 }
 
-static void screen_from(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur, const wr_fit_result *from,
-                        const wr_param_id *kept_ids, int nkept, int round, int probe, wr_fit_result *fit_out);
+static void screen_from(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur, const wr_param_id *kept_ids,
+                        int nkept, int round, int probe, wr_fit_result *fit_out);
+
+/* tr holds entry e's first-stage probe of this round, and this call is its search */
+static int probes_search(const wr_effect_trial *tr, int e, int round, int probe) {
+  return !probe && tr->runs > 0 && !tr->searched && tr->effect == e && tr->round == round;
+}
 
 /* The other law's best J without an effect at three of the bases the
  * probes start from: its declared fit, the modulus as declared with the
@@ -788,7 +793,7 @@ static void other_law_probe(diag *g, int e, wr_effect_trial *tr, const wr_fit_re
   wr_effect_trial ta;
   memset(&ta, 0, sizeof ta);
   wr_fit_result fa;
-  screen_from(g, e, &ta, &g->alt, &g->alt, kept_ids, nkept, round, 1, &fa);
+  screen_from(g, e, &ta, &g->alt, kept_ids, nkept, round, 1, &fa);
   tr->runs += ta.runs;
   if (!ta.applicable) return;
   double r_alt = ta.j_after / g->alt_floor, r_cur = tr->j_after / tr->j_before;
@@ -812,10 +817,10 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
    * 0.0214; searched with Hunt-Crossley, 0.0109, and refined with
    * Kelvin-Voigt, 0.0020). */
   char ol[160] = "";
-  int other = !probe && tr->runs > 0 && !tr->searched && tr->effect == e && tr->round == round && tr->other_law;
+  int other = probes_search(tr, e, round, probe) && tr->other_law;
   const char *w = other ? strstr(tr->evidence, "; with the ") : NULL;
   if (w) snprintf(ol, sizeof ol, "%s", w);
-  screen_from(g, e, tr, cur, cur, kept_ids, nkept, round, probe, fit_out);
+  screen_from(g, e, tr, cur, kept_ids, nkept, round, probe, fit_out);
   if (other && tr->applicable) {
     tr->other_law = 1, tr->points = 1;
     size_t l = strlen(tr->evidence);
@@ -828,17 +833,15 @@ static void screen(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur
  * effects, fitted jointly on the whole record (the nuisances profiled),
  * from the entry's evidence starts, each with the base at the current fit's
  * values and at the declared case's (the declared fit may have bent them to
- * mimic the missing effect), then a local search from the best.  `from` is
- * the fit whose law and values the starts take (the current fit, or in the
- * other-law probe the other law's declared fit); J before is cur's. */
-
-static void screen_from(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur, const wr_fit_result *from,
-                        const wr_param_id *kept_ids, int nkept, int round, int probe, wr_fit_result *fit_out) {
+ * mimic the missing effect), then a local search from the best.  cur is
+ * the current fit, or in the other-law probe that law's declared fit. */
+static void screen_from(diag *g, int e, wr_effect_trial *tr, const wr_fit_result *cur, const wr_param_id *kept_ids,
+                        int nkept, int round, int probe, wr_fit_result *fit_out) {
   wr_diagnosis *out = g->out;
   const wr_effect_entry *en = wr_effect_entry_get(e);
   int runs0 = probe ? 0 : tr->runs; /* the probe's runs, when this is its search */
   /* the form the probe chose, when this is its search (the same starts) */
-  int probed_form = !probe && tr->runs > 0 && !tr->searched && tr->effect == e && tr->round == round ? tr->form : -1;
+  int probed_form = probes_search(tr, e, round, probe) ? tr->form : -1;
   memset(tr, 0, sizeof *tr);
   tr->runs = runs0;
   tr->searched = !probe;
@@ -886,10 +889,10 @@ static void screen_from(diag *g, int e, wr_effect_trial *tr, const wr_fit_result
       }
     }
   }
-  /* each evidence start with the base at each of the pad's basins for
-   * from's law (window_scan): the declared fit chose its basin without the
+  /* each evidence start with the base at each of the pad's basins for the
+   * current law (window_scan): the declared fit chose its basin without the
    * effect, and another may be the effect's (the bed's drift record) */
-  int law = from->def.pad.law, nb = law >= 0 && law < 3 ? g->nbasin[law] : 0;
+  int law = cur->def.pad.law, nb = law >= 0 && law < 3 ? g->nbasin[law] : 0;
   int skm = spec_index(&s, WR_PAR_PAD_MODULUS), skz = spec_index(&s, WR_PAR_PAD_DAMPING);
   if (skm < 0 || skz < 0) nb = 0;
   for (int p = 0; p < (es.n > 0 ? (es.n < 2 ? es.n : 2) : 1) && nb; ++p) /* the two first evidence starts */
@@ -922,21 +925,21 @@ static void screen_from(diag *g, int e, wr_effect_trial *tr, const wr_fit_result
   tr->j_before = cur->after.objective;
   tr->error_before = cur->after.nrms_theta;
   /* the entry's form: with several, the one whose best start fits best */
-  wr_model_def dform = from->def;
+  wr_model_def dform = cur->def;
   int have_fit = 0;
   if (en->n_forms > 1) {
     if (probed_form >= 0 && probed_form < en->n_forms) {
       tr->form = probed_form;
       en->form(&dform, probed_form);
-    } else if ((have_fit = pick_form(g, en, from, &s, probe, tr, &dform, fit_out, &e2)) < 0) {
+    } else if ((have_fit = pick_form(g, en, cur, &s, probe, tr, &dform, fit_out, &e2)) < 0) {
       trial_failed(tr, "; refit failed in every form: ", e2.message);
       return;
     }
     size_t l = strlen(tr->evidence);
     snprintf(tr->evidence + l, sizeof tr->evidence - l, "; form: %s", en->form_names[tr->form]);
   }
-  if (!probe && tr->points && nb > 0 && g->o.window_stage) window_stage(g, &dform, from, &s, &tr->runs);
-  if (!have_fit && fit_counted(g, &dform, &from->extra, g->rec, &s, fit_out, &tr->runs, &e2) != WR_OK) {
+  if (!probe && tr->points && nb > 0 && g->o.window_stage) window_stage(g, &dform, cur, &s, &tr->runs);
+  if (!have_fit && fit_counted(g, &dform, &cur->extra, g->rec, &s, fit_out, &tr->runs, &e2) != WR_OK) {
     trial_failed(tr, "; refit failed: ", e2.message);
     return;
   }
@@ -948,7 +951,7 @@ static void screen_from(diag *g, int e, wr_effect_trial *tr, const wr_fit_result
   tr->dbic_disc = dbic_disc(out, tr->j_after, tr->j_before, tr->np);
   /* (the other-law probe's line names its law: its NRMS before is that law's declared fit's) */
   char with[64] = "";
-  if (from == &g->alt) snprintf(with, sizeof with, ", with the %s pad", law_name(from->def.pad.law));
+  if (cur == &g->alt) snprintf(with, sizeof with, ", with the %s pad", law_name(cur->def.pad.law));
   say(g, "round %d: %-38s NRMS %.4f -> %.4f, dBIC %.1f, discrepancy dBIC %.1f (%d runs%s%s)", round, en->name,
       tr->error_before, tr->error_after, tr->dbic, tr->dbic_disc, tr->runs, probe ? ", start points" : "", with);
 }
