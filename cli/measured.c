@@ -25,6 +25,7 @@ typedef struct mopts {
   double free_lo[WR_FIT_MAX_PARAMS], free_hi[WR_FIT_MAX_PARAMS];
   int release_fixed_point; /* fit, diagnose */
   int damping_profile;     /* diagnose */
+  int refine_ladder;       /* diagnose */
   /* --set (every command that loads a case) */
   int nset;
   char set_names[16][48];
@@ -107,6 +108,7 @@ static int parse_mopts(int argc, char **argv, int npos, mopts *o) {
     if (!strcmp(a, "--no-window-stage")) { o->no_window_stage = 1; continue; }
     if (!strcmp(a, "--release-fixed-point")) { o->release_fixed_point = 1; continue; }
     if (!strcmp(a, "--damping-profile")) { o->damping_profile = 1; continue; }
+    if (!strcmp(a, "--refine-ladder")) { o->refine_ladder = 1; continue; }
     if (a[0] == '-' && a[1] == '-') {
       if (!need_val(a, v)) return -1;
       ++i;
@@ -195,8 +197,8 @@ static int parse_mopts(int argc, char **argv, int npos, mopts *o) {
 
 /* an option of diagnose given to another command */
 static int diagnose_option_refused(const mopts *o) {
-  if (!o->damping_profile) return 0;
-  fprintf(stderr, "winkrock: --damping-profile is an option of diagnose\n");
+  if (!o->damping_profile && !o->refine_ladder) return 0;
+  fprintf(stderr, "winkrock: %s is an option of diagnose\n", o->damping_profile ? "--damping-profile" : "--refine-ladder");
   return 1;
 }
 
@@ -567,6 +569,7 @@ int cli_diagnose(int argc, char **argv) {
   if (o.no_window_stage) dopt.window_stage = 0;
   dopt.release_fixed_point = o.release_fixed_point;
   dopt.damping_profile = o.damping_profile;
+  dopt.refine_ladder = o.refine_ladder;
   if (o.springs) dopt.springs_auto = 0; /* --springs N: that N, no choice */
   if (!o.quiet) dopt.progress = diagnose_progress;
   wr_diagnosis dg;

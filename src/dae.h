@@ -171,6 +171,10 @@ struct wr_model {
   double atol_len, atol_angle, atol_vel, atol_om, atol_force;
   double atol_vel_xy;          /* CG velocity (energy-consistent with atol_len in the pad mode) */
   double atol_e;               /* tangential deformation (force-consistent with atol_len) */
+  /* an observer of the run (tests): called at t = 0 and after each output
+   * row with the state and its rate (NULL: none) */
+  void (*observe)(const wr_model *m, double t, const double *y, const double *yp, void *ctx);
+  void *observe_ctx;
 };
 
 /* model.c: the ground's acceleration at t into the effective gravity (no-op without one) */

@@ -1086,6 +1086,41 @@ static int other_forms(diag *g, wr_effect_trial *tr, wr_fit_result *fit, const r
   return switched;
 }
 
+/* The pad damping ladder at the declared modulus, the rest as screened:
+ * further starts of the refinement in the chosen law (start group 1), and a
+ * second local search from the best of them.  The screening searched from
+ * the declared fit's pad, which may have bent to mimic the effect; with the
+ * effect the declared pad can fit again.  The blind friction record of seed
+ * 20261225 (the bed's Kelvin-Voigt pad at 6000 ksi, zeta 0.534, mu 0.1433):
+ * the declared fit went to the modulus bound (60 ksi, zeta 3.5: a soft,
+ * heavily damped pad takes the sliding's loss), the friction search to mu
+ * 0.1389 at 204 ksi, NRMS 0.0155, which failed the held-out test; from mu
+ * 0.138 at 6000 ksi, zeta 0.33 or 0.53 a local search reaches mu 0.1436,
+ * NRMS 0.0029-0.0050, though it starts at J 0.12-0.13: that mu stops the
+ * rocking on that pad, at every rung (0.10 at zeta 0.05, 0.14 at 2.2), so
+ * that the rungs' J do not rank the basins, and from the best rung (0.05) the
+ * search does not come back.  So the ladder is in three groups (light
+ * below 0.25, moderate, heavy above 1), each searched from its best.
+ * The base had the same ladder when `--damping-profile` is given (the
+ * declared fit's own profile at the declared modulus). */
+static const double pad_ladder[] = {0.05, 0.13, 0.2, 0.33, 0.53, 0.85, 1.4, 2.2};
+
+static void declared_modulus_starts(diag *g, wr_fit_spec *ps) {
+  int km = spec_index(ps, WR_PAR_PAD_MODULUS), kz = spec_index(ps, WR_PAR_PAD_DAMPING);
+  spec_starts_nan(ps);
+  ps->n_local = 1;
+  if (km < 0 || kz < 0 || g->def0->pad.law == WR_DASHPOT_NONE || !g->o.refine_ladder) return;
+  double m = g->def0->pad.modulus;
+  if (m < ps->lo[km] || m > ps->hi[km]) return;
+  for (size_t l = 0; l < sizeof pad_ladder / sizeof pad_ladder[0] && ps->n_starts < WR_FIT_MAX_STARTS; ++l) {
+    if (pad_ladder[l] < ps->lo[kz] || pad_ladder[l] > ps->hi[kz]) continue;
+    /* three groups, light, moderate and heavy, each searched from its best */
+    ps->start_group[ps->n_starts] = pad_ladder[l] < 0.25 ? 1 : (pad_ladder[l] < 1 ? 2 : 3);
+    ps->starts[ps->n_starts][km] = m, ps->starts[ps->n_starts++][kz] = pad_ladder[l];
+  }
+  if (ps->n_starts) ps->n_local = 4; /* from the best start, and from each group's best */
+}
+
 /* A longer local search from a screened fit (the screening's is short):
  * the candidates that go to the held-out test, and what is kept, are
  * converged fits, not the screening's first approximation. */
@@ -1105,6 +1140,7 @@ static void refine(diag *g, wr_effect_trial *tr, wr_fit_result *fit, const round
   int nlaw = g->o.try_laws && g->def0->pad.law != WR_DASHPOT_NONE ? 2 : 1;
   for (int l = 0; l < nlaw; ++l) {
     wr_model_def d = fit->def;
+    if (l == 0) declared_modulus_starts(g, &ps);
     if (l == 1) other_law_start(g, fit, nsearch, &d, &ps);
     wr_fit_result pr;
     wr_error e2;
@@ -1163,10 +1199,11 @@ static void polish(diag *g, wr_fit_result *cur) {
   out->polish_j_before = cur->after.objective;
   spec_starts_nan(&ps);
   /* (the window scan's rungs from light, a Hunt-Crossley pad's level, to heavy) */
-  static const double ladder[] = {0.05, 0.13, 0.2, 0.33, 0.53, 0.85, 1.4, 2.2};
+  const double *ladder = pad_ladder;
+  const size_t nladder = sizeof pad_ladder / sizeof pad_ladder[0];
   const double mod[2] = {g->def0->pad.modulus, cur->def.pad.modulus};
   for (int m = 0; m < 2; ++m)
-    for (size_t l = 0; l < sizeof ladder / sizeof ladder[0] && ps.n_starts < WR_FIT_MAX_STARTS; ++l) {
+    for (size_t l = 0; l < nladder && ps.n_starts < WR_FIT_MAX_STARTS; ++l) {
       if (mod[m] < ps.lo[km] || mod[m] > ps.hi[km] || ladder[l] < ps.lo[kz] || ladder[l] > ps.hi[kz]) continue;
       ps.start_group[ps.n_starts] = 1 + m;
       ps.starts[ps.n_starts][km] = mod[m], ps.starts[ps.n_starts++][kz] = ladder[l];

@@ -39,7 +39,10 @@
  * Energy: stored 1/2 k d+^2 and 1/2 kt e^2; dissipation rates
  *   pad: (f_n - k d+) d' >= 0 (both laws; clipped force: -k d d' > 0),
  *   tangential (dashpot + slip): -f_t X' - kt e e'; loaded and inside the cap
- *   this is ct g X'^2 + kt e psi/tau >= 0; lifted, kt e^2/tau >= 0.
+ *   this is ct g X'^2 + kt e (1 - H) X': the second, below the static force
+ *   (H < 1), of either sign (the ramp is not passive: tests/test_friction_loss.c
+ *   measures its share); on the cap (-f_t - H kt e) X' + kt e psi/tau, the
+ *   slip's kt e psi/tau >= 0; lifted, kt e^2/tau >= 0.
  *
  * Cell integration (pad.integration: cell).  Spring i owns the cell
  * [sa_i, sb_i] of the base: the trapezoid cell around s_i (edges half-way to

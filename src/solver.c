@@ -579,6 +579,7 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
   double q0[NQ] = {0};
   for (int j = 0; sd->no_energy && j < NQ; ++j) q0[j] = NAN; /* no books kept: NaN from the first row */
   fill_row(m, &rest, 0.0, y, ypd, q0, 0.0, row);
+  if (m->observe) m->observe(m, 0.0, y, ypd, m->observe_ctx);
   double E0 = row[C_ETOT];
   /* the balance is relative to the energy released, but not below what one
    * position tolerance of the weight is worth (W atol_len): a release from
@@ -676,6 +677,7 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
     m->fnd.gsel = 1; /* pad.compliance: the outputs' own workspace (the integration is not touched) */
     fill_row(m, &rest, tret, y, ypd, qv, E0, row);
     m->fnd.gsel = 0;
+    if (m->observe) m->observe(m, tret, y, ypd, m->observe_ctx);
     /* a balance that is not finite is the worst, not skipped (fmax drops a NaN);
      * relative (below) to the larger of the energy released and the largest
      * input work of a ground motion */

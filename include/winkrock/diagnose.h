@@ -154,6 +154,10 @@ typedef struct wr_diagnose_opts {
                           damping levels at the declared modulus on the whole record (default 0:
                           its effect on the bed's other records is not yet measured;
                           docs/measured.md, eighteenth session) */
+  int refine_ladder; /* each refined candidate also searched, in the chosen pad law, from the
+                        best of a ladder of pad damping levels at the declared modulus (default
+                        0: not yet scored on the whole bed; docs/measured.md, twentieth
+                        session) */
   int n_search;      /* the screening in two stages: every entry's start points are
                         evaluated, and the n_search best entries by them, and every entry
                         whose evidence points to it, get the local search (default 5; 0 or
