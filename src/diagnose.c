@@ -1105,13 +1105,18 @@ static int other_forms(diag *g, wr_effect_trial *tr, wr_fit_result *fit, const r
  * declared fit's own profile at the declared modulus). */
 static const double pad_ladder[] = {0.05, 0.13, 0.2, 0.33, 0.53, 0.85, 1.4, 2.2};
 
-static void declared_modulus_starts(diag *g, wr_fit_spec *ps) {
+static void declared_modulus_starts(diag *g, const wr_effect_entry *en, wr_fit_spec *ps) {
   int km = spec_index(ps, WR_PAR_PAD_MODULUS), kz = spec_index(ps, WR_PAR_PAD_DAMPING);
   spec_starts_nan(ps);
   ps->n_local = 1;
   if (km < 0 || kz < 0 || g->def0->pad.law == WR_DASHPOT_NONE || !g->o.refine_ladder) return;
   double m = g->def0->pad.modulus;
   if (m < ps->lo[km] || m > ps->hi[km]) return;
+  /* a box set from the current pad: its top widened (effect.h) */
+  for (int j = 0; en->ladder_hi_scale > 1 && j < en->np; ++j) {
+    int q = spec_index(ps, en->ids[j]);
+    if (q >= 0 && isfinite(ps->hi[q]) && ps->hi[q] > 0) ps->hi[q] *= en->ladder_hi_scale;
+  }
   for (size_t l = 0; l < sizeof pad_ladder / sizeof pad_ladder[0] && ps->n_starts < WR_FIT_MAX_STARTS; ++l) {
     if (pad_ladder[l] < ps->lo[kz] || pad_ladder[l] > ps->hi[kz]) continue;
     /* three groups, light, moderate and heavy, each searched from its best */
@@ -1140,7 +1145,12 @@ static void refine(diag *g, wr_effect_trial *tr, wr_fit_result *fit, const round
   int nlaw = g->o.try_laws && g->def0->pad.law != WR_DASHPOT_NONE ? 2 : 1;
   for (int l = 0; l < nlaw; ++l) {
     wr_model_def d = fit->def;
-    if (l == 0) declared_modulus_starts(g, &ps);
+    if (l == 0) {
+      declared_modulus_starts(g, wr_effect_entry_get(tr->effect), &ps);
+      if (ps.n_starts)
+        say(g, "refining %s from the pad damping ladder at the declared modulus too (%d starts, %d searches)",
+            wr_effect_name(tr->effect), ps.n_starts, ps.n_local);
+    }
     if (l == 1) other_law_start(g, fit, nsearch, &d, &ps);
     wr_fit_result pr;
     wr_error e2;

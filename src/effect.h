@@ -54,6 +54,11 @@ typedef struct wr_effect_entry {
   int n_forms;
   void (*form)(wr_model_def *d, int k);
   const char *form_names[WR_EFFECT_MAX_FORMS];
+  /* > 1: the entry's search box was set from the current model's pad (its
+   * top at what that pad allows), and the refinement that searches from the
+   * pad damping ladder at the declared modulus (diagnose's refine_ladder),
+   * which moves the pad, widens the box's top by this factor (0: no change) */
+  double ladder_hi_scale;
 } wr_effect_entry;
 
 /* the registered entries (src/effects.c) */

@@ -13,7 +13,12 @@
  * slides: J there is J at 1.02 d), so that the local search's steps
  * (a tenth of the box) and its tolerance are fine enough for a slide that
  * changes over a few thousandths of mu.  Without a demand: 0.15, 0.3 and
- * 0.6 in the default box. */
+ * 0.6 in the default box.  The demand is the current pad's: the refinement
+ * that moves the pad to the declared modulus (diagnose --refine-ladder)
+ * widens the box's top to 1.1 d (ladder_hi_scale; the blind friction
+ * record of seed 20261225: the declared fit's soft pad, 60 ksi, demands
+ * 0.136, and the bed's 6000 ksi pad slides at the true mu 0.1433, above
+ * 1.02 d, where the search stopped at 0.1389). */
 #include <math.h>
 #include <stdio.h>
 
@@ -47,4 +52,5 @@ const wr_effect_entry wr_effect_friction = {
     .ids = {WR_PAR_PAD_FRICTION},
     .evidence = evidence,
     .start = start,
+    .ladder_hi_scale = 1.1 / 1.02,
 };
