@@ -107,7 +107,8 @@ static int parse_mopts(int argc, char **argv, int npos, mopts *o) {
     if (!strcmp(a, "--window-stage")) continue; /* the default; accepted for old commands */
     if (!strcmp(a, "--no-window-stage")) { o->no_window_stage = 1; continue; }
     if (!strcmp(a, "--release-fixed-point")) { o->release_fixed_point = 1; continue; }
-    if (!strcmp(a, "--damping-profile")) { o->damping_profile = 1; continue; }
+    if (!strcmp(a, "--damping-profile")) { o->damping_profile = 1; continue; } /* the default; for old commands */
+    if (!strcmp(a, "--no-damping-profile")) { o->damping_profile = -1; continue; }
     if (!strcmp(a, "--refine-ladder")) { o->refine_ladder = 1; continue; }
     if (a[0] == '-' && a[1] == '-') {
       if (!need_val(a, v)) return -1;
@@ -198,7 +199,8 @@ static int parse_mopts(int argc, char **argv, int npos, mopts *o) {
 /* an option of diagnose given to another command */
 static int diagnose_option_refused(const mopts *o) {
   if (!o->damping_profile && !o->refine_ladder) return 0;
-  fprintf(stderr, "winkrock: %s is an option of diagnose\n", o->damping_profile ? "--damping-profile" : "--refine-ladder");
+  fprintf(stderr, "winkrock: %s is an option of diagnose\n",
+          o->damping_profile > 0 ? "--damping-profile" : (o->damping_profile < 0 ? "--no-damping-profile" : "--refine-ladder"));
   return 1;
 }
 
@@ -568,7 +570,7 @@ int cli_diagnose(int argc, char **argv) {
   if (o.no_window) dopt.window_scan = 0;
   if (o.no_window_stage) dopt.window_stage = 0;
   dopt.release_fixed_point = o.release_fixed_point;
-  dopt.damping_profile = o.damping_profile;
+  if (o.damping_profile < 0) dopt.damping_profile = 0;
   dopt.refine_ladder = o.refine_ladder;
   if (o.springs) dopt.springs_auto = 0; /* --springs N: that N, no choice */
   if (!o.quiet) dopt.progress = diagnose_progress;

@@ -32,6 +32,7 @@ wr_diagnose_opts wr_default_diagnose_opts(void) {
   o.springs_auto = 1;
   o.holdout_gain = 0.3;
   o.n_search = 5;
+  o.damping_profile = 1;
   long nc = sysconf(_SC_NPROCESSORS_ONLN);
   o.threads = nc > 0 ? (int)nc : 1;
   return o;

@@ -725,6 +725,12 @@ int main(void) {
     expect_cli(1, "--damping-profile", "CLI fit --damping-profile: usage error (an option of diagnose)",
                "fit cases/system1_free_3pct.yaml tests/bed/records/s1_free_control.csv --free pad.modulus "
                "--damping-profile --out %s/fitdp", dir);
+    expect_cli(1, "--no-damping-profile", "CLI fit --no-damping-profile: usage error (an option of diagnose)",
+               "fit cases/system1_free_3pct.yaml tests/bed/records/s1_free_control.csv --free pad.modulus "
+               "--no-damping-profile --out %s/fitdp2", dir);
+    expect_cli(1, "--refine-ladder", "CLI fit --refine-ladder: usage error (an option of diagnose)",
+               "fit cases/system1_free_3pct.yaml tests/bed/records/s1_free_control.csv --free pad.modulus "
+               "--refine-ladder --out %s/fitrl", dir);
     expect_cli(2, "sensor.offset", "CLI fit --set sensor.offset: refused, naming it (a record's parameter, not the case's)",
                "fit cases/system1_free_3pct.yaml tests/bed/records/s1_free_control.csv --free pad.modulus "
                "--set sensor.offset=0.001 --out %s/fitset2", dir);

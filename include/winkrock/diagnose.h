@@ -151,9 +151,9 @@ typedef struct wr_diagnose_opts {
   int threads;       /* the screening's threads (default: the online cores) */
   int release_fixed_point; /* every fit's runs with wr_fit_extra.release_fixed_point (default 0) */
   int damping_profile; /* the declared fit also searched from the best of a fine ladder of pad
-                          damping levels at the declared modulus on the whole record (default 0:
-                          its effect on the bed's other records is not yet measured;
-                          docs/measured.md, eighteenth session) */
+                          damping levels at the declared modulus on the whole record (default 1
+                          since the twentieth session, when the whole bed was scored with it;
+                          docs/measured.md) */
   int refine_ladder; /* each refined candidate also searched, in the chosen pad law, from the
                         best of a ladder of pad damping levels at the declared modulus (default
                         0: not yet scored on the whole bed; docs/measured.md, twentieth
