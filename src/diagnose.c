@@ -1087,9 +1087,10 @@ static int other_forms(diag *g, wr_effect_trial *tr, wr_fit_result *fit, const r
   return switched;
 }
 
-/* The pad damping ladder at the declared modulus, the rest as screened:
- * further starts of the refinement in the chosen law (start group 1), and a
- * second local search from the best of them.  The screening searched from
+/* The pad damping ladder at the declared modulus, the rest as screened
+ * (diagnose's opt-in refine_ladder): further starts of the refinement in
+ * the chosen law, in three groups, and a local search from each group's
+ * best besides the one from the screened fit.  The screening searched from
  * the declared fit's pad, which may have bent to mimic the effect; with the
  * effect the declared pad can fit again.  The blind friction record of seed
  * 20261225 (the bed's Kelvin-Voigt pad at 6000 ksi, zeta 0.534, mu 0.1433):
@@ -1102,8 +1103,10 @@ static int other_forms(diag *g, wr_effect_trial *tr, wr_fit_result *fit, const r
  * that the rungs' J do not rank the basins, and from the best rung (0.05) the
  * search does not come back.  So the ladder is in three groups (light
  * below 0.25, moderate, heavy above 1), each searched from its best.
- * The base had the same ladder when `--damping-profile` is given (the
- * declared fit's own profile at the declared modulus). */
+ * The base has a finer profile at the declared modulus (damping_profile, the
+ * default), so the candidate is not given a pad search the base lacked.
+ * Cost: on that record 7415 runs against 3485 without it (docs/measured.md,
+ * twentieth session); not yet scored on the whole bed. */
 static const double pad_ladder[] = {0.05, 0.13, 0.2, 0.33, 0.53, 0.85, 1.4, 2.2};
 
 static void declared_modulus_starts(diag *g, const wr_effect_entry *en, wr_fit_spec *ps) {
