@@ -1116,18 +1116,24 @@ static void declared_modulus_starts(diag *g, const wr_effect_entry *en, wr_fit_s
   if (km < 0 || kz < 0 || g->def0->pad.law == WR_DASHPOT_NONE || !g->o.refine_ladder) return;
   double m = g->def0->pad.modulus;
   if (m < ps->lo[km] || m > ps->hi[km]) return;
-  /* a box set from the current pad: its top widened (effect.h) */
-  for (int j = 0; en->ladder_hi_scale > 1 && j < en->np; ++j) {
-    int q = spec_index(ps, en->ids[j]);
-    if (q >= 0 && isfinite(ps->hi[q]) && ps->hi[q] > 0) ps->hi[q] *= en->ladder_hi_scale;
-  }
   for (size_t l = 0; l < sizeof pad_ladder / sizeof pad_ladder[0] && ps->n_starts < WR_FIT_MAX_STARTS; ++l) {
     if (pad_ladder[l] < ps->lo[kz] || pad_ladder[l] > ps->hi[kz]) continue;
     /* three groups, light, moderate and heavy, each searched from its best */
     ps->start_group[ps->n_starts] = pad_ladder[l] < 0.25 ? 1 : (pad_ladder[l] < 1 ? 2 : 3);
     ps->starts[ps->n_starts][km] = m, ps->starts[ps->n_starts++][kz] = pad_ladder[l];
   }
-  if (ps->n_starts) ps->n_local = 4; /* from the best start, and from each group's best */
+  if (!ps->n_starts) return;
+  ps->n_local = 4; /* from the best start, and from each group's best */
+  /* a box the entry's start set from the current pad (below the default
+   * box's top): its top widened (effect.h), here and in the other law's
+   * search after it, which moves the pad too; never past the default top */
+  for (int j = 0; en->ladder_hi_scale > 1 && j < en->np; ++j) {
+    int q = spec_index(ps, en->ids[j]);
+    double dlo, dhi;
+    wr_param_bounds(g->def0, g->rec, en->ids[j], &dlo, &dhi);
+    if (q >= 0 && isfinite(ps->hi[q]) && ps->hi[q] > 0 && ps->hi[q] < dhi)
+      ps->hi[q] = fmin(ps->hi[q] * en->ladder_hi_scale, dhi);
+  }
 }
 
 /* A longer local search from a screened fit (the screening's is short):

@@ -11,7 +11,7 @@
  *   tangential velocity  X' = vx - om ry  (d X'/d th = -om rx)
  * Unknowns per spring: f_n (algebraic), and if tangential springs are on,
  * f_t (algebraic, force ON the body along x) and e (differential: elastic
- * tangential deformation).  H = 1 while the spring is loaded (f_n > 0).
+ * tangential deformation).  H, the tracking, is below (Re).
  *   Rn = f_n - phi(d, d')      phi = 0 for d <= 0, else max(0, k d + c d')
  *                              (Kelvin-Voigt) or max(0, k d + h d d')
  *                              (Hunt-Crossley): never a tensile force.

@@ -676,8 +676,8 @@ wr_status wr_model_run(wr_model *m, wr_result *r, wr_error *err) {
     wr_model_set_time(m, tret);
     m->fnd.gsel = 1; /* pad.compliance: the outputs' own workspace (the integration is not touched) */
     fill_row(m, &rest, tret, y, ypd, qv, E0, row);
+    if (m->observe) m->observe(m, tret, y, ypd, m->observe_ctx); /* (in the outputs' workspace too) */
     m->fnd.gsel = 0;
-    if (m->observe) m->observe(m, tret, y, ypd, m->observe_ctx);
     /* a balance that is not finite is the worst, not skipped (fmax drops a NaN);
      * relative (below) to the larger of the energy released and the largest
      * input work of a ground motion */

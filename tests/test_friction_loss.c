@@ -43,7 +43,7 @@ typedef struct loss_acc {
   int have_prev;
   int in_prev[256];
   double e_prev[256], ramp_prev[256], cap_prev[256];
-  double cap;    /* int f_t X' dt while slipping on the cap (f_t = mu f_n; 0 lifted) */
+  double cap;    /* int -f_t X' dt while slipping on the cap (-f_t = sign(e) mu f_n; 0 lifted) */
   double slip;   /* Coulomb slip: 1/2 kt e^2 when a spring leaves the cap's inside (it slips,
                     then lifts and relaxes), less 1/2 kt e^2 when it comes back inside */
   double ramp;   /* int kt e (1 - H) X' dt while inside the cap (trapezoid) */
@@ -60,7 +60,7 @@ static void observe(const wr_model *m, double t, const double *y, const double *
   loss_acc *a = ctx;
   const wr_foundation *f = &m->fnd;
   double dt = t - a->prev_t;
-  for (int i = 0; i < f->n && i < 256; ++i) {
+  for (int i = 0; i < f->n; ++i) {
     double fn = wr_foundation_fn(m, i, y), e = y[e_row(f, i)];
     double fst = f->k[i] * f->d_static, h = fn > 0 ? fmin(1.0, fn / fst) : 0.0;
     double ry = wr_body_point(m, f->s[i], 0.0, y[Y_TH]).ry;
@@ -68,6 +68,10 @@ static void observe(const wr_model *m, double t, const double *y, const double *
     int in = fn > 0 && f->kt[i] * fabs(e) <= f->mu * fn; /* loaded, inside the cap: no slip */
     double ramp = in ? f->kt[i] * e * (1 - h) * xd : 0.0;
     double capw = !in && fn > 0 ? copysign(f->mu * fn, e) * xd : 0.0;
+    /* a spring outside the cap's inside at the start holds shear energy
+     * that it will release: counted at once (the static start can load
+     * the tangential springs) */
+    if (!a->have_prev && !in) a->slip += 0.5 * f->kt[i] * e * e;
     if (a->have_prev) {
       if (in && a->in_prev[i]) a->ramp += 0.5 * dt * (ramp + a->ramp_prev[i]);
       if (!in && !a->in_prev[i]) a->cap += 0.5 * dt * (capw + a->cap_prev[i]);
@@ -99,6 +103,11 @@ static int run_sums(wr_formulation form, double mu, double rate, double *dfr, lo
     printf("     %s\n", err.message);
     return 0;
   }
+  if (m->fnd.n > 256) {
+    printf("     the test's arrays hold 256 springs, the model has %d\n", m->fnd.n);
+    wr_model_destroy(m);
+    return 0;
+  }
   m->observe = observe;
   m->observe_ctx = a;
   wr_result r;
@@ -106,6 +115,9 @@ static int run_sums(wr_formulation form, double mu, double rate, double *dfr, lo
   wr_status st = wr_model_run(m, &r, &err);
   if (st != WR_OK) printf("     %s\n", err.message);
   else *dfr = wr_table_at(&r.series, r.series.nrows - 1, wr_table_col(&r.series, "D_friction"));
+  /* a spring still outside the cap's inside at the end keeps what it holds */
+  for (int i = 0; i < m->fnd.n; ++i)
+    if (!a->in_prev[i]) a->slip -= 0.5 * m->fnd.kt[i] * a->e_prev[i] * a->e_prev[i];
   wr_result_free(&r);
   wr_model_destroy(m);
   return st == WR_OK;
