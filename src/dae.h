@@ -181,6 +181,11 @@ struct wr_model {
 void wr_model_set_time(wr_model *m, double t);
 
 /* foundation.c */
+/* index of the tangential deformation of spring i (or of the lumped element) */
+static inline long wr_foundation_e_index(const wr_foundation *f, int i) {
+  if (f->lumped) return f->off + (long)f->per * f->n;
+  return f->off + (long)f->per * i + (f->condensed ? 0 : 2);
+}
 wr_status wr_foundation_build(wr_model *m, wr_error *err);
 void wr_foundation_free(wr_foundation *f);
 /* 1: recoverable (pad.compliance's sinks did not converge at this pose) */

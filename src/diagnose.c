@@ -1108,6 +1108,7 @@ static int other_forms(diag *g, wr_effect_trial *tr, wr_fit_result *fit, const r
  * Cost: on that record 7415 runs against 3485 without it (docs/measured.md,
  * twentieth session); not yet scored on the whole bed. */
 static const double pad_ladder[] = {0.05, 0.13, 0.2, 0.33, 0.53, 0.85, 1.4, 2.2};
+#define PAD_LADDER_N (sizeof pad_ladder / sizeof pad_ladder[0])
 
 static void declared_modulus_starts(diag *g, const wr_effect_entry *en, wr_fit_spec *ps) {
   int km = spec_index(ps, WR_PAR_PAD_MODULUS), kz = spec_index(ps, WR_PAR_PAD_DAMPING);
@@ -1116,7 +1117,7 @@ static void declared_modulus_starts(diag *g, const wr_effect_entry *en, wr_fit_s
   if (km < 0 || kz < 0 || g->def0->pad.law == WR_DASHPOT_NONE || !g->o.refine_ladder) return;
   double m = g->def0->pad.modulus;
   if (m < ps->lo[km] || m > ps->hi[km]) return;
-  for (size_t l = 0; l < sizeof pad_ladder / sizeof pad_ladder[0] && ps->n_starts < WR_FIT_MAX_STARTS; ++l) {
+  for (size_t l = 0; l < PAD_LADDER_N && ps->n_starts < WR_FIT_MAX_STARTS; ++l) {
     if (pad_ladder[l] < ps->lo[kz] || pad_ladder[l] > ps->hi[kz]) continue;
     /* three groups, light, moderate and heavy, each searched from its best */
     ps->start_group[ps->n_starts] = pad_ladder[l] < 0.25 ? 1 : (pad_ladder[l] < 1 ? 2 : 3);
@@ -1219,14 +1220,12 @@ static void polish(diag *g, wr_fit_result *cur) {
   out->polish_j_before = cur->after.objective;
   spec_starts_nan(&ps);
   /* (the window scan's rungs from light, a Hunt-Crossley pad's level, to heavy) */
-  const double *ladder = pad_ladder;
-  const size_t nladder = sizeof pad_ladder / sizeof pad_ladder[0];
   const double mod[2] = {g->def0->pad.modulus, cur->def.pad.modulus};
   for (int m = 0; m < 2; ++m)
-    for (size_t l = 0; l < nladder && ps.n_starts < WR_FIT_MAX_STARTS; ++l) {
-      if (mod[m] < ps.lo[km] || mod[m] > ps.hi[km] || ladder[l] < ps.lo[kz] || ladder[l] > ps.hi[kz]) continue;
+    for (size_t l = 0; l < PAD_LADDER_N && ps.n_starts < WR_FIT_MAX_STARTS; ++l) {
+      if (mod[m] < ps.lo[km] || mod[m] > ps.hi[km] || pad_ladder[l] < ps.lo[kz] || pad_ladder[l] > ps.hi[kz]) continue;
       ps.start_group[ps.n_starts] = 1 + m;
-      ps.starts[ps.n_starts][km] = mod[m], ps.starts[ps.n_starts++][kz] = ladder[l];
+      ps.starts[ps.n_starts][km] = mod[m], ps.starts[ps.n_starts++][kz] = pad_ladder[l];
     }
   int nsearch = 0;
   for (int k = 0; k < ps.np; ++k) nsearch += !wr_param_profile_bit(ps.ids[k]);

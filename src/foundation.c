@@ -904,11 +904,6 @@ void wr_foundation_set_static(const wr_model *m, int i, double fn, double ft, do
   }
 }
 
-/* index of the tangential deformation of spring i (or of the lumped element) */
-static inline long e_index(const wr_foundation *f, int i) {
-  if (f->lumped) return f->off + (long)f->per * f->n;
-  return f->off + (long)f->per * i + (f->condensed ? 0 : 2);
-}
 
 /* the set's rate max(0, d_i - p_i - d_y,i)/tau_p of a plastic pad's spring i,
  * the node's penetration d_i = -(yg + ry_i); *active: 1 while it flows */
@@ -954,7 +949,7 @@ int wr_foundation_residual(const wr_model *m, const double *y, const double *yp,
     }
     if (per_spring_t) {
       tpar tp = spring_tpar(f, i);
-      long re = e_index(f, i);
+      long re = wr_foundation_e_index(f, i);
       double e = y[re], xd = vx - om * bp.ry;
       double T = tangential_force(&tp, e, xd, fn).v;
       double ft = f->condensed ? -T : y[r + 1];
@@ -967,7 +962,7 @@ int wr_foundation_residual(const wr_model *m, const double *y, const double *yp,
   if (f->lumped && f->tangential) {
     /* at the centre of pressure s_c = sum (F_i s_i + Q_i) / sum F_i */
     tpar tp = lumped_tpar(f);
-    long re = e_index(f, 0);
+    long re = wr_foundation_e_index(f, 0);
     wr_basepoint b0 = kin_point(&k, sfn > 0 ? s1 / sfn : 0.0);
     double e = y[re], xd = vx - om * b0.ry;
     double ft = -tangential_force(&tp, e, xd, sfn).v;
@@ -1028,7 +1023,7 @@ static void condensed_tangential_jac(wr_emitter *e, double cj, const tpar *p, do
 static void lumped_jac(const wr_foundation *f, const kin *k, double cj, const double *y, double F,
                        double S, const double *sG, const double *sSG, wr_emitter *e) {
   tpar tp = lumped_tpar(f);
-  long re = e_index(f, 0);
+  long re = wr_foundation_e_index(f, 0);
   double sc = F > 0 ? S / F : 0.0, om = y[Y_OM], ev = y[re];
   wr_basepoint bc = kin_point(k, sc);
   double xd = y[Y_VX] - om * bc.ry;
@@ -1134,7 +1129,7 @@ void wr_foundation_jacobian(const wr_model *m, double cj, const double *y, const
     }
     if (per_spring_t && f->condensed) {
       tpar tp = spring_tpar(f, i);
-      long re = e_index(f, i);
+      long re = wr_foundation_e_index(f, i);
       condensed_tangential_jac(e, cj, &tp, f->tau, re, y[re], vx - om * bp.ry, fn, ne.G, pc, bp, om,
                                &th_entry);
     } else if (per_spring_t) {
@@ -1229,7 +1224,7 @@ void wr_foundation_energy_eval(const wr_model *m, const double *y, const double 
     double ft = 0;
     if (per_spring_t) {
       tpar tp = spring_tpar(f, i);
-      long re = e_index(f, i);
+      long re = wr_foundation_e_index(f, i);
       double ev = y[re], xd = vx - om * bp.ry;
       ft = f->condensed ? -tangential_force(&tp, ev, xd, fn).v : y[r + 1];
       out->spring_t += 0.5 * f->kt[i] * ev * ev;
@@ -1242,7 +1237,7 @@ void wr_foundation_energy_eval(const wr_model *m, const double *y, const double 
   if (f->lumped && f->tangential) {
     /* the lumped element acts at the centre of pressure */
     tpar tp = lumped_tpar(f);
-    long re = e_index(f, 0);
+    long re = wr_foundation_e_index(f, 0);
     wr_basepoint bc = kin_point(&k, out->fv > 0 ? fs / out->fv : 0.0);
     double ev = y[re], xd = vx - om * bc.ry;
     double ft = -tangential_force(&tp, ev, xd, out->fv).v;

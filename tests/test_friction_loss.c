@@ -50,18 +50,13 @@ typedef struct loss_acc {
   int events;
 } loss_acc;
 
-static long e_row(const wr_foundation *f, int i) {
-  long r = f->off + (long)f->per * i;
-  return f->condensed ? r : r + 2;
-}
-
 static void observe(const wr_model *m, double t, const double *y, const double *yp, void *ctx) {
   (void)yp;
   loss_acc *a = ctx;
   const wr_foundation *f = &m->fnd;
   double dt = t - a->prev_t;
   for (int i = 0; i < f->n; ++i) {
-    double fn = wr_foundation_fn(m, i, y), e = y[e_row(f, i)];
+    double fn = wr_foundation_fn(m, i, y), e = y[wr_foundation_e_index(f, i)];
     double fst = f->k[i] * f->d_static, h = fn > 0 ? fmin(1.0, fn / fst) : 0.0;
     double ry = wr_body_point(m, f->s[i], 0.0, y[Y_TH]).ry;
     double xd = y[Y_VX] - y[Y_OM] * ry;
